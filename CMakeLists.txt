@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(adcc VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Adaptive dynamic collision checking (Schwarzer, Saha, Latombe 2005) as a service")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ADCC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ADCC_BUILD_BENCH "Build the benchmarks" ON)
+option(ADCC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+set(ADCC_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder with the shared robot models (models/); optional")
+
+# Warnings and sanitizers go through an interface target, not global flags, so they do not
+# leak into consumers of the installed package.
+add_library(adcc_build_options INTERFACE)
+target_compile_options(adcc_build_options INTERFACE -Wall -Wextra -Wno-unused-parameter)
+if(ADCC_SANITIZE)
+  target_compile_options(adcc_build_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(adcc_build_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fcl 0.7 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(tinyxml2 REQUIRED)
+
+add_subdirectory(common)
+add_subdirectory(cli)
+
+if(ADCC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ADCC_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

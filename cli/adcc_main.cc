@@ -1,0 +1,213 @@
+// adcc: the command-line front end of the core library.
+//
+//   adcc scene list                      builtin scenes
+//   adcc scene info   --scene S          joints (configuration order), objects, pairs
+//   adcc scene check  --scene S --config Q
+//   adcc scene export --scene S --config Q -o scene.obj
+//
+// Every subcommand takes --json and then prints one JSON document (schemas: docs/cli.md).
+// Errors go to stderr (or as {"error": ...} with --json) with a non-zero exit status.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "adcc/core/errors.h"
+#include "adcc/geometry/mesh_io.h"
+#include "adcc/kinematics/forward_kinematics.h"
+#include "adcc/proximity/static_check.h"
+#include "adcc/scene/builtin_scenes.h"
+#include "adcc/scene/scene_compiler.h"
+#include "adcc/scene/scene_file.h"
+
+namespace {
+
+using nlohmann::json;
+
+struct SceneArgs {
+  std::string scene;
+  std::string srdf;
+  bool json = false;
+};
+
+void AddSceneOptions(CLI::App* cmd, SceneArgs& a) {
+  cmd->add_option("--scene", a.scene, "scene file (.yaml/.json), URDF file, or builtin:NAME")->required();
+  cmd->add_option("--srdf", a.srdf, "SRDF with disabled collision pairs (for a bare URDF)");
+  cmd->add_flag("--json", a.json, "print one JSON document");
+}
+
+adcc::CompiledScene Load(const SceneArgs& a) {
+  return adcc::CompileScene(adcc::LoadSceneArgument(a.scene, a.srdf));
+}
+
+const char* KindName(int32_t kind) {
+  switch (static_cast<adcc::flat::ObjectKind>(kind)) {
+    case adcc::flat::ObjectKind::kRobotLink: return "robot_link";
+    case adcc::flat::ObjectKind::kFixedObstacle: return "fixed_obstacle";
+    case adcc::flat::ObjectKind::kMovingObstacle: return "moving_obstacle";
+  }
+  return "unknown";
+}
+
+int SceneList(bool as_json) {
+  json out = json::array();
+  for (const auto& s : adcc::ListBuiltinScenes()) out.push_back({{"name", s.name}, {"description", s.description}});
+  if (as_json) {
+    std::cout << json{{"scenes", out}}.dump() << "\n";
+  } else {
+    for (const auto& s : out)
+      std::printf("builtin:%-18s %s\n", s["name"].get<std::string>().c_str(), s["description"].get<std::string>().c_str());
+  }
+  return 0;
+}
+
+int SceneInfo(const SceneArgs& a) {
+  const adcc::CompiledScene scene = Load(a);
+  json joints = json::array();
+  for (const auto& d : scene.dofs()) {
+    json j = {{"name", scene.str(d.name)},
+              {"type", adcc::JointTypeName(static_cast<adcc::JointType>(d.joint_type))},
+              {"lower", d.lower},
+              {"upper", d.upper}};
+    if (d.continuous) j["continuous"] = true;
+    joints.push_back(j);
+  }
+  json objects = json::array();
+  uint64_t triangles = 0;
+  for (size_t i = 0; i < scene.objects().size(); ++i) {
+    const auto& o = scene.objects()[i];
+    triangles += o.triangle_count;
+    objects.push_back({{"name", scene.object_name(i)},
+                       {"triangles", o.triangle_count},
+                       {"bvh_nodes", o.rss_count},
+                       {"obb_nodes", o.obb_count},
+                       {"kind", KindName(o.kind)},
+                       {"moving", o.motion_count > 0}});
+  }
+  const auto& pc = scene.pair_counts();
+  json pairs = {{"all", pc.all},       {"candidates", pc.candidates}, {"rigid", pc.rigid},
+                {"adjacent", pc.adjacent}, {"disabled", pc.disabled},  {"culled", pc.culled},
+                {"before_culling", pc.candidates + pc.culled}};
+  if (a.json) {
+    std::cout << json{{"name", scene.name()},     {"source", scene.source()}, {"dof", scene.dof()},
+                      {"joints", joints},         {"objects", objects},       {"pairs", pairs},
+                      {"triangles", triangles},   {"blob_bytes", scene.bytes().size()},
+                      {"reference_length", scene.reference_length()}}
+                     .dump()
+              << "\n";
+    return 0;
+  }
+  std::printf("scene %s (%s)\n", std::string(scene.name()).c_str(), std::string(scene.source()).c_str());
+  std::printf("  %zu DOF, %zu objects, %llu triangles, compiled blob %zu bytes\n", scene.dof(),
+              scene.objects().size(), static_cast<unsigned long long>(triangles), scene.bytes().size());
+  std::printf("\nconfiguration order:\n");
+  for (size_t i = 0; i < joints.size(); ++i)
+    std::printf("  %3zu  %-32s %-10s [%9.4f, %9.4f]%s\n", i, joints[i]["name"].get<std::string>().c_str(),
+                joints[i]["type"].get<std::string>().c_str(), joints[i]["lower"].get<double>(),
+                joints[i]["upper"].get<double>(), joints[i].contains("continuous") ? "  (any value)" : "");
+  std::printf("\nobjects:\n  %-36s %10s %10s %s\n", "name", "triangles", "rss nodes", "kind");
+  for (const auto& o : objects)
+    std::printf("  %-36s %10llu %10llu %s\n", o["name"].get<std::string>().c_str(),
+                static_cast<unsigned long long>(o["triangles"].get<uint64_t>()),
+                static_cast<unsigned long long>(o["bvh_nodes"].get<uint64_t>()), o["kind"].get<std::string>().c_str());
+  std::printf("\npairs: %llu in all; %llu rigid, %llu adjacent, %llu disabled; %llu before culling, %llu culled, "
+              "%llu candidates\n",
+              static_cast<unsigned long long>(pc.all), static_cast<unsigned long long>(pc.rigid),
+              static_cast<unsigned long long>(pc.adjacent), static_cast<unsigned long long>(pc.disabled),
+              static_cast<unsigned long long>(pc.candidates + pc.culled), static_cast<unsigned long long>(pc.culled),
+              static_cast<unsigned long long>(pc.candidates));
+  return 0;
+}
+
+int SceneCheck(const SceneArgs& a, const std::string& config) {
+  const adcc::CompiledScene scene = Load(a);
+  const adcc::Config q = scene.ParseConfig(config, "--config");
+  const auto r = adcc::StaticCheck(scene, q, true);
+  if (a.json) {
+    json pairs = json::array();
+    for (const auto& [i, j] : r.pairs) pairs.push_back({scene.object_name(i), scene.object_name(j)});
+    std::cout << json{{"collides", r.collides},
+                      {"pairs", pairs},
+                      {"stats", {{"bv_tests", r.counters.bv_tests}, {"tri_tests", r.counters.tri_tests}}}}
+                     .dump()
+              << "\n";
+  } else {
+    std::printf("%s\n", r.collides ? "collides" : "free");
+    for (const auto& [i, j] : r.pairs)
+      std::printf("  %s  <->  %s\n", std::string(scene.object_name(i)).c_str(), std::string(scene.object_name(j)).c_str());
+  }
+  return 0;
+}
+
+int SceneExport(const SceneArgs& a, const std::string& config, const std::string& output) {
+  const adcc::CompiledScene scene = Load(a);
+  const adcc::Config q = config.empty() ? adcc::Config::Zero(scene.dof()) : scene.ParseConfig(config, "--config");
+  if (config.empty()) scene.ValidateConfig(q, "default configuration (all zeros; pass --config)");
+  std::vector<adcc::Pose> X_WF;
+  adcc::ForwardKinematics(scene, q.data(), X_WF);
+  std::vector<adcc::TriangleMesh> meshes(scene.objects().size());
+  std::vector<adcc::ExportPart> parts;
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    const auto& o = scene.objects()[i];
+    for (const auto& v : scene.vertices(o)) meshes[i].vertices.push_back(X_WF[o.frame] * adcc::Vec3(v.p[0], v.p[1], v.p[2]));
+    for (const auto& t : scene.triangles(o)) meshes[i].triangles.push_back({t.v[0], t.v[1], t.v[2]});
+    parts.push_back({std::string(scene.object_name(i)), &meshes[i]});
+  }
+  adcc::ExportMeshes(parts, output);
+  if (a.json) {
+    std::cout << json{{"output", output}, {"objects", parts.size()}}.dump() << "\n";
+  } else {
+    std::printf("wrote %zu objects to %s\n", parts.size(), output.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"adcc: adaptive dynamic collision checking (Schwarzer, Saha, Latombe 2005)"};
+  app.require_subcommand(1);
+  bool any_json = false;
+  for (int i = 1; i < argc; ++i) any_json |= std::string(argv[i]) == "--json";
+
+  CLI::App* scene_cmd = app.add_subcommand("scene", "inspect, check and export scenes");
+  scene_cmd->require_subcommand(1);
+  bool list_json = false;
+  CLI::App* list = scene_cmd->add_subcommand("list", "list the builtin scenes");
+  list->add_flag("--json", list_json, "print one JSON document");
+  SceneArgs info_args, check_args, export_args;
+  std::string check_config, export_config, export_output;
+  CLI::App* info = scene_cmd->add_subcommand("info", "joints, objects, BVH sizes, candidate pairs");
+  AddSceneOptions(info, info_args);
+  CLI::App* check = scene_cmd->add_subcommand("check", "static collision check at one configuration");
+  AddSceneOptions(check, check_args);
+  check->add_option("--config", check_config, "comma-separated joint values, in `scene info` order")->required();
+  CLI::App* exp = scene_cmd->add_subcommand("export", "write the scene at a configuration as one mesh file");
+  AddSceneOptions(exp, export_args);
+  exp->add_option("--config", export_config, "comma-separated joint values (default: all zeros)");
+  exp->add_option("-o,--output", export_output, "output file (.obj, .stl, .ply, .gltf, .glb)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*list) return SceneList(list_json);
+    if (*info) return SceneInfo(info_args);
+    if (*check) return SceneCheck(check_args, check_config);
+    if (*exp) return SceneExport(export_args, export_config, export_output);
+  } catch (const adcc::InputError& e) {
+    if (any_json) std::cout << json{{"error", e.what()}, {"source", e.source()}, {"element", e.element()}}.dump() << "\n";
+    std::fprintf(stderr, "adcc: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    if (any_json) std::cout << json{{"error", e.what()}}.dump() << "\n";
+    std::fprintf(stderr, "adcc: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

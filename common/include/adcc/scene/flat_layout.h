@@ -1,0 +1,199 @@
+// The binary layout of a compiled scene: plain records in sections of one contiguous blob.
+//
+// Nothing here is a pointer or an owning container: every reference is an index into a
+// section, and every record is trivially copyable with a fixed size, so a blob can be copied
+// byte for byte, written to a file, or mapped into shared memory by another process and used
+// in place. Bump kVersion whenever a record changes.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+namespace adcc::flat {
+
+inline constexpr char kMagic[8] = {'A', 'D', 'C', 'C', 'S', 'C', 'N', '1'};
+inline constexpr uint32_t kVersion = 1;
+inline constexpr size_t kSectionAlign = 64;  ///< every section starts on a cache line
+
+/// A rigid transform X = [R | t], R row-major.
+struct Rigid {
+  double R[9];
+  double t[3];
+};
+
+/// A string in the Strings section.
+struct Name {
+  uint32_t offset;
+  uint32_t length;
+};
+
+/// A kinematic frame: the world (frame 0), or a link. Frames are stored parents-first, so
+/// forward kinematics is one pass in index order. Its joint connects parent -> this frame:
+/// X_PF = X_PJ * motion(joint value), joint value = multiplier * q[dof] + offset.
+struct FrameRecord {
+  int32_t parent;      ///< -1 for the world frame
+  int32_t joint_type;  ///< adcc::JointType
+  int32_t dof;         ///< configuration index driving the joint, -1 if fixed
+  int32_t robot;       ///< robot index, -1 for the world frame
+  int32_t depth;       ///< number of frames above this one (world: 0)
+  int32_t reserved;
+  double multiplier;  ///< mimic factor (1 for an ordinary joint)
+  double offset;      ///< mimic offset (0 for an ordinary joint)
+  Rigid X_PJ;         ///< joint frame in the parent frame (URDF <origin>)
+  double axis[3];     ///< unit axis in the joint frame
+  double reserved2;
+  Name joint_name;
+  Name link_name;
+};
+
+/// An active joint: one entry of the configuration vector.
+struct DofRecord {
+  Name name;
+  int32_t joint_type;  ///< kRevolute, kContinuous or kPrismatic
+  int32_t frame;       ///< the frame this dof drives (mimic followers refer to it too)
+  double lower;        ///< continuous joints: -pi (sampling range only)
+  double upper;        ///< continuous joints: +pi
+  uint32_t continuous;
+  uint32_t reserved;
+};
+
+enum class ObjectKind : int32_t { kRobotLink = 0, kFixedObstacle = 1, kMovingObstacle = 2 };
+
+/// One rigid object: a robot link's merged collision geometry, or an obstacle. Its
+/// geometry is expressed in its frame; fixed obstacles live in the world frame (0).
+struct ObjectRecord {
+  Name name;
+  int32_t frame;
+  int32_t kind;   ///< ObjectKind
+  int32_t robot;  ///< -1 for fixed obstacles
+  uint32_t reserved;
+  uint32_t vertex_begin, vertex_count;      ///< Vertices section
+  uint32_t triangle_begin, triangle_count;  ///< Triangles section
+  uint32_t rss_begin, rss_count;            ///< RssNodes section; node 0 of the range is the root
+  uint32_t obb_begin, obb_count;            ///< ObbNodes section
+  uint32_t motion_begin, motion_count;      ///< MotionTerms section (Lemma 2)
+  double sphere_center[3];  ///< tight enclosing sphere, in the object's frame
+  double sphere_radius;
+  double swept_center[3];   ///< sphere enclosing everything the object can sweep, world frame
+  double swept_radius;
+};
+
+/// A vertex, in its object's frame.
+struct Vertex {
+  double p[3];
+};
+
+/// A triangle: vertex indices relative to its object's vertex_begin.
+struct Triangle {
+  uint32_t v[3];
+};
+
+/// BVH child link shared by both hierarchies: `child >= 0` is an internal node whose
+/// children are `child` and `child + 1`; `child < 0` is a leaf holding triangle
+/// `-(child + 1)`. Both are relative to the object's ranges.
+inline constexpr bool IsLeaf(int32_t child) { return child < 0; }
+inline constexpr uint32_t LeafTriangle(int32_t child) { return static_cast<uint32_t>(-(child + 1)); }
+
+/// Rectangle swept sphere (PQP/FCL): the rectangle spanned from `origin` along axis columns
+/// 0 and 1 with side lengths l[0], l[1], grown by radius r. Axis column 2 is its normal.
+struct RssNode {
+  double axis[9];   ///< row-major R whose columns are the RSS axes, in the object frame
+  double origin[3]; ///< rectangle corner (FCL's To)
+  double l[2];
+  double r;
+  double size;      ///< FCL's RSS::size(), to choose which BV to descend
+  int32_t child;
+  int32_t reserved;
+};
+
+/// Oriented bounding box, centred at `center` with half extents along the axis columns.
+struct ObbNode {
+  double axis[9];
+  double center[3];
+  double extent[3];
+  double size;
+  int32_t child;
+  int32_t reserved;
+};
+
+/// One term of Lemma 2 for an object: joint `dof` (through `frame`, at `depth`) moves any
+/// point of the object by at most `alpha * |dq|`; alpha already includes |mimic multiplier|.
+/// An object's terms run from its own frame up to the base.
+struct MotionTerm {
+  int32_t frame;
+  int32_t dof;
+  int32_t depth;
+  int32_t joint_type;
+  double alpha;
+};
+
+/// An object pair that must be tested. `common_frame` is the deepest frame above both:
+/// motion is measured there, so only joints below it count.
+struct PairRecord {
+  uint32_t a;
+  uint32_t b;
+  int32_t common_frame;
+  uint32_t reserved;
+};
+
+enum Section : uint32_t {
+  kFrames = 0,
+  kDofs,
+  kObjects,
+  kVertices,
+  kTriangles,
+  kRssNodes,
+  kObbNodes,
+  kMotionTerms,
+  kPairs,
+  kStrings,
+  kNumSections
+};
+
+struct SectionRef {
+  uint64_t offset;  ///< from the start of the blob
+  uint64_t count;   ///< records
+};
+
+/// How the object pairs were filtered (issue 3: reported by `scene info`).
+struct PairCounts {
+  uint64_t all;          ///< n (n - 1) / 2
+  uint64_t rigid;        ///< no joint moves one relative to the other (fixed-fixed, bolted links)
+  uint64_t adjacent;     ///< parent and child links
+  uint64_t disabled;     ///< SRDF or scene-file exclusions
+  uint64_t culled;       ///< swept spheres disjoint
+  uint64_t candidates;   ///< what remains: the PairRecords
+};
+
+struct Header {
+  char magic[8];
+  uint32_t version;
+  uint32_t header_size;  ///< sizeof(Header), checked on load
+  uint64_t total_size;   ///< whole blob, header included
+  uint64_t checksum;     ///< FNV-1a over bytes [header_size, total_size)
+  SectionRef sections[kNumSections];
+  PairCounts pair_counts;
+  double reference_length;
+  Name scene_name;
+  Name scene_source;
+  uint32_t num_robots;
+  uint32_t reserved;
+};
+
+#define ADCC_FLAT_RECORD(T) \
+  static_assert(std::is_trivially_copyable_v<T> && std::is_standard_layout_v<T>, #T)
+ADCC_FLAT_RECORD(Rigid);
+ADCC_FLAT_RECORD(FrameRecord);
+ADCC_FLAT_RECORD(DofRecord);
+ADCC_FLAT_RECORD(ObjectRecord);
+ADCC_FLAT_RECORD(Vertex);
+ADCC_FLAT_RECORD(Triangle);
+ADCC_FLAT_RECORD(RssNode);
+ADCC_FLAT_RECORD(ObbNode);
+ADCC_FLAT_RECORD(MotionTerm);
+ADCC_FLAT_RECORD(PairRecord);
+ADCC_FLAT_RECORD(Header);
+#undef ADCC_FLAT_RECORD
+
+}  // namespace adcc::flat

@@ -1,0 +1,178 @@
+#include "adcc/scene/compiled_scene.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "adcc/core/errors.h"
+#include "adcc/scene/scene_description.h"
+#include "internal/checksum.h"
+
+namespace adcc {
+namespace {
+
+constexpr const char* kBlob = "<compiled scene>";
+
+[[noreturn]] void Fail(const std::string& what) { throw BlobError(kBlob, "", what); }
+
+template <typename T>
+void CheckSection(const flat::Header& h, flat::Section s, size_t size, const char* name) {
+  const flat::SectionRef& r = h.sections[s];
+  if (r.offset % alignof(T) != 0) Fail(std::string("section ") + name + " is misaligned");
+  if (r.offset > size || r.count > (size - r.offset) / sizeof(T))
+    Fail(std::string("section ") + name + " runs past the end of the blob");
+}
+
+}  // namespace
+
+void CompiledScene::Validate(std::span<const std::byte> bytes) {
+  if (reinterpret_cast<uintptr_t>(bytes.data()) % 8 != 0) Fail("blob is not 8-byte aligned");
+  if (bytes.size() < sizeof(flat::Header)) Fail("blob is shorter than its header");
+  flat::Header h;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  if (std::memcmp(h.magic, flat::kMagic, sizeof h.magic) != 0) Fail("not a compiled adcc scene (bad magic)");
+  if (h.version != flat::kVersion)
+    Fail("compiled scene version " + std::to_string(h.version) + ", expected " + std::to_string(flat::kVersion));
+  if (h.header_size != sizeof(flat::Header)) Fail("header size mismatch");
+  if (h.total_size != bytes.size())
+    Fail("blob size " + std::to_string(bytes.size()) + ", header says " + std::to_string(h.total_size));
+  if (internal::Fnv1a(bytes.subspan(h.header_size)) != h.checksum) Fail("checksum mismatch (corrupt blob)");
+  const size_t n = bytes.size();
+  CheckSection<flat::FrameRecord>(h, flat::kFrames, n, "frames");
+  CheckSection<flat::DofRecord>(h, flat::kDofs, n, "dofs");
+  CheckSection<flat::ObjectRecord>(h, flat::kObjects, n, "objects");
+  CheckSection<flat::Vertex>(h, flat::kVertices, n, "vertices");
+  CheckSection<flat::Triangle>(h, flat::kTriangles, n, "triangles");
+  CheckSection<flat::RssNode>(h, flat::kRssNodes, n, "rss nodes");
+  CheckSection<flat::ObbNode>(h, flat::kObbNodes, n, "obb nodes");
+  CheckSection<flat::MotionTerm>(h, flat::kMotionTerms, n, "motion terms");
+  CheckSection<flat::PairRecord>(h, flat::kPairs, n, "pairs");
+  CheckSection<char>(h, flat::kStrings, n, "strings");
+
+  // Every index must stay in range, so that a corrupt or hostile blob cannot make a query
+  // read out of bounds. The checksum catches accidents; this catches everything else.
+  CompiledScene s;
+  s.data_ = bytes.data();
+  s.size_ = bytes.size();
+  const uint64_t nstr = h.sections[flat::kStrings].count;
+  auto name_ok = [&](flat::Name nm) { return nm.offset <= nstr && nm.length <= nstr - nm.offset; };
+  if (!name_ok(h.scene_name) || !name_ok(h.scene_source)) Fail("scene name out of range");
+  const auto frames = s.frames();
+  const auto dofs = s.dofs();
+  if (frames.empty() || frames[0].parent != -1) Fail("frame 0 must be the world");
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const auto& f = frames[i];
+    if (i > 0 && (f.parent < 0 || static_cast<size_t>(f.parent) >= i)) Fail("frame parent order broken");
+    if (f.joint_type < 0 || f.joint_type > static_cast<int>(JointType::kPrismatic)) Fail("bad joint type");
+    if (f.dof < -1 || f.dof >= static_cast<int64_t>(dofs.size())) Fail("frame dof out of range");
+    if ((f.dof < 0) != (f.joint_type == static_cast<int>(JointType::kFixed))) Fail("frame dof/type mismatch");
+    if (i > 0 && f.depth != frames[f.parent].depth + 1) Fail("frame depth broken");
+    if (!name_ok(f.joint_name) || !name_ok(f.link_name)) Fail("frame name out of range");
+  }
+  for (const auto& d : dofs)
+    if (d.frame <= 0 || static_cast<size_t>(d.frame) >= frames.size() || !name_ok(d.name)) Fail("dof out of range");
+  const auto& sec = h.sections;
+  auto range_ok = [](uint32_t begin, uint32_t count, uint64_t total) { return begin <= total && count <= total - begin; };
+  for (const auto& o : s.objects()) {
+    if (o.frame < 0 || static_cast<size_t>(o.frame) >= frames.size() || !name_ok(o.name)) Fail("object frame out of range");
+    if (!range_ok(o.vertex_begin, o.vertex_count, sec[flat::kVertices].count) ||
+        !range_ok(o.triangle_begin, o.triangle_count, sec[flat::kTriangles].count) ||
+        !range_ok(o.rss_begin, o.rss_count, sec[flat::kRssNodes].count) ||
+        !range_ok(o.obb_begin, o.obb_count, sec[flat::kObbNodes].count) ||
+        !range_ok(o.motion_begin, o.motion_count, sec[flat::kMotionTerms].count))
+      Fail("object ranges out of range");
+    if (o.triangle_count == 0 || o.rss_count == 0 || o.obb_count == 0) Fail("object without geometry");
+    for (const auto& t : s.triangles(o))
+      for (uint32_t v : t.v)
+        if (v >= o.vertex_count) Fail("triangle vertex out of range");
+    auto check_child = [&](int32_t c, uint32_t count) {
+      if (flat::IsLeaf(c) ? flat::LeafTriangle(c) >= o.triangle_count : static_cast<uint64_t>(c) + 1 >= count)
+        Fail("bvh child out of range");
+    };
+    for (const auto& nd : s.rss_nodes(o)) check_child(nd.child, o.rss_count);
+    for (const auto& nd : s.obb_nodes(o)) check_child(nd.child, o.obb_count);
+    for (const auto& m : s.motion_terms(o))
+      if (m.frame <= 0 || static_cast<size_t>(m.frame) >= frames.size() || m.dof < 0 ||
+          static_cast<size_t>(m.dof) >= dofs.size())
+        Fail("motion term out of range");
+  }
+  const auto nobj = sec[flat::kObjects].count;
+  for (const auto& p : s.pairs())
+    if (p.a >= nobj || p.b >= nobj || p.a == p.b || p.common_frame < 0 ||
+        static_cast<size_t>(p.common_frame) >= frames.size())
+      Fail("pair out of range");
+}
+
+CompiledScene CompiledScene::FromBytes(std::span<const std::byte> bytes) {
+  // Copy first (aligned), then validate the copy: what we check is what we keep.
+  auto* raw = static_cast<std::byte*>(std::aligned_alloc(64, (bytes.size() + 63) / 64 * 64));
+  if (raw == nullptr) throw std::bad_alloc();
+  std::shared_ptr<std::byte[]> storage(raw, [](std::byte* p) { std::free(p); });
+  std::memcpy(raw, bytes.data(), bytes.size());
+  return Adopt(std::move(storage), bytes.size());
+}
+
+CompiledScene CompiledScene::View(std::span<const std::byte> bytes, std::shared_ptr<const void> keep_alive) {
+  Validate(bytes);
+  CompiledScene s;
+  s.keep_alive_ = std::move(keep_alive);
+  s.data_ = bytes.data();
+  s.size_ = bytes.size();
+  return s;
+}
+
+CompiledScene CompiledScene::Adopt(std::shared_ptr<std::byte[]> storage, size_t size) {
+  Validate({storage.get(), size});
+  CompiledScene s;
+  s.data_ = storage.get();
+  s.size_ = size;
+  s.keep_alive_ = std::shared_ptr<const void>(std::move(storage), storage.get());
+  return s;
+}
+
+int CompiledScene::find_object(std::string_view name) const {
+  const auto objs = objects();
+  for (size_t i = 0; i < objs.size(); ++i)
+    if (str(objs[i].name) == name) return static_cast<int>(i);
+  return -1;
+}
+
+void CompiledScene::ValidateConfig(const Config& q, const std::string& what) const {
+  if (static_cast<size_t>(q.size()) != dof())
+    throw ConfigurationError(what, "", "expected " + std::to_string(dof()) + " values, got " + std::to_string(q.size()));
+  const auto d = dofs();
+  for (size_t i = 0; i < dof(); ++i) {
+    const std::string where = "entry " + std::to_string(i) + " (joint '" + std::string(str(d[i].name)) + "')";
+    if (!std::isfinite(q[i])) throw ConfigurationError(what, where, "value is not finite");
+    if (!d[i].continuous && (q[i] < d[i].lower || q[i] > d[i].upper))
+      throw ConfigurationError(what, where,
+                               std::to_string(q[i]) + " is outside the joint limits [" + std::to_string(d[i].lower) +
+                                   ", " + std::to_string(d[i].upper) + "]");
+  }
+}
+
+Config CompiledScene::ParseConfig(std::string_view text, const std::string& what) const {
+  std::vector<double> values;
+  size_t i = 0;
+  auto sep = [](char c) { return c == ',' || c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  while (i < text.size()) {
+    while (i < text.size() && sep(text[i])) ++i;
+    if (i >= text.size()) break;
+    size_t j = i;
+    while (j < text.size() && !sep(text[j])) ++j;
+    const std::string token(text.substr(i, j - i));
+    char* end = nullptr;
+    const double v = std::strtod(token.c_str(), &end);
+    if (end != token.c_str() + token.size())
+      throw ConfigurationError(what, "entry " + std::to_string(values.size()), "'" + token + "' is not a number");
+    values.push_back(v);
+    i = j;
+  }
+  Config q = Eigen::Map<const VecX>(values.data(), static_cast<Eigen::Index>(values.size()));
+  ValidateConfig(q, what);
+  return q;
+}
+
+}  // namespace adcc

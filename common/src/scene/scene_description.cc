@@ -1,0 +1,15 @@
+#include "adcc/scene/scene_description.h"
+
+namespace adcc {
+
+const char* JointTypeName(JointType type) {
+  switch (type) {
+    case JointType::kFixed: return "fixed";
+    case JointType::kRevolute: return "revolute";
+    case JointType::kContinuous: return "continuous";
+    case JointType::kPrismatic: return "prismatic";
+  }
+  return "unknown";
+}
+
+}  // namespace adcc

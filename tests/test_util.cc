@@ -1,0 +1,91 @@
+#include "test_util.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace adcc::test {
+
+std::string SharedModel(const std::string& name) {
+  const char* env = std::getenv("ADCC_SHARED_MODELS");
+  const std::string root = env != nullptr ? std::string(env) : std::string(ADCC_SHARED_DIR) + "/models";
+  const std::string p = root + "/" + name;
+  return std::filesystem::exists(p) ? p : "";
+}
+
+int RunCli(const std::string& args, std::string* out, std::string* err) {
+  const std::string err_file = std::filesystem::temp_directory_path() /
+                               ("adcc_cli_err_" + std::to_string(::getpid()) + ".txt");
+  const std::string cmd = std::string(ADCC_CLI_PATH) + " " + args + " 2>" + err_file;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return -1;
+  std::string text;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) text.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  if (out != nullptr) *out = text;
+  if (err != nullptr) {
+    std::ifstream f(err_file);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    *err = ss.str();
+  }
+  std::filesystem::remove(err_file);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int SampleScale() {
+  const char* env = std::getenv("ADCC_LONG_SAMPLES");
+  return env != nullptr ? std::max(1, std::atoi(env)) : 1;
+}
+
+}  // namespace adcc::test
+
+#include "adcc/geometry/shapes.h"
+
+namespace adcc::test {
+
+RobotDescription MakePlanarArm(int n, double length, double width, const std::string& name) {
+  RobotDescription r;
+  r.name = name;
+  r.source = "test:" + name;
+  r.root_link = "base";
+  LinkDescription base{"base", MakeBox(Vec3::Constant(width))};
+  r.links.push_back(base);
+  for (int i = 0; i < n; ++i) {
+    LinkDescription l;
+    l.name = "link" + std::to_string(i + 1);
+    l.collision = MakeBox(Vec3(length, width, width));
+    l.collision.Transform(Pose(Eigen::Translation3d(0.5 * length, 0, 0)));
+    r.links.push_back(l);
+    JointDescription j;
+    j.name = "joint" + std::to_string(i + 1);
+    j.type = JointType::kRevolute;
+    j.parent_link = i == 0 ? "base" : "link" + std::to_string(i);
+    j.child_link = l.name;
+    j.X_PJ = Pose(Eigen::Translation3d(i == 0 ? 0.0 : length, 0, 0));
+    j.axis = Vec3::UnitZ();
+    j.lower = -M_PI;
+    j.upper = M_PI;
+    r.joints.push_back(j);
+  }
+  return r;
+}
+
+SceneDescription MakeArmAndBox(int n, const Vec3& center, const Vec3& size) {
+  SceneDescription s;
+  s.name = "arm_and_box";
+  s.source = "test:arm_and_box";
+  s.robots.push_back({MakePlanarArm(n, 1.0, 0.1), Pose::Identity(), false});
+  ObstacleDescription box{"box", MakeBox(size), Pose(Eigen::Translation3d(center))};
+  s.obstacles.push_back(box);
+  return s;
+}
+
+}  // namespace adcc::test

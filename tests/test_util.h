@@ -1,0 +1,42 @@
+// Helpers shared by the tests: test data paths, shared-model lookup with clean skipping.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace adcc::test {
+
+inline std::string DataPath(const std::string& name) { return std::string(ADCC_TEST_DATA_DIR) + "/" + name; }
+
+/// `../shared/models/<name>`, or "" when the shared folder is absent.
+std::string SharedModel(const std::string& name);
+
+/// Runs the adcc CLI with `args`; returns exit status, fills stdout (stderr is kept apart).
+int RunCli(const std::string& args, std::string* out, std::string* err = nullptr);
+
+/// Scale factor for randomized tests: 1 in CI, larger when ADCC_LONG_SAMPLES is set.
+int SampleScale();
+
+}  // namespace adcc::test
+
+/// Skips the test cleanly when a shared model is missing.
+#define ADCC_REQUIRE_SHARED_MODEL(var, name)                                  \
+  const std::string var = ::adcc::test::SharedModel(name);                   \
+  if (var.empty()) GTEST_SKIP() << "../shared/models/" << name << " is absent"
+
+#include "adcc/scene/scene_description.h"
+
+namespace adcc::test {
+
+/// A planar arm built in code: `n` revolute joints about z, links of `length` along x, each a
+/// box of `length` x `width` x `width` centred on its link. Joint i sits at the end of link
+/// i-1; the base link (a small cube) is fixed at the origin.
+RobotDescription MakePlanarArm(int n, double length, double width, const std::string& name = "arm");
+
+/// A scene: the arm of MakePlanarArm plus a box obstacle of `size` at `center`.
+SceneDescription MakeArmAndBox(int n, const Vec3& center, const Vec3& size);
+
+}  // namespace adcc::test
