@@ -1,0 +1,18 @@
+#include "adcc/motion/motion_bounds.h"
+
+namespace adcc {
+
+double Lambda(const CompiledScene& scene, uint32_t object, int32_t measured_in, const double* travel) noexcept {
+  const flat::ObjectRecord& o = scene.objects()[object];
+  const int32_t depth = scene.frames()[measured_in].depth;
+  double lambda = 0.0;
+  // Terms run from the object's own frame towards the base, depths decreasing: stop at the
+  // frame motion is measured in (Lemma 2's same-chain form, generalised to common ancestors).
+  for (const flat::MotionTerm& t : scene.motion_terms(o)) {
+    if (t.depth <= depth) break;
+    lambda += t.alpha * travel[t.dof];
+  }
+  return lambda;
+}
+
+}  // namespace adcc

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages adcc needs, only those missing. Idempotent and quiet:
+# prints one line when everything is present. Needs root (or sudo) for apt-get.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config
+  libeigen3-dev libfcl-dev libassimp-dev liburdfdom-dev libtinyxml2-dev
+  cyclonedds-dev cyclonedds-tools
+  nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-matplotlib
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "adcc: all ${#PACKAGES[@]} Debian packages present"
+  exit 0
+fi
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+echo "adcc: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" > /tmp/adcc-apt.log 2>&1 || {
+  tail -20 /tmp/adcc-apt.log >&2
+  echo "adcc: apt-get install failed (full log: /tmp/adcc-apt.log)" >&2
+  exit 1
+}
+echo "adcc: installed ${#missing[@]} package(s)"
