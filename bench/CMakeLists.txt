@@ -1,1 +1,14 @@
-# Benchmarks are added by the bounds and checker issues.
+# Benchmark drivers: one per paper table or figure. Each prints our figures beside the paper's,
+# as ratios to a baseline measured in the same run, and writes CSV/Markdown (and PNG plots)
+# under bench/results/.
+set(ADCC_BENCH_RESULTS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/results")
+function(adcc_bench name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE adcc_core adcc_build_options)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE ADCC_BENCH_RESULTS_DIR="${ADCC_BENCH_RESULTS_DIR}"
+    ADCC_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endfunction()
+
+adcc_bench(adcc_bench_table1 table1_distance.cc)
+adcc_bench(adcc_bench_fig9 fig9_motion_bounds.cc)

@@ -18,6 +18,7 @@
 #include "adcc/core/errors.h"
 #include "adcc/geometry/mesh_io.h"
 #include "adcc/kinematics/forward_kinematics.h"
+#include "adcc/proximity/distance_queries.h"
 #include "adcc/proximity/static_check.h"
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
@@ -165,6 +166,45 @@ int SceneExport(const SceneArgs& a, const std::string& config, const std::string
   return 0;
 }
 
+int Distance(const SceneArgs& a, const std::string& config, const std::string& method, double epsilon) {
+  const adcc::CompiledScene scene = Load(a);
+  const adcc::Config q = scene.ParseConfig(config, "--config");
+  if (!(epsilon >= 0.0) || !std::isfinite(epsilon))
+    throw adcc::InputError("--epsilon", "", "must be a finite number >= 0, got " + std::to_string(epsilon));
+  std::vector<adcc::Pose> X_WF;
+  adcc::ForwardKinematics(scene, q.data(), X_WF);
+  adcc::DistanceWorkspace ws;
+  std::vector<std::pair<int32_t, int32_t>> stack;
+  json pairs = json::array();
+  if (!a.json) std::printf("%-30s %-30s %14s %9s %9s\n", "a", "b", method == "collide" ? "collides" : "distance", "bv_tests", "tri_tests");
+  for (const auto& p : scene.pairs()) {
+    const adcc::Pose X_AB = adcc::ObjectPose(scene, X_WF, p.a).inverse() * adcc::ObjectPose(scene, X_WF, p.b);
+    adcc::QueryCounters c;
+    json row = {{"a", scene.object_name(p.a)}, {"b", scene.object_name(p.b)}};
+    double value;
+    if (method == "collide") {
+      value = adcc::ObbCollide(scene, p.a, p.b, X_AB, c, stack) ? 1.0 : 0.0;
+      row["collides"] = value > 0;
+    } else {
+      value = method == "greedy"  ? adcc::GreedyDistance(scene, p.a, p.b, X_AB, epsilon, c, ws)
+              : method == "exact" ? adcc::ExactDistance(scene, p.a, p.b, X_AB, c, ws)
+                                  : adcc::ApproxDistance(scene, p.a, p.b, X_AB, 0.2, c, ws);
+      row["distance"] = value;
+    }
+    row["bv_tests"] = c.bv_tests;
+    row["tri_tests"] = c.tri_tests;
+    if (a.json) {
+      pairs.push_back(row);
+    } else {
+      std::printf("%-30s %-30s %14.6g %9llu %9llu\n", std::string(scene.object_name(p.a)).c_str(),
+                  std::string(scene.object_name(p.b)).c_str(), value, static_cast<unsigned long long>(c.bv_tests),
+                  static_cast<unsigned long long>(c.tri_tests));
+    }
+  }
+  if (a.json) std::cout << json{{"method", method}, {"epsilon", epsilon}, {"pairs", pairs}}.dump() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -190,6 +230,16 @@ int main(int argc, char** argv) {
   exp->add_option("--config", export_config, "comma-separated joint values (default: all zeros)");
   exp->add_option("-o,--output", export_output, "output file (.obj, .stl, .ply, .gltf, .glb)")->required();
 
+  SceneArgs dist_args;
+  std::string dist_config, dist_method = "greedy";
+  double dist_epsilon = 0.0;
+  CLI::App* dist = app.add_subcommand("distance", "distance bounds of every candidate pair at one configuration");
+  AddSceneOptions(dist, dist_args);
+  dist->add_option("--config", dist_config, "comma-separated joint values, in `scene info` order")->required();
+  dist->add_option("--method", dist_method, "greedy (GREEDY-DIST), exact, approx (rel. error 0.2), collide (OBB)")
+      ->check(CLI::IsMember({"greedy", "exact", "approx", "collide"}));
+  dist->add_option("--epsilon", dist_epsilon, "clearance threshold for greedy (workspace units)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -200,6 +250,7 @@ int main(int argc, char** argv) {
     if (*info) return SceneInfo(info_args);
     if (*check) return SceneCheck(check_args, check_config);
     if (*exp) return SceneExport(export_args, export_config, export_output);
+    if (*dist) return Distance(dist_args, dist_config, dist_method, dist_epsilon);
   } catch (const adcc::InputError& e) {
     if (any_json) std::cout << json{{"error", e.what()}, {"source", e.source()}, {"element", e.element()}}.dump() << "\n";
     std::fprintf(stderr, "adcc: error: %s\n", e.what());
