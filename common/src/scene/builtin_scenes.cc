@@ -1,0 +1,671 @@
+// Procedural versions of the paper's environments (Fig. 1a, 11, 12, 14; METHOD.md section 6).
+//
+// Units: the linkage scenes (1a, 11c) use the paper's units (link length 0.5 = L_ref). The
+// 6R scenes are built in units of an IRB-2400-like arm whose forearm (joint 3 to the wrist)
+// is kIrbForearm = 0.767 m at scale 1; a scene scales arm and surroundings by
+// s = L_ref / kIrbForearm so the procedural forearm is exactly Table II's L_ref. With the
+// shared ABB IRB 2400 URDF (metres) s = 1 and reference_length is that model's forearm.
+#include "adcc/scene/builtin_scenes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <map>
+
+#include "adcc/core/errors.h"
+#include "adcc/geometry/shapes.h"
+#include "adcc/scene/urdf_loader.h"
+
+namespace adcc {
+namespace {
+
+constexpr double kPi = M_PI;
+
+// IRB 2400 kinematics (ros-industrial abb_irb2400_support), metres.
+constexpr double kIrbJ2X = 0.1, kIrbJ2Z = 0.615, kIrbUpperArm = 0.705;
+constexpr double kIrbJ4X = 0.258, kIrbJ4Z = 0.135, kIrbJ5X = 0.497, kIrbJ6X = 0.085;
+const double kIrbForearm = std::hypot(kIrbJ4X + kIrbJ5X, kIrbJ4Z);
+
+// ---------------------------------------------------------------------------------------------
+// Small pose and mesh helpers.
+
+Pose T(double x, double y, double z) {
+  Pose X = Pose::Identity();
+  X.translation() = Vec3(x, y, z);
+  return X;
+}
+
+Pose R(const Vec3& axis, double angle) {
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  return X;
+}
+
+// Rotations taking the shapes' z axis onto x or y.
+const Pose& ZToX() {
+  static const Pose X = R(Vec3::UnitY(), kPi / 2);
+  return X;
+}
+const Pose& ZToY() {
+  static const Pose X = R(Vec3::UnitX(), -kPi / 2);
+  return X;
+}
+
+TriangleMesh Placed(const TriangleMesh& m, const Pose& X) {
+  TriangleMesh out;
+  out.Append(m, X);
+  return out;
+}
+
+// A flat rectangle [-w/2, w/2] x [-h/2, h/2] in the plane z = 0, split into nx * ny cells of
+// two triangles each: a finely tessellated floor or box face (Fig. 14).
+TriangleMesh MakeGridPlane(double w, double h, int nx, int ny) {
+  TriangleMesh m;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i)
+      m.vertices.emplace_back(-0.5 * w + w * i / nx, -0.5 * h + h * j / ny, 0.0);
+  auto at = [&](int i, int j) { return static_cast<uint32_t>(j * (nx + 1) + i); };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return m;
+}
+
+// A closed box whose six faces are each an nx * ny grid (2 * nx * ny triangles per face).
+TriangleMesh MakeGridBox(const Vec3& size, int nx, int ny) {
+  TriangleMesh m;
+  const Vec3 h = 0.5 * size;
+  // +z / -z, +x / -x, +y / -y: each face is the grid plane rotated so its normal points out.
+  m.Append(MakeGridPlane(size.x(), size.y(), nx, ny), T(0, 0, h.z()));
+  m.Append(MakeGridPlane(size.x(), size.y(), nx, ny), T(0, 0, -h.z()) * R(Vec3::UnitX(), kPi));
+  m.Append(MakeGridPlane(size.z(), size.y(), nx, ny), T(h.x(), 0, 0) * ZToX());
+  m.Append(MakeGridPlane(size.z(), size.y(), nx, ny), T(-h.x(), 0, 0) * ZToX().inverse());
+  m.Append(MakeGridPlane(size.x(), size.z(), nx, ny), T(0, h.y(), 0) * ZToY());
+  m.Append(MakeGridPlane(size.x(), size.z(), nx, ny), T(0, -h.y(), 0) * ZToY().inverse());
+  return m;
+}
+
+// A thin sheet of w x h in the plane z = 0 with a regular grid of hx * hy square-ish holes
+// (a perforated guard panel): the sheet is a (2hx+1) x (2hy+1) grid with every odd/odd cell
+// left out, i.e. 2 * ((2hx+1)(2hy+1) - hx*hy) triangles.
+TriangleMesh MakePerforatedPanel(double w, double h, int hx, int hy) {
+  const int nx = 2 * hx + 1, ny = 2 * hy + 1;
+  TriangleMesh m;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i)
+      m.vertices.emplace_back(-0.5 * w + w * i / nx, -0.5 * h + h * j / ny, 0.0);
+  auto at = [&](int i, int j) { return static_cast<uint32_t>(j * (nx + 1) + i); };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      if (i % 2 == 1 && j % 2 == 1) continue;  // a hole
+      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return m;
+}
+
+double SignedPow(double v, double e) { return std::copysign(std::pow(std::abs(v), e), v); }
+
+// Superellipsoid |x/a|^n + |y/b|^n + |z/c|^n = 1 (a smooth, boxy car-body panel): nu points
+// around, nv latitude bands, pole fans; 2 * nu * (nv - 1) triangles.
+TriangleMesh MakeSuperellipsoid(const Vec3& abc, double n, int nu, int nv) {
+  const double e = 2.0 / n;
+  TriangleMesh m;
+  m.vertices.emplace_back(0, 0, -abc.z());
+  for (int s = 1; s < nv; ++s) {
+    const double v = -kPi / 2 + kPi * s / nv;
+    for (int i = 0; i < nu; ++i) {
+      const double u = 2.0 * kPi * i / nu;
+      m.vertices.emplace_back(abc.x() * SignedPow(std::cos(v), e) * SignedPow(std::cos(u), e),
+                              abc.y() * SignedPow(std::cos(v), e) * SignedPow(std::sin(u), e),
+                              abc.z() * SignedPow(std::sin(v), e));
+    }
+  }
+  const auto top = static_cast<uint32_t>(m.vertices.size());
+  m.vertices.emplace_back(0, 0, abc.z());
+  auto ring = [&](int s, int i) { return static_cast<uint32_t>(1 + (s - 1) * nu + (i % nu)); };
+  for (int i = 0; i < nu; ++i) {
+    m.triangles.push_back({0, ring(1, i + 1), ring(1, i)});
+    m.triangles.push_back({top, ring(nv - 1, i), ring(nv - 1, i + 1)});
+    for (int s = 1; s + 1 < nv; ++s) {
+      m.triangles.push_back({ring(s, i), ring(s, i + 1), ring(s + 1, i + 1)});
+      m.triangles.push_back({ring(s, i), ring(s + 1, i + 1), ring(s + 1, i)});
+    }
+  }
+  return m;
+}
+
+// A straight bar between two points with a square cross-section of side `t`: 12 triangles.
+TriangleMesh MakeBar(const Vec3& a, const Vec3& b, double t) {
+  const Vec3 d = b - a;
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d.normalized()).toRotationMatrix();
+  X.translation() = 0.5 * (a + b);
+  return Placed(MakeBox(Vec3(t, t, d.norm())), X);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Robots.
+
+void AddLink(RobotDescription& r, const std::string& name, TriangleMesh mesh) {
+  r.links.push_back({name, std::move(mesh)});
+}
+
+void AddRevolute(RobotDescription& r, const std::string& name, const std::string& parent,
+                 const std::string& child, const Pose& X_PJ, const Vec3& axis, double lower,
+                 double upper) {
+  JointDescription j;
+  j.name = name;
+  j.type = JointType::kRevolute;
+  j.parent_link = parent;
+  j.child_link = child;
+  j.X_PJ = X_PJ;
+  j.axis = axis;
+  j.lower = lower;
+  j.upper = upper;
+  r.joints.push_back(std::move(j));
+}
+
+// A skinny serial linkage (Fig. 1a, 11c): a small mounting block `base`, then `n` links of
+// `length` hanging along -z, each a square prism of 16 triangles; joint axes alternate x, y so
+// the chain is spatial. At q = 0 the chain is a straight vertical line below its base.
+RobotDescription MakeLinkage(const std::string& name, int n, double length, double radius,
+                             double limit) {
+  RobotDescription r;
+  r.name = name;
+  r.source = "builtin:linkage";
+  r.root_link = "base";
+  AddLink(r, "base", MakeBox(Vec3(4 * radius, 4 * radius, 0.1 * length)));
+  // MakeCylinder with 4 segments: a square prism, 8 side + 8 cap triangles.
+  const TriangleMesh prism = Placed(MakeCylinder(radius, 0.9 * length, 4), T(0, 0, -0.5 * length));
+  std::string parent = "base";
+  for (int k = 1; k <= n; ++k) {
+    const std::string link = "link_" + std::to_string(k);
+    AddLink(r, link, prism);
+    const Pose X_PJ = k == 1 ? T(0, 0, -0.05 * length) : T(0, 0, -length);
+    AddRevolute(r, "joint_" + std::to_string(k), parent, link, X_PJ,
+                k % 2 == 1 ? Vec3::UnitX() : Vec3::UnitY(), -limit, limit);
+    parent = link;
+  }
+  return r;
+}
+
+enum class Tool { kNone, kGripper, kThinTool, kGrazingTool };
+
+struct Arm6Options {
+  double scale = 1.0;  // multiplies the IRB 2400 dimensions (metres at 1)
+  int segments = 24;   // circle segments of the link cylinders (sets the triangle count)
+  Tool tool = Tool::kNone;
+  double tool_length = 0.0;  // grazing tool only, in units of `scale`
+};
+
+// A procedural 6R arm with the IRB 2400's kinematics (same joint origins, axes and limits as
+// the URDF, joints 4 and 6 clamped to [-pi, pi]) and links made of cylinders and boxes. Link
+// frames coincide with the URDF's, so poses and configurations carry over.
+RobotDescription MakeArm6(const std::string& name, const Arm6Options& o) {
+  const double s = o.scale;
+  const int n = o.segments;
+  auto cyl = [&](double r, double len, const Pose& X) {
+    return Placed(MakeCylinder(r * s, len * s, n), X);
+  };
+  auto box = [&](double x, double y, double z, const Pose& X) {
+    return Placed(MakeBox(Vec3(x, y, z) * s), X);
+  };
+  RobotDescription r;
+  r.name = name;
+  r.source = "builtin:arm6";
+  r.root_link = "base_link";
+
+  AddLink(r, "base_link", cyl(0.30, 0.20, T(0, 0, 0.10 * s)));
+  TriangleMesh l1 = cyl(0.22, 0.28, T(0, 0, 0.37 * s));
+  l1.Append(box(0.30, 0.40, 0.16, T(kIrbJ2X * s, 0, 0.56 * s)));
+  AddLink(r, "link_1", std::move(l1));
+  TriangleMesh l2 = box(0.16, 0.16, kIrbUpperArm - 0.16, T(0, 0, 0.5 * kIrbUpperArm * s));
+  l2.Append(cyl(0.10, 0.24, ZToY()));
+  l2.Append(cyl(0.10, 0.24, T(0, 0, kIrbUpperArm * s) * ZToY()));
+  AddLink(r, "link_2", std::move(l2));
+  TriangleMesh l3 = box(0.28, 0.20, 0.22, T(0.12 * s, 0, kIrbJ4Z * s));
+  l3.Append(cyl(0.11, 0.22, ZToY()));
+  AddLink(r, "link_3", std::move(l3));
+  AddLink(r, "link_4", cyl(0.07, 0.42, T(0.21 * s, 0, 0) * ZToX()));
+  TriangleMesh l5 = cyl(0.06, 0.12, ZToY());
+  l5.Append(cyl(0.045, 0.06, T(0.04 * s, 0, 0) * ZToX()));
+  AddLink(r, "link_5", std::move(l5));
+  TriangleMesh l6 = Placed(MakeCylinder(0.04 * s, 0.02 * s, std::min(n, 24)),
+                           T(0.01 * s, 0, 0) * ZToX());  // flange, x in [0, 0.02]
+  switch (o.tool) {
+    case Tool::kNone:
+      break;
+    case Tool::kGripper:  // two fingers
+      l6.Append(box(0.04, 0.10, 0.03, T(0.04 * s, 0, 0)));
+      l6.Append(box(0.08, 0.015, 0.03, T(0.10 * s, 0.04 * s, 0)));
+      l6.Append(box(0.08, 0.015, 0.03, T(0.10 * s, -0.04 * s, 0)));
+      break;
+    case Tool::kThinTool:  // Fig. 12a's arc-welding gun: a long thin torch
+      l6.Append(cyl(0.012, 0.50, T(0.27 * s, 0, 0) * ZToX()));
+      break;
+    case Tool::kGrazingTool:  // Fig. 14's end-effector: a flat-bottomed rod, 1,080 triangles
+      l6.Append(Placed(MakeCylinder(0.03 * s, o.tool_length * s, 246),
+                       T((0.02 + 0.5 * o.tool_length) * s, 0, 0) * ZToX()));
+      break;
+  }
+  AddLink(r, "link_6", std::move(l6));
+
+  AddRevolute(r, "joint_1", "base_link", "link_1", Pose::Identity(), Vec3::UnitZ(), -kPi, kPi);
+  AddRevolute(r, "joint_2", "link_1", "link_2", T(kIrbJ2X * s, 0, kIrbJ2Z * s), Vec3::UnitY(),
+              -1.7453, 1.9199);
+  AddRevolute(r, "joint_3", "link_2", "link_3", T(0, 0, kIrbUpperArm * s), Vec3::UnitY(), -1.0472,
+              1.1345);
+  AddRevolute(r, "joint_4", "link_3", "link_4", T(kIrbJ4X * s, 0, kIrbJ4Z * s), Vec3::UnitX(), -kPi,
+              kPi);
+  AddRevolute(r, "joint_5", "link_4", "link_5", T(kIrbJ5X * s, 0, 0), Vec3::UnitY(), -2.0944,
+              2.0944);
+  AddRevolute(r, "joint_6", "link_5", "link_6", T(kIrbJ6X * s, 0, 0), Vec3::UnitX(), -kPi, kPi);
+  return r;
+}
+
+// Circle segments giving a procedural 6R arm of about `triangles` triangles: eight link
+// cylinders (nine with the torch) of 4n triangles, 36 in boxes, 96 in the flange.
+int Arm6SegmentsFor(int triangles, Tool tool) {
+  const int fixed = 36 + 96 + (tool == Tool::kGripper ? 36 : 0);
+  const int cylinders = tool == Tool::kThinTool ? 9 : 8;
+  return std::max(8, static_cast<int>(std::lround((triangles - fixed) / (4.0 * cylinders))));
+}
+
+// World pose of every link of a serial or tree robot at `q` (joints in parents-first order).
+std::map<std::string, Pose> LinkPoses(const RobotDescription& r, const Pose& X_WB,
+                                      const Config& q) {
+  std::map<std::string, Pose> X_WL{{r.root_link, X_WB}};
+  size_t k = 0;
+  for (const JointDescription& j : r.joints) {
+    Pose X_JC = Pose::Identity();
+    if (j.type == JointType::kRevolute || j.type == JointType::kContinuous) {
+      X_JC.linear() = Eigen::AngleAxisd(q[k++], j.axis).toRotationMatrix();
+    } else if (j.type == JointType::kPrismatic) {
+      X_JC.translation() = q[k++] * j.axis;
+    }
+    X_WL[j.child_link] = X_WL.at(j.parent_link) * j.X_PJ * X_JC;
+  }
+  return X_WL;
+}
+
+// The arm used for the IRB 2400 scenes: the shared URDF (+SRDF) when present, else the
+// procedural proxy with about `procedural_triangles` triangles at `procedural_scale`.
+struct ArmChoice {
+  RobotDescription robot;
+  double scale = 1.0;    // scene units per IRB metre
+  double forearm = 0.0;  // joint 3 to wrist centre, scene units (L_ref)
+};
+
+ArmChoice IrbArm(const std::string& name, double procedural_scale, int procedural_triangles) {
+  ArmChoice c;
+  const std::string dir = SharedModelsDir();
+  const std::string urdf = dir.empty() ? "" : dir + "/abb_irb2400/robot.urdf";
+  if (!urdf.empty() && std::filesystem::exists(urdf)) {
+    c.robot = LoadUrdfFile(urdf);
+    const std::string srdf = dir + "/abb_irb2400/robot.srdf";
+    if (std::filesystem::exists(srdf)) ApplySrdfFile(srdf, c.robot);
+    c.scale = 1.0;
+    // Measured, not assumed: joint 4 and joint 5 origins give the forearm.
+    Vec3 p = Vec3::Zero();
+    for (const JointDescription& j : c.robot.joints)
+      if (j.name == "joint_4" || j.name == "joint_5") p += j.X_PJ.translation();
+    c.forearm = p.norm() > 0 ? p.norm() : kIrbForearm;
+  } else {
+    Arm6Options o;
+    o.scale = procedural_scale;
+    o.segments = Arm6SegmentsFor(procedural_triangles, Tool::kNone);
+    c.robot = MakeArm6(name, o);
+    c.scale = procedural_scale;
+    c.forearm = kIrbForearm * procedural_scale;
+  }
+  c.robot.name = name;
+  return c;
+}
+
+// The F 200 stand-in (Fig. 11b, 12a, 12d, 14): the procedural 6R arm with a tool, scaled so its
+// forearm is `forearm`, about 2,502 triangles as in the paper.
+RobotDescription F200Arm(const std::string& name, double forearm, Tool tool,
+                         double tool_length = 0.0) {
+  Arm6Options o;
+  o.scale = forearm / kIrbForearm;
+  o.tool = tool;
+  o.tool_length = tool_length;
+  o.segments = tool == Tool::kGrazingTool ? 43 : Arm6SegmentsFor(2502, tool);
+  return MakeArm6(name, o);
+}
+
+RobotInstance Instance(RobotDescription r, const Pose& X_WB = Pose::Identity()) {
+  RobotInstance inst;
+  inst.robot = std::move(r);
+  inst.X_WB = X_WB;
+  return inst;
+}
+
+void AddObstacle(SceneDescription& s, const std::string& name, TriangleMesh mesh,
+                 const Pose& X_WO = Pose::Identity()) {
+  s.obstacles.push_back({name, std::move(mesh), X_WO});
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenes.
+
+// Fig. 1a: two skinny 20-DOF arms (320 triangles each + a 12-triangle mount) hanging through
+// three thin horizontal tori (6,000 triangles each). Home configuration q = 0: both arms
+// straight down at x = -/+0.25 inside the rings' holes (clear radius 0.57), collision-free.
+SceneDescription MakeFig1a() {
+  SceneDescription s;
+  s.reference_length = 0.5;
+  const double top = 10.25;
+  for (int a = 0; a < 2; ++a) {
+    s.robots.push_back(
+        Instance(MakeLinkage("arm" + std::to_string(a + 1), 20, 0.5, 0.02, 2 * kPi / 3),
+                 T(a == 0 ? -0.25 : 0.25, 0, top)));
+  }
+  const TriangleMesh torus = MakeTorus(0.6, 0.03, 150, 20);
+  for (int k = 0; k < 3; ++k)
+    AddObstacle(s, "torus" + std::to_string(k + 1), torus, T(0, 0, 2.5 * (k + 1)));
+  return s;
+}
+
+// Fig. 11a: an IRB 2400 (shared URDF, else the procedural proxy at forearm 1.77 = Table II) in
+// a cage of 36 thin bars (432 triangles). The cage's half-width 1.1 (in IRB metres) is inside
+// the arm's reach (~1.6), so random configurations often poke through the walls between bars.
+SceneDescription MakeFig11a() {
+  SceneDescription s;
+  ArmChoice arm = IrbArm("irb2400", 1.77 / kIrbForearm, 2991);
+  const double k = arm.scale, w = 1.1 * k, h = 2.4 * k, t = 0.04 * k;
+  s.reference_length = arm.forearm;
+  s.robots.push_back(Instance(std::move(arm.robot)));
+  TriangleMesh cage;
+  const double corners[4][2] = {{w, w}, {-w, w}, {-w, -w}, {w, -w}};
+  for (int c = 0; c < 4; ++c) {
+    const double* p = corners[c];
+    const double* q = corners[(c + 1) % 4];
+    cage.Append(MakeBar(Vec3(p[0], p[1], 0), Vec3(p[0], p[1], h), t));  // corner post
+    const Vec3 mid(0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0);
+    cage.Append(MakeBar(mid, mid + Vec3(0, 0, h), t));  // side post
+    for (int level = 1; level <= 5; ++level) {          // horizontal rails, the top one included
+      const double z = h * level / 5.0;
+      cage.Append(MakeBar(Vec3(p[0], p[1], z), Vec3(q[0], q[1], z), t));
+    }
+  }
+  for (int i = -1; i <= 1; ++i) {  // roof: three bars each way and two diagonals
+    cage.Append(MakeBar(Vec3(-w, 0.5 * i * w, h), Vec3(w, 0.5 * i * w, h), t));
+    cage.Append(MakeBar(Vec3(0.5 * i * w, -w, h), Vec3(0.5 * i * w, w, h), t));
+  }
+  cage.Append(MakeBar(Vec3(-w, -w, h), Vec3(w, w, h), t));
+  cage.Append(MakeBar(Vec3(-w, w, h), Vec3(w, -w, h), t));
+  AddObstacle(s, "cage", std::move(cage));
+  return s;
+}
+
+// Fig. 11c: 20-DOF linkages (320 triangles each) threaded through an obstacle lattice of 32
+// bars (384 triangles): four horizontal grids at z = 2, 4, 6, 8, each 4 bars along x over 4
+// along y at pitch 1.0, leaving 3 x 3 clear holes of 0.9. `linkages` = 1 hangs one linkage
+// through the centre hole; 9 (Table VII) one per hole. Home configuration q = 0: straight.
+SceneDescription MakeFig11c(int linkages) {
+  SceneDescription s;
+  s.reference_length = 0.5;
+  int count = 0;
+  for (int iy = -1; iy <= 1 && count < linkages; ++iy)
+    for (int ix = -1; ix <= 1 && count < linkages; ++ix) {
+      const int cx = linkages == 1 ? 0 : ix, cy = linkages == 1 ? 0 : iy;
+      s.robots.push_back(
+          Instance(MakeLinkage("arm" + std::to_string(++count), 20, 0.5, 0.03, 2 * kPi / 3),
+                   T(cx * 1.0, cy * 1.0, 10.1)));
+    }
+  TriangleMesh lattice;
+  const double t = 0.1, half = 2.0;
+  for (int level = 1; level <= 4; ++level) {
+    const double z = 2.0 * level;
+    for (int b = 0; b < 4; ++b) {
+      const double c = -1.5 + b;
+      lattice.Append(MakeBar(Vec3(-half, c, z + 0.5 * t), Vec3(half, c, z + 0.5 * t), t));
+      lattice.Append(MakeBar(Vec3(c, -half, z - 0.5 * t), Vec3(c, half, z - 0.5 * t), t));
+    }
+  }
+  AddObstacle(s, "lattice", std::move(lattice));
+  return s;
+}
+
+// Fig. 12a: the F 200 stand-in with a thin torch (2,502 triangles) in front of a procedural
+// machining centre of ~34,171 triangles: bed, table with T-slots, workpiece, column, spindle
+// head with a finely tessellated spindle and tool, a tool-changer ring and perforated guards.
+// The machine's front is 1.35 (IRB metres, scaled) ahead of the arm: at q = 0 the torch tip is
+// short of it; most reaching configurations enter the work area.
+SceneDescription MakeFig12a() {
+  SceneDescription s;
+  const double L = 1.16, k = L / kIrbForearm;
+  s.reference_length = L;
+  s.robots.push_back(Instance(F200Arm("f200", L, Tool::kThinTool)));
+  auto box = [&](double x, double y, double z, double cx, double cy, double cz) {
+    return Placed(MakeBox(Vec3(x, y, z) * k), T(cx * k, cy * k, cz * k));
+  };
+  TriangleMesh m;
+  m.Append(box(2.4, 1.6, 0.8, 1.2, 0, 0.4));    // bed
+  m.Append(box(1.4, 0.8, 0.08, 0.9, 0, 0.84));  // table
+  for (int i = 0; i < 6; ++i) m.Append(box(1.4, 0.04, 0.03, 0.9, -0.3 + 0.12 * i, 0.895));
+  m.Append(Placed(MakeCylinder(0.15 * k, 0.2 * k, 128), T(0.9 * k, 0, 1.01 * k)));     // workpiece
+  m.Append(box(0.6, 1.0, 2.6, 2.1, 0, 1.3));                                           // column
+  m.Append(box(0.9, 0.4, 0.4, 1.35, 0, 1.9));                                          // head
+  m.Append(Placed(MakeCylinder(0.09 * k, 0.35 * k, 192), T(0.95 * k, 0, 1.525 * k)));  // spindle
+  m.Append(Placed(MakeCylinder(0.05 * k, 0.12 * k, 128), T(0.95 * k, 0, 1.29 * k)));   // holder
+  m.Append(Placed(MakeCylinder(0.012 * k, 0.15 * k, 64), T(0.95 * k, 0, 1.155 * k)));  // cutter
+  m.Append(Placed(MakeTorus(0.35 * k, 0.04 * k, 160, 24), T(2.1 * k, 0.75 * k, 1.9 * k) * ZToY()));
+  // Guards: perforated side sheets and roof over the work area.
+  const TriangleMesh side = MakePerforatedPanel(2.2 * k, 1.6 * k, 42, 29);
+  m.Append(side, T(1.3 * k, 0.85 * k, 1.6 * k) * ZToY());
+  m.Append(side, T(1.3 * k, -0.85 * k, 1.6 * k) * ZToY());
+  m.Append(MakePerforatedPanel(2.2 * k, 1.7 * k, 44, 34), T(1.3 * k, 0, 2.4 * k));
+  AddObstacle(s, "machine_tool", std::move(m), T(1.35 * k, 0, 0));
+  return s;
+}
+
+// A car body (Fig. 12c, 12d) in IRB metres times k: a boxy superellipsoid body, a cabin and
+// four tyres (tori). `fine` gives ~19,668 triangles, otherwise ~4,016.
+TriangleMesh MakeCarBody(double k, bool fine) {
+  TriangleMesh m;
+  const int body_u = fine ? 144 : 60, body_v = fine ? 48 : 20;
+  const int cabin_u = fine ? 96 : 32, cabin_v = fine ? 20 : 10;
+  const int wheel_u = fine ? 40 : 24, wheel_v = fine ? 8 : 6;
+  m.Append(MakeSuperellipsoid(Vec3(2.25, 0.9, 0.5) * k, 4.0, body_u, body_v), T(0, 0, 0.75 * k));
+  m.Append(MakeSuperellipsoid(Vec3(1.2, 0.8, 0.35) * k, 3.0, cabin_u, cabin_v),
+           T(-0.2 * k, 0, 1.25 * k));
+  const TriangleMesh wheel = MakeTorus(0.25 * k, 0.1 * k, wheel_u, wheel_v);
+  for (int sx = -1; sx <= 1; sx += 2)
+    for (int sy = -1; sy <= 1; sy += 2)
+      m.Append(wheel, T(sx * 1.4 * k, sy * 0.85 * k, 0.35 * k) * ZToY());
+  return m;
+}
+
+// Fig. 12c / 12d: six arms around a car body, three per side at x = -1.5, 0, 1.5 and
+// |y| = 2.05 (12c) or 2.5 (12d, whose arms carry the 0.5 torch; IRB metres, scaled), each
+// facing the body: at q = 0 the forearms point at the body and stop short of it; neighbours
+// can reach each other.
+SceneDescription MakeSixArmsAroundCar(bool irb) {
+  SceneDescription s;
+  double k = 1.0;
+  for (int i = 0; i < 6; ++i) {
+    const std::string name = (irb ? "irb2400_" : "f200_") + std::to_string(i + 1);
+    RobotDescription r;
+    if (irb) {
+      ArmChoice arm = IrbArm(name, 1.59 / kIrbForearm, 3594);
+      k = arm.scale;
+      s.reference_length = arm.forearm;
+      r = std::move(arm.robot);
+    } else {
+      k = 1.32 / kIrbForearm;
+      s.reference_length = 1.32;
+      r = F200Arm(name, 1.32, Tool::kThinTool);
+    }
+    const int side = i < 3 ? 1 : -1;
+    const double x = (i % 3 - 1) * 1.5 * k;
+    const double y = (irb ? 2.05 : 2.5) * k;
+    s.robots.push_back(
+        Instance(std::move(r), T(x, side * y, 0) * R(Vec3::UnitZ(), -side * kPi / 2)));
+  }
+  AddObstacle(s, "car_body", MakeCarBody(k, irb));
+  return s;
+}
+
+// The quick-start scene: a coarse procedural 6R arm with a gripper (~650 triangles) by a table
+// with a few objects, over a floor slab 1 cm below its base.
+SceneDescription MakeDemo() {
+  SceneDescription s;
+  Arm6Options o;
+  o.segments = 16;
+  o.tool = Tool::kGripper;
+  s.robots.push_back(Instance(MakeArm6("arm", o)));
+  s.reference_length = kIrbForearm;
+  AddObstacle(s, "floor", MakeBox(Vec3(4, 4, 0.05)), T(0, 0, -0.035));
+  TriangleMesh table = Placed(MakeBox(Vec3(0.8, 1.2, 0.04)), T(0, 0, 0.70));
+  for (int sx = -1; sx <= 1; sx += 2)
+    for (int sy = -1; sy <= 1; sy += 2)
+      table.Append(MakeBox(Vec3(0.04, 0.04, 0.68)), T(sx * 0.36, sy * 0.56, 0.34));
+  AddObstacle(s, "table", std::move(table), T(1.05, 0, 0));
+  AddObstacle(s, "box_a", MakeBox(Vec3(0.2, 0.3, 0.25)), T(0.95, 0.3, 0.845));
+  AddObstacle(s, "box_b", MakeBox(Vec3(0.15, 0.15, 0.4)), T(1.2, -0.35, 0.92));
+  AddObstacle(s, "can", MakeCylinder(0.05, 0.15), T(0.85, -0.1, 0.795));
+  AddObstacle(s, "ball", MakeSphere(0.08), T(1.25, 0.05, 0.80));
+  AddObstacle(s, "shelf", MakeBox(Vec3(0.3, 1.0, 0.03)), T(0.2, -1.0, 1.2));
+  return s;
+}
+
+// Fig. 14 geometry, in F 200 units (forearm 1.16, as in Fig. 12a).
+constexpr double kFig14Forearm = 1.16;
+// Robot-frame height of the tool tip at q_a (just below the base's underside, so the floor
+// or box top, at tip - clearance, never touches the static base).
+constexpr double kFig14TipHeight = -0.01;  // IRB metres, scaled
+
+const char* kFig14Variants[] = {"floor", "box", "narrow_box"};
+
+}  // namespace
+
+Config Fig14StartConfiguration() {
+  // Shoulder and elbow lean forward; joint 5 makes the wrist's pitch total pi/2, so the tool
+  // (link 6's x axis) points straight down.
+  Config q_a(6);
+  q_a << 0.0, 0.8, 0.6, 0.0, kPi / 2 - 1.4, 0.0;
+  return q_a;
+}
+
+SceneDescription MakeFig14Scene(const std::string& variant, double clearance) {
+  const std::string source = "builtin:fig14_" + variant;
+  if (std::find(std::begin(kFig14Variants), std::end(kFig14Variants), variant) ==
+      std::end(kFig14Variants))
+    throw InputError(source, "variant", "unknown Fig. 14 variant; known: floor, box, narrow_box");
+  if (!(clearance > 0.0) || !std::isfinite(clearance))
+    throw InputError(source, "clearance",
+                     "expected a positive finite clearance, got " + std::to_string(clearance));
+  const double k = kFig14Forearm / kIrbForearm;
+  const Config q_a = Fig14StartConfiguration();
+
+  // Tool length: from the flange face (x = 0.02 in link 6) down to kFig14TipHeight at q_a.
+  RobotDescription probe = F200Arm("f200", kFig14Forearm, Tool::kNone);
+  const Pose X_B6 = LinkPoses(probe, Pose::Identity(), q_a).at("link_6");
+  const double tool_length = (X_B6.translation().z() / k - 0.02) - kFig14TipHeight;
+  RobotDescription robot = F200Arm("f200", kFig14Forearm, Tool::kGrazingTool, tool_length);
+
+  // The obstacle top sits exactly `clearance` below the end-effector's lowest vertex at q_a;
+  // joint 1's axis is vertical, so turning it keeps that height (Fig. 14).
+  const Pose X_WE = LinkPoses(robot, Pose::Identity(), q_a).at("link_6");
+  double lowest = std::numeric_limits<double>::infinity();
+  double radius = 0.0;  // end-effector's distance from joint 1's axis
+  for (const Vec3& p : robot.links.back().collision.vertices) {
+    const Vec3 p_W = X_WE * p;
+    lowest = std::min(lowest, p_W.z());
+    radius = std::max(radius, p_W.head<2>().norm());
+  }
+  const double top = lowest - clearance;
+  const double r_tip = X_WE.translation().head<2>().norm();
+
+  SceneDescription s;
+  s.name = "fig14_" + variant;
+  s.source = source;
+  s.reference_length = kFig14Forearm;
+  robot.source = source;
+  s.robots.push_back(Instance(std::move(robot)));
+  if (variant == "floor") {
+    // Fig. 14a / Table VIII: 8,000 triangles (80 x 50 cells) under the whole circle.
+    const double side = 2.0 * (radius + 0.3 * k);
+    AddObstacle(s, "floor", MakeGridPlane(side, side, 80, 50), T(0, 0, top));
+  } else {
+    // Fig. 14b/c, Tables IX/X: the robot on a pedestal box; the grazed box ahead of it (at
+    // joint 1 = 0) has 8,000 triangles per face; "narrow_box" is narrower across the circle.
+    const double height = 1.0 * k;
+    const double across = (variant == "box" ? 1.0 : 0.3) * k;
+    AddObstacle(s, "pedestal", MakeBox(Vec3(0.7, 0.7, 1.0) * k),
+                T(0, 0, kFig14TipHeight * k * 0.5 - 0.5 * k));
+    AddObstacle(s, "box", MakeGridBox(Vec3(0.6 * k, across, height), 80, 50),
+                T(r_tip, 0, top - 0.5 * height));
+  }
+  return s;
+}
+
+std::vector<BuiltinSceneInfo> ListBuiltinScenes() {
+  return {
+      {"demo", "quick start: a coarse 6R arm by a table with a few objects (~1.4k triangles)"},
+      {"fig1a", "Fig. 1a: two skinny 20-DOF arms threaded through three thin tori"},
+      {"fig11a", "Fig. 11a: IRB 2400 (shared URDF or procedural 6R) in a cage of thin bars"},
+      {"fig11c", "Fig. 11c: a 20-DOF arm threaded through an obstacle lattice"},
+      {"fig11c_9", "Fig. 11c / Table VII: nine 20-DOF arms, one per lattice hole"},
+      {"fig12a", "Fig. 12a: 6R arm with a thin torch by a machine tool (~34k triangles)"},
+      {"fig12c", "Fig. 12c: six IRB 2400 arms around a car body (~19.7k triangles)"},
+      {"fig12d", "Fig. 12d: six 6R arms around a coarse car body (~4k triangles)"},
+      {"fig14_floor", "Fig. 14a / Table VIII: end-effector grazing a floor through a full turn"},
+      {"fig14_box", "Fig. 14b / Table IX: end-effector grazing the top of a box"},
+      {"fig14_narrow_box", "Fig. 14c / Table X: end-effector grazing the top of a narrow box"},
+  };
+}
+
+SceneDescription MakeBuiltinScene(const std::string& name) {
+  static const std::map<std::string, std::function<SceneDescription()>> kBuilders = {
+      {"demo", MakeDemo},
+      {"fig1a", MakeFig1a},
+      {"fig11a", MakeFig11a},
+      {"fig11c", [] { return MakeFig11c(1); }},
+      {"fig11c_9", [] { return MakeFig11c(9); }},
+      {"fig12a", MakeFig12a},
+      {"fig12c", [] { return MakeSixArmsAroundCar(true); }},
+      {"fig12d", [] { return MakeSixArmsAroundCar(false); }},
+      {"fig14_floor", [] { return MakeFig14Scene("floor", kFig14DefaultClearance); }},
+      {"fig14_box", [] { return MakeFig14Scene("box", kFig14DefaultClearance); }},
+      {"fig14_narrow_box", [] { return MakeFig14Scene("narrow_box", kFig14DefaultClearance); }},
+  };
+  const auto it = kBuilders.find(name);
+  if (it == kBuilders.end()) {
+    std::string known;
+    for (const BuiltinSceneInfo& info : ListBuiltinScenes())
+      known += (known.empty() ? "" : ", ") + info.name;
+    throw InputError("builtin:" + name, "", "unknown builtin scene; known: " + known);
+  }
+  SceneDescription s = it->second();
+  s.name = name;
+  s.source = "builtin:" + name;
+  for (RobotInstance& inst : s.robots)  // URDF robots keep their file as source
+    if (inst.robot.source.rfind("builtin:", 0) == 0) inst.robot.source = s.source;
+  return s;
+}
+
+std::string SharedModelsDir() {
+  // The environment wins so tests and users can point elsewhere (or at nothing).
+  const char* env = std::getenv("ADCC_SHARED_MODELS");
+  std::string dir;
+  if (env != nullptr && *env != '\0') {
+    dir = env;
+  } else {
+#ifdef ADCC_SHARED_DIR
+    dir = std::string(ADCC_SHARED_DIR) + "/models";
+#endif
+  }
+  std::error_code ec;
+  return !dir.empty() && std::filesystem::is_directory(dir, ec) ? dir : "";
+}
+
+}  // namespace adcc

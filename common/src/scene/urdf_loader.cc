@@ -1,0 +1,387 @@
+#include "adcc/scene/urdf_loader.h"
+
+#include <console_bridge/console.h>
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include "adcc/core/errors.h"
+#include "adcc/geometry/mesh_io.h"
+#include "adcc/geometry/shapes.h"
+
+namespace adcc {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+// urdfdom reports why it rejected a file only through console_bridge. Swapping the global
+// handler for the duration of one parse lets us put that reason into the exception; the mutex
+// keeps concurrent loads from restoring each other's handler.
+class CapturingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char* /*filename*/,
+           int /*line*/) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      if (!errors.empty()) errors += "; ";
+      errors += text;
+    } else if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      std::fprintf(stderr, "adcc: urdfdom warning: %s\n", text.c_str());
+    }
+  }
+  std::string errors;
+};
+
+urdf::ModelInterfaceSharedPtr ParseWithUrdfdom(const std::string& xml, std::string* errors) {
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  CapturingHandler handler;
+  console_bridge::useOutputHandler(&handler);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {
+    handler.errors += (handler.errors.empty() ? "" : "; ") + std::string(e.what());
+    model.reset();
+  }
+  console_bridge::restorePreviousOutputHandler();
+  *errors = handler.errors;
+  return model;
+}
+
+void ParseXml(tinyxml2::XMLDocument& doc, const std::string& text, const std::string& source) {
+  if (doc.Parse(text.data(), text.size()) == tinyxml2::XML_SUCCESS) return;
+  // "XML_ERROR_MISMATCHED_ELEMENT" -> "mismatched element"; ErrorStr() repeats the name and
+  // line before its detail ("... Line number=3: XMLElement name=link"), keep only the detail.
+  std::string what = doc.ErrorName();
+  if (what.rfind("XML_ERROR_", 0) == 0) what = what.substr(10);
+  for (char& c : what)
+    c = c == '_' ? ' ' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string detail = doc.ErrorStr();
+  const size_t colon = detail.find(": ", detail.find("Line number="));
+  if (colon != std::string::npos) what += " (" + detail.substr(colon + 2) + ")";
+  throw RobotModelError(
+      source, "", "XML syntax error at line " + std::to_string(doc.ErrorLineNum()) + ": " + what);
+}
+
+std::string ReadTextFile(const std::string& path, const char* what) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw RobotModelError(path, "", std::string(what) + " file not found");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RobotModelError(path, "", std::string(what) + " file cannot be read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// ---- mesh path resolution (see MeshSearchPath) ----
+
+std::vector<std::string> SearchRoots(const MeshSearchPath& search) {
+  std::vector<std::string> roots = search.package_paths;
+  if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
+    std::stringstream ss(env);
+    std::string entry;
+    while (std::getline(ss, entry, ':'))
+      if (!entry.empty()) roots.push_back(entry);
+  }
+  return roots;
+}
+
+// Candidate files for a URDF mesh filename, most specific first.
+std::vector<fs::path> MeshCandidates(const std::string& filename, const std::string& base_dir,
+                                     const MeshSearchPath& search) {
+  std::vector<fs::path> out;
+  const fs::path base = base_dir.empty() ? fs::path(".") : fs::path(base_dir);
+  static const std::string kPackage = "package://";
+  static const std::string kFile = "file://";
+  if (filename.rfind(kPackage, 0) == 0) {
+    const std::string rest_all = filename.substr(kPackage.size());
+    const size_t slash = rest_all.find('/');
+    const std::string package = rest_all.substr(0, slash);
+    const std::string rest = slash == std::string::npos ? "" : rest_all.substr(slash + 1);
+    const std::vector<std::string> roots = SearchRoots(search);
+    // Explicit search paths: a workspace holding the package (P/NAME/rest) or the package
+    // folder itself (P/rest).
+    for (const std::string& root : search.package_paths) {
+      out.push_back(fs::path(root) / package / rest);
+      out.push_back(fs::path(root) / rest);
+    }
+    // The URDF usually lives inside its own package (NAME/urdf/robot.urdf), or beside it in a
+    // workspace: walk up from the URDF's folder.
+    std::error_code ec;
+    fs::path dir = fs::weakly_canonical(fs::absolute(base, ec), ec);
+    for (;;) {
+      if (dir.filename() == package) out.push_back(dir / rest);
+      out.push_back(dir / package / rest);
+      if (!dir.has_parent_path() || dir.parent_path() == dir) break;
+      dir = dir.parent_path();
+    }
+    for (size_t i = search.package_paths.size(); i < roots.size(); ++i) {
+      out.push_back(fs::path(roots[i]) / package / rest);
+      out.push_back(fs::path(roots[i]) / rest);
+    }
+    return out;
+  }
+  std::string plain = filename;
+  if (plain.rfind(kFile, 0) == 0) plain = plain.substr(kFile.size());
+  const fs::path p(plain);
+  if (p.is_absolute()) return {p};
+  out.push_back(base / p);
+  for (const std::string& root : search.package_paths) out.push_back(fs::path(root) / p);
+  return out;
+}
+
+std::string ResolveMesh(const std::string& filename, const std::string& base_dir,
+                        const MeshSearchPath& search, const std::string& source,
+                        const std::string& element) {
+  const std::vector<fs::path> candidates = MeshCandidates(filename, base_dir, search);
+  std::string searched;
+  for (const fs::path& c : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) return c.lexically_normal().string();
+    if (!searched.empty()) searched += ", ";
+    searched += c.lexically_normal().string();
+  }
+  throw MeshError(source, element,
+                  "mesh " + Quote(filename) + " not found (searched: " + searched + ")");
+}
+
+// ---- conversions ----
+
+Pose ToPose(const urdf::Pose& p) {
+  double x, y, z, w;
+  p.rotation.getQuaternion(x, y, z, w);
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+  X.translation() = Vec3(p.position.x, p.position.y, p.position.z);
+  return X;
+}
+
+Vec3 ToVec3(const urdf::Vector3& v) { return Vec3(v.x, v.y, v.z); }
+
+std::string Num(double v) {
+  std::ostringstream ss;
+  ss << v;
+  return ss.str();
+}
+
+std::string VecText(const Vec3& v) {
+  std::ostringstream ss;
+  ss << "(" << v.x() << " " << v.y() << " " << v.z() << ")";
+  return ss.str();
+}
+
+TriangleMesh CollisionMesh(const urdf::Collision& collision, const std::string& source,
+                           const std::string& element, const std::string& base_dir,
+                           const MeshSearchPath& search) {
+  if (!collision.geometry) throw RobotModelError(source, element, "collision has no <geometry>");
+  const urdf::Geometry& g = *collision.geometry;
+  // The shape constructors throw std::invalid_argument for non-positive sizes; report those
+  // against the URDF element instead.
+  try {
+    switch (g.type) {
+      case urdf::Geometry::BOX: {
+        const Vec3 size = ToVec3(static_cast<const urdf::Box&>(g).dim);
+        return MakeBox(size);
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& c = static_cast<const urdf::Cylinder&>(g);
+        return MakeCylinder(c.radius, c.length);
+      }
+      case urdf::Geometry::SPHERE:
+        return MakeSphere(static_cast<const urdf::Sphere&>(g).radius);
+      case urdf::Geometry::MESH: {
+        const auto& m = static_cast<const urdf::Mesh&>(g);
+        const std::string path = ResolveMesh(m.filename, base_dir, search, source, element);
+        try {
+          return LoadMesh(path, ToVec3(m.scale));
+        } catch (const MeshError& e) {
+          throw MeshError(source, element, "mesh " + Quote(m.filename) + ": " + e.what());
+        }
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    throw RobotModelError(source, element, e.what());
+  }
+  throw RobotModelError(source, element, "unknown geometry type " + std::to_string(g.type));
+}
+
+// Joint types adcc handles, by URDF name. The pre-check on the raw XML gives a precise
+// message for planar/floating joints instead of urdfdom's silence about them.
+void CheckJointType(const tinyxml2::XMLElement& joint, const std::string& source) {
+  const char* name = joint.Attribute("name");
+  const char* type = joint.Attribute("type");
+  const std::string element = "joint " + Quote(name ? name : "?");
+  if (type == nullptr) throw RobotModelError(source, element, "joint has no type attribute");
+  const std::string t = type;
+  if (t == "revolute" || t == "continuous" || t == "prismatic" || t == "fixed") return;
+  if (t == "planar" || t == "floating")
+    throw RobotModelError(
+        source, element,
+        "joint type " + t + " is not supported (only revolute, continuous, prismatic, fixed)");
+  throw RobotModelError(
+      source, element,
+      "unknown joint type " + Quote(t) + " (expected revolute, continuous, prismatic or fixed)");
+}
+
+}  // namespace
+
+RobotDescription LoadUrdfString(const std::string& xml, const std::string& source,
+                                const std::string& base_dir, const MeshSearchPath& search) {
+  // tinyxml2 first: it reports syntax errors with a line number, and it keeps the file's
+  // element order, which urdfdom's maps lose (the configuration order follows the file).
+  tinyxml2::XMLDocument doc;
+  ParseXml(doc, xml, source);
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (root == nullptr || std::string(root->Name()) != "robot")
+    throw RobotModelError(source, "",
+                          std::string("expected root element <robot>, got <") +
+                              (root ? root->Name() : "nothing") + ">");
+  std::vector<std::string> link_order, joint_order;
+  for (const auto* e = root->FirstChildElement("link"); e; e = e->NextSiblingElement("link"))
+    link_order.push_back(e->Attribute("name") ? e->Attribute("name") : "");
+  for (const auto* e = root->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    CheckJointType(*e, source);
+    joint_order.push_back(e->Attribute("name") ? e->Attribute("name") : "");
+  }
+
+  std::string urdfdom_errors;
+  const urdf::ModelInterfaceSharedPtr model = ParseWithUrdfdom(xml, &urdfdom_errors);
+  if (!model)
+    throw RobotModelError(source, "",
+                          "urdfdom rejected the robot" +
+                              (urdfdom_errors.empty() ? std::string() : ": " + urdfdom_errors));
+
+  RobotDescription robot;
+  robot.name = model->getName();
+  robot.source = source;
+  if (model->getRoot()) robot.root_link = model->getRoot()->name;
+
+  for (const std::string& link_name : link_order) {
+    const urdf::LinkConstSharedPtr link = model->getLink(link_name);
+    if (!link)
+      throw RobotModelError(source, "link " + Quote(link_name), "link missing after parsing");
+    LinkDescription out;
+    out.name = link_name;
+    for (size_t i = 0; i < link->collision_array.size(); ++i) {
+      const urdf::CollisionSharedPtr& c = link->collision_array[i];
+      const std::string element = "link " + Quote(link_name) + " collision " + std::to_string(i);
+      const TriangleMesh mesh = CollisionMesh(*c, source, element, base_dir, search);
+      out.collision.Append(mesh, ToPose(c->origin));  // collision origin: X_LinkCollision
+    }
+    robot.links.push_back(std::move(out));
+  }
+
+  for (const std::string& joint_name : joint_order) {
+    const urdf::JointConstSharedPtr j = model->getJoint(joint_name);
+    const std::string element = "joint " + Quote(joint_name);
+    if (!j) throw RobotModelError(source, element, "joint missing after parsing");
+    JointDescription out;
+    out.name = joint_name;
+    out.parent_link = j->parent_link_name;
+    out.child_link = j->child_link_name;
+    out.X_PJ = ToPose(j->parent_to_joint_origin_transform);
+    switch (j->type) {
+      case urdf::Joint::REVOLUTE:
+        out.type = JointType::kRevolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        out.type = JointType::kContinuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        out.type = JointType::kPrismatic;
+        break;
+      case urdf::Joint::FIXED:
+        out.type = JointType::kFixed;
+        break;
+      default:
+        throw RobotModelError(
+            source, element,
+            "joint type " + std::to_string(j->type) +
+                " is not supported (only revolute, continuous, prismatic, fixed)");
+    }
+    if (out.type != JointType::kFixed) {
+      const Vec3 axis = ToVec3(j->axis);
+      if (!axis.allFinite() || axis.norm() == 0.0)
+        throw RobotModelError(source, element,
+                              "joint axis must be a non-zero vector, got " + VecText(axis));
+      out.axis = axis.normalized();
+    }
+    if (out.type == JointType::kContinuous) {
+      out.lower = -M_PI;
+      out.upper = M_PI;
+    } else if (out.type == JointType::kRevolute || out.type == JointType::kPrismatic) {
+      if (!j->limits) throw RobotModelError(source, element, "joint needs a <limit lower= upper=>");
+      out.lower = j->limits->lower;
+      out.upper = j->limits->upper;
+      if (!std::isfinite(out.lower) || !std::isfinite(out.upper) || out.lower > out.upper)
+        throw RobotModelError(source, element,
+                              "joint limits must be finite with lower <= upper, got lower=" +
+                                  Num(out.lower) + " upper=" + Num(out.upper));
+    }
+    if (j->mimic) {
+      if (!model->getJoint(j->mimic->joint_name))
+        throw RobotModelError(source, element,
+                              "mimic names unknown joint " + Quote(j->mimic->joint_name));
+      out.mimic = MimicDescription{j->mimic->joint_name, j->mimic->multiplier, j->mimic->offset};
+    }
+    robot.joints.push_back(std::move(out));
+  }
+  return robot;
+}
+
+RobotDescription LoadUrdfFile(const std::string& path, const MeshSearchPath& search) {
+  const std::string xml = ReadTextFile(path, "URDF");
+  std::string base_dir = fs::path(path).parent_path().string();
+  if (base_dir.empty()) base_dir = ".";
+  return LoadUrdfString(xml, path, base_dir, search);
+}
+
+void ApplySrdfFile(const std::string& path, RobotDescription& robot) {
+  const std::string text = ReadTextFile(path, "SRDF");
+  tinyxml2::XMLDocument doc;
+  ParseXml(doc, text, path);
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (root == nullptr || std::string(root->Name()) != "robot")
+    throw RobotModelError(path, "",
+                          std::string("expected root element <robot>, got <") +
+                              (root ? root->Name() : "nothing") + ">");
+  auto has_link = [&](const std::string& name) {
+    for (const LinkDescription& l : robot.links)
+      if (l.name == name) return true;
+    return false;
+  };
+  auto has_pair = [&](const std::string& a, const std::string& b) {
+    for (const auto& [x, y] : robot.disabled_pairs)
+      if ((x == a && y == b) || (x == b && y == a)) return true;
+    return false;
+  };
+  for (const auto* e = root->FirstChildElement("disable_collisions"); e;
+       e = e->NextSiblingElement("disable_collisions")) {
+    const char* a = e->Attribute("link1");
+    const char* b = e->Attribute("link2");
+    if (a == nullptr || b == nullptr)
+      throw RobotModelError(path, "disable_collisions at line " + std::to_string(e->GetLineNum()),
+                            "expected attributes link1 and link2");
+    // Reduced models (fetch here) drop links their SRDF still names: skip, do not fail.
+    const char* unknown = !has_link(a) ? a : !has_link(b) ? b : nullptr;
+    if (unknown != nullptr) {
+      std::fprintf(stderr,
+                   "adcc: warning: %s: disable_collisions names unknown link '%s' (skipped)\n",
+                   path.c_str(), unknown);
+      continue;
+    }
+    if (!has_pair(a, b)) robot.disabled_pairs.emplace_back(a, b);
+  }
+}
+
+}  // namespace adcc
