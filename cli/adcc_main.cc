@@ -11,10 +11,14 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <cstdio>
 #include <iostream>
 #include <string>
 
+#include "adcc/checker/batch_checker.h"
+#include "adcc/checker/segment_sampler.h"
 #include "adcc/core/errors.h"
 #include "adcc/geometry/mesh_io.h"
 #include "adcc/kinematics/forward_kinematics.h"
@@ -205,6 +209,188 @@ int Distance(const SceneArgs& a, const std::string& config, const std::string& m
   return 0;
 }
 
+struct CheckArgs {
+  SceneArgs scene;
+  std::string segments_file, paths_file, method = "adaptive";
+  size_t random = 0;
+  uint64_t seed = 1;
+  bool colliding = false, free = false;
+  double epsilon = 1e-3, delta = 0.01, clearance = 0.0, max_seconds = 30.0;
+  uint64_t max_bv_tests = 200'000'000;
+  int threads = 1;
+};
+
+// One item of a batch: a parsed path (2+ waypoints), or the reason its line is invalid.
+struct Item {
+  std::vector<adcc::Config> waypoints;
+  std::string error;
+};
+
+std::vector<double> ParseNumbers(const std::string& line, std::string& error) {
+  std::vector<double> v;
+  std::istringstream in(line);
+  std::string tok;
+  while (in >> tok) {
+    char* end = nullptr;
+    const double x = std::strtod(tok.c_str(), &end);
+    if (end != tok.c_str() + tok.size()) {
+      error = "'" + tok + "' is not a number";
+      return {};
+    }
+    v.push_back(x);
+  }
+  return v;
+}
+
+std::string StripComment(std::string line) {
+  const auto hash = line.find('#');
+  if (hash != std::string::npos) line.resize(hash);
+  return line;
+}
+
+std::vector<Item> ReadSegments(const std::string& file, size_t dof) {
+  std::ifstream in(file);
+  if (!in) throw adcc::InputError(file, "", "cannot open the segment file");
+  std::vector<Item> items;
+  std::string line;
+  for (size_t lineno = 1; std::getline(in, line); ++lineno) {
+    line = StripComment(line);
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    Item it;
+    const auto v = ParseNumbers(line, it.error);
+    if (it.error.empty() && v.size() != 2 * dof)
+      it.error = "expected " + std::to_string(2 * dof) + " numbers (q_a then q_b), got " + std::to_string(v.size());
+    if (it.error.empty()) {
+      it.waypoints.push_back(Eigen::Map<const adcc::VecX>(v.data(), dof));
+      it.waypoints.push_back(Eigen::Map<const adcc::VecX>(v.data() + dof, dof));
+    } else {
+      it.error = file + ": line " + std::to_string(lineno) + ": " + it.error;
+    }
+    items.push_back(std::move(it));
+  }
+  return items;
+}
+
+std::vector<Item> ReadPaths(const std::string& file, size_t dof) {
+  std::ifstream in(file);
+  if (!in) throw adcc::InputError(file, "", "cannot open the path file");
+  std::vector<Item> items;
+  Item cur;
+  bool open = false;
+  std::string line;
+  auto close = [&] {
+    if (open) items.push_back(std::move(cur));
+    cur = Item{};
+    open = false;
+  };
+  for (size_t lineno = 1; std::getline(in, line); ++lineno) {
+    const bool blank = line.find_first_not_of(" \t\r") == std::string::npos;
+    line = StripComment(line);
+    if (blank) {
+      close();
+      continue;
+    }
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // a comment line
+    open = true;
+    if (!cur.error.empty()) continue;
+    const auto v = ParseNumbers(line, cur.error);
+    if (cur.error.empty() && v.size() != dof)
+      cur.error = "expected " + std::to_string(dof) + " numbers per waypoint, got " + std::to_string(v.size());
+    if (cur.error.empty())
+      cur.waypoints.push_back(Eigen::Map<const adcc::VecX>(v.data(), dof));
+    else
+      cur.error = file + ": line " + std::to_string(lineno) + ": " + cur.error;
+  }
+  close();
+  return items;
+}
+
+json ConfigJson(const adcc::Config& q) { return std::vector<double>(q.data(), q.data() + q.size()); }
+
+json ResultJson(const adcc::CompiledScene& scene, size_t index, const adcc::CheckResult& r, bool path) {
+  json j = {{"index", index}, {"verdict", adcc::VerdictName(r.verdict)}};
+  if (!r.message.empty()) j["message"] = r.message;
+  if (r.verdict == adcc::Verdict::kColliding) {
+    json w = {{"t", r.witness.t}, {"q", ConfigJson(r.witness.q)}, {"a", scene.object_name(r.witness.a)},
+              {"b", scene.object_name(r.witness.b)}};
+    if (path) w["segment"] = r.witness.segment;
+    j["witness"] = w;
+  }
+  if (r.verdict == adcc::Verdict::kColliding || r.verdict == adcc::Verdict::kFree) j["free_prefix"] = r.free_prefix;
+  j["stats"] = {{"bv_tests", r.stats.bv_tests},         {"tri_tests", r.stats.tri_tests},
+                {"fk_configs", r.stats.fk_configs},     {"distance_queries", r.stats.distance_queries},
+                {"queue_pops", r.stats.queue_pops},     {"cache_hits", r.stats.cache_hits},
+                {"time_us", r.stats.time_us}};
+  return j;
+}
+
+int Check(const CheckArgs& a) {
+  auto scene = std::make_shared<const adcc::CompiledScene>(Load(a.scene));
+  if ((a.segments_file.empty() ? 0 : 1) + (a.paths_file.empty() ? 0 : 1) + (a.random ? 1 : 0) != 1)
+    throw adcc::InputError("adcc check", "", "give exactly one of --segments FILE, --paths FILE, --random N");
+  adcc::CheckOptions o;
+  o.method = a.method == "fixed" ? adcc::CheckMethod::kFixed
+             : a.method == "refined" ? adcc::CheckMethod::kRefined
+                                     : adcc::CheckMethod::kAdaptive;
+  o.epsilon = a.epsilon;
+  o.delta = a.delta;
+  o.clearance = a.clearance;
+  o.max_bv_tests = a.max_bv_tests;
+  o.max_seconds = a.max_seconds;
+  adcc::BatchChecker batch(scene, std::make_shared<adcc::QueueCache>(), a.threads);
+  std::vector<Item> items;
+  const bool paths = !a.paths_file.empty();
+  if (!a.segments_file.empty()) items = ReadSegments(a.segments_file, scene->dof());
+  if (paths) items = ReadPaths(a.paths_file, scene->dof());
+  if (a.random) {
+    adcc::SegmentSamplerOptions so;
+    so.seed = a.seed;
+    so.kind = a.colliding ? adcc::SegmentKind::kColliding : a.free ? adcc::SegmentKind::kFree : adcc::SegmentKind::kAny;
+    for (auto& [qa, qb] : adcc::SampleSegments(batch.checker(), a.random, so)) items.push_back({{qa, qb}, ""});
+  }
+  std::vector<std::vector<adcc::Config>> work;
+  std::vector<size_t> where;
+  for (size_t i = 0; i < items.size(); ++i)
+    if (items[i].error.empty()) {
+      work.push_back(items[i].waypoints);
+      where.push_back(i);
+    }
+  const auto results = batch.CheckPaths(work, o);
+  std::vector<adcc::CheckResult> all(items.size());
+  for (size_t i = 0; i < items.size(); ++i)
+    if (!items[i].error.empty()) {
+      all[i].verdict = adcc::Verdict::kInvalid;
+      all[i].message = items[i].error;
+    }
+  for (size_t k = 0; k < results.size(); ++k) all[where[k]] = results[k];
+  size_t counts[4] = {0, 0, 0, 0};
+  adcc::CheckStats total;
+  for (size_t i = 0; i < all.size(); ++i) {
+    ++counts[static_cast<int>(all[i].verdict)];
+    total += all[i].stats;
+    if (a.scene.json) {
+      std::cout << ResultJson(*scene, i, all[i], paths).dump() << "\n";
+    } else {
+      const auto& r = all[i];
+      std::printf("%4zu  %-9s", i, adcc::VerdictName(r.verdict));
+      if (r.verdict == adcc::Verdict::kColliding)
+        std::printf("  %s <-> %s at %st=%.6f, free prefix %.4f", std::string(scene->object_name(r.witness.a)).c_str(),
+                    std::string(scene->object_name(r.witness.b)).c_str(),
+                    paths ? ("segment " + std::to_string(r.witness.segment) + " ").c_str() : "", r.witness.t,
+                    r.free_prefix);
+      if (!r.message.empty()) std::printf("  %s", r.message.c_str());
+      std::printf("  [%llu BV, %llu tri, %llu FK, %.0f us]\n", static_cast<unsigned long long>(r.stats.bv_tests),
+                  static_cast<unsigned long long>(r.stats.tri_tests), static_cast<unsigned long long>(r.stats.fk_configs),
+                  r.stats.time_us);
+    }
+  }
+  if (!a.scene.json)
+    std::printf("%zu %s: %zu free, %zu colliding, %zu undecided, %zu invalid (%s, epsilon %g, %d thread%s)\n",
+                all.size(), paths ? "paths" : "segments", counts[0], counts[1], counts[2], counts[3],
+                a.method.c_str(), a.epsilon, batch.threads(), batch.threads() == 1 ? "" : "s");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -240,6 +426,24 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"greedy", "exact", "approx", "collide"}));
   dist->add_option("--epsilon", dist_epsilon, "clearance threshold for greedy (workspace units)");
 
+  CheckArgs dyn_args;
+  CLI::App* chk = app.add_subcommand("check", "dynamic check of segments or paths: free along their whole length?");
+  AddSceneOptions(chk, dyn_args.scene);
+  chk->add_option("--segments", dyn_args.segments_file, "file: one segment per line, q_a then q_b ('#' comments)");
+  chk->add_option("--paths", dyn_args.paths_file, "file: one waypoint per line, paths separated by blank lines");
+  chk->add_option("--random", dyn_args.random, "check N random segments");
+  chk->add_option("--seed", dyn_args.seed, "seed for --random");
+  chk->add_flag("--colliding", dyn_args.colliding, "with --random: only colliding segments");
+  chk->add_flag("--free", dyn_args.free, "with --random: only collision-free segments");
+  chk->add_option("--method", dyn_args.method, "adaptive (default), refined, fixed")
+      ->check(CLI::IsMember({"adaptive", "refined", "fixed"}));
+  chk->add_option("--epsilon", dyn_args.epsilon, "clearance threshold epsilon (workspace units, default 1e-3)");
+  chk->add_option("--delta", dyn_args.delta, "fixed-resolution step in c-space (default 0.01)");
+  chk->add_option("--clearance", dyn_args.clearance, "certify this minimum clearance mu (default 0)");
+  chk->add_option("--threads", dyn_args.threads, "worker threads (default 1; 0 = all cores)");
+  chk->add_option("--max-bv-tests", dyn_args.max_bv_tests, "work budget per segment/path (0 = none)");
+  chk->add_option("--max-seconds", dyn_args.max_seconds, "time budget per segment/path (0 = none)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -251,6 +455,7 @@ int main(int argc, char** argv) {
     if (*check) return SceneCheck(check_args, check_config);
     if (*exp) return SceneExport(export_args, export_config, export_output);
     if (*dist) return Distance(dist_args, dist_config, dist_method, dist_epsilon);
+    if (*chk) return Check(dyn_args);
   } catch (const adcc::InputError& e) {
     if (any_json) std::cout << json{{"error", e.what()}, {"source", e.source()}, {"element", e.element()}}.dump() << "\n";
     std::fprintf(stderr, "adcc: error: %s\n", e.what());

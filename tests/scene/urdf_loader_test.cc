@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -221,7 +223,7 @@ TEST(UrdfSrdf, AddsPairsSkipsUnknownAndDuplicates) {
   EXPECT_EQ(r.disabled_pairs[0], std::make_pair(std::string("base_link"), std::string("link_1")));
   EXPECT_EQ(r.disabled_pairs[1], std::make_pair(std::string("link_1"), std::string("link_3")));
   EXPECT_EQ(err, "adcc: warning: " + srdf +
-                     ": disable_collisions names unknown link 'gripper_finger' (skipped)\n");
+                     ": skipped 1 disable_collisions naming unknown links 'gripper_finger'\n");
 }
 
 TEST(UrdfSrdf, MalformedAndMissingThrow) {
@@ -318,7 +320,8 @@ TEST(UrdfSharedModels, FetchSrdfWarnsButApplies) {
   EXPECT_NO_THROW(ApplySrdfFile(dir + "/robot.srdf", r));
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_FALSE(r.disabled_pairs.empty());
-  EXPECT_NE(err.find("disable_collisions names unknown link"), std::string::npos);
+  EXPECT_NE(err.find("disable_collisions naming unknown links"), std::string::npos);
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1);  // one line, however many pairs
   for (const auto& [a, b] : r.disabled_pairs) {
     EXPECT_NO_FATAL_FAILURE(Link(r, a));
     EXPECT_NO_FATAL_FAILURE(Link(r, b));

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 #include "adcc/core/errors.h"
@@ -365,6 +366,8 @@ void ApplySrdfFile(const std::string& path, RobotDescription& robot) {
       if ((x == a && y == b) || (x == b && y == a)) return true;
     return false;
   };
+  std::set<std::string> unknown_links;
+  size_t skipped = 0;
   for (const auto* e = root->FirstChildElement("disable_collisions"); e;
        e = e->NextSiblingElement("disable_collisions")) {
     const char* a = e->Attribute("link1");
@@ -375,12 +378,18 @@ void ApplySrdfFile(const std::string& path, RobotDescription& robot) {
     // Reduced models (fetch here) drop links their SRDF still names: skip, do not fail.
     const char* unknown = !has_link(a) ? a : !has_link(b) ? b : nullptr;
     if (unknown != nullptr) {
-      std::fprintf(stderr,
-                   "adcc: warning: %s: disable_collisions names unknown link '%s' (skipped)\n",
-                   path.c_str(), unknown);
+      unknown_links.insert(unknown);
+      ++skipped;
       continue;
     }
     if (!has_pair(a, b)) robot.disabled_pairs.emplace_back(a, b);
+  }
+  // One line per file, not one per pair: a reduced model can skip dozens.
+  if (!unknown_links.empty()) {
+    std::string names;
+    for (const auto& n : unknown_links) names += (names.empty() ? "'" : ", '") + n + "'";
+    std::fprintf(stderr, "adcc: warning: %s: skipped %zu disable_collisions naming unknown links %s\n",
+                 path.c_str(), skipped, names.c_str());
   }
 }
 

@@ -1,0 +1,77 @@
+// The dynamic checkers (METHOD.md sections 3, 6, 7, 8): is a straight c-space segment, or a
+// path of them, collision-free along its whole length?
+//
+//   DynamicChecker checker(scene, cache);
+//   CheckerWorkspace ws;                      // one per thread
+//   CheckResult r = checker.CheckSegment(q_a, q_b, options, ws);
+//
+// The checker is immutable and thread-safe; all scratch lives in the workspace. With
+// CheckMethod::kAdaptive or kRefined a result of kFree is a certificate: no configuration of
+// the segment collides (nor comes closer than `clearance`). kFixed is the sampling baseline and
+// can miss collisions.
+#pragma once
+
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+#include "adcc/checker/check_types.h"
+#include "adcc/checker/queue_cache.h"
+#include "adcc/checker/segment_state.h"
+#include "adcc/proximity/distance_queries.h"
+#include "adcc/scene/compiled_scene.h"
+
+namespace adcc {
+
+/// Per-thread scratch: distance traversal stacks, and forward kinematics cached per
+/// configuration (all pairs bisect at the same midpoints, so FK runs once per midpoint).
+class CheckerWorkspace {
+ public:
+  DistanceWorkspace distance;
+  std::vector<std::pair<int32_t, int32_t>> stack;
+
+  /// X_WF of every frame at q(t) of segment `segment`, computing it on a miss.
+  const std::vector<Pose>& Poses(const CompiledScene& scene, uint32_t segment, double t, const Config& q_a,
+                                 const Config& q_b, CheckStats& stats);
+  /// q(t) on the segment: exactly q_a at 0 and q_b at 1.
+  static void Interpolate(const Config& q_a, const Config& q_b, double t, Config& q);
+  void ClearPoses();
+
+  size_t max_cached_configs = 4096;  ///< bound on the FK cache; cleared wholesale when full
+
+ private:
+  struct Key {
+    uint32_t segment;
+    double t;
+    bool operator==(const Key& o) const { return segment == o.segment && t == o.t; }
+  };
+  struct KeyHash {
+    size_t operator()(const Key& k) const noexcept;
+  };
+  std::unordered_map<Key, uint32_t, KeyHash> index_;
+  std::vector<std::vector<Pose>> poses_;
+  Config q_;
+};
+
+class DynamicChecker {
+ public:
+  /// `cache` may be null (no caching) and may be shared by many checkers and threads.
+  explicit DynamicChecker(std::shared_ptr<const CompiledScene> scene, std::shared_ptr<QueueCache> cache = nullptr);
+
+  /// One straight segment q_a -> q_b. Invalid input yields Verdict::kInvalid, never a throw.
+  CheckResult CheckSegment(const Config& q_a, const Config& q_b, const CheckOptions& options,
+                           CheckerWorkspace& ws) const;
+  /// A path of straight segments through `waypoints` (II-D): one queue per segment under a
+  /// path queue; stops at the first segment found colliding (witness.segment). free_prefix is
+  /// then the certified prefix in segment units (2.5 = segments 0 and 1 and half of 2).
+  CheckResult CheckPath(const std::vector<Config>& waypoints, const CheckOptions& options, CheckerWorkspace& ws) const;
+
+  const CompiledScene& scene() const { return *scene_; }
+  const std::shared_ptr<QueueCache>& cache() const { return cache_; }
+
+ private:
+  std::shared_ptr<const CompiledScene> scene_;
+  std::shared_ptr<QueueCache> cache_;
+};
+
+}  // namespace adcc

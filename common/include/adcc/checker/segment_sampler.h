@@ -1,0 +1,29 @@
+// Seeded random segments for the CLI, tests and benchmarks: q_a uniform within the joint
+// limits, q_b = q_a moved towards another uniform configuration by a random fraction of the
+// way (at most `reach`), optionally kept only when colliding or only when free by the
+// adaptive checker (epsilon 0: exact classification up to the budget).
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "adcc/checker/dynamic_checker.h"
+
+namespace adcc {
+
+enum class SegmentKind { kAny, kColliding, kFree };
+
+struct SegmentSamplerOptions {
+  uint64_t seed = 1;
+  double reach = 0.3;           ///< largest fraction of the way to the second configuration
+  bool free_endpoints = true;   ///< reject segments whose endpoints collide
+  SegmentKind kind = SegmentKind::kAny;
+  size_t max_attempts = 0;      ///< 0: 1000 per requested segment
+};
+
+/// Throws InputError when it cannot find `n` segments of the kind within the attempts.
+std::vector<std::pair<Config, Config>> SampleSegments(const DynamicChecker& checker, size_t n,
+                                                      const SegmentSamplerOptions& options);
+
+}  // namespace adcc

@@ -1,0 +1,95 @@
+#include "adcc/checker/queue_cache.h"
+
+#include <cstring>
+
+namespace adcc {
+namespace {
+
+uint64_t Bits(double v) {
+  uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+}  // namespace
+
+QueueCacheKey QueueCache::MakeKey(uint64_t scene, const Config& q_a, const Config& q_b, const CheckOptions& o) {
+  QueueCacheKey k;
+  k.scene = scene;
+  k.bits.reserve(static_cast<size_t>(q_a.size() + q_b.size()) + 3);
+  for (Eigen::Index i = 0; i < q_a.size(); ++i) k.bits.push_back(Bits(q_a[i]));
+  for (Eigen::Index i = 0; i < q_b.size(); ++i) k.bits.push_back(Bits(q_b[i]));
+  k.bits.push_back(Bits(o.epsilon));
+  k.bits.push_back(Bits(o.clearance));
+  k.bits.push_back(static_cast<uint64_t>(o.method));
+  return k;
+}
+
+size_t QueueCache::KeyHash::operator()(const QueueCacheKey& k) const noexcept {
+  uint64_t h = k.scene ^ 0xcbf29ce484222325ull;
+  for (uint64_t b : k.bits) h = (h ^ b) * 0x100000001b3ull;
+  return static_cast<size_t>(h);
+}
+
+std::shared_ptr<SegmentState> QueueCache::Take(const QueueCacheKey& key) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = map_.find(key);
+  if (it == map_.end()) {
+    ++stats_.misses;
+    return nullptr;
+  }
+  ++stats_.hits;
+  if (it->second.state->finished()) {
+    lru_.splice(lru_.begin(), lru_, it->second.lru);
+    return std::make_shared<SegmentState>(*it->second.state);
+  }
+  // An open queue is handed over: the query that resumes it owns it until it puts it back.
+  std::shared_ptr<SegmentState> state = std::move(it->second.state);
+  stats_.bytes -= it->second.bytes;
+  lru_.erase(it->second.lru);
+  map_.erase(it);
+  return state;
+}
+
+void QueueCache::Put(const QueueCacheKey& key, std::shared_ptr<SegmentState> state) {
+  const size_t bytes = state->bytes() + sizeof(uint64_t) * key.bits.size() + sizeof(Slot);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (bytes > budget_) return;
+  auto it = map_.find(key);
+  if (it != map_.end()) {
+    stats_.bytes -= it->second.bytes;
+    lru_.erase(it->second.lru);
+    map_.erase(it);
+  }
+  lru_.push_front(key);
+  map_.emplace(key, Slot{std::move(state), bytes, lru_.begin()});
+  stats_.bytes += bytes;
+  ++stats_.insertions;
+  EvictLocked();
+}
+
+void QueueCache::EvictLocked() {
+  while (stats_.bytes > budget_ && !lru_.empty()) {
+    auto it = map_.find(lru_.back());
+    stats_.bytes -= it->second.bytes;
+    map_.erase(it);
+    lru_.pop_back();
+    ++stats_.evictions;
+  }
+}
+
+QueueCacheStats QueueCache::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  QueueCacheStats s = stats_;
+  s.entries = map_.size();
+  return s;
+}
+
+void QueueCache::Clear() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  map_.clear();
+  lru_.clear();
+  stats_.bytes = 0;
+}
+
+}  // namespace adcc

@@ -1,0 +1,341 @@
+// The dynamic checker never calls a colliding motion free (issue 4). A dense oracle samples
+// every segment the checker calls free, at a resolution derived from the motion bounds, and
+// checks each sample statically; witnesses of colliding segments are checked by FCL.
+#include "adcc/checker/dynamic_checker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "adcc/checker/batch_checker.h"
+#include "adcc/checker/segment_sampler.h"
+#include "adcc/geometry/shapes.h"
+#include "adcc/motion/motion_bounds.h"
+#include "adcc/proximity/static_check.h"
+#include "adcc/scene/builtin_scenes.h"
+#include "adcc/scene/scene_compiler.h"
+#include "adcc/scene/scene_file.h"
+#include "fcl_reference.h"
+#include "random_configs.h"
+#include "test_util.h"
+
+namespace adcc {
+namespace {
+
+std::shared_ptr<const CompiledScene> Compile(const SceneDescription& d) {
+  return std::make_shared<const CompiledScene>(CompileScene(d));
+}
+
+// The thinnest object: twice the smallest half-extent of any object's root OBB.
+double Thinnest(const CompiledScene& s) {
+  double t = std::numeric_limits<double>::infinity();
+  for (const auto& o : s.objects()) {
+    const auto& root = s.obb_nodes(o)[0];
+    t = std::min({t, 2 * root.extent[0], 2 * root.extent[1], 2 * root.extent[2]});
+  }
+  return t;
+}
+
+// Samples the segment so that no point moves more than a quarter of the thinnest object's
+// thickness between samples (at most `cap` samples), and checks each statically.
+// Returns the first colliding t, or -1.
+double DenseOracle(const CompiledScene& s, const Config& q_a, const Config& q_b, int cap, int* samples_out) {
+  std::vector<double> travel(s.dof());
+  StraightTravel(q_a, q_b, travel.data());
+  double motion = 0;
+  for (uint32_t i = 0; i < s.objects().size(); ++i) motion = std::max(motion, Lambda(s, i, 0, travel.data()));
+  const double step = std::max(1e-9, 0.25 * Thinnest(s));
+  const int n = std::clamp(static_cast<int>(std::ceil(motion / step)), 16, cap);
+  if (samples_out != nullptr) *samples_out = n;
+  for (int k = 0; k <= n; ++k) {
+    const double t = double(k) / n;
+    const Config q = q_a + t * (q_b - q_a);
+    if (StaticCheck(s, q, false).collides) return t;
+  }
+  return -1;
+}
+
+struct OracleTally {
+  int free = 0, colliding = 0, undecided = 0;
+};
+
+void RunOracle(const std::shared_ptr<const CompiledScene>& scene, int segments, uint64_t seed, double epsilon,
+               OracleTally& tally, int cap = 3000) {
+  DynamicChecker checker(scene);
+  CheckerWorkspace ws;
+  test::FclReference ref(*scene);
+  SegmentSamplerOptions so;
+  so.seed = seed;
+  so.reach = 0.35;
+  const auto segs = SampleSegments(checker, segments, so);
+  CheckOptions o;
+  o.epsilon = epsilon;
+  o.max_seconds = 20;
+  for (size_t i = 0; i < segs.size(); ++i) {
+    const auto& [q_a, q_b] = segs[i];
+    const CheckResult r = checker.CheckSegment(q_a, q_b, o, ws);
+    ASSERT_NE(r.verdict, Verdict::kInvalid) << r.message;
+    if (r.verdict == Verdict::kFree) {
+      ++tally.free;
+      int samples = 0;
+      const double hit = DenseOracle(*scene, q_a, q_b, cap, &samples);
+      ASSERT_LT(hit, 0) << "MISSED COLLISION: segment " << i << " called free collides at t=" << hit << " ("
+                        << samples << " oracle samples)";
+    } else if (r.verdict == Verdict::kColliding) {
+      ++tally.colliding;
+      // The witness really collides, or is closer than epsilon (independent FCL check).
+      ref.SetConfig(r.witness.q);
+      const bool contact = ref.Collide(r.witness.a, r.witness.b);
+      const double d = contact ? 0.0 : ref.Distance(r.witness.a, r.witness.b);
+      ASSERT_LE(d, epsilon + 1e-9) << "segment " << i << ": witness pair " << scene->object_name(r.witness.a) << " / "
+                                   << scene->object_name(r.witness.b) << " is " << d << " apart";
+      ASSERT_GE(r.free_prefix, 0.0);
+      ASSERT_LE(r.free_prefix, r.witness.t);
+      // The certified prefix is free by the oracle too.
+      if (r.free_prefix > 0) {
+        const Config q_p = q_a + r.free_prefix * (q_b - q_a);
+        ASSERT_LT(DenseOracle(*scene, q_a, q_p, cap, nullptr), 0) << "segment " << i << ": prefix not free";
+      }
+    } else {
+      ++tally.undecided;
+    }
+  }
+}
+
+TEST(DynamicChecker, OracleNeverMissesOnBuiltinScenes) {
+  for (const auto& info : ListBuiltinScenes()) {
+    SCOPED_TRACE(info.name);
+    if (info.name == "fig11c_9") continue;  // 99% colliding: no free segments to speak of
+    const auto scene = Compile(MakeBuiltinScene(info.name));
+    OracleTally t;
+    RunOracle(scene, 10 * test::SampleScale(), 41, 0.0, t);
+    RunOracle(scene, 10 * test::SampleScale(), 43, 1e-3, t);
+    RecordProperty(info.name + "_free", t.free);
+    EXPECT_GT(t.free + t.colliding, 0);
+  }
+}
+
+TEST(DynamicChecker, OracleNeverMissesOnSharedModelsSelfCollision) {
+  ADCC_REQUIRE_SHARED_MODEL(root, "");
+  // (abb_irb2400_12_155's parallel levers touch at every configuration and it has no SRDF.)
+  for (const char* m : {"abb_irb2400", "ur5", "franka_fer", "fetch"}) {
+    SCOPED_TRACE(m);
+    OracleTally t;
+    // With the model's SRDF where it has one: without it some links overlap at every configuration.
+    const std::string dir = root + "/" + m;
+    const std::string srdf = std::filesystem::exists(dir + "/robot.srdf") ? dir + "/robot.srdf" : "";
+    RunOracle(Compile(LoadSceneArgument(dir + "/robot.urdf", srdf)), 12 * test::SampleScale(), 47, 0.0, t);
+    EXPECT_GT(t.free, 0);
+  }
+}
+
+// Thin objects: a skinny arm sweeping through a thin plate. Fixed-resolution sampling at a
+// coarse delta misses it; the adaptive checker must not.
+TEST(DynamicChecker, ThinPlateIsNeverMissed) {
+  SceneDescription d;
+  d.robots.push_back({test::MakePlanarArm(1, 1.0, 0.02), Pose::Identity(), false});
+  d.obstacles.push_back({"plate", MakeBox(Vec3(0.4, 0.001, 0.4)), Pose(Eigen::Translation3d(0.7, 0.0, 0.0))});
+  const auto scene = Compile(d);
+  DynamicChecker checker(scene);
+  CheckerWorkspace ws;
+  Config q_a(1), q_b(1);
+  q_a << -0.2;
+  q_b << 1.0;  // the link sweeps across the plate at angle 0 (t = 1/6: no early midpoint)
+  CheckOptions adaptive;
+  adaptive.epsilon = 0.0;
+  const CheckResult r = checker.CheckSegment(q_a, q_b, adaptive, ws);
+  EXPECT_EQ(r.verdict, Verdict::kColliding);
+  EXPECT_EQ(scene->object_name(r.witness.b), "plate");
+  CheckOptions fixed;
+  fixed.method = CheckMethod::kFixed;
+  fixed.delta = 0.5;  // coarser than the plate's angular width: the baseline misses it
+  EXPECT_EQ(checker.CheckSegment(q_a, q_b, fixed, ws).verdict, Verdict::kFree);
+  fixed.delta = 1e-4;
+  EXPECT_EQ(checker.CheckSegment(q_a, q_b, fixed, ws).verdict, Verdict::kColliding);
+}
+
+// Where they must agree: a collision found by fixed-res is real, so adaptive cannot call the
+// segment free; adaptive free implies fixed-res free at any delta.
+TEST(DynamicChecker, AdaptiveAndFixedAgreeWhereTheyMust) {
+  for (const char* name : {"demo", "fig11a", "fig11c", "fig12d"}) {
+    SCOPED_TRACE(name);
+    const auto scene = Compile(MakeBuiltinScene(name));
+    DynamicChecker checker(scene);
+    CheckerWorkspace ws;
+    SegmentSamplerOptions so;
+    so.seed = 53;
+    const auto segs = SampleSegments(checker, 15 * test::SampleScale(), so);
+    CheckOptions a;
+    a.epsilon = 0.0;
+    CheckOptions f;
+    f.method = CheckMethod::kFixed;
+    f.delta = 1e-3;
+    for (const auto& [q_a, q_b] : segs) {
+      const Verdict va = checker.CheckSegment(q_a, q_b, a, ws).verdict;
+      const Verdict vf = checker.CheckSegment(q_a, q_b, f, ws).verdict;
+      if (vf == Verdict::kColliding) EXPECT_NE(va, Verdict::kFree);
+      if (va == Verdict::kFree) EXPECT_EQ(vf, Verdict::kFree);
+    }
+  }
+}
+
+TEST(DynamicChecker, EndpointsAreCheckedFirst) {
+  const auto scene = Compile(test::MakeArmAndBox(2, Vec3(1.5, 0, 0), Vec3(0.2, 0.2, 0.2)));
+  DynamicChecker checker(scene);
+  CheckerWorkspace ws;
+  Config hit = Config::Zero(2), away(2);
+  away << M_PI / 2, 0;
+  CheckOptions o;
+  CheckResult r = checker.CheckSegment(hit, away, o, ws);
+  ASSERT_EQ(r.verdict, Verdict::kColliding);
+  EXPECT_EQ(r.witness.t, 0.0);
+  EXPECT_EQ(r.free_prefix, 0.0);
+  r = checker.CheckSegment(away, hit, o, ws);
+  ASSERT_EQ(r.verdict, Verdict::kColliding);
+  EXPECT_GT(r.free_prefix, 0.0);  // certified part of the way towards the colliding end
+  EXPECT_LE(r.free_prefix, 1.0);
+}
+
+// A tangential graze: the tip corner of a turning link touches a plane at one isolated,
+// non-dyadic instant. With epsilon = 0 that never resolves: the budget ends it as undecided
+// (or the rounding slack reports contact), never free. With epsilon > 0 it is a collision.
+TEST(DynamicChecker, GrazingContactEndsUndecidedNeverFree) {
+  const double R = std::hypot(1.0, 0.05);  // distance of the link's far corners from the axis
+  const double phi0 = 1.0 / 3.0;
+  for (double gap : {0.0, 1e-9}) {
+    SceneDescription d;
+    d.robots.push_back({test::MakePlanarArm(1, 1.0, 0.1), Pose::Identity(), false});
+    // A slab whose near face is the plane tangent to the corner circle at angle phi0 (+gap).
+    Pose X = Pose::Identity();
+    X.linear() = Eigen::AngleAxisd(phi0 + std::atan2(0.05, 1.0), Vec3::UnitZ()).toRotationMatrix();
+    X.translation() = X.linear() * Vec3(R + gap + 0.5, 0, 0);
+    d.obstacles.push_back({"slab", MakeBox(Vec3(1.0, 2.0, 0.5)), X});
+    const auto scene = Compile(d);
+    DynamicChecker checker(scene);
+    CheckerWorkspace ws;
+    Config q_a(1), q_b(1);
+    q_a << 0.0;
+    q_b << 1.0;  // the corner passes phi0 + atan2(...) at t = 1/3
+    CheckOptions o;
+    o.epsilon = 0.0;
+    o.max_bv_tests = 200'000;
+    const CheckResult r = checker.CheckSegment(q_a, q_b, o, ws);
+    EXPECT_NE(r.verdict, Verdict::kFree) << "gap " << gap;
+    EXPECT_LE(r.stats.bv_tests, o.max_bv_tests + 100'000u);  // bounded (checked every 256 pops)
+    o.epsilon = 1e-3;
+    EXPECT_EQ(checker.CheckSegment(q_a, q_b, o, ws).verdict, Verdict::kColliding) << "gap " << gap;
+  }
+}
+
+TEST(DynamicChecker, ClearanceGuarantee) {
+  // A box 0.3 beyond the arm's reach: free, and certified for clearance 0.2 but not 0.4.
+  const auto scene = Compile(test::MakeArmAndBox(1, Vec3(1.4, 0, 0), Vec3(0.2, 2.0, 0.2)));
+  DynamicChecker checker(scene);
+  CheckerWorkspace ws;
+  Config q_a(1), q_b(1);
+  q_a << -0.3;
+  q_b << 0.3;
+  CheckOptions o;
+  o.epsilon = 0.0;
+  EXPECT_EQ(checker.CheckSegment(q_a, q_b, o, ws).verdict, Verdict::kFree);
+  o.clearance = 0.2;
+  EXPECT_EQ(checker.CheckSegment(q_a, q_b, o, ws).verdict, Verdict::kFree);
+  o.clearance = 0.4;
+  EXPECT_EQ(checker.CheckSegment(q_a, q_b, o, ws).verdict, Verdict::kColliding);
+}
+
+TEST(DynamicChecker, InvalidInputIsReportedNotThrown) {
+  const auto scene = Compile(test::MakeArmAndBox(2, Vec3(1.5, 0, 0), Vec3(0.2, 0.2, 0.2)));
+  DynamicChecker checker(scene);
+  CheckerWorkspace ws;
+  CheckOptions o;
+  Config ok = Config::Zero(2), nan = Config::Zero(2), far = Config::Zero(2);
+  nan[1] = std::nan("");
+  far[0] = 7.0;
+  EXPECT_EQ(checker.CheckSegment(ok, Config::Zero(3), o, ws).verdict, Verdict::kInvalid);
+  const CheckResult r = checker.CheckSegment(ok, nan, o, ws);
+  EXPECT_EQ(r.verdict, Verdict::kInvalid);
+  EXPECT_NE(r.message.find("entry 1"), std::string::npos) << r.message;
+  EXPECT_EQ(checker.CheckSegment(ok, far, o, ws).verdict, Verdict::kInvalid);
+  EXPECT_EQ(checker.CheckPath({ok}, o, ws).verdict, Verdict::kInvalid);
+  o.epsilon = -1;
+  EXPECT_EQ(checker.CheckSegment(ok, ok, o, ws).verdict, Verdict::kInvalid);
+}
+
+// The cache returns what an uncached query would, with less work.
+TEST(DynamicChecker, CacheGivesIdenticalAnswersWithLessWork) {
+  const auto scene = Compile(MakeBuiltinScene("fig11a"));
+  auto cache = std::make_shared<QueueCache>();
+  DynamicChecker cached(scene, cache), plain(scene);
+  CheckerWorkspace ws;
+  SegmentSamplerOptions so;
+  so.seed = 61;
+  so.reach = 0.4;
+  const auto segs = SampleSegments(plain, 12, so);
+  // Paths over overlapping windows of waypoints, as a lazy planner re-tests them.
+  std::vector<Config> way;
+  for (const auto& s : segs) way.push_back(s.first);
+  CheckOptions o;
+  o.epsilon = 0.0;
+  uint64_t work_cached = 0, work_plain = 0;
+  for (size_t start = 0; start + 4 <= way.size(); ++start) {
+    const std::vector<Config> path(way.begin() + start, way.begin() + start + 4);
+    const CheckResult a = cached.CheckPath(path, o, ws);
+    const CheckResult b = plain.CheckPath(path, o, ws);
+    ASSERT_EQ(a.verdict, b.verdict) << "path " << start;
+    work_cached += a.stats.bv_tests;
+    work_plain += b.stats.bv_tests;
+    // Every segment alone: exactly the uncached answer.
+    for (size_t k = 0; k + 1 < path.size(); ++k) {
+      const CheckResult sa = cached.CheckSegment(path[k], path[k + 1], o, ws);
+      const CheckResult sb = plain.CheckSegment(path[k], path[k + 1], o, ws);
+      ASSERT_EQ(sa.verdict, sb.verdict);
+      if (sa.verdict == Verdict::kColliding) {
+        ASSERT_EQ(sa.witness.t, sb.witness.t);
+        ASSERT_EQ(sa.witness.a, sb.witness.a);
+        ASSERT_EQ(sa.witness.b, sb.witness.b);
+      }
+    }
+  }
+  EXPECT_LT(work_cached, work_plain);
+  EXPECT_GT(cache->stats().hits, 0u);
+}
+
+TEST(DynamicChecker, CacheRespectsItsByteBudget) {
+  const auto scene = Compile(MakeBuiltinScene("fig11c"));
+  auto cache = std::make_shared<QueueCache>(64 << 10);
+  DynamicChecker checker(scene, cache);
+  CheckerWorkspace ws;
+  SegmentSamplerOptions so;
+  so.seed = 67;
+  CheckOptions o;
+  for (const auto& [q_a, q_b] : SampleSegments(checker, 40, so)) checker.CheckSegment(q_a, q_b, o, ws);
+  EXPECT_LE(cache->stats().bytes, size_t{64} << 10);
+  EXPECT_GT(cache->stats().evictions, 0u);
+}
+
+TEST(DynamicChecker, SameAnswersForAnyThreadCount) {
+  const auto scene = Compile(MakeBuiltinScene("fig11c"));
+  DynamicChecker checker(scene);
+  SegmentSamplerOptions so;
+  so.seed = 71;
+  const auto segs = SampleSegments(checker, 40, so);
+  CheckOptions o;
+  o.use_cache = false;
+  BatchChecker one(scene, nullptr, 1), two(scene, nullptr, 2), four(scene, nullptr, 4);
+  const auto r1 = one.CheckSegments(segs, o);
+  const auto r2 = two.CheckSegments(segs, o);
+  const auto r4 = four.CheckSegments(segs, o);
+  for (size_t i = 0; i < segs.size(); ++i) {
+    ASSERT_EQ(r1[i].verdict, r2[i].verdict);
+    ASSERT_EQ(r1[i].verdict, r4[i].verdict);
+    ASSERT_EQ(r1[i].witness.t, r2[i].witness.t);
+    ASSERT_EQ(r1[i].stats.bv_tests, r4[i].stats.bv_tests);
+  }
+  // The pool can be reused for many batches.
+  for (int k = 0; k < 20; ++k) ASSERT_EQ(two.CheckSegments(segs, o).size(), segs.size());
+}
+
+}  // namespace
+}  // namespace adcc
