@@ -61,7 +61,7 @@ struct OracleTally {
 };
 
 void RunOracle(const std::shared_ptr<const CompiledScene>& scene, int segments, uint64_t seed, double epsilon,
-               OracleTally& tally, int cap = 3000) {
+               OracleTally& tally, CheckMethod method = CheckMethod::kAdaptive, int cap = 3000) {
   DynamicChecker checker(scene);
   CheckerWorkspace ws;
   test::FclReference ref(*scene);
@@ -70,6 +70,7 @@ void RunOracle(const std::shared_ptr<const CompiledScene>& scene, int segments, 
   so.reach = 0.35;
   const auto segs = SampleSegments(checker, segments, so);
   CheckOptions o;
+  o.method = method;
   o.epsilon = epsilon;
   o.max_seconds = 20;
   for (size_t i = 0; i < segs.size(); ++i) {
@@ -111,6 +112,7 @@ TEST(DynamicChecker, OracleNeverMissesOnBuiltinScenes) {
     OracleTally t;
     RunOracle(scene, 10 * test::SampleScale(), 41, 0.0, t);
     RunOracle(scene, 10 * test::SampleScale(), 43, 1e-3, t);
+    RunOracle(scene, 8 * test::SampleScale(), 45, 0.0, t, CheckMethod::kRefined);
     RecordProperty(info.name + "_free", t.free);
     EXPECT_GT(t.free + t.colliding, 0);
   }
@@ -125,7 +127,9 @@ TEST(DynamicChecker, OracleNeverMissesOnSharedModelsSelfCollision) {
     // With the model's SRDF where it has one: without it some links overlap at every configuration.
     const std::string dir = root + "/" + m;
     const std::string srdf = std::filesystem::exists(dir + "/robot.srdf") ? dir + "/robot.srdf" : "";
-    RunOracle(Compile(LoadSceneArgument(dir + "/robot.urdf", srdf)), 12 * test::SampleScale(), 47, 0.0, t);
+    const auto scene = Compile(LoadSceneArgument(dir + "/robot.urdf", srdf));
+    RunOracle(scene, 12 * test::SampleScale(), 47, 0.0, t);
+    RunOracle(scene, 8 * test::SampleScale(), 49, 0.0, t, CheckMethod::kRefined);
     EXPECT_GT(t.free, 0);
   }
 }
@@ -177,6 +181,28 @@ TEST(DynamicChecker, AdaptiveAndFixedAgreeWhereTheyMust) {
       if (vf == Verdict::kColliding) EXPECT_NE(va, Verdict::kFree);
       if (va == Verdict::kFree) EXPECT_EQ(vf, Verdict::kFree);
     }
+  }
+}
+
+TEST(DynamicChecker, RefinedAgreesWithAdaptive) {
+  for (const char* name : {"demo", "fig11a", "fig11c", "fig12a", "fig1a"}) {
+    SCOPED_TRACE(name);
+    const auto scene = Compile(MakeBuiltinScene(name));
+    DynamicChecker checker(scene);
+    CheckerWorkspace ws;
+    SegmentSamplerOptions so;
+    so.seed = 57;
+    CheckOptions a, r;
+    r.method = CheckMethod::kRefined;
+    int free = 0;
+    for (const auto& [q_a, q_b] : SampleSegments(checker, 15 * test::SampleScale(), so)) {
+      const CheckResult ra = checker.CheckSegment(q_a, q_b, a, ws);
+      const CheckResult rr = checker.CheckSegment(q_a, q_b, r, ws);
+      ASSERT_EQ(ra.verdict, rr.verdict);
+      free += ra.verdict == Verdict::kFree;
+      if (rr.verdict == Verdict::kColliding) ASSERT_LE(rr.free_prefix, rr.witness.t);
+    }
+    RecordProperty(std::string(name) + "_free", free);
   }
 }
 

@@ -11,6 +11,9 @@
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/motion/motion_bounds.h"
 #include "internal/fixed_resolution.h"
+#include "internal/path_queue.h"
+#include "internal/refined_checker.h"
+#include "internal/segment_bounds.h"
 
 namespace adcc {
 
@@ -61,26 +64,13 @@ using Clock = std::chrono::steady_clock;
 
 class AdaptiveSearch {
  public:
-  enum class Status { kOpen, kFree, kColliding, kStuck };
+  using Status = internal::StepStatus;
 
   AdaptiveSearch(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, SegmentState& st,
                  uint32_t id)
       : scene_(scene), o_(o), ws_(ws), st_(st), id_(id), pairs_(scene.pairs()) {}
 
-  // Lemma 2 over the whole segment, plus twice the motion that the rounding of the computed
-  // configurations can hide (each computed q(t) is within 4 ulps of |q_a| + |q_b| per joint
-  // of the exact one; the covered path detours through both), so sub-segment bounds stay
-  // upper bounds for the exact straight segment.
-  void ComputeLambdas() {
-    const size_t n = scene_.dof();
-    std::vector<double> travel(n), rounding(n);
-    StraightTravel(st_.q_a, st_.q_b, travel.data());
-    for (size_t k = 0; k < n; ++k)
-      rounding[k] = 4 * std::numeric_limits<double>::epsilon() * (std::abs(st_.q_a[k]) + std::abs(st_.q_b[k]));
-    st_.pair_lambda.resize(pairs_.size());
-    for (size_t p = 0; p < pairs_.size(); ++p)
-      st_.pair_lambda[p] = PairLambda(scene_, pairs_[p], travel.data()) + 2 * PairLambda(scene_, pairs_[p], rounding.data());
-  }
+  void ComputeLambdas() { st_.pair_lambda = internal::SegmentPairLambdas(scene_, st_.q_a, st_.q_b); }
 
   // eta_ij(q(t)) by GREEDY-DIST with threshold epsilon + clearance; the clearance is then
   // taken off (objects grown by mu / 2 each, METHOD.md 8). 0 means "collides or too close".
@@ -93,7 +83,7 @@ class AdaptiveSearch {
     work.bv_tests += c.bv_tests;
     work.tri_tests += c.tri_tests;
     ++work.distance_queries;
-    return d > o_.clearance ? d - o_.clearance : 0.0;
+    return internal::ClearanceEta(d, o_.clearance);
   }
 
   void Push(double t1, double t2, uint32_t p, double e1, double e2) {
@@ -215,7 +205,7 @@ std::vector<double> EtaAll(const CompiledScene& scene, const CheckOptions& o, Ch
     stats.bv_tests += c.bv_tests;
     stats.tri_tests += c.tri_tests;
     ++stats.distance_queries;
-    eta[p] = d > o.clearance ? d - o.clearance : 0.0;
+    eta[p] = internal::ClearanceEta(d, o.clearance);
   }
   return eta;
 }
@@ -274,9 +264,8 @@ CheckResult DynamicChecker::CheckPath(const std::vector<Config>& waypoints, cons
     result = internal::FixedResolutionPath(scene, waypoints, o, ws);
     return finish(result);
   }
-  if (o.method != CheckMethod::kAdaptive) {
-    result.verdict = Verdict::kInvalid;
-    result.message = std::string("method '") + CheckMethodName(o.method) + "' is not available yet";
+  if (o.method == CheckMethod::kRefined) {
+    result = internal::RefinedPath(scene, waypoints, o, ws);
     return finish(result);
   }
 
@@ -331,54 +320,32 @@ CheckResult DynamicChecker::CheckPath(const std::vector<Config>& waypoints, cons
     if (!search[s].Start(eta_at[s], eta_at[s + 1])) colliding = static_cast<int>(s);
   }
 
-  // The path queue (II-D): one entry per open segment, keyed by its top entry's priority.
-  std::vector<std::pair<double, uint32_t>> path_queue;
+  // The path queue (II-D) over the segments still open.
   bool stuck = false, out_of_budget = false;
   if (colliding < 0) {
+    std::vector<char> open(nseg, 0);
     for (size_t s = 0; s < nseg; ++s)
       if (!states[s]->finished()) {
         if (states[s]->heap.empty()) {
           states[s]->verdict = Verdict::kFree;  // a resumed segment whose queue had emptied
           states[s]->free_prefix = 1.0;
         } else {
-          path_queue.emplace_back(search[s].TopPriority(), static_cast<uint32_t>(s));
+          open[s] = 1;
         }
       }
-    std::make_heap(path_queue.begin(), path_queue.end());
-    uint64_t steps = 0;
     auto spent_bv = [&] {
       uint64_t b = result.stats.bv_tests;
       for (const auto& s : search) b += s.work.bv_tests;
       return b;
     };
-    while (!path_queue.empty()) {
-      if ((++steps & 255) == 0) {
-        const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-        if ((o.max_bv_tests > 0 && spent_bv() > o.max_bv_tests) || (o.max_seconds > 0 && elapsed > o.max_seconds)) {
-          out_of_budget = true;
-          break;
-        }
-      }
-      std::pop_heap(path_queue.begin(), path_queue.end());
-      const uint32_t s = path_queue.back().second;
-      path_queue.pop_back();
-      const auto status = search[s].Step();
-      if (status == AdaptiveSearch::Status::kColliding) {
-        colliding = static_cast<int>(s);
-        break;
-      }
-      if (status == AdaptiveSearch::Status::kStuck) {
-        stuck = true;  // this segment cannot be decided; others may still collide
-        continue;
-      }
-      if (status == AdaptiveSearch::Status::kFree) {
-        states[s]->verdict = Verdict::kFree;
-        states[s]->free_prefix = 1.0;
-        continue;
-      }
-      path_queue.emplace_back(search[s].TopPriority(), s);
-      std::push_heap(path_queue.begin(), path_queue.end());
-    }
+    auto on_free = [&](uint32_t s) {
+      states[s]->verdict = Verdict::kFree;
+      states[s]->free_prefix = 1.0;
+    };
+    const internal::PathRun run = internal::RunPathQueue(search, open, o, t0, spent_bv, on_free);
+    colliding = run.colliding;
+    stuck = run.stuck;
+    out_of_budget = run.out_of_budget;
   }
 
   if (colliding >= 0) {

@@ -1,70 +1,11 @@
 #include "adcc/proximity/distance_queries.h"
 
-#include <fcl/math/bv/RSS.h>
-#include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
-
 #include <algorithm>
 
-#include "internal/flat_access.h"
+#include "internal/pair_view.h"
 
 namespace adcc {
-namespace {
-
-// The relative placement of object b in object a, and their flat data, for one query.
-struct PairView {
-  std::span<const flat::RssNode> na, nb;
-  std::span<const flat::Vertex> va, vb;
-  std::span<const flat::Triangle> ta, tb;
-  Mat3 R_AB;
-  Vec3 p_AB;
-  double slack;
-
-  PairView(const CompiledScene& s, uint32_t a, uint32_t b, const Pose& X_AB) {
-    const auto& oa = s.objects()[a];
-    const auto& ob = s.objects()[b];
-    na = s.rss_nodes(oa);
-    nb = s.rss_nodes(ob);
-    va = s.vertices(oa);
-    vb = s.vertices(ob);
-    ta = s.triangles(oa);
-    tb = s.triangles(ob);
-    R_AB = X_AB.linear();
-    p_AB = X_AB.translation();
-    // Coordinates involved are at most this large (object frames to the BVs, plus the offset).
-    slack = DistanceSlack(p_AB.norm() + AsVec3(na[0].origin).norm() + AsVec3(nb[0].origin).norm() + na[0].size +
-                          nb[0].size);
-  }
-
-  // RSS-RSS distance: the rectangles' distance (FCL's rectDistance, in rss1's frame) minus
-  // both radii, clamped at 0 (FCL's RSS distance without constructing fcl::RSS objects).
-  double BvDistance(const flat::RssNode& n1, const flat::RssNode& n2) const {
-    const auto A1 = internal::Axes(n1.axis);
-    const Mat3 R = A1.transpose() * R_AB * internal::Axes(n2.axis);
-    const Vec3 T = A1.transpose() * (R_AB * AsVec3(n2.origin) + p_AB - AsVec3(n1.origin));
-    const double d = fcl::rectDistance<double>(R, T, n1.l, n2.l) - (n1.r + n2.r);
-    return d < 0.0 ? 0.0 : d;
-  }
-
-  double TriDistance(uint32_t i, uint32_t j) const {
-    const flat::Triangle& t1 = ta[i];
-    const flat::Triangle& t2 = tb[j];
-    Vec3 P, Q;
-    return fcl::detail::TriangleDistance<double>::triDistance(
-        internal::Point(va, t1.v[0]), internal::Point(va, t1.v[1]), internal::Point(va, t1.v[2]),
-        internal::Point(vb, t2.v[0]), internal::Point(vb, t2.v[1]), internal::Point(vb, t2.v[2]), R_AB, p_AB, P, Q);
-  }
-
-  // Soundness: the computed value may exceed the true distance by rounding; subtracting the
-  // slack (far above that error) makes it a lower bound again.
-  double Lower(double d) const { return d > slack ? d - slack : 0.0; }
-
-  // Which node to split: the bigger volume, as FCL and PQP do (a leaf is never split).
-  bool SplitFirst(const flat::RssNode& n1, const flat::RssNode& n2) const {
-    return flat::IsLeaf(n2.child) || (!flat::IsLeaf(n1.child) && n1.size > n2.size);
-  }
-};
-
-}  // namespace
+using internal::PairView;
 
 double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
                       QueryCounters& counters, DistanceWorkspace& ws) noexcept {
@@ -102,6 +43,51 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
     }
   }
   return v.Lower(best);
+}
+
+double GreedyDistanceTree(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
+                          int32_t i0, int32_t j0, QueryCounters& counters, GreedyTree& out) noexcept {
+  const PairView v(scene, a, b, X_AB);
+  out.nodes.clear();
+  out.nodes.push_back({i0, j0, -1, 0, 0.0});
+  // Fig. 4, recursively, recording every pair compared; indices, not references, because the
+  // node vector grows during the descent. Returns the raw (slack-free) value, 0 on contact.
+  auto visit = [&](auto&& self, int32_t k) -> double {
+    const int32_t i = out.nodes[k].i, j = out.nodes[k].j;
+    const flat::RssNode& n1 = v.na[i];
+    const flat::RssNode& n2 = v.nb[j];
+    ++counters.bv_tests;
+    const double d = v.BvDistance(n1, n2);
+    if (d > epsilon) {
+      out.nodes[k].bound = v.Lower(d);
+      return d;
+    }
+    if (flat::IsLeaf(n1.child) && flat::IsLeaf(n2.child)) {
+      ++counters.tri_tests;
+      const double dt = v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
+      if (dt <= epsilon) return 0.0;
+      out.nodes[k].bound = v.Lower(dt);
+      return dt;
+    }
+    const auto c = static_cast<int32_t>(out.nodes.size());
+    out.nodes[k].child = c;
+    if (v.SplitFirst(n1, n2)) {
+      out.nodes.push_back({n1.child, j, -1, 0, 0.0});
+      out.nodes.push_back({n1.child + 1, j, -1, 0, 0.0});
+    } else {
+      out.nodes.push_back({i, n2.child, -1, 0, 0.0});
+      out.nodes.push_back({i, n2.child + 1, -1, 0, 0.0});
+    }
+    const double d1 = self(self, c);
+    if (d1 <= 0.0) return 0.0;
+    const double d2 = self(self, c + 1);
+    if (d2 <= 0.0) return 0.0;
+    const double m = std::min(d1, d2);
+    out.nodes[k].bound = v.Lower(m);
+    return m;
+  };
+  const double d = visit(visit, 0);
+  return d > 0.0 ? out.nodes[0].bound : 0.0;
 }
 
 namespace {

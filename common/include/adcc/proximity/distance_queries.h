@@ -56,6 +56,27 @@ double ExactDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const P
 double ApproxDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double rel_err,
                       QueryCounters& counters, DistanceWorkspace& ws) noexcept;
 
+/// The tree of BV pairs that GREEDY-DIST2 compared (Section VI). Node 0 is the pair it started
+/// from; an internal node was descended (its BVs were within epsilon) and has children at
+/// `child` and `child + 1`; a leaf is a separated BV pair or a triangle pair. `bound` is a
+/// lower bound on the distance between the triangles below the node (the GREEDY-DIST value
+/// of its subtree), slack already subtracted.
+struct GreedyTree {
+  struct Node {
+    int32_t i, j;   ///< RSS node indices in objects a and b
+    int32_t child;  ///< -1 for a leaf
+    int32_t reserved;
+    double bound;
+  };
+  std::vector<Node> nodes;
+};
+
+/// GREEDY-DIST2: GREEDY-DIST from BV pair (i0, j0) that also records its search tree in `out`.
+/// Returns 0 when triangles below the pair are closer than epsilon (the tree is then partial),
+/// else the lower bound of the root.
+double GreedyDistanceTree(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
+                          int32_t i0, int32_t j0, QueryCounters& counters, GreedyTree& out) noexcept;
+
 enum class DistanceMethod { kGreedy, kExact, kApprox, kCollide };
 
 }  // namespace adcc
