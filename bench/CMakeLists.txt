@@ -12,3 +12,5 @@ endfunction()
 
 adcc_bench(adcc_bench_table1 table1_distance.cc)
 adcc_bench(adcc_bench_fig9 fig9_motion_bounds.cc)
+adcc_bench(adcc_bench_table3 table3_colliding.cc)
+adcc_bench(adcc_bench_table6 table6_free.cc)

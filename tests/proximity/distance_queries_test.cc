@@ -88,6 +88,30 @@ TEST(DistanceQueries, BoundsOnSharedModels) {
   EXPECT_GT(t.free_pairs, 1000);
 }
 
+// Regression: a BV pair separated by less than the rounding slack used to stop GREEDY-DIST's
+// search path with a bound that the slack then rounded to 0, i.e. a false contact between
+// triangles 0.03 apart (found by the Table VI benchmark on builtin:fig12a).
+TEST(DistanceQueries, NearTouchingBvPairIsNotAContact) {
+  const CompiledScene s = CompileScene(MakeBuiltinScene("fig12a"));
+  Config q(6);
+  q << -0.22121803566941808, 1.6095854200444797, -0.5501147923943883, -1.7624226159013947, 0.012738140735735193, -2.0241274702827345;
+  std::vector<Pose> X_WF;
+  ForwardKinematics(s, q.data(), X_WF);
+  const int a = s.find_object("link_5"), b = s.find_object("machine_tool");
+  ASSERT_GE(a, 0);
+  ASSERT_GE(b, 0);
+  const Pose X_AB = X_WF[s.objects()[a].frame].inverse() * X_WF[s.objects()[b].frame];
+  DistanceWorkspace ws;
+  QueryCounters c;
+  const double exact = ExactDistance(s, a, b, X_AB, c, ws);
+  ASSERT_GT(exact, 0.01);
+  const double greedy = GreedyDistance(s, a, b, X_AB, 0.0, c, ws);
+  EXPECT_GT(greedy, 0.0);
+  EXPECT_LE(greedy, exact);
+  GreedyTree tree;
+  EXPECT_GT(GreedyDistanceTree(s, a, b, X_AB, 0.0, 0, 0, c, tree), 0.0);
+}
+
 TEST(DistanceQueries, KnownAnswer) {
   // Two unit boxes, 3 apart along x (centres), so 2 apart face to face.
   const CompiledScene s = CompileScene(test::MakeArmAndBox(1, Vec3(0, 0, 0), Vec3(0.1, 0.1, 0.1)));

@@ -22,7 +22,9 @@ std::vector<std::pair<Config, Config>> SampleSegments(const DynamicChecker& chec
   classify.epsilon = 0.0;
   classify.use_cache = false;
   classify.free_prefix = false;
-  classify.max_seconds = 5.0;
+  // Near-grazing candidates can take long to classify; they are rejected as undecided.
+  classify.max_seconds = 1.0;
+  classify.max_bv_tests = 2'000'000;
   std::vector<std::pair<Config, Config>> out;
   const size_t attempts = o.max_attempts ? o.max_attempts : 1000 * std::max<size_t>(1, n);
   for (size_t k = 0; k < attempts && out.size() < n; ++k) {

@@ -10,6 +10,10 @@ using internal::PairView;
 double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
                       QueryCounters& counters, DistanceWorkspace& ws) noexcept {
   const PairView v(scene, a, b, X_AB);
+  // A search path stops only at a pair separated by more than epsilon + slack: a BV pair
+  // within rounding of touching is descended, so a positive bound never rounds to 0 (which
+  // would read as a contact between triangles that may be far apart).
+  const double threshold = epsilon + v.slack;
   double best = std::numeric_limits<double>::infinity();
   auto& stack = ws.stack;
   stack.clear();
@@ -23,14 +27,14 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
     const flat::RssNode& n2 = v.nb[j];
     ++counters.bv_tests;
     const double d = v.BvDistance(n1, n2);
-    if (d > epsilon) {
+    if (d > threshold) {
       best = std::min(best, d);
       continue;
     }
     if (flat::IsLeaf(n1.child) && flat::IsLeaf(n2.child)) {
       ++counters.tri_tests;
       const double dt = v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
-      if (dt <= epsilon) return 0.0;
+      if (dt <= threshold) return 0.0;
       best = std::min(best, dt);
       continue;
     }
@@ -48,6 +52,7 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
 double GreedyDistanceTree(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
                           int32_t i0, int32_t j0, QueryCounters& counters, GreedyTree& out) noexcept {
   const PairView v(scene, a, b, X_AB);
+  const double threshold = epsilon + v.slack;  // as in GreedyDistance
   out.nodes.clear();
   out.nodes.push_back({i0, j0, -1, 0, 0.0});
   // Fig. 4, recursively, recording every pair compared; indices, not references, because the
@@ -58,14 +63,14 @@ double GreedyDistanceTree(const CompiledScene& scene, uint32_t a, uint32_t b, co
     const flat::RssNode& n2 = v.nb[j];
     ++counters.bv_tests;
     const double d = v.BvDistance(n1, n2);
-    if (d > epsilon) {
+    if (d > threshold) {
       out.nodes[k].bound = v.Lower(d);
       return d;
     }
     if (flat::IsLeaf(n1.child) && flat::IsLeaf(n2.child)) {
       ++counters.tri_tests;
       const double dt = v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
-      if (dt <= epsilon) return 0.0;
+      if (dt <= threshold) return 0.0;
       out.nodes[k].bound = v.Lower(dt);
       return dt;
     }
