@@ -1,0 +1,147 @@
+// The adcc command line: JSON schemas that scripts rely on, exit codes, and bad input that
+// is reported per line without stopping the batch.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "test_util.h"
+
+namespace adcc {
+namespace {
+
+using nlohmann::json;
+
+std::vector<json> JsonLines(const std::string& text) {
+  std::vector<json> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(json::parse(line));
+  return out;
+}
+
+std::string TempFile(const std::string& name, const std::string& content) {
+  const auto path = std::filesystem::temp_directory_path() / ("adcc_cli_" + std::to_string(::getpid()) + "_" + name);
+  std::ofstream(path) << content;
+  return path.string();
+}
+
+TEST(Cli, SceneInfoJsonSchema) {
+  std::string out;
+  ASSERT_EQ(test::RunCli("scene info --scene builtin:demo --json", &out), 0);
+  const json j = json::parse(out);
+  EXPECT_EQ(j["dof"], 6);
+  ASSERT_EQ(j["joints"].size(), 6u);
+  for (const auto& jt : j["joints"]) {
+    EXPECT_TRUE(jt.contains("name") && jt.contains("type") && jt.contains("lower") && jt.contains("upper"));
+  }
+  ASSERT_FALSE(j["objects"].empty());
+  for (const auto& o : j["objects"]) {
+    EXPECT_TRUE(o.contains("name") && o.contains("triangles") && o.contains("bvh_nodes") && o.contains("moving"));
+  }
+  EXPECT_GT(j["pairs"]["all"].get<int>(), j["pairs"]["candidates"].get<int>());
+}
+
+TEST(Cli, ContinuousJointsReportTheirSamplingRange) {
+  std::string out;
+  ASSERT_EQ(test::RunCli("scene info --scene " + test::DataPath("pkgs/adcc_test_pkg/urdf/multi_collision.urdf") + " --json", &out), 0) << out;
+  bool found = false;
+  const json info = json::parse(out);  // a named value: the loop must not iterate a temporary's member
+  for (const auto& jt : info["joints"])
+    if (jt.value("continuous", false)) {
+      found = true;
+      EXPECT_NEAR(jt["lower"].get<double>(), -M_PI, 1e-12);
+      EXPECT_NEAR(jt["upper"].get<double>(), M_PI, 1e-12);
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST(Cli, SceneCheckAndDistanceJson) {
+  std::string out;
+  ASSERT_EQ(test::RunCli("scene check --scene builtin:demo --config 0,0,0,0,0,0 --json", &out), 0);
+  json j = json::parse(out);
+  EXPECT_FALSE(j["collides"].get<bool>());
+  EXPECT_TRUE(j["pairs"].empty());
+  ASSERT_EQ(test::RunCli("distance --scene builtin:demo --config 0,0,0,0,0,0 --method greedy --json", &out), 0);
+  j = json::parse(out);
+  ASSERT_FALSE(j["pairs"].empty());
+  for (const auto& p : j["pairs"]) {
+    EXPECT_GT(p["distance"].get<double>(), 0.0);
+    EXPECT_GT(p["bv_tests"].get<int>(), 0);
+  }
+}
+
+TEST(Cli, BadInputExitsTwoNamingTheProblem) {
+  std::string out, err;
+  EXPECT_EQ(test::RunCli("scene info --scene /nonexistent/scene.yaml", &out, &err), 2);
+  EXPECT_NE(err.find("/nonexistent/scene.yaml"), std::string::npos) << err;
+  EXPECT_EQ(test::RunCli("scene check --scene builtin:demo --config 0,0,nan,0,0,0", &out, &err), 2);
+  EXPECT_NE(err.find("entry 2"), std::string::npos) << err;
+  EXPECT_EQ(test::RunCli("scene check --scene builtin:demo --config 0,0,0 --json", &out, &err), 2);
+  EXPECT_TRUE(json::parse(out).contains("error"));
+  EXPECT_EQ(test::RunCli("scene info --scene builtin:nope", &out, &err), 2);
+  EXPECT_NE(err.find("known:"), std::string::npos) << err;
+}
+
+TEST(Cli, CheckSegmentsFileReportsBadLinesAsInvalid) {
+  const std::string file = TempFile("segs.txt",
+                                    "# q_a then q_b\n"
+                                    "0 0 0 0 0 0   0.1 0 0 0 0 0\n"
+                                    "0 0 0 0 0 0   0.1 0 0 0 0\n"       // 11 numbers
+                                    "0 0 0 0 0 0   nan 0 0 0 0 0\n"     // NaN
+                                    "0 0 0 0 0 0   9 0 0 0 0 0\n"       // outside the limits
+                                    "0 0 0 0 0 x   0 0 0 0 0 0\n"       // not a number
+                                    "0 0 0 0 0 0   0 1.5 0 0 0 0   # a comment\n");
+  std::string out;
+  ASSERT_EQ(test::RunCli("check --scene builtin:demo --segments " + file + " --json", &out), 0);
+  const auto rows = JsonLines(out);
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_EQ(rows[0]["verdict"], "free");
+  for (int i : {1, 2, 3, 4}) {
+    EXPECT_EQ(rows[i]["verdict"], "invalid") << rows[i];
+    EXPECT_FALSE(rows[i]["message"].get<std::string>().empty());
+  }
+  EXPECT_NE(rows[1]["message"].get<std::string>().find("line 3"), std::string::npos) << rows[1];
+  for (const auto& r : rows) {
+    EXPECT_TRUE(r.contains("index") && r.contains("stats"));
+    EXPECT_TRUE(r["stats"].contains("bv_tests") && r["stats"].contains("fk_configs") && r["stats"].contains("time_us"));
+  }
+  std::filesystem::remove(file);
+}
+
+TEST(Cli, CheckPathsAndRandomColliding) {
+  const std::string file = TempFile("paths.txt",
+                                    "0 0 0 0 0 0\n0.2 0 0 0 0 0\n0.4 0.1 0 0 0 0\n"
+                                    "\n"
+                                    "0 0 0 0 0 0\n0 0.3 0 0 0 0\n");
+  std::string out;
+  ASSERT_EQ(test::RunCli("check --scene builtin:demo --paths " + file + " --json", &out), 0);
+  const auto rows = JsonLines(out);
+  ASSERT_EQ(rows.size(), 2u);
+  for (const auto& r : rows) EXPECT_TRUE(r["verdict"] == "free" || r["verdict"] == "colliding") << r;
+  ASSERT_EQ(test::RunCli("check --scene builtin:fig11a --random 5 --seed 2 --colliding --json --threads 2", &out), 0);
+  const auto colliding = JsonLines(out);
+  ASSERT_EQ(colliding.size(), 5u);
+  for (const auto& r : colliding) {
+    ASSERT_EQ(r["verdict"], "colliding");
+    const auto& w = r["witness"];
+    EXPECT_TRUE(w.contains("t") && w.contains("q") && w.contains("a") && w.contains("b"));
+    EXPECT_LE(r["free_prefix"].get<double>(), w["t"].get<double>());
+  }
+  std::filesystem::remove(file);
+}
+
+TEST(Cli, SceneExportWritesAMesh) {
+  const auto path = std::filesystem::temp_directory_path() / ("adcc_export_" + std::to_string(::getpid()) + ".obj");
+  std::string out;
+  ASSERT_EQ(test::RunCli("scene export --scene builtin:demo -o " + path.string() + " --json", &out), 0) << out;
+  EXPECT_GT(std::filesystem::file_size(path), 1000u);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace adcc
