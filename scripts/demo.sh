@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Quick start, command 1: install what is missing, build, and run the main job on the
-# built-in demo scene.
+# Quick start, command 1: install what is missing, build, and run the main job on the builtin
+# demo scene: compile it, check two configurations statically, then check a batch of random
+# motions dynamically (each certified free or colliding along its whole length) on 2 threads.
+# (The DDS daemon and a remote client batch join this demo when the service lands.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -10,7 +12,9 @@ echo
 echo "== adcc scene info --scene builtin:demo"
 $ADCC scene info --scene builtin:demo
 echo
-echo "== adcc scene check at the home configuration and at a colliding one"
-DOF=$($ADCC scene info --scene builtin:demo --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["dof"])')
-HOME_Q=$(python3 -c "print(','.join(['0']*$DOF))")
-$ADCC scene check --scene builtin:demo --config "$HOME_Q"
+echo "== adcc scene check: the home configuration, then the arm folded down into the table"
+$ADCC scene check --scene builtin:demo --config 0,0,0,0,0,0
+$ADCC scene check --scene builtin:demo --config 0,1.5,1.0,0,0,0
+echo
+echo "== adcc check: 24 random motions, adaptive bisection, epsilon 1e-3, 2 threads"
+$ADCC check --scene builtin:demo --random 24 --seed 7 --threads 2
