@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace adcc::test {
 
@@ -19,6 +20,23 @@ int RunCli(const std::string& args, std::string* out, std::string* err = nullptr
 
 /// Scale factor for randomized tests: 1 in CI, larger when ADCC_LONG_SAMPLES is set.
 int SampleScale();
+
+}  // namespace adcc::test
+
+namespace adcc::test {
+
+/// Expects `fn` to throw exactly exception type E with a message containing every part.
+template <typename E, typename Fn>
+void ExpectThrowWith(Fn fn, const std::vector<std::string>& parts) {
+  try {
+    fn();
+    ADD_FAILURE() << "expected an exception";
+  } catch (const E& e) {
+    for (const std::string& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "wrong exception type: " << e.what();
+  }
+}
 
 }  // namespace adcc::test
 

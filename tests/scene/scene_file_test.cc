@@ -12,19 +12,7 @@ namespace adcc {
 namespace {
 
 using test::DataPath;
-
-template <typename E, typename Fn>
-void ExpectThrowWith(Fn fn, const std::vector<std::string>& parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected an exception";
-  } catch (const E& e) {
-    for (const std::string& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-  }
-}
+using test::ExpectThrowWith;
 
 const ObstacleDescription& Obstacle(const SceneDescription& s, const std::string& name) {
   for (const ObstacleDescription& o : s.obstacles)

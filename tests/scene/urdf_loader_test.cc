@@ -17,6 +17,7 @@ namespace adcc {
 namespace {
 
 using test::DataPath;
+using test::ExpectThrowWith;
 
 const LinkDescription& Link(const RobotDescription& r, const std::string& name) {
   for (const LinkDescription& l : r.links)
@@ -32,20 +33,6 @@ const JointDescription& Joint(const RobotDescription& r, const std::string& name
   ADD_FAILURE() << "no joint " << name;
   static const JointDescription kNone;
   return kNone;
-}
-
-// Expects `fn` to throw exactly exception type E with a message containing every part.
-template <typename E, typename Fn>
-void ExpectThrowWith(Fn fn, const std::vector<std::string>& parts) {
-  try {
-    fn();
-    ADD_FAILURE() << "expected an exception";
-  } catch (const E& e) {
-    for (const std::string& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-  }
 }
 
 TEST(UrdfLoader, PlanarArmValues) {

@@ -75,15 +75,7 @@ class AdaptiveSearch {
   // eta_ij(q(t)) by GREEDY-DIST with threshold epsilon + clearance; the clearance is then
   // taken off (objects grown by mu / 2 each, METHOD.md 8). 0 means "collides or too close".
   double Eta(double t, uint32_t p) {
-    const auto& X = ws_.Poses(scene_, id_, t, st_.q_a, st_.q_b, work);
-    const flat::PairRecord& pr = pairs_[p];
-    const Pose X_AB = X[scene_.objects()[pr.a].frame].inverse() * X[scene_.objects()[pr.b].frame];
-    QueryCounters c;
-    const double d = GreedyDistance(scene_, pr.a, pr.b, X_AB, o_.epsilon + o_.clearance, c, ws_.distance);
-    work.bv_tests += c.bv_tests;
-    work.tri_tests += c.tri_tests;
-    ++work.distance_queries;
-    return internal::ClearanceEta(d, o_.clearance);
+    return internal::PairEta(scene_, o_, ws_.Poses(scene_, id_, t, st_.q_a, st_.q_b, work), p, ws_.distance, work);
   }
 
   void Push(double t1, double t2, uint32_t p, double e1, double e2) {
@@ -197,16 +189,7 @@ std::vector<double> EtaAll(const CompiledScene& scene, const CheckOptions& o, Ch
   ForwardKinematics(scene, q.data(), X);
   ++stats.fk_configs;
   std::vector<double> eta(scene.pairs().size());
-  for (size_t p = 0; p < eta.size(); ++p) {
-    const auto& pr = scene.pairs()[p];
-    const Pose X_AB = X[scene.objects()[pr.a].frame].inverse() * X[scene.objects()[pr.b].frame];
-    QueryCounters c;
-    const double d = GreedyDistance(scene, pr.a, pr.b, X_AB, o.epsilon + o.clearance, c, ws.distance);
-    stats.bv_tests += c.bv_tests;
-    stats.tri_tests += c.tri_tests;
-    ++stats.distance_queries;
-    eta[p] = internal::ClearanceEta(d, o.clearance);
-  }
+  for (uint32_t p = 0; p < eta.size(); ++p) eta[p] = internal::PairEta(scene, o, X, p, ws.distance, stats);
   return eta;
 }
 

@@ -5,7 +5,9 @@
 #include <limits>
 #include <vector>
 
+#include "adcc/checker/check_types.h"
 #include "adcc/motion/motion_bounds.h"
+#include "adcc/proximity/distance_queries.h"
 #include "adcc/scene/compiled_scene.h"
 
 namespace adcc::internal {
@@ -29,5 +31,19 @@ inline std::vector<double> SegmentPairLambdas(const CompiledScene& scene, const 
 /// The clearance guarantee (METHOD.md 8): objects grown by mu / 2 each, i.e. a distance bound
 /// computed with threshold epsilon + mu, minus mu. 0 means "collides, or closer than allowed".
 inline double ClearanceEta(double d, double mu) { return d > mu ? d - mu : 0.0; }
+
+/// eta of candidate pair `p` at the frame poses X (GREEDY-DIST with threshold epsilon +
+/// clearance, then ClearanceEta), counting the work into `stats`.
+inline double PairEta(const CompiledScene& scene, const CheckOptions& o, const std::vector<Pose>& X, uint32_t p,
+                      DistanceWorkspace& ws, CheckStats& stats) {
+  const flat::PairRecord& pr = scene.pairs()[p];
+  const Pose X_AB = X[scene.objects()[pr.a].frame].inverse() * X[scene.objects()[pr.b].frame];
+  QueryCounters c;
+  const double d = GreedyDistance(scene, pr.a, pr.b, X_AB, o.epsilon + o.clearance, c, ws);
+  stats.bv_tests += c.bv_tests;
+  stats.tri_tests += c.tri_tests;
+  ++stats.distance_queries;
+  return ClearanceEta(d, o.clearance);
+}
 
 }  // namespace adcc::internal

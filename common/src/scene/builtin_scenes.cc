@@ -61,8 +61,10 @@ TriangleMesh Placed(const TriangleMesh& m, const Pose& X) {
 }
 
 // A flat rectangle [-w/2, w/2] x [-h/2, h/2] in the plane z = 0, split into nx * ny cells of
-// two triangles each: a finely tessellated floor or box face (Fig. 14).
-TriangleMesh MakeGridPlane(double w, double h, int nx, int ny) {
+// two triangles each, leaving out the cells `hole(i, j)` names: a finely tessellated floor or
+// box face (Fig. 14), or a perforated panel.
+template <typename Hole>
+TriangleMesh MakeGridSheet(double w, double h, int nx, int ny, Hole hole) {
   TriangleMesh m;
   for (int j = 0; j <= ny; ++j)
     for (int i = 0; i <= nx; ++i)
@@ -70,13 +72,17 @@ TriangleMesh MakeGridPlane(double w, double h, int nx, int ny) {
   auto at = [&](int i, int j) { return static_cast<uint32_t>(j * (nx + 1) + i); };
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
+      if (hole(i, j)) continue;
       m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
       m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
     }
   return m;
 }
 
-// A closed box whose six faces are each an nx * ny grid (2 * nx * ny triangles per face).
+TriangleMesh MakeGridPlane(double w, double h, int nx, int ny) {
+  return MakeGridSheet(w, h, nx, ny, [](int, int) { return false; });
+}
+
 TriangleMesh MakeGridBox(const Vec3& size, int nx, int ny) {
   TriangleMesh m;
   const Vec3 h = 0.5 * size;
@@ -94,19 +100,7 @@ TriangleMesh MakeGridBox(const Vec3& size, int nx, int ny) {
 // (a perforated guard panel): the sheet is a (2hx+1) x (2hy+1) grid with every odd/odd cell
 // left out, i.e. 2 * ((2hx+1)(2hy+1) - hx*hy) triangles.
 TriangleMesh MakePerforatedPanel(double w, double h, int hx, int hy) {
-  const int nx = 2 * hx + 1, ny = 2 * hy + 1;
-  TriangleMesh m;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i)
-      m.vertices.emplace_back(-0.5 * w + w * i / nx, -0.5 * h + h * j / ny, 0.0);
-  auto at = [&](int i, int j) { return static_cast<uint32_t>(j * (nx + 1) + i); };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      if (i % 2 == 1 && j % 2 == 1) continue;  // a hole
-      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
-  return m;
+  return MakeGridSheet(w, h, 2 * hx + 1, 2 * hy + 1, [](int i, int j) { return i % 2 == 1 && j % 2 == 1; });
 }
 
 double SignedPow(double v, double e) { return std::copysign(std::pow(std::abs(v), e), v); }
