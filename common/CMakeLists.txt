@@ -8,6 +8,21 @@ target_include_directories(adcc_core PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(adcc_core
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE adcc_build_options fcl assimp::assimp urdfdom::urdfdom_model yaml-cpp tinyxml2::tinyxml2)
+  PRIVATE $<BUILD_INTERFACE:adcc_build_options> fcl assimp::assimp urdfdom::urdfdom_model yaml-cpp
+          tinyxml2::tinyxml2)
 target_compile_definitions(adcc_core PRIVATE ADCC_SHARED_DIR="${ADCC_SHARED_DIR}")
 set_target_properties(adcc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The installable package: find_package(adcc) gives adcc::core (see tests/cmake_consumer).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(adcc_core PROPERTIES EXPORT_NAME core)
+install(TARGETS adcc_core EXPORT adccTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/adcc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT adccTargets NAMESPACE adcc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/adcc)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/adccConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/adccConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/adcc)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/adccConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/adccConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/adccConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/adcc)

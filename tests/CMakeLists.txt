@@ -15,3 +15,10 @@ add_dependencies(adcc_tests adcc)
 # Tests whose name contains "Long" are the slow randomized sweeps: CI runs them with a bounded
 # sample (ADCC_LONG_SAMPLES), developers can run them in full.
 gtest_discover_tests(adcc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# The installed package works for a downstream project: install into the build tree, then
+# configure, build and run tests/cmake_consumer against it.
+add_test(NAME CmakeConsumer.InstalledPackageBuildsAndRuns
+  COMMAND ${CMAKE_COMMAND} -DADCC_BINARY_DIR=${PROJECT_BINARY_DIR} -DADCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer/run.cmake)
+set_tests_properties(CmakeConsumer.InstalledPackageBuildsAndRuns PROPERTIES TIMEOUT 600)

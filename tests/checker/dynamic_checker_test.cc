@@ -206,6 +206,26 @@ TEST(DynamicChecker, RefinedAgreesWithAdaptive) {
   }
 }
 
+TEST(DynamicChecker, OmplStyleCheckMotionWithLastValid) {
+  const auto scene = Compile(test::MakeArmAndBox(2, Vec3(1.5, 0, 0), Vec3(0.2, 0.2, 0.2)));
+  DynamicChecker checker(scene);
+  CheckerWorkspace ws;
+  Config away(2), hit = Config::Zero(2), last;
+  away << M_PI / 2, 0;
+  double fraction = -1;
+  CheckOptions o;
+  EXPECT_FALSE(checker.CheckMotion(away, hit, o, ws, last, fraction));
+  EXPECT_GT(fraction, 0.0);
+  EXPECT_LT(fraction, 1.0);
+  EXPECT_FALSE(StaticCheck(*scene, last).collides);  // the last valid state is valid
+  EXPECT_LT(DenseOracle(*scene, away, last, 3000, nullptr), 0);
+  Config slightly(2);
+  slightly << M_PI / 2 - 0.1, 0;
+  EXPECT_TRUE(checker.CheckMotion(away, slightly, o, ws, last, fraction));
+  EXPECT_EQ(fraction, 1.0);
+  EXPECT_EQ(last, slightly);
+}
+
 TEST(DynamicChecker, EndpointsAreCheckedFirst) {
   const auto scene = Compile(test::MakeArmAndBox(2, Vec3(1.5, 0, 0), Vec3(0.2, 0.2, 0.2)));
   DynamicChecker checker(scene);

@@ -216,6 +216,18 @@ CheckResult DynamicChecker::CheckSegment(const Config& q_a, const Config& q_b, c
   return CheckPath({q_a, q_b}, options, ws);
 }
 
+bool DynamicChecker::CheckMotion(const Config& q_a, const Config& q_b, const CheckOptions& options,
+                                 CheckerWorkspace& ws, Config& last_valid, double& last_fraction) const {
+  const CheckResult r = CheckSegment(q_a, q_b, options, ws);
+  last_fraction = r.verdict == Verdict::kFree ? 1.0 : r.verdict == Verdict::kColliding ? r.free_prefix : 0.0;
+  if (r.verdict == Verdict::kInvalid) {
+    last_valid = q_a;
+  } else {
+    CheckerWorkspace::Interpolate(q_a, q_b, last_fraction, last_valid);
+  }
+  return r.verdict == Verdict::kFree;
+}
+
 CheckResult DynamicChecker::CheckPath(const std::vector<Config>& waypoints, const CheckOptions& o,
                                       CheckerWorkspace& ws) const {
   const auto t0 = Clock::now();

@@ -66,6 +66,16 @@ class DynamicChecker {
   /// then the certified prefix in segment units (2.5 = segments 0 and 1 and half of 2).
   CheckResult CheckPath(const std::vector<Config>& waypoints, const CheckOptions& options, CheckerWorkspace& ws) const;
 
+  /// OMPL's MotionValidator::checkMotion(s1, s2): true iff the segment is certified free.
+  bool CheckMotion(const Config& q_a, const Config& q_b, const CheckOptions& options, CheckerWorkspace& ws) const {
+    return CheckSegment(q_a, q_b, options, ws).verdict == Verdict::kFree;
+  }
+  /// checkMotion(s1, s2, lastValid): when not free, `last_valid` receives the end of the
+  /// certified-free prefix (q_a itself when nothing is certified) and `last_fraction` its
+  /// fraction of the way; both are q_b / 1 when free.
+  bool CheckMotion(const Config& q_a, const Config& q_b, const CheckOptions& options, CheckerWorkspace& ws,
+                   Config& last_valid, double& last_fraction) const;
+
   const CompiledScene& scene() const { return *scene_; }
   const std::shared_ptr<QueueCache>& cache() const { return cache_; }
 
