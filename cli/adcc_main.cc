@@ -39,12 +39,16 @@ struct SceneArgs {
 };
 
 void AddSceneOptions(CLI::App* cmd, SceneArgs& a) {
-  cmd->add_option("--scene", a.scene, "scene file (.yaml/.json), URDF file, or builtin:NAME")->required();
+  cmd->add_option("--scene", a.scene, "scene file (.yaml/.json), URDF file, compiled scene (.adccs), or builtin:NAME")
+      ->required();
   cmd->add_option("--srdf", a.srdf, "SRDF with disabled collision pairs (for a bare URDF)");
   cmd->add_flag("--json", a.json, "print one JSON document");
 }
 
+// A compiled scene file (*.adccs, from `adcc scene compile`) loads as it is; anything else is
+// a scene description to compile.
 adcc::CompiledScene Load(const SceneArgs& a) {
+  if (a.scene.size() > 6 && a.scene.substr(a.scene.size() - 6) == ".adccs") return adcc::LoadCompiledScene(a.scene);
   return adcc::CompileScene(adcc::LoadSceneArgument(a.scene, a.srdf));
 }
 
@@ -55,6 +59,18 @@ const char* KindName(int32_t kind) {
     case adcc::flat::ObjectKind::kMovingObstacle: return "moving_obstacle";
   }
   return "unknown";
+}
+
+int SceneCompile(const SceneArgs& a, const std::string& output) {
+  const adcc::CompiledScene scene = Load(a);
+  adcc::SaveCompiledScene(scene, output);
+  if (a.json) {
+    std::cout << json{{"output", output}, {"bytes", scene.bytes().size()}, {"checksum", scene.header().checksum}}.dump()
+              << "\n";
+  } else {
+    std::printf("wrote %s (%zu bytes)\n", output.c_str(), scene.bytes().size());
+  }
+  return 0;
 }
 
 int SceneList(bool as_json) {
@@ -411,6 +427,11 @@ int main(int argc, char** argv) {
   CLI::App* check = scene_cmd->add_subcommand("check", "static collision check at one configuration");
   AddSceneOptions(check, check_args);
   check->add_option("--config", check_config, "comma-separated joint values, in `scene info` order")->required();
+  SceneArgs compile_args;
+  std::string compile_output;
+  CLI::App* comp = scene_cmd->add_subcommand("compile", "compile a scene to a file that loads without recompiling");
+  AddSceneOptions(comp, compile_args);
+  comp->add_option("-o,--output", compile_output, "output file (*.adccs)")->required();
   CLI::App* exp = scene_cmd->add_subcommand("export", "write the scene at a configuration as one mesh file");
   AddSceneOptions(exp, export_args);
   exp->add_option("--config", export_config, "comma-separated joint values (default: all zeros)");
@@ -452,6 +473,7 @@ int main(int argc, char** argv) {
   try {
     if (*list) return SceneList(list_json);
     if (*info) return SceneInfo(info_args);
+    if (*comp) return SceneCompile(compile_args, compile_output);
     if (*check) return SceneCheck(check_args, check_config);
     if (*exp) return SceneExport(export_args, export_config, export_output);
     if (*dist) return Distance(dist_args, dist_config, dist_method, dist_epsilon);

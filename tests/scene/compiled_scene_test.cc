@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
 #include <random>
 
 #include "adcc/core/errors.h"
@@ -79,6 +80,23 @@ TEST(CompiledScene, CorruptBlobsAreRejectedWithBlobError) {
   // Not a blob at all.
   std::vector<std::byte> junk(4096, std::byte{'x'});
   EXPECT_THROW(CompiledScene::FromBytes(junk), BlobError);
+}
+
+TEST(CompiledScene, SavedFilesLoadAndCorruptFilesNameTheFile) {
+  const CompiledScene a = ArmScene();
+  const std::string path = ::testing::TempDir() + "/arm.adccs";
+  SaveCompiledScene(a, path);
+  const CompiledScene b = LoadCompiledScene(path);
+  ASSERT_EQ(a.bytes().size(), b.bytes().size());
+  EXPECT_EQ(std::memcmp(a.bytes().data(), b.bytes().data(), a.bytes().size()), 0);
+  std::filesystem::resize_file(path, a.bytes().size() / 2);
+  try {
+    LoadCompiledScene(path);
+    FAIL() << "truncated file accepted";
+  } catch (const BlobError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(LoadCompiledScene(path + ".missing"), InputError);
 }
 
 TEST(CompiledScene, ConfigurationsAreValidatedWithIndexAndJoint) {

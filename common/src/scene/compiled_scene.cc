@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -173,6 +175,23 @@ Config CompiledScene::ParseConfig(std::string_view text, const std::string& what
   Config q = Eigen::Map<const VecX>(values.data(), static_cast<Eigen::Index>(values.size()));
   ValidateConfig(q, what);
   return q;
+}
+
+void SaveCompiledScene(const CompiledScene& scene, const std::string& path) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(scene.bytes().data()), static_cast<std::streamsize>(scene.bytes().size()));
+  if (!out) throw InputError(path, "", "cannot write the compiled scene");
+}
+
+CompiledScene LoadCompiledScene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the compiled scene");
+  std::vector<char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  try {
+    return CompiledScene::FromBytes({reinterpret_cast<const std::byte*>(data.data()), data.size()});
+  } catch (const BlobError& e) {
+    throw BlobError(path, "", e.what());
+  }
 }
 
 }  // namespace adcc

@@ -89,6 +89,13 @@ class CompiledScene {
   size_t size_ = 0;
 };
 
+/// Writes a compiled scene's blob to `path` (conventionally *.adccs). Throws InputError when the
+/// file cannot be written.
+void SaveCompiledScene(const CompiledScene& scene, const std::string& path);
+/// Reads and validates a blob written by SaveCompiledScene; BlobError names the file when it is
+/// truncated, corrupt or of another version.
+CompiledScene LoadCompiledScene(const std::string& path);
+
 /// Conversions between flat records and Eigen.
 inline Pose ToPose(const flat::Rigid& X) {
   Pose P = Pose::Identity();
