@@ -70,7 +70,15 @@ class AdaptiveSearch {
                  uint32_t id)
       : scene_(scene), o_(o), ws_(ws), st_(st), id_(id), pairs_(scene.pairs()) {}
 
-  void ComputeLambdas() { st_.pair_lambda = internal::SegmentPairLambdas(scene_, st_.q_a, st_.q_b); }
+  void ComputeLambdas() {
+    internal::SegmentBounds b = internal::ComputeSegmentBounds(scene_, st_.q_a, st_.q_b);
+    st_.pair_lambda = std::move(b.along);
+    st_.pair_rounding = std::move(b.rounding);
+  }
+  // Lemma 2 on [t1, t2], rounded configurations included (segment_bounds.h).
+  double SubLambda(uint32_t p, double t1, double t2) const {
+    return (t2 - t1) * st_.pair_lambda[p] + st_.pair_rounding[p];
+  }
 
   // eta_ij(q(t)) by GREEDY-DIST with threshold epsilon + clearance; the clearance is then
   // taken off (objects grown by mu / 2 each, METHOD.md 8). 0 means "collides or too close".
@@ -79,7 +87,7 @@ class AdaptiveSearch {
   }
 
   void Push(double t1, double t2, uint32_t p, double e1, double e2) {
-    const double lambda = (t2 - t1) * st_.pair_lambda[p];
+    const double lambda = SubLambda(p, t1, t2);
     st_.heap.push_back({t1, t2, e1, e2, lambda - e1 - e2, p, 0});  // II-C ordering
     std::push_heap(st_.heap.begin(), st_.heap.end());
   }
@@ -109,7 +117,7 @@ class AdaptiveSearch {
     const QueueEntry e = st_.heap.back();
     st_.heap.pop_back();
     ++work.queue_pops;
-    if (CertifiedSeparated((e.t2 - e.t1) * st_.pair_lambda[e.pair], e.eta1, e.eta2))  // inequality (1)
+    if (CertifiedSeparated(SubLambda(e.pair, e.t1, e.t2), e.eta1, e.eta2))  // inequality (1)
       return st_.heap.empty() ? Status::kFree : Status::kOpen;
     const double tm = 0.5 * (e.t1 + e.t2);
     if (!(e.t1 < tm && tm < e.t2)) {  // floating-point resolution reached: keep the entry
@@ -142,7 +150,7 @@ class AdaptiveSearch {
       const QueueEntry e = q.back();
       q.pop_back();
       ++work.queue_pops;
-      if (CertifiedSeparated((e.t2 - e.t1) * st_.pair_lambda[e.pair], e.eta1, e.eta2)) continue;
+      if (CertifiedSeparated(SubLambda(e.pair, e.t1, e.t2), e.eta1, e.eta2)) continue;
       const double tm = 0.5 * (e.t1 + e.t2);
       if (!(e.t1 < tm && tm < e.t2)) {
         cap = std::min(cap, e.t1);

@@ -33,7 +33,7 @@ class RefinedSearch {
  public:
   RefinedSearch(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, const Config& q_a,
                 const Config& q_b, uint32_t id)
-      : scene_(scene), o_(o), ws_(ws), q_a_(q_a), q_b_(q_b), id_(id), lambda_(SegmentPairLambdas(scene, q_a, q_b)) {}
+      : scene_(scene), o_(o), ws_(ws), q_a_(q_a), q_b_(q_b), id_(id), bounds_(ComputeSegmentBounds(scene, q_a, q_b)) {}
 
   // GREEDY-DIST2 below BV pair (i, j) of pair p at q(t); nullptr on contact (or closer than
   // epsilon + clearance).
@@ -58,14 +58,14 @@ class RefinedSearch {
   double Eta(const GreedyTree& t, int32_t n) const { return ClearanceEta(t.nodes[n].bound, o_.clearance); }
 
   void Push(double t1, double t2, uint32_t p, TreePtr tree1, int32_t n1, TreePtr tree2, int32_t n2) {
-    const double priority = (t2 - t1) * lambda_[p] - Eta(*tree1, n1) - Eta(*tree2, n2);  // II-C
+    const double priority = bounds_.Sub(p, t1, t2) - Eta(*tree1, n1) - Eta(*tree2, n2);  // II-C
     heap_.push_back({t1, t2, priority, p, n1, n2, std::move(tree1), std::move(tree2)});
     std::push_heap(heap_.begin(), heap_.end());
   }
 
   void Start(const std::vector<TreePtr>& at_a, const std::vector<TreePtr>& at_b) {
     started = true;
-    for (uint32_t p = 0; p < lambda_.size(); ++p) Push(0.0, 1.0, p, at_a[p], 0, at_b[p], 0);
+    for (uint32_t p = 0; p < bounds_.along.size(); ++p) Push(0.0, 1.0, p, at_a[p], 0, at_b[p], 0);
   }
 
   double TopPriority() const { return heap_.empty() ? -std::numeric_limits<double>::infinity() : heap_[0].priority; }
@@ -79,7 +79,7 @@ class RefinedSearch {
     heap_.pop_back();
     ++work.queue_pops;
     // Motion bounds are the objects' (Lemma 2); per-BV bounds would be tighter.
-    const double lambda = (e.t2 - e.t1) * lambda_[e.pair];
+    const double lambda = bounds_.Sub(e.pair, e.t1, e.t2);
     stack_.clear();
     stack_.emplace_back(e.n1, e.n2);
     while (!stack_.empty()) {
@@ -135,7 +135,7 @@ class RefinedSearch {
   const Config& q_a_;
   const Config& q_b_;
   uint32_t id_;
-  std::vector<double> lambda_;
+  SegmentBounds bounds_;
   std::vector<RefinedEntry> heap_;
   std::vector<std::pair<int32_t, int32_t>> stack_;
 };

@@ -12,20 +12,34 @@
 
 namespace adcc::internal {
 
-/// Lemma 2 for every candidate pair over the straight segment q_a -> q_b, plus twice the
-/// motion that the rounding of computed configurations can hide: each computed q(t) is
-/// within 4 ulps of |q_a| + |q_b| per joint of the exact one, and the covered path detours
-/// through both, so (t2 - t1) * lambda stays an upper bound for the exact sub-segment.
-inline std::vector<double> SegmentPairLambdas(const CompiledScene& scene, const Config& q_a, const Config& q_b) {
+/// Motion bounds of one straight segment for every candidate pair (Lemma 2), split so that a
+/// sub-segment's bound is `(t2 - t1) * along[p] + rounding[p]`.
+///
+/// `rounding` covers the computed configurations: each computed q(t) lies within 4 ulps of
+/// |q_a| + |q_b| per joint of the exact point q*(t). Lemma 1 with etas at the computed q'(t1),
+/// q'(t2) certifies the path q'(t1) -> q*(t1) -> q*(t2) -> q'(t2), whose bound is the scaled
+/// part plus both detours. The detours do not shrink with the sub-segment, so they are not
+/// scaled by t2 - t1.
+struct SegmentBounds {
+  std::vector<double> along;
+  std::vector<double> rounding;
+  double Sub(uint32_t p, double t1, double t2) const { return (t2 - t1) * along[p] + rounding[p]; }
+};
+
+inline SegmentBounds ComputeSegmentBounds(const CompiledScene& scene, const Config& q_a, const Config& q_b) {
   const size_t n = scene.dof();
-  std::vector<double> travel(n), rounding(n);
+  std::vector<double> travel(n), detour(n);
   StraightTravel(q_a, q_b, travel.data());
   for (size_t k = 0; k < n; ++k)
-    rounding[k] = 4 * std::numeric_limits<double>::epsilon() * (std::abs(q_a[k]) + std::abs(q_b[k]));
-  std::vector<double> out(scene.pairs().size());
-  for (size_t p = 0; p < out.size(); ++p)
-    out[p] = PairLambda(scene, scene.pairs()[p], travel.data()) + 2 * PairLambda(scene, scene.pairs()[p], rounding.data());
-  return out;
+    detour[k] = 4 * std::numeric_limits<double>::epsilon() * (std::abs(q_a[k]) + std::abs(q_b[k]));
+  SegmentBounds b;
+  b.along.resize(scene.pairs().size());
+  b.rounding.resize(scene.pairs().size());
+  for (size_t p = 0; p < b.along.size(); ++p) {
+    b.along[p] = PairLambda(scene, scene.pairs()[p], travel.data());
+    b.rounding[p] = 2 * PairLambda(scene, scene.pairs()[p], detour.data());
+  }
+  return b;
 }
 
 /// The clearance guarantee (METHOD.md 8): objects grown by mu / 2 each, i.e. a distance bound

@@ -28,14 +28,15 @@ struct SegmentState {
   Witness witness;
   double free_prefix = 0.0;
   std::vector<QueueEntry> heap;  ///< std::push_heap order
-  /// Per candidate pair: lambda_a + lambda_b over the whole segment, plus the slack for the
-  /// rounding of the configurations on it (Lemma 2; sub-segments scale it by t2 - t1).
+  /// Per candidate pair: lambda_a + lambda_b over the whole segment (Lemma 2; a sub-segment
+  /// scales it by t2 - t1), and the unscaled allowance for rounded configurations.
   std::vector<double> pair_lambda;
+  std::vector<double> pair_rounding;
   CheckStats work;  ///< all work ever spent on this segment (across resumptions)
 
   bool finished() const { return verdict != Verdict::kUndecided; }
   size_t bytes() const {
-    return sizeof(*this) + heap.capacity() * sizeof(QueueEntry) + pair_lambda.capacity() * sizeof(double) +
+    return sizeof(*this) + heap.capacity() * sizeof(QueueEntry) + (pair_lambda.capacity() + pair_rounding.capacity()) * sizeof(double) +
            static_cast<size_t>(q_a.size() + q_b.size() + witness.q.size()) * sizeof(double);
   }
 };
