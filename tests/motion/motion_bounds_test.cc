@@ -102,6 +102,75 @@ TEST(MotionBounds, LambdaBoundsSampledCurvesOnSharedModels) {
   }
 }
 
+// Section VI's per-BV bounds: for RSS nodes of every moving object, the vertices of the
+// node's subtree trace curves no longer than NodeLambda, which is never above Lambda.
+void CheckNodeLambdas(const CompiledScene& s, int segments, uint32_t seed) {
+  std::mt19937 rng(seed);
+  const int steps = 100;
+  std::vector<std::vector<Pose>> X(steps + 1);
+  std::vector<double> travel(s.dof());
+  for (int seg = 0; seg < segments; ++seg) {
+    const Config q_a = test::RandomConfig(s, rng), q_b = test::RandomConfig(s, rng);
+    StraightTravel(q_a, q_b, travel.data());
+    for (int k = 0; k <= steps; ++k) {
+      const Config q = q_a + (q_b - q_a) * (double(k) / steps);
+      ForwardKinematics(s, q.data(), X[k]);
+    }
+    for (uint32_t i = 0; i < s.objects().size(); ++i) {
+      const auto& o = s.objects()[i];
+      if (o.motion_count == 0) continue;
+      const auto nodes = s.rss_nodes(o);
+      const auto tris = s.triangles(o);
+      const auto verts = s.vertices(o);
+      std::uniform_int_distribution<uint32_t> pick(0, o.rss_count - 1);
+      for (int n = 0; n < 12; ++n) {
+        const uint32_t node = n == 0 ? 0 : pick(rng);
+        // The subtree's vertices.
+        std::vector<uint32_t> vs;
+        std::vector<int32_t> stack = {static_cast<int32_t>(node)};
+        while (!stack.empty()) {
+          const auto& nd = nodes[stack.back()];
+          stack.pop_back();
+          if (flat::IsLeaf(nd.child)) {
+            for (uint32_t v : tris[flat::LeafTriangle(nd.child)].v) vs.push_back(v);
+          } else {
+            stack.push_back(nd.child);
+            stack.push_back(nd.child + 1);
+          }
+        }
+        const double lambda = NodeLambda(s, i, node, 0, travel.data());
+        ASSERT_LE(lambda, Lambda(s, i, 0, travel.data()) * (1 + 1e-12));
+        double longest = 0;
+        for (uint32_t v : vs) {
+          const Vec3 p(verts[v].p[0], verts[v].p[1], verts[v].p[2]);
+          double len = 0;
+          Vec3 prev = X[0][o.frame] * p;
+          for (int k = 1; k <= steps; ++k) {
+            const Vec3 cur = X[k][o.frame] * p;
+            len += (cur - prev).norm();
+            prev = cur;
+          }
+          longest = std::max(longest, len);
+        }
+        ASSERT_GE(lambda, longest * (1 - 1e-9) - 1e-9) << s.object_name(i) << " node " << node;
+      }
+    }
+  }
+}
+
+TEST(MotionBounds, NodeLambdaBoundsSampledCurves) {
+  for (const char* name : {"demo", "fig11c", "fig1a"}) {
+    SCOPED_TRACE(name);
+    CheckNodeLambdas(CompileScene(MakeBuiltinScene(name)), 3 * test::SampleScale(), 37);
+  }
+  const std::string root = test::SharedModel("");
+  if (root.empty()) return;
+  for (const char* m : {"abb_irb2400", "fetch", "abb_irb2400_12_155"}) {
+    SCOPED_TRACE(m);
+    CheckNodeLambdas(CompileScene(LoadSceneArgument(root + "/" + m + "/robot.urdf")), 3 * test::SampleScale(), 39);
+  }
+}
+
 TEST(MotionBounds, KnownAlphaFactors) {
   // Planar 3R arm, unit links of width 0.1: the tip of link 3 is at most 3 (+ half width) from
   // joint 1's axis, 2 from joint 2's, 1 from joint 3's (Fig. 6 without the prismatic joint).

@@ -33,7 +33,19 @@ class RefinedSearch {
  public:
   RefinedSearch(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, const Config& q_a,
                 const Config& q_b, uint32_t id)
-      : scene_(scene), o_(o), ws_(ws), q_a_(q_a), q_b_(q_b), id_(id), bounds_(ComputeSegmentBounds(scene, q_a, q_b)) {}
+      : scene_(scene), o_(o), ws_(ws), q_a_(q_a), q_b_(q_b), id_(id), bounds_(ComputeSegmentBounds(scene, q_a, q_b)),
+        travel_(scene.dof()) {
+    StraightTravel(q_a, q_b, travel_.data());
+  }
+
+  // Section VI's lambda_c + lambda_c' on [t1, t2] for BV pair (i, j) of pair p: the nodes' own
+  // Lemma 2 factors (never looser than the objects'), plus the rounded-configuration allowance.
+  double BvLambda(uint32_t p, int32_t i, int32_t j, double t1, double t2) const {
+    const flat::PairRecord& pr = scene_.pairs()[p];
+    const double along = NodeLambda(scene_, pr.a, i, pr.common_frame, travel_.data()) +
+                         NodeLambda(scene_, pr.b, j, pr.common_frame, travel_.data());
+    return (t2 - t1) * along + bounds_.rounding[p];
+  }
 
   // GREEDY-DIST2 below BV pair (i, j) of pair p at q(t); nullptr on contact (or closer than
   // epsilon + clearance).
@@ -58,7 +70,8 @@ class RefinedSearch {
   double Eta(const GreedyTree& t, int32_t n) const { return ClearanceEta(t.nodes[n].bound, o_.clearance); }
 
   void Push(double t1, double t2, uint32_t p, TreePtr tree1, int32_t n1, TreePtr tree2, int32_t n2) {
-    const double priority = bounds_.Sub(p, t1, t2) - Eta(*tree1, n1) - Eta(*tree2, n2);  // II-C
+    const GreedyTree::Node& bv = tree1->nodes[n1];
+    const double priority = BvLambda(p, bv.i, bv.j, t1, t2) - Eta(*tree1, n1) - Eta(*tree2, n2);  // II-C
     heap_.push_back({t1, t2, priority, p, n1, n2, std::move(tree1), std::move(tree2)});
     std::push_heap(heap_.begin(), heap_.end());
   }
@@ -78,8 +91,6 @@ class RefinedSearch {
     RefinedEntry e = std::move(heap_.back());
     heap_.pop_back();
     ++work.queue_pops;
-    // Motion bounds are the objects' (Lemma 2); per-BV bounds would be tighter.
-    const double lambda = bounds_.Sub(e.pair, e.t1, e.t2);
     stack_.clear();
     stack_.emplace_back(e.n1, e.n2);
     while (!stack_.empty()) {
@@ -88,7 +99,7 @@ class RefinedSearch {
       const GreedyTree::Node& a = e.tree1->nodes[x1];
       const GreedyTree::Node& b = e.tree2->nodes[x2];
       ADCC_ASSERT(a.i == b.i && a.j == b.j);  // both trees split the same BV pair the same way
-      if (CertifiedSeparated(lambda, Eta(*e.tree1, x1), Eta(*e.tree2, x2))) continue;
+      if (CertifiedSeparated(BvLambda(e.pair, a.i, a.j, e.t1, e.t2), Eta(*e.tree1, x1), Eta(*e.tree2, x2))) continue;
       if (a.child >= 0 && b.child >= 0) {
         stack_.emplace_back(a.child, b.child);
         stack_.emplace_back(a.child + 1, b.child + 1);
@@ -136,6 +147,7 @@ class RefinedSearch {
   const Config& q_b_;
   uint32_t id_;
   SegmentBounds bounds_;
+  std::vector<double> travel_;
   std::vector<RefinedEntry> heap_;
   std::vector<std::pair<int32_t, int32_t>> stack_;
 };

@@ -52,6 +52,7 @@ void CompiledScene::Validate(std::span<const std::byte> bytes) {
   CheckSection<flat::MotionTerm>(h, flat::kMotionTerms, n, "motion terms");
   CheckSection<flat::PairRecord>(h, flat::kPairs, n, "pairs");
   CheckSection<char>(h, flat::kStrings, n, "strings");
+  CheckSection<double>(h, flat::kNodeAlphas, n, "node alphas");
 
   // Every index must stay in range, so that a corrupt or hostile blob cannot make a query
   // read out of bounds. The checksum catches accidents; this catches everything else.
@@ -95,6 +96,9 @@ void CompiledScene::Validate(std::span<const std::byte> bytes) {
     };
     for (const auto& nd : s.rss_nodes(o)) check_child(nd.child, o.rss_count);
     for (const auto& nd : s.obb_nodes(o)) check_child(nd.child, o.obb_count);
+    if (o.motion_count > 0 && (o.node_alpha_begin > sec[flat::kNodeAlphas].count ||
+                               uint64_t{o.rss_count} * o.motion_count > sec[flat::kNodeAlphas].count - o.node_alpha_begin))
+      Fail("node alphas out of range");
     for (const auto& m : s.motion_terms(o))
       if (m.frame <= 0 || static_cast<size_t>(m.frame) >= frames.size() || m.dof < 0 ||
           static_cast<size_t>(m.dof) >= dofs.size())

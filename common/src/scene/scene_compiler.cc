@@ -47,6 +47,7 @@ struct Build {
   std::vector<flat::ObbNode> obb;
   std::vector<flat::MotionTerm> motion;
   std::vector<flat::PairRecord> pairs;
+  std::vector<double> node_alpha;  // per RSS node of moving objects, per motion term
   std::vector<Sphere> swept;  // per object, world frame
 };
 
@@ -172,20 +173,26 @@ std::unordered_map<std::string, int32_t> AddRobot(Build& b, const RobotInstance&
   return frame_of;
 }
 
-// COMPUTE-SPHERE (Fig. 7, 8) for one object: walk from its frame to the world, sweeping the
-// enclosing sphere about (along) each moving joint. Each moving joint k gives the Lemma 2
-// factor alpha_ik: an upper bound on the distance of any point of the object to axis k over
-// all configurations (revolute), or 1 (prismatic); both scaled by |mimic multiplier|.
-// Until the first moving joint the object's vertices are carried exactly, so alpha_ii is the
-// largest vertex distance to the object's own axis (the paper's alpha_ii) and the first swept
-// sphere is the exact enclosure of the rotated vertices about a centre on the axis.
-void ComputeMotion(Build& b, const TriangleMesh& mesh_F, int32_t frame, flat::ObjectRecord& obj) {
-  std::vector<Vec3> pts = mesh_F.vertices;
+// COMPUTE-SPHERE (Fig. 7, 8) for a shape on frame `frame`: the points `pts` grown by a ball
+// of radius `pad` (an object's vertices with pad 0, or an RSS node's rectangle corners with
+// its radius). Walks from the frame to the world, sweeping the enclosing sphere about (along)
+// each moving joint; each moving joint k gives the Lemma 2 factor alpha_k: an upper bound on
+// the distance of any point of the shape to axis k over all configurations (revolute), or 1
+// (prismatic), both scaled by |mimic multiplier|.
+// Until the first moving joint the points are carried exactly, so the first alpha is the
+// largest distance of the shape to its own axis (the paper's alpha_ii; distance to an axis is
+// convex, so over a rectangle plus a ball it is a corner's plus the pad), and the first swept
+// sphere is the exact enclosure of the rotated shape about a centre on the axis.
+struct Sweep {
+  std::vector<double> alpha;  ///< one per moving joint, from the frame up
+  Sphere world;               ///< encloses everything the shape can sweep, world frame
+};
+
+Sweep ComputeSphereSweep(const Build& b, std::vector<Vec3> pts, double pad, int32_t frame) {
+  Sweep out;
   Sphere s = MinimumEnclosingSphere(pts);
-  Eigen::Map<Vec3>(obj.sphere_center) = s.center;
-  obj.sphere_radius = s.radius;
+  s.radius += pad;
   bool exact = true;
-  obj.motion_begin = static_cast<uint32_t>(b.motion.size());
   for (int32_t f = frame; f > 0; f = b.frames[f].parent) {
     const FrameRecord& fr = b.frames[f];
     const Pose X_PJ = ToPose(fr.X_PJ);
@@ -200,36 +207,72 @@ void ComputeMotion(Build& b, const TriangleMesh& mesh_F, int32_t frame, flat::Ob
           alpha = std::max(alpha, (p - a * a.dot(p)).norm());
           radius = std::max(radius, (p - c_on_axis).norm());
         }
+        alpha += pad;
+        radius += pad;
       } else {
         alpha = radius = s.radius + (s.center - c_on_axis).norm();
       }
-      b.motion.push_back({f, fr.dof, fr.depth, fr.joint_type, alpha * std::abs(fr.multiplier)});
+      out.alpha.push_back(alpha * std::abs(fr.multiplier));
       s = {c_on_axis, radius};
       exact = false;
     } else if (type == JointType::kPrismatic) {
       const flat::DofRecord& d = b.dofs[fr.dof];
       const double v0 = fr.multiplier * d.lower + fr.offset, v1 = fr.multiplier * d.upper + fr.offset;
       const Vec3 a = AsVec3(fr.axis);
-      if (exact) s = MinimumEnclosingSphere(pts);
       s.center += a * 0.5 * (v0 + v1);
       s.radius += 0.5 * std::abs(v1 - v0);
-      b.motion.push_back({f, fr.dof, fr.depth, fr.joint_type, std::abs(fr.multiplier)});
+      out.alpha.push_back(std::abs(fr.multiplier));
       exact = false;
     }
     if (exact) {
       for (Vec3& p : pts) p = X_PJ * p;
-      if (type == JointType::kFixed) s.center = X_PJ * s.center;
-    } else {
-      s.center = X_PJ * s.center;
     }
+    s.center = X_PJ * s.center;
   }
-  if (exact) s = MinimumEnclosingSphere(pts);  // never moved: tight sphere in the world
-  // Soundness: radii only grow by rounding-level margins, never shrink.
+  if (exact) {  // never moved: the tight sphere in the world
+    s = MinimumEnclosingSphere(pts);
+    s.radius += pad;
+  }
+  // Soundness: radii and factors only grow by rounding-level margins, never shrink.
   s.radius = s.radius * (1.0 + 1e-12) + 1e-12;
+  for (double& al : out.alpha) al = al * (1.0 + 1e-12) + 1e-15;
+  out.world = s;
+  return out;
+}
+
+// The object's motion terms (Lemma 2) and spheres.
+void ComputeMotion(Build& b, const TriangleMesh& mesh_F, int32_t frame, flat::ObjectRecord& obj) {
+  const Sphere tight = MinimumEnclosingSphere(mesh_F.vertices);
+  Eigen::Map<Vec3>(obj.sphere_center) = tight.center;
+  obj.sphere_radius = tight.radius;
+  const Sweep sweep = ComputeSphereSweep(b, mesh_F.vertices, 0.0, frame);
+  obj.motion_begin = static_cast<uint32_t>(b.motion.size());
+  size_t k = 0;
+  for (int32_t f = frame; f > 0; f = b.frames[f].parent) {
+    const FrameRecord& fr = b.frames[f];
+    if (fr.dof < 0) continue;
+    b.motion.push_back({f, fr.dof, fr.depth, fr.joint_type, sweep.alpha[k++]});
+  }
   obj.motion_count = static_cast<uint32_t>(b.motion.size()) - obj.motion_begin;
-  Eigen::Map<Vec3>(obj.swept_center) = s.center;
-  obj.swept_radius = s.radius;
-  b.swept.push_back(s);
+  Eigen::Map<Vec3>(obj.swept_center) = sweep.world.center;
+  obj.swept_radius = sweep.world.radius;
+  b.swept.push_back(sweep.world);
+}
+
+// Per-BV motion factors for the refined checker (Section VI's lambda_c): the sweep of every
+// RSS node's own volume, capped by the object's factor (both are upper bounds).
+void ComputeNodeMotion(Build& b, const std::vector<flat::RssNode>& rss, int32_t frame, flat::ObjectRecord& obj) {
+  obj.node_alpha_begin = static_cast<uint32_t>(b.node_alpha.size());
+  if (obj.motion_count == 0) return;
+  for (const flat::RssNode& n : rss) {
+    const auto R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(n.axis);
+    const Vec3 o = AsVec3(n.origin);
+    const std::vector<Vec3> corners = {o, o + n.l[0] * R.col(0), o + n.l[1] * R.col(1),
+                                       o + n.l[0] * R.col(0) + n.l[1] * R.col(1)};
+    const Sweep sweep = ComputeSphereSweep(b, corners, n.r, frame);
+    for (uint32_t m = 0; m < obj.motion_count; ++m)
+      b.node_alpha.push_back(std::min(sweep.alpha[m], b.motion[obj.motion_begin + m].alpha));
+  }
 }
 
 void AddObject(Build& b, const std::string& name, int32_t frame, flat::ObjectKind kind, int32_t robot,
@@ -261,6 +304,7 @@ void AddObject(Build& b, const std::string& name, int32_t frame, flat::ObjectKin
   o.obb_count = static_cast<uint32_t>(obb.size());
   b.obb.insert(b.obb.end(), obb.begin(), obb.end());
   ComputeMotion(b, mesh, frame, o);
+  ComputeNodeMotion(b, rss, frame, o);
   b.objects.push_back(o);
 }
 
@@ -413,6 +457,7 @@ CompiledScene CompileScene(const SceneDescription& scene, const CompileOptions& 
   Place(blob, h, flat::kObbNodes, b.obb);
   Place(blob, h, flat::kMotionTerms, b.motion);
   Place(blob, h, flat::kPairs, b.pairs);
+  Place(blob, h, flat::kNodeAlphas, b.node_alpha);
   Place(blob, h, flat::kStrings, std::vector<char>(b.strings.data().begin(), b.strings.data().end()));
   h.total_size = blob.size();
   h.checksum = internal::Fnv1a(std::span<const std::byte>(blob).subspan(sizeof(flat::Header)));

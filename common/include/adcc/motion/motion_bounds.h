@@ -17,6 +17,11 @@ namespace adcc {
 /// hook for non-linear segments). Returns 0 for objects that do not move in that frame.
 double Lambda(const CompiledScene& scene, uint32_t object, int32_t measured_in, const double* travel) noexcept;
 
+/// Lemma 2 for the part of `object` inside its RSS node `node` (Section VI's lambda_c):
+/// the same terms with the node's own factors, never looser than Lambda().
+double NodeLambda(const CompiledScene& scene, uint32_t object, uint32_t node, int32_t measured_in,
+                  const double* travel) noexcept;
+
 /// lambda_a + lambda_b for a candidate pair, measured in the pair's common frame.
 inline double PairLambda(const CompiledScene& scene, const flat::PairRecord& pair, const double* travel) noexcept {
   return Lambda(scene, pair.a, pair.common_frame, travel) + Lambda(scene, pair.b, pair.common_frame, travel);

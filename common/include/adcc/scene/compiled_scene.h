@@ -61,6 +61,12 @@ class CompiledScene {
     return section<flat::MotionTerm>(flat::kMotionTerms).subspan(o.motion_begin, o.motion_count);
   }
 
+  /// Lemma 2 factors of RSS node `node` of `o`, one per motion term (empty for static objects).
+  std::span<const double> node_alphas(const flat::ObjectRecord& o, uint32_t node) const {
+    if (o.motion_count == 0) return {};
+    return section<double>(flat::kNodeAlphas).subspan(o.node_alpha_begin + size_t{node} * o.motion_count, o.motion_count);
+  }
+
   std::string_view str(flat::Name n) const {
     auto s = section<char>(flat::kStrings);
     return {s.data() + n.offset, n.length};

@@ -13,7 +13,7 @@
 namespace adcc::flat {
 
 inline constexpr char kMagic[8] = {'A', 'D', 'C', 'C', 'S', 'C', 'N', '1'};
-inline constexpr uint32_t kVersion = 1;
+inline constexpr uint32_t kVersion = 2;
 inline constexpr size_t kSectionAlign = 64;  ///< every section starts on a cache line
 
 /// A rigid transform X = [R | t], R row-major.
@@ -67,7 +67,7 @@ struct ObjectRecord {
   int32_t frame;
   int32_t kind;   ///< ObjectKind
   int32_t robot;  ///< -1 for fixed obstacles
-  uint32_t reserved;
+  uint32_t node_alpha_begin;  ///< NodeAlphas section: rss_count x motion_count factors, if moving
   uint32_t vertex_begin, vertex_count;      ///< Vertices section
   uint32_t triangle_begin, triangle_count;  ///< Triangles section
   uint32_t rss_begin, rss_count;            ///< RssNodes section; node 0 of the range is the root
@@ -148,6 +148,7 @@ enum Section : uint32_t {
   kMotionTerms,
   kPairs,
   kStrings,
+  kNodeAlphas,  ///< per-BV Lemma 2 factors (refined checker): double
   kNumSections
 };
 
