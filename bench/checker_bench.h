@@ -53,12 +53,18 @@ inline std::shared_ptr<const CompiledScene> Builtin(const std::string& name) {
   return std::make_shared<const CompiledScene>(CompileScene(MakeBuiltinScene(name)));
 }
 
-inline Segments Sample(const DynamicChecker& checker, size_t n, SegmentKind kind, uint64_t seed) {
+/// Samples n segments of the kind; `undecided` (optional) receives the number of candidates
+/// the classification budget could not settle (the sample's bias against grazing segments).
+inline Segments Sample(const DynamicChecker& checker, size_t n, SegmentKind kind, uint64_t seed,
+                       size_t* undecided = nullptr) {
   SegmentSamplerOptions so;
   so.seed = seed;
   so.kind = kind;
   so.max_attempts = 2000 * n;
-  return SampleSegments(checker, n, so);
+  SegmentSamplerStats st;
+  Segments out = SampleSegments(checker, n, so, &st);
+  if (undecided != nullptr) *undecided = st.rejected_undecided;
+  return out;
 }
 
 /// Parses `--name value` pairs; unknown names print usage and exit.

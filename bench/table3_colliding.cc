@@ -34,15 +34,18 @@ int main(int argc, char** argv) {
         "tested per segment. Paper (PQP, 1 GHz PIII) in italics, times in ms.\n\n"
      << "Fixed-res runs until a midpoint collides, capped at " << args["fixed_cap"]
      << " BV tests per segment; 'capped' counts the segments where it had not found the collision by then.\n\n"
-     << "| env | fixed d=0: T (ms) | BV | Tri | capped | adaptive e=0: T/fixed | BV | Tri | adaptive e=0.001: T/fixed | BV | Tri |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "'skipped' counts sampled candidates that adaptive (epsilon 0) could not classify within 2e6 BV tests "
+        "(grazing contacts, thin slivers): they are left out, which favours fixed-res.\n\n"
+     << "| env | fixed d=0: T (ms) | BV | Tri | capped | adaptive e=0: T/fixed | BV | Tri | adaptive e=0.001: T/fixed | BV | Tri | skipped |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   csv << "scene,segments,fixed_ms,fixed_bv,fixed_tri,fixed_capped,adaptive0_ratio,adaptive0_bv,adaptive0_tri,adaptive_eps_ratio,"
          "adaptive_eps_bv,adaptive_eps_tri\n";
   for (const std::string& name : bench::Split(args["scenes"])) {
     const auto scene = bench::Builtin(name);
     DynamicChecker checker(scene);
     std::fprintf(stderr, "  %s: sampling %zu colliding segments\n", name.c_str(), n);
-    const auto segs = bench::Sample(checker, n, SegmentKind::kColliding, 303);
+    size_t skipped = 0;
+    const auto segs = bench::Sample(checker, n, SegmentKind::kColliding, 303, &skipped);
     CheckOptions fixed, a0, ae;
     fixed.method = CheckMethod::kFixed;
     fixed.delta = 0.0;
@@ -67,14 +70,14 @@ int main(int argc, char** argv) {
     }
     F.seconds /= 2, A0.seconds /= 2, AE.seconds /= 2;
     char line[512];
-    std::snprintf(line, sizeof line, "| %s | %.3f | %.0f | %.1f | %zu | %.2f | %.0f | %.1f | %.2f | %.0f | %.1f |\n",
+    std::snprintf(line, sizeof line, "| %s | %.3f | %.0f | %.1f | %zu | %.2f | %.0f | %.1f | %.2f | %.0f | %.1f | %zu |\n",
                   name.c_str(), F.ms_per(), F.bv_per(), F.tri_per(), F.undecided, A0.seconds / F.seconds, A0.bv_per(), A0.tri_per(),
-                  AE.seconds / F.seconds, AE.bv_per(), AE.tri_per());
+                  AE.seconds / F.seconds, AE.bv_per(), AE.tri_per(), skipped);
     md << line;
     auto it = kPaper.find(name);
     if (it != kPaper.end())
       md << "| *paper " << name << "* | *" << it->second.fixed << "* | | | | *" << it->second.adaptive0 << "* | | | *"
-         << it->second.adaptive_eps << "* | | |\n";
+         << it->second.adaptive_eps << "* | | | |\n";
     csv << name << "," << n << "," << F.ms_per() << "," << F.bv_per() << "," << F.tri_per() << "," << F.undecided << ","
         << A0.seconds / F.seconds << "," << A0.bv_per() << "," << A0.tri_per() << "," << AE.seconds / F.seconds << ","
         << AE.bv_per() << "," << AE.tri_per() << "\n";

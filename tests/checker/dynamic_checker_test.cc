@@ -178,8 +178,12 @@ TEST(DynamicChecker, AdaptiveAndFixedAgreeWhereTheyMust) {
     for (const auto& [q_a, q_b] : segs) {
       const Verdict va = checker.CheckSegment(q_a, q_b, a, ws).verdict;
       const Verdict vf = checker.CheckSegment(q_a, q_b, f, ws).verdict;
-      if (vf == Verdict::kColliding) EXPECT_NE(va, Verdict::kFree);
-      if (va == Verdict::kFree) EXPECT_EQ(vf, Verdict::kFree);
+      if (vf == Verdict::kColliding) {
+        EXPECT_NE(va, Verdict::kFree);
+      }
+      if (va == Verdict::kFree) {
+        EXPECT_EQ(vf, Verdict::kFree);
+      }
     }
   }
 }
@@ -200,7 +204,9 @@ TEST(DynamicChecker, RefinedAgreesWithAdaptive) {
       const CheckResult rr = checker.CheckSegment(q_a, q_b, r, ws);
       ASSERT_EQ(ra.verdict, rr.verdict);
       free += ra.verdict == Verdict::kFree;
-      if (rr.verdict == Verdict::kColliding) ASSERT_LE(rr.free_prefix, rr.witness.t);
+      if (rr.verdict == Verdict::kColliding) {
+        ASSERT_LE(rr.free_prefix, rr.witness.t);
+      }
     }
     RecordProperty(std::string(name) + "_free", free);
   }

@@ -8,7 +8,10 @@
 namespace adcc {
 
 std::vector<std::pair<Config, Config>> SampleSegments(const DynamicChecker& checker, size_t n,
-                                                      const SegmentSamplerOptions& o) {
+                                                      const SegmentSamplerOptions& o, SegmentSamplerStats* stats) {
+  SegmentSamplerStats local;
+  SegmentSamplerStats& st = stats != nullptr ? *stats : local;
+  st = {};
   const CompiledScene& s = checker.scene();
   std::mt19937_64 rng(o.seed);
   auto uniform = [&] {
@@ -28,13 +31,24 @@ std::vector<std::pair<Config, Config>> SampleSegments(const DynamicChecker& chec
   std::vector<std::pair<Config, Config>> out;
   const size_t attempts = o.max_attempts ? o.max_attempts : 1000 * std::max<size_t>(1, n);
   for (size_t k = 0; k < attempts && out.size() < n; ++k) {
+    ++st.attempts;
     const Config q_a = uniform();
     const double f = std::uniform_real_distribution<double>(0.0, o.reach)(rng);
     const Config q_b = q_a + f * (uniform() - q_a);
-    if (o.free_endpoints && (StaticCheck(s, q_a, false).collides || StaticCheck(s, q_b, false).collides)) continue;
+    if (o.free_endpoints && (StaticCheck(s, q_a, false).collides || StaticCheck(s, q_b, false).collides)) {
+      ++st.rejected_endpoints;
+      continue;
+    }
     if (o.kind != SegmentKind::kAny) {
       const Verdict v = checker.CheckSegment(q_a, q_b, classify, ws).verdict;
-      if (v != (o.kind == SegmentKind::kFree ? Verdict::kFree : Verdict::kColliding)) continue;
+      if (v == Verdict::kUndecided) {
+        ++st.rejected_undecided;
+        continue;
+      }
+      if (v != (o.kind == SegmentKind::kFree ? Verdict::kFree : Verdict::kColliding)) {
+        ++st.rejected_kind;
+        continue;
+      }
     }
     out.emplace_back(q_a, q_b);
   }

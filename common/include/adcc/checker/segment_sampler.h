@@ -22,8 +22,16 @@ struct SegmentSamplerOptions {
   size_t max_attempts = 0;      ///< 0: 1000 per requested segment
 };
 
+/// What the sampler did: candidates rejected for a colliding endpoint, for the wrong kind, and
+/// as undecided (near-grazing segments that the classification budget of 2e6 BV tests did
+/// not settle; a kind-filtered sample is biased against them, so report this count).
+struct SegmentSamplerStats {
+  size_t attempts = 0, rejected_endpoints = 0, rejected_kind = 0, rejected_undecided = 0;
+};
+
 /// Throws InputError when it cannot find `n` segments of the kind within the attempts.
 std::vector<std::pair<Config, Config>> SampleSegments(const DynamicChecker& checker, size_t n,
-                                                      const SegmentSamplerOptions& options);
+                                                      const SegmentSamplerOptions& options,
+                                                      SegmentSamplerStats* stats = nullptr);
 
 }  // namespace adcc
