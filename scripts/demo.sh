@@ -16,5 +16,8 @@ echo "== adcc scene check: the home configuration, then the arm folded down into
 $ADCC scene check --scene builtin:demo --config 0,0,0,0,0,0
 $ADCC scene check --scene builtin:demo --config 0,1.5,1.0,0,0,0
 echo
-echo "== adcc check: 24 random motions, adaptive bisection, epsilon 1e-3, 2 threads"
-$ADCC check --scene builtin:demo --random 24 --seed 7 --threads 2
+echo "== adcc check: 16 random motions, adaptive bisection, epsilon 1e-3, 2 threads"
+$ADCC check --scene builtin:demo --random 16 --seed 7 --threads 2
+echo
+echo "== adcc check: 6 random colliding motions: the pair, where, and the certified-free prefix"
+$ADCC check --scene builtin:demo --random 6 --seed 7 --colliding --threads 2
