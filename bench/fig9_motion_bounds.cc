@@ -12,6 +12,7 @@
 
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/motion/motion_bounds.h"
+#include "adcc/motion/sampled_motion.h"
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/scene_file.h"
@@ -40,7 +41,7 @@ Result Measure(const std::string& model, const CompiledScene& s, int segments) {
     for (size_t k = 0; k < v.size(); k += stride) pts[i].emplace_back(v[k].p[0], v[k].p[1], v[k].p[2]);
   }
   const int steps = 100;
-  std::vector<std::vector<Pose>> X(steps + 1);
+  SampledPoses X(steps + 1);
   std::vector<double> travel(s.dof());
   for (int seg = 0; seg < segments; ++seg) {
     Config q_a(s.dof()), q_b(s.dof());
@@ -58,17 +59,7 @@ Result Measure(const std::string& model, const CompiledScene& s, int segments) {
       const auto& o = s.objects()[i];
       if (o.motion_count == 0) continue;
       const double lambda = Lambda(s, static_cast<uint32_t>(i), 0, travel.data());
-      double longest = 0;
-      for (const Vec3& p : pts[i]) {
-        double len = 0;
-        Vec3 prev = X[0][o.frame] * p;
-        for (int k = 1; k <= steps; ++k) {
-          const Vec3 cur = X[k][o.frame] * p;
-          len += (cur - prev).norm();
-          prev = cur;
-        }
-        longest = std::max(longest, len);
-      }
+      const double longest = LongestSampledCurve(X, o.frame, 0, pts[i]);
       if (longest < 1e-9) continue;
       const double ratio = lambda / longest;
       r.hist[std::min(kBins - 1, std::max(0, static_cast<int>(ratio) - 1))]++;

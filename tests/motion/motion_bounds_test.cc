@@ -2,6 +2,7 @@
 // sampled points of every object along random segments, measured in the frame the checker
 // uses (world for obstacle pairs, the common ancestor for self pairs).
 #include "adcc/motion/motion_bounds.h"
+#include "adcc/motion/sampled_motion.h"
 
 #include <gtest/gtest.h>
 
@@ -53,7 +54,7 @@ void CheckScene(const CompiledScene& s, int segments, uint32_t seed, double step
   std::sort(checks.begin(), checks.end());
   checks.erase(std::unique(checks.begin(), checks.end()), checks.end());
   const int steps = 200;
-  std::vector<std::vector<Pose>> X(steps + 1);
+  SampledPoses X(steps + 1);
   std::vector<double> travel(s.dof());
   for (int seg = 0; seg < segments; ++seg) {
     const Config q_a = test::RandomConfig(s, rng);
@@ -70,17 +71,7 @@ void CheckScene(const CompiledScene& s, int segments, uint32_t seed, double step
         ASSERT_EQ(lambda, 0.0);
         continue;
       }
-      double longest = 0;
-      for (const Vec3& p : points[obj]) {
-        double len = 0;
-        Vec3 prev = X[0][frame].inverse() * (X[0][of] * p);
-        for (int k = 1; k <= steps; ++k) {
-          const Vec3 cur = X[k][frame].inverse() * (X[k][of] * p);
-          len += (cur - prev).norm();
-          prev = cur;
-        }
-        longest = std::max(longest, len);
-      }
+      const double longest = LongestSampledCurve(X, of, frame, points[obj]);
       ASSERT_GE(lambda, longest * (1 - 1e-9) - 1e-9)  // the test's own FK rounds too
           << s.object_name(obj) << " measured in frame " << frame << ", segment " << seg;
     }
@@ -107,7 +98,7 @@ TEST(MotionBounds, LambdaBoundsSampledCurvesOnSharedModels) {
 void CheckNodeLambdas(const CompiledScene& s, int segments, uint32_t seed) {
   std::mt19937 rng(seed);
   const int steps = 100;
-  std::vector<std::vector<Pose>> X(steps + 1);
+  SampledPoses X(steps + 1);
   std::vector<double> travel(s.dof());
   for (int seg = 0; seg < segments; ++seg) {
     const Config q_a = test::RandomConfig(s, rng), q_b = test::RandomConfig(s, rng);
@@ -140,18 +131,9 @@ void CheckNodeLambdas(const CompiledScene& s, int segments, uint32_t seed) {
         }
         const double lambda = NodeLambda(s, i, node, 0, travel.data());
         ASSERT_LE(lambda, Lambda(s, i, 0, travel.data()) * (1 + 1e-12));
-        double longest = 0;
-        for (uint32_t v : vs) {
-          const Vec3 p(verts[v].p[0], verts[v].p[1], verts[v].p[2]);
-          double len = 0;
-          Vec3 prev = X[0][o.frame] * p;
-          for (int k = 1; k <= steps; ++k) {
-            const Vec3 cur = X[k][o.frame] * p;
-            len += (cur - prev).norm();
-            prev = cur;
-          }
-          longest = std::max(longest, len);
-        }
+        std::vector<Vec3> pts;
+        for (uint32_t v : vs) pts.emplace_back(verts[v].p[0], verts[v].p[1], verts[v].p[2]);
+        const double longest = LongestSampledCurve(X, o.frame, 0, pts);
         ASSERT_GE(lambda, longest * (1 - 1e-9) - 1e-9) << s.object_name(i) << " node " << node;
       }
     }
