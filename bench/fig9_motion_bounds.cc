@@ -51,10 +51,7 @@ Result Measure(const std::string& model, const CompiledScene& s, int segments) {
       q_b[i] = u(rng);
     }
     StraightTravel(q_a, q_b, travel.data());
-    for (int k = 0; k <= steps; ++k) {
-      const Config q = q_a + (q_b - q_a) * (double(k) / steps);
-      ForwardKinematics(s, q.data(), X[k]);
-    }
+    SamplePoses(s, q_a, q_b, X);
     for (size_t i = 0; i < s.objects().size(); ++i) {
       const auto& o = s.objects()[i];
       if (o.motion_count == 0) continue;

@@ -60,10 +60,7 @@ void CheckScene(const CompiledScene& s, int segments, uint32_t seed, double step
     const Config q_a = test::RandomConfig(s, rng);
     const Config q_b = step > 0 ? test::NearbyConfig(s, q_a, step, rng) : test::RandomConfig(s, rng);
     StraightTravel(q_a, q_b, travel.data());
-    for (int k = 0; k <= steps; ++k) {
-      const Config q = q_a + (q_b - q_a) * (double(k) / steps);
-      ForwardKinematics(s, q.data(), X[k]);
-    }
+    SamplePoses(s, q_a, q_b, X);
     for (const auto& [obj, frame] : checks) {
       const double lambda = Lambda(s, obj, frame, travel.data());
       const int32_t of = s.objects()[obj].frame;
@@ -103,10 +100,7 @@ void CheckNodeLambdas(const CompiledScene& s, int segments, uint32_t seed) {
   for (int seg = 0; seg < segments; ++seg) {
     const Config q_a = test::RandomConfig(s, rng), q_b = test::RandomConfig(s, rng);
     StraightTravel(q_a, q_b, travel.data());
-    for (int k = 0; k <= steps; ++k) {
-      const Config q = q_a + (q_b - q_a) * (double(k) / steps);
-      ForwardKinematics(s, q.data(), X[k]);
-    }
+    SamplePoses(s, q_a, q_b, X);
     for (uint32_t i = 0; i < s.objects().size(); ++i) {
       const auto& o = s.objects()[i];
       if (o.motion_count == 0) continue;

@@ -73,6 +73,18 @@ void ParseXml(tinyxml2::XMLDocument& doc, const std::string& text, const std::st
       source, "", "XML syntax error at line " + std::to_string(doc.ErrorLineNum()) + ": " + what);
 }
 
+// URDF and SRDF both have a <robot> root element.
+const tinyxml2::XMLElement* ParseRobotXml(tinyxml2::XMLDocument& doc, const std::string& text,
+                                         const std::string& source) {
+  ParseXml(doc, text, source);
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (root == nullptr || std::string(root->Name()) != "robot")
+    throw RobotModelError(source, "",
+                          std::string("expected root element <robot>, got <") +
+                              (root ? root->Name() : "nothing") + ">");
+  return root;
+}
+
 std::string ReadTextFile(const std::string& path, const char* what) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec))
@@ -241,12 +253,7 @@ RobotDescription LoadUrdfString(const std::string& xml, const std::string& sourc
   // tinyxml2 first: it reports syntax errors with a line number, and it keeps the file's
   // element order, which urdfdom's maps lose (the configuration order follows the file).
   tinyxml2::XMLDocument doc;
-  ParseXml(doc, xml, source);
-  const tinyxml2::XMLElement* root = doc.RootElement();
-  if (root == nullptr || std::string(root->Name()) != "robot")
-    throw RobotModelError(source, "",
-                          std::string("expected root element <robot>, got <") +
-                              (root ? root->Name() : "nothing") + ">");
+  const tinyxml2::XMLElement* root = ParseRobotXml(doc, xml, source);
   std::vector<std::string> link_order, joint_order;
   for (const auto* e = root->FirstChildElement("link"); e; e = e->NextSiblingElement("link"))
     link_order.push_back(e->Attribute("name") ? e->Attribute("name") : "");
@@ -350,12 +357,7 @@ RobotDescription LoadUrdfFile(const std::string& path, const MeshSearchPath& sea
 void ApplySrdfFile(const std::string& path, RobotDescription& robot) {
   const std::string text = ReadTextFile(path, "SRDF");
   tinyxml2::XMLDocument doc;
-  ParseXml(doc, text, path);
-  const tinyxml2::XMLElement* root = doc.RootElement();
-  if (root == nullptr || std::string(root->Name()) != "robot")
-    throw RobotModelError(path, "",
-                          std::string("expected root element <robot>, got <") +
-                              (root ? root->Name() : "nothing") + ">");
+  const tinyxml2::XMLElement* root = ParseRobotXml(doc, text, path);
   auto has_link = [&](const std::string& name) {
     for (const LinkDescription& l : robot.links)
       if (l.name == name) return true;

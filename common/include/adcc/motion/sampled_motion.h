@@ -6,11 +6,22 @@
 #include <vector>
 
 #include "adcc/core/types.h"
+#include "adcc/kinematics/forward_kinematics.h"
 
 namespace adcc {
 
 /// Forward kinematics along a motion: poses[k] = X_WF of every frame at the k-th sample.
 using SampledPoses = std::vector<std::vector<Pose>>;
+
+/// Forward kinematics at `poses.size()` evenly spaced configurations of the straight segment
+/// q_a -> q_b (both ends included; poses.size() >= 2).
+inline void SamplePoses(const CompiledScene& scene, const Config& q_a, const Config& q_b, SampledPoses& poses) {
+  const size_t steps = poses.size() - 1;
+  for (size_t k = 0; k <= steps; ++k) {
+    const Config q = q_a + (q_b - q_a) * (double(k) / steps);
+    ForwardKinematics(scene, q.data(), poses[k]);
+  }
+}
 
 /// The longest polyline traced by any of `points` (fixed in frame `frame`) through the sampled
 /// poses, measured in frame `measured_in` (0 = world). A polyline through samples is a lower
