@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "adcc/checker/batch_checker.h"
+#include "adcc/checker/checker_pool.h"
 #include "adcc/checker/segment_sampler.h"
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"

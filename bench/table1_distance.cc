@@ -44,7 +44,7 @@ struct Query {
 };
 
 struct MethodStats {
-  QueryCounters counters;
+  CheckStats counters;
   double seconds = 0;
 };
 
@@ -90,30 +90,30 @@ Row Measure(const std::string& name, int samples) {
   std::vector<char> contact(queries.size());
   // Perfect initialisation of the exact query's triangle cache: a first, untimed pass finds
   // each query's closest triangle pair.
-  QueryCounters untimed;
+  CheckStats untimed;
   for (size_t i = 0; i < queries.size(); ++i)
     ExactDistance(scene, queries[i].a, queries[i].b, queries[i].X_AB, untimed, ws, &caches[i]);
   // Each method runs over the same queries in its own timed loop, interleaved twice to even
   // out machine noise; counters come from the first round.
   for (int round = 0; round < 2; ++round) {
     auto timed = [&](MethodStats& m, auto&& fn) {
-      QueryCounters c;
+      CheckStats c;
       const double t0 = bench::Seconds();
       for (size_t i = 0; i < queries.size(); ++i) fn(i, c);
       m.seconds += bench::Seconds() - t0;
       if (round == 0) m.counters = c;
     };
-    timed(row.coll, [&](size_t i, QueryCounters& c) {
+    timed(row.coll, [&](size_t i, CheckStats& c) {
       contact[i] = ObbCollide(scene, queries[i].a, queries[i].b, queries[i].X_AB, c, stack);
     });
-    timed(row.greedy, [&](size_t i, QueryCounters& c) {
+    timed(row.greedy, [&](size_t i, CheckStats& c) {
       greedy[i] = GreedyDistance(scene, queries[i].a, queries[i].b, queries[i].X_AB, 0.0, c, ws);
     });
-    timed(row.exact, [&](size_t i, QueryCounters& c) {
+    timed(row.exact, [&](size_t i, CheckStats& c) {
       TrianglePairCache cache = caches[i];
       exact[i] = ExactDistance(scene, queries[i].a, queries[i].b, queries[i].X_AB, c, ws, &cache);
     });
-    timed(row.approx, [&](size_t i, QueryCounters& c) {
+    timed(row.approx, [&](size_t i, CheckStats& c) {
       approx[i] = ApproxDistance(scene, queries[i].a, queries[i].b, queries[i].X_AB, 0.2, c, ws);
     });
     bench::Progress(name, round + 1, 2);

@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
       exact.epsilon = 0.0;
       for (const auto& seg : bench::Sample(checker, 2 * n, SegmentKind::kColliding, 607)) {
         const CheckResult r = checker.CheckSegment(seg.first, seg.second, exact, ws);
-        if (coll_segs.size() < n && r.verdict == Verdict::kColliding && StaticCheck(*scene, r.witness.q, false).collides)
+        if (coll_segs.size() < n && r.verdict == Verdict::kColliding && StaticCheck(*scene, r.witness->q, false).collides)
           coll_segs.push_back(seg);
       }
     }

@@ -34,7 +34,7 @@ Cell RunCase(const SceneDescription& d, double epsilon, uint64_t max_bv) {
   o.use_cache = false;
   o.free_prefix = false;
   const CheckResult r = checker.CheckSegment(q_a, q_b, o, ws);
-  return {r.stats.bv_tests, r.stats.tri_tests, r.verdict, r.stats.time_us / 1e3};
+  return {r.stats.bv_tests, r.stats.tri_tests, r.verdict, r.stats.time_ns / 1e6};
 }
 
 // Only the end-effector (link_6) against the obstacles: every other robot link is disabled

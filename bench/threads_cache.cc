@@ -33,10 +33,11 @@ int main(int argc, char** argv) {
     o.use_cache = false;
     double rate[3] = {0, 0, 0};
     for (int threads : {1, 2}) {
-      BatchChecker batch(scene, nullptr, threads);
-      batch.CheckSegments(segs, o);  // warm-up (page faults, allocator)
+      CheckerPool pool({.threads = threads});
+      const CheckRequest request = SegmentRequest(segs, o);
+      pool.Check(scene, request);  // warm-up (page faults, allocator)
       const double t0 = bench::Seconds();
-      for (int rep = 0; rep < 2; ++rep) batch.CheckSegments(segs, o);
+      for (int rep = 0; rep < 2; ++rep) pool.Check(scene, request);
       rate[threads] = 2.0 * segs.size() / (bench::Seconds() - t0);
     }
     char line[256];

@@ -17,7 +17,7 @@
 #include <iostream>
 #include <string>
 
-#include "adcc/checker/batch_checker.h"
+#include "adcc/checker/checker_pool.h"
 #include "adcc/checker/segment_sampler.h"
 #include "adcc/core/errors.h"
 #include "adcc/geometry/mesh_io.h"
@@ -152,7 +152,7 @@ int SceneCheck(const SceneArgs& a, const std::string& config) {
     for (const auto& [i, j] : r.pairs) pairs.push_back({scene.object_name(i), scene.object_name(j)});
     std::cout << json{{"collides", r.collides},
                       {"pairs", pairs},
-                      {"stats", {{"bv_tests", r.counters.bv_tests}, {"tri_tests", r.counters.tri_tests}}}}
+                      {"stats", {{"bv_tests", r.stats.bv_tests}, {"tri_tests", r.stats.tri_tests}}}}
                      .dump()
               << "\n";
   } else {
@@ -199,7 +199,7 @@ int Distance(const SceneArgs& a, const std::string& config, const std::string& m
   if (!a.json) std::printf("%-30s %-30s %14s %9s %9s\n", "a", "b", method == "collide" ? "collides" : "distance", "bv_tests", "tri_tests");
   for (const auto& p : scene.pairs()) {
     const adcc::Pose X_AB = adcc::ObjectPose(scene, X_WF, p.a).inverse() * adcc::ObjectPose(scene, X_WF, p.b);
-    adcc::QueryCounters c;
+    adcc::CheckStats c;
     json row = {{"a", scene.object_name(p.a)}, {"b", scene.object_name(p.b)}};
     double value;
     if (method == "collide") {
@@ -326,17 +326,18 @@ json ConfigJson(const adcc::Config& q) { return std::vector<double>(q.data(), q.
 json ResultJson(const adcc::CompiledScene& scene, size_t index, const adcc::CheckResult& r, bool path) {
   json j = {{"index", index}, {"verdict", adcc::VerdictName(r.verdict)}};
   if (!r.message.empty()) j["message"] = r.message;
-  if (r.verdict == adcc::Verdict::kColliding) {
-    json w = {{"t", r.witness.t}, {"q", ConfigJson(r.witness.q)}, {"a", scene.object_name(r.witness.a)},
-              {"b", scene.object_name(r.witness.b)}};
-    if (path) w["segment"] = r.witness.segment;
+  if (r.error != adcc::ErrorCode::kOk) j["error"] = adcc::ErrorCodeName(r.error);
+  if (r.witness) {
+    json w = {{"t", r.witness->t}, {"q", ConfigJson(r.witness->q)}, {"a", scene.object_name(r.witness->a)},
+              {"b", scene.object_name(r.witness->b)}};
+    if (path) w["segment"] = r.witness->segment;
     j["witness"] = w;
   }
   if (r.verdict == adcc::Verdict::kColliding || r.verdict == adcc::Verdict::kFree) j["free_prefix"] = r.free_prefix;
   j["stats"] = {{"bv_tests", r.stats.bv_tests},         {"tri_tests", r.stats.tri_tests},
                 {"fk_configs", r.stats.fk_configs},     {"distance_queries", r.stats.distance_queries},
                 {"queue_pops", r.stats.queue_pops},     {"cache_hits", r.stats.cache_hits},
-                {"time_us", r.stats.time_us}};
+                {"resumed_entries", r.stats.resumed_entries}, {"time_ns", r.stats.time_ns}};
   return j;
 }
 
@@ -353,7 +354,7 @@ int Check(const CheckArgs& a) {
   o.clearance = a.clearance;
   o.max_bv_tests = a.max_bv_tests;
   o.max_seconds = a.max_seconds;
-  adcc::BatchChecker batch(scene, std::make_shared<adcc::QueueCache>(), a.threads);
+  adcc::CheckerPool pool({.threads = a.threads, .cache = std::make_shared<adcc::QueueCache>()});
   std::vector<Item> items;
   const bool paths = !a.paths_file.empty();
   if (!a.segments_file.empty()) items = ReadSegments(a.segments_file, scene->dof());
@@ -362,7 +363,7 @@ int Check(const CheckArgs& a) {
     adcc::SegmentSamplerOptions so;
     so.seed = a.seed;
     so.kind = a.colliding ? adcc::SegmentKind::kColliding : a.free ? adcc::SegmentKind::kFree : adcc::SegmentKind::kAny;
-    for (auto& [qa, qb] : adcc::SampleSegments(batch.checker(), a.random, so)) items.push_back({{qa, qb}, ""});
+    for (auto& [qa, qb] : adcc::SampleSegments(adcc::DynamicChecker(scene), a.random, so)) items.push_back({{qa, qb}, ""});
   }
   std::vector<std::vector<adcc::Config>> work;
   std::vector<size_t> where;
@@ -371,11 +372,13 @@ int Check(const CheckArgs& a) {
       work.push_back(items[i].waypoints);
       where.push_back(i);
     }
-  const auto results = batch.CheckPaths(work, o);
+  const auto results = pool.Check(scene, adcc::CheckRequest{scene->id(), std::move(work), o});
   std::vector<adcc::CheckResult> all(items.size());
   for (size_t i = 0; i < items.size(); ++i)
     if (!items[i].error.empty()) {
       all[i].verdict = adcc::Verdict::kInvalid;
+      all[i].error = adcc::ErrorCode::kInvalidArgument;
+      all[i].free_prefix = 0.0;
       all[i].message = items[i].error;
     }
   for (size_t k = 0; k < results.size(); ++k) all[where[k]] = results[k];
@@ -389,21 +392,21 @@ int Check(const CheckArgs& a) {
     } else {
       const auto& r = all[i];
       std::printf("%4zu  %-9s", i, adcc::VerdictName(r.verdict));
-      if (r.verdict == adcc::Verdict::kColliding)
-        std::printf("  %s <-> %s at %st=%.6f, free prefix %.4f", std::string(scene->object_name(r.witness.a)).c_str(),
-                    std::string(scene->object_name(r.witness.b)).c_str(),
-                    paths ? ("segment " + std::to_string(r.witness.segment) + " ").c_str() : "", r.witness.t,
+      if (r.witness)
+        std::printf("  %s <-> %s at %st=%.6f, free prefix %.4f", std::string(scene->object_name(r.witness->a)).c_str(),
+                    std::string(scene->object_name(r.witness->b)).c_str(),
+                    paths ? ("segment " + std::to_string(r.witness->segment) + " ").c_str() : "", r.witness->t,
                     r.free_prefix);
       if (!r.message.empty()) std::printf("  %s", r.message.c_str());
       std::printf("  [%llu BV, %llu tri, %llu FK, %.0f us]\n", static_cast<unsigned long long>(r.stats.bv_tests),
                   static_cast<unsigned long long>(r.stats.tri_tests), static_cast<unsigned long long>(r.stats.fk_configs),
-                  r.stats.time_us);
+                  r.stats.time_ns * 1e-3);
     }
   }
   if (!a.scene.json)
     std::printf("%zu %s: %zu free, %zu colliding, %zu undecided, %zu invalid (%s, epsilon %g, %d thread%s)\n",
                 all.size(), paths ? "paths" : "segments", counts[0], counts[1], counts[2], counts[3],
-                a.method.c_str(), a.epsilon, batch.threads(), batch.threads() == 1 ? "" : "s");
+                a.method.c_str(), a.epsilon, pool.threads(), pool.threads() == 1 ? "" : "s");
   return 0;
 }
 

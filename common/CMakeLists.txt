@@ -9,7 +9,7 @@ target_include_directories(adcc_core PUBLIC
 target_link_libraries(adcc_core
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE $<BUILD_INTERFACE:adcc_build_options> fcl assimp::assimp urdfdom::urdfdom_model yaml-cpp
-          tinyxml2::tinyxml2)
+          tinyxml2::tinyxml2 OpenSSL::Crypto)
 target_compile_definitions(adcc_core PRIVATE ADCC_SHARED_DIR="${ADCC_SHARED_DIR}")
 set_target_properties(adcc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

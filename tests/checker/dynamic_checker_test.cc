@@ -8,7 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "adcc/checker/batch_checker.h"
+#include "adcc/checker/checker_pool.h"
 #include "adcc/checker/segment_sampler.h"
 #include "adcc/geometry/shapes.h"
 #include "adcc/motion/motion_bounds.h"
@@ -86,13 +86,13 @@ void RunOracle(const std::shared_ptr<const CompiledScene>& scene, int segments, 
     } else if (r.verdict == Verdict::kColliding) {
       ++tally.colliding;
       // The witness really collides, or is closer than epsilon (independent FCL check).
-      ref.SetConfig(r.witness.q);
-      const bool contact = ref.Collide(r.witness.a, r.witness.b);
-      const double d = contact ? 0.0 : ref.Distance(r.witness.a, r.witness.b);
-      ASSERT_LE(d, epsilon + 1e-9) << "segment " << i << ": witness pair " << scene->object_name(r.witness.a) << " / "
-                                   << scene->object_name(r.witness.b) << " is " << d << " apart";
+      ref.SetConfig(r.witness->q);
+      const bool contact = ref.Collide(r.witness->a, r.witness->b);
+      const double d = contact ? 0.0 : ref.Distance(r.witness->a, r.witness->b);
+      ASSERT_LE(d, epsilon + 1e-9) << "segment " << i << ": witness pair " << scene->object_name(r.witness->a) << " / "
+                                   << scene->object_name(r.witness->b) << " is " << d << " apart";
       ASSERT_GE(r.free_prefix, 0.0);
-      ASSERT_LE(r.free_prefix, r.witness.t);
+      ASSERT_LE(r.free_prefix, r.witness->t);
       // The certified prefix is free by the oracle too.
       if (r.free_prefix > 0) {
         const Config q_p = q_a + r.free_prefix * (q_b - q_a);
@@ -150,7 +150,7 @@ TEST(DynamicChecker, ThinPlateIsNeverMissed) {
   adaptive.epsilon = 0.0;
   const CheckResult r = checker.CheckSegment(q_a, q_b, adaptive, ws);
   EXPECT_EQ(r.verdict, Verdict::kColliding);
-  EXPECT_EQ(scene->object_name(r.witness.b), "plate");
+  EXPECT_EQ(scene->object_name(r.witness->b), "plate");
   CheckOptions fixed;
   fixed.method = CheckMethod::kFixed;
   fixed.delta = 0.5;  // coarser than the plate's angular width: the baseline misses it
@@ -205,7 +205,7 @@ TEST(DynamicChecker, RefinedAgreesWithAdaptive) {
       ASSERT_EQ(ra.verdict, rr.verdict);
       free += ra.verdict == Verdict::kFree;
       if (rr.verdict == Verdict::kColliding) {
-        ASSERT_LE(rr.free_prefix, rr.witness.t);
+        ASSERT_LE(rr.free_prefix, rr.witness->t);
       }
     }
     RecordProperty(std::string(name) + "_free", free);
@@ -241,7 +241,7 @@ TEST(DynamicChecker, EndpointsAreCheckedFirst) {
   CheckOptions o;
   CheckResult r = checker.CheckSegment(hit, away, o, ws);
   ASSERT_EQ(r.verdict, Verdict::kColliding);
-  EXPECT_EQ(r.witness.t, 0.0);
+  EXPECT_EQ(r.witness->t, 0.0);
   EXPECT_EQ(r.free_prefix, 0.0);
   r = checker.CheckSegment(away, hit, o, ws);
   ASSERT_EQ(r.verdict, Verdict::kColliding);
@@ -344,9 +344,9 @@ TEST(DynamicChecker, CacheGivesIdenticalAnswersWithLessWork) {
       const CheckResult sb = plain.CheckSegment(path[k], path[k + 1], o, ws);
       ASSERT_EQ(sa.verdict, sb.verdict);
       if (sa.verdict == Verdict::kColliding) {
-        ASSERT_EQ(sa.witness.t, sb.witness.t);
-        ASSERT_EQ(sa.witness.a, sb.witness.a);
-        ASSERT_EQ(sa.witness.b, sb.witness.b);
+        ASSERT_EQ(sa.witness->t, sb.witness->t);
+        ASSERT_EQ(sa.witness->a, sb.witness->a);
+        ASSERT_EQ(sa.witness->b, sb.witness->b);
       }
     }
   }
@@ -375,18 +375,20 @@ TEST(DynamicChecker, SameAnswersForAnyThreadCount) {
   const auto segs = SampleSegments(checker, 40, so);
   CheckOptions o;
   o.use_cache = false;
-  BatchChecker one(scene, nullptr, 1), two(scene, nullptr, 2), four(scene, nullptr, 4);
-  const auto r1 = one.CheckSegments(segs, o);
-  const auto r2 = two.CheckSegments(segs, o);
-  const auto r4 = four.CheckSegments(segs, o);
+  CheckerPool one({.threads = 1}), two({.threads = 2}), four({.threads = 4});
+  const CheckRequest request = SegmentRequest(segs, o);
+  const auto r1 = one.Check(scene, request);
+  const auto r2 = two.Check(scene, request);
+  const auto r4 = four.Check(scene, request);
   for (size_t i = 0; i < segs.size(); ++i) {
     ASSERT_EQ(r1[i].verdict, r2[i].verdict);
     ASSERT_EQ(r1[i].verdict, r4[i].verdict);
-    ASSERT_EQ(r1[i].witness.t, r2[i].witness.t);
+    ASSERT_EQ(r1[i].witness.has_value(), r2[i].witness.has_value());
+    if (r1[i].witness) ASSERT_EQ(r1[i].witness->t, r2[i].witness->t);
     ASSERT_EQ(r1[i].stats.bv_tests, r4[i].stats.bv_tests);
   }
   // The pool can be reused for many batches.
-  for (int k = 0; k < 20; ++k) ASSERT_EQ(two.CheckSegments(segs, o).size(), segs.size());
+  for (int k = 0; k < 20; ++k) ASSERT_EQ(two.Check(scene, request).size(), segs.size());
 }
 
 }  // namespace

@@ -108,7 +108,7 @@ TEST(Cli, CheckSegmentsFileReportsBadLinesAsInvalid) {
   EXPECT_NE(rows[1]["message"].get<std::string>().find("line 3"), std::string::npos) << rows[1];
   for (const auto& r : rows) {
     EXPECT_TRUE(r.contains("index") && r.contains("stats"));
-    EXPECT_TRUE(r["stats"].contains("bv_tests") && r["stats"].contains("fk_configs") && r["stats"].contains("time_us"));
+    EXPECT_TRUE(r["stats"].contains("bv_tests") && r["stats"].contains("fk_configs") && r["stats"].contains("time_ns"));
   }
   std::filesystem::remove(file);
 }

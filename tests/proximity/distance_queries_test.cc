@@ -33,7 +33,7 @@ void CheckBounds(const CompiledScene& scene, int samples, uint32_t seed, Tally& 
     for (size_t pi = 0; pi < scene.pairs().size(); ++pi) {
       const auto& p = scene.pairs()[pi];
       const Pose X_AB = ObjectPose(scene, X_WF, p.a).inverse() * ObjectPose(scene, X_WF, p.b);
-      QueryCounters c;
+      CheckStats c;
       const bool contact = ref.Collide(p.a, p.b);
       const bool obb_contact = ObbCollide(scene, p.a, p.b, X_AB, c, stack);
       ASSERT_EQ(contact, obb_contact);
@@ -102,7 +102,7 @@ TEST(DistanceQueries, NearTouchingBvPairIsNotAContact) {
   ASSERT_GE(b, 0);
   const Pose X_AB = X_WF[s.objects()[a].frame].inverse() * X_WF[s.objects()[b].frame];
   DistanceWorkspace ws;
-  QueryCounters c;
+  CheckStats c;
   const double exact = ExactDistance(s, a, b, X_AB, c, ws);
   ASSERT_GT(exact, 0.01);
   const double greedy = GreedyDistance(s, a, b, X_AB, 0.0, c, ws);
@@ -121,7 +121,7 @@ TEST(DistanceQueries, KnownAnswer) {
   q << 0.0;
   ForwardKinematics(s, q.data(), X_WF);
   DistanceWorkspace ws;
-  QueryCounters c;
+  CheckStats c;
   const int link = s.find_object("link1"), box = s.find_object("box");
   const Pose X_AB = X_WF[s.objects()[link].frame].inverse() * X_WF[s.objects()[box].frame];
   EXPECT_EQ(GreedyDistance(s, link, box, X_AB, 0.0, c, ws), 0.0);

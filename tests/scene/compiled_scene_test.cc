@@ -37,7 +37,7 @@ TEST(CompiledScene, RoundTripThroughCopiedBytesGivesIdenticalAnswers) {
     const auto ra = StaticCheck(a, q), rb = StaticCheck(b, q);
     EXPECT_EQ(ra.collides, rb.collides);
     EXPECT_EQ(ra.pairs, rb.pairs);
-    EXPECT_EQ(ra.counters.bv_tests, rb.counters.bv_tests);
+    EXPECT_EQ(ra.stats.bv_tests, rb.stats.bv_tests);
     collisions += ra.collides;
   }
   EXPECT_GT(collisions, 10);  // the scene really exercises both answers

@@ -21,16 +21,23 @@ const char* VerdictName(Verdict v) {
   return "unknown";
 }
 
-CheckStats& CheckStats::operator+=(const CheckStats& o) {
-  bv_tests += o.bv_tests;
-  tri_tests += o.tri_tests;
-  distance_queries += o.distance_queries;
-  fk_configs += o.fk_configs;
-  queue_pops += o.queue_pops;
-  cache_hits += o.cache_hits;
-  resumed_entries += o.resumed_entries;
-  time_us += o.time_us;
-  return *this;
+const char* ErrorCodeName(ErrorCode c) {
+  switch (c) {
+    case ErrorCode::kOk: return "ok";
+    case ErrorCode::kInvalidArgument: return "invalid_argument";
+    case ErrorCode::kUnknownScene: return "unknown_scene";
+    case ErrorCode::kProtocolMismatch: return "protocol_mismatch";
+    case ErrorCode::kTooLarge: return "too_large";
+    case ErrorCode::kBusy: return "busy";
+    case ErrorCode::kCancelled: return "cancelled";
+    case ErrorCode::kDeadlineExceeded: return "deadline_exceeded";
+    case ErrorCode::kBudgetExhausted: return "budget_exhausted";
+    case ErrorCode::kResolutionLimit: return "resolution_limit";
+    case ErrorCode::kSceneInvalid: return "scene_invalid";
+    case ErrorCode::kInternal: return "internal";
+    case ErrorCode::kUnavailable: return "unavailable";
+  }
+  return "unknown";
 }
 
 }  // namespace adcc

@@ -220,8 +220,8 @@ DynamicChecker::DynamicChecker(std::shared_ptr<const CompiledScene> scene, std::
 }
 
 CheckResult DynamicChecker::CheckSegment(const Config& q_a, const Config& q_b, const CheckOptions& options,
-                                         CheckerWorkspace& ws) const {
-  return CheckPath({q_a, q_b}, options, ws);
+                                         CheckerWorkspace& ws, const CheckControl& control) const {
+  return CheckPath({q_a, q_b}, options, ws, control);
 }
 
 bool DynamicChecker::CheckMotion(const Config& q_a, const Config& q_b, const CheckOptions& options,
@@ -237,12 +237,16 @@ bool DynamicChecker::CheckMotion(const Config& q_a, const Config& q_b, const Che
 }
 
 CheckResult DynamicChecker::CheckPath(const std::vector<Config>& waypoints, const CheckOptions& o,
-                                      CheckerWorkspace& ws) const {
+                                      CheckerWorkspace& ws, const CheckControl& control) const {
   const auto t0 = Clock::now();
   const CompiledScene& scene = *scene_;
   CheckResult result;
   auto finish = [&](CheckResult& r) -> CheckResult& {
-    r.stats.time_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+    r.stats.time_ns = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
+    if (r.verdict == Verdict::kInvalid) {
+      r.error = ErrorCode::kInvalidArgument;
+      r.free_prefix = 0.0;
+    }
     return r;
   };
   if (auto msg = ValidateOptions(o)) {
@@ -264,11 +268,11 @@ CheckResult DynamicChecker::CheckPath(const std::vector<Config>& waypoints, cons
     return finish(result);
   }
   if (o.method == CheckMethod::kFixed) {
-    result = internal::FixedResolutionPath(scene, waypoints, o, ws);
+    result = internal::FixedResolutionPath(scene, waypoints, o, control, ws);
     return finish(result);
   }
   if (o.method == CheckMethod::kRefined) {
-    result = internal::RefinedPath(scene, waypoints, o, ws);
+    result = internal::RefinedPath(scene, waypoints, o, control, ws);
     return finish(result);
   }
 
@@ -277,7 +281,7 @@ CheckResult DynamicChecker::CheckPath(const std::vector<Config>& waypoints, cons
   std::vector<std::shared_ptr<SegmentState>> states(nseg);
   std::vector<QueueCacheKey> keys(nseg);
   const bool caching = o.use_cache && cache_ != nullptr;
-  const uint64_t scene_id = scene.header().checksum;
+  const SceneId& scene_id = scene.id();
   for (size_t s = 0; s < nseg; ++s) {
     if (caching) {
       keys[s] = QueueCache::MakeKey(scene_id, waypoints[s], waypoints[s + 1], o);
@@ -324,7 +328,7 @@ CheckResult DynamicChecker::CheckPath(const std::vector<Config>& waypoints, cons
   }
 
   // The path queue (II-D) over the segments still open.
-  bool stuck = false, out_of_budget = false;
+  internal::PathRun run;
   if (colliding < 0) {
     std::vector<char> open(nseg, 0);
     for (size_t s = 0; s < nseg; ++s)
@@ -345,17 +349,15 @@ CheckResult DynamicChecker::CheckPath(const std::vector<Config>& waypoints, cons
       states[s]->verdict = Verdict::kFree;
       states[s]->free_prefix = 1.0;
     };
-    const internal::PathRun run = internal::RunPathQueue(search, open, o, t0, spent_bv, on_free);
+    run = internal::RunPathQueue(search, open, o, control, t0, spent_bv, on_free);
     colliding = run.colliding;
-    stuck = run.stuck;
-    out_of_budget = run.out_of_budget;
   }
 
   if (colliding >= 0) {
     SegmentState& st = *states[colliding];
     result.verdict = Verdict::kColliding;
     result.witness = st.witness;
-    result.witness.segment = colliding;
+    result.witness->segment = colliding;
     if (o.free_prefix) {
       // Certified prefix in segment units: segments before the colliding one are worked in
       // order (bounded) until one is not certified in full.
@@ -390,11 +392,8 @@ CheckResult DynamicChecker::CheckPath(const std::vector<Config>& waypoints, cons
     // A colliding segment's answer is final: its queue is not needed any more.
     st.heap.clear();
     st.heap.shrink_to_fit();
-  } else if (out_of_budget || stuck) {
-    result.verdict = Verdict::kUndecided;
-    result.message = out_of_budget ? "work or time budget exhausted (raise max_bv_tests / max_seconds, or epsilon)"
-                                   : "bisection reached floating-point resolution near a grazing contact (use epsilon > 0)";
-    result.free_prefix = 0.0;
+  } else if (!run.decided()) {
+    internal::SetUndecided(run, control, result);
   } else {
     result.verdict = Verdict::kFree;
     result.free_prefix = static_cast<double>(nseg);

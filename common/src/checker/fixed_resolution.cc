@@ -5,6 +5,7 @@
 
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/proximity/static_check.h"
+#include "internal/path_queue.h"
 
 namespace adcc::internal {
 namespace {
@@ -14,7 +15,7 @@ int CollidingPair(const CompiledScene& scene, const Config& q, CheckerWorkspace&
                   CheckStats& stats) {
   ForwardKinematics(scene, q.data(), X);
   ++stats.fk_configs;
-  QueryCounters c;
+  CheckStats c;
   int hit = -1;
   const auto pairs = scene.pairs();
   for (size_t p = 0; p < pairs.size() && hit < 0; ++p) {
@@ -30,18 +31,19 @@ int CollidingPair(const CompiledScene& scene, const Config& q, CheckerWorkspace&
 }  // namespace
 
 CheckResult FixedResolutionPath(const CompiledScene& scene, const std::vector<Config>& waypoints,
-                                const CheckOptions& o, CheckerWorkspace& ws) {
+                                const CheckOptions& o, const CheckControl& control, CheckerWorkspace& ws) {
   const auto t0 = std::chrono::steady_clock::now();
   CheckResult r;
   std::vector<Pose> X;
   Config q;
   auto collide_at = [&](size_t seg, double t, int pair) {
     r.verdict = Verdict::kColliding;
-    r.witness.segment = static_cast<int32_t>(seg);
-    r.witness.t = t;
-    CheckerWorkspace::Interpolate(waypoints[seg], waypoints[seg + 1], t, r.witness.q);
-    r.witness.a = scene.pairs()[pair].a;
-    r.witness.b = scene.pairs()[pair].b;
+    Witness& w = r.witness.emplace();
+    w.segment = static_cast<int32_t>(seg);
+    w.t = t;
+    CheckerWorkspace::Interpolate(waypoints[seg], waypoints[seg + 1], t, w.q);
+    w.a = scene.pairs()[pair].a;
+    w.b = scene.pairs()[pair].b;
     r.free_prefix = 0.0;  // sampling certifies nothing
   };
   // Endpoints first.
@@ -69,7 +71,15 @@ CheckResult FixedResolutionPath(const CompiledScene& scene, const std::vector<Co
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if ((o.max_bv_tests > 0 && r.stats.bv_tests > o.max_bv_tests) || (o.max_seconds > 0 && elapsed > o.max_seconds)) {
           r.verdict = Verdict::kUndecided;
+          r.error = ErrorCode::kBudgetExhausted;
           r.message = "work or time budget exhausted before the resolution was reached";
+          r.free_prefix = 0.0;
+          return r;
+        }
+        if (control.stop_requested()) {
+          PathRun stopped;
+          stopped.stopped = true;
+          SetUndecided(stopped, control, r);
           return r;
         }
       }

@@ -13,7 +13,7 @@ uint64_t Bits(double v) {
 
 }  // namespace
 
-QueueCacheKey QueueCache::MakeKey(uint64_t scene, const Config& q_a, const Config& q_b, const CheckOptions& o) {
+QueueCacheKey QueueCache::MakeKey(const SceneId& scene, const Config& q_a, const Config& q_b, const CheckOptions& o) {
   QueueCacheKey k;
   k.scene = scene;
   k.bits.reserve(static_cast<size_t>(q_a.size() + q_b.size()) + 3);
@@ -26,7 +26,7 @@ QueueCacheKey QueueCache::MakeKey(uint64_t scene, const Config& q_a, const Confi
 }
 
 size_t QueueCache::KeyHash::operator()(const QueueCacheKey& k) const noexcept {
-  uint64_t h = k.scene ^ 0xcbf29ce484222325ull;
+  uint64_t h = k.scene.Hash() ^ 0xcbf29ce484222325ull;
   for (uint64_t b : k.bits) h = (h ^ b) * 0x100000001b3ull;
   return static_cast<size_t>(h);
 }

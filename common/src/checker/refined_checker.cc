@@ -59,7 +59,7 @@ class RefinedSearch {
     const flat::PairRecord& pr = scene.pairs()[p];
     const Pose X_AB = X[scene.objects()[pr.a].frame].inverse() * X[scene.objects()[pr.b].frame];
     auto tree = std::make_shared<GreedyTree>();
-    QueryCounters c;
+    CheckStats c;
     const double d = GreedyDistanceTree(scene, pr.a, pr.b, X_AB, o.epsilon + o.clearance, i, j, c, *tree);
     stats.bv_tests += c.bv_tests;
     stats.tri_tests += c.tri_tests;
@@ -155,7 +155,7 @@ class RefinedSearch {
 }  // namespace
 
 CheckResult RefinedPath(const CompiledScene& scene, const std::vector<Config>& waypoints, const CheckOptions& o,
-                        CheckerWorkspace& ws) {
+                        const CheckControl& control, CheckerWorkspace& ws) {
   const auto t0 = std::chrono::steady_clock::now();
   CheckResult result;
   const size_t nseg = waypoints.size() - 1;
@@ -177,11 +177,12 @@ CheckResult RefinedPath(const CompiledScene& scene, const std::vector<Config>& w
       trees[w][p] = RefinedSearch::TreeAt(scene, o, X, p, 0, 0, result.stats);
       if (trees[w][p] == nullptr) {
         colliding = w == 0 ? 0 : static_cast<int>(w) - 1;
-        result.witness.segment = colliding;
-        result.witness.t = w == 0 ? 0.0 : 1.0;
-        result.witness.q = waypoints[w];
-        result.witness.a = scene.pairs()[p].a;
-        result.witness.b = scene.pairs()[p].b;
+        Witness& wit = result.witness.emplace();
+        wit.segment = colliding;
+        wit.t = w == 0 ? 0.0 : 1.0;
+        wit.q = waypoints[w];
+        wit.a = scene.pairs()[p].a;
+        wit.b = scene.pairs()[p].b;
         break;
       }
     }
@@ -196,11 +197,11 @@ CheckResult RefinedPath(const CompiledScene& scene, const std::vector<Config>& w
       for (const auto& s : search) b += s.work.bv_tests;
       return b;
     };
-    run = RunPathQueue(search, open, o, t0, spent_bv, [&](uint32_t s) { search[s].free = true; });
+    run = RunPathQueue(search, open, o, control, t0, spent_bv, [&](uint32_t s) { search[s].free = true; });
     colliding = run.colliding;
     if (colliding >= 0) {
       result.witness = search[colliding].witness;
-      result.witness.segment = colliding;
+      result.witness->segment = colliding;
     }
   }
   for (const auto& s : search) result.stats += s.work;
@@ -216,11 +217,8 @@ CheckResult RefinedPath(const CompiledScene& scene, const std::vector<Config>& w
       break;
     }
     result.free_prefix = o.free_prefix ? prefix : 0.0;
-  } else if (run.out_of_budget || run.stuck) {
-    result.verdict = Verdict::kUndecided;
-    result.message = run.out_of_budget ? "work or time budget exhausted (raise max_bv_tests / max_seconds, or epsilon)"
-                                       : "bisection reached floating-point resolution near a grazing contact (use epsilon > 0)";
-    result.free_prefix = 0.0;
+  } else if (!run.decided()) {
+    SetUndecided(run, control, result);
   } else {
     result.verdict = Verdict::kFree;
     result.free_prefix = nseg == 1 ? 1.0 : static_cast<double>(nseg);

@@ -12,6 +12,6 @@
 namespace adcc::internal {
 
 CheckResult FixedResolutionPath(const CompiledScene& scene, const std::vector<Config>& waypoints,
-                                const CheckOptions& options, CheckerWorkspace& ws);
+                                const CheckOptions& options, const CheckControl& control, CheckerWorkspace& ws);
 
 }  // namespace adcc::internal

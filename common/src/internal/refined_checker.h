@@ -11,6 +11,6 @@
 namespace adcc::internal {
 
 CheckResult RefinedPath(const CompiledScene& scene, const std::vector<Config>& waypoints, const CheckOptions& options,
-                        CheckerWorkspace& ws);
+                        const CheckControl& control, CheckerWorkspace& ws);
 
 }  // namespace adcc::internal

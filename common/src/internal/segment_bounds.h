@@ -52,7 +52,7 @@ inline double PairEta(const CompiledScene& scene, const CheckOptions& o, const s
                       DistanceWorkspace& ws, CheckStats& stats) {
   const flat::PairRecord& pr = scene.pairs()[p];
   const Pose X_AB = X[scene.objects()[pr.a].frame].inverse() * X[scene.objects()[pr.b].frame];
-  QueryCounters c;
+  CheckStats c;
   const double d = GreedyDistance(scene, pr.a, pr.b, X_AB, o.epsilon + o.clearance, c, ws);
   stats.bv_tests += c.bv_tests;
   stats.tri_tests += c.tri_tests;

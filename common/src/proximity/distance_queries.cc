@@ -8,7 +8,7 @@ namespace adcc {
 using internal::PairView;
 
 double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
-                      QueryCounters& counters, DistanceWorkspace& ws) noexcept {
+                      CheckStats& counters, DistanceWorkspace& ws) noexcept {
   const PairView v(scene, a, b, X_AB);
   // A search path stops only at a pair separated by more than epsilon + slack: a BV pair
   // within rounding of touching is descended, so a positive bound never rounds to 0 (which
@@ -50,7 +50,7 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
 }
 
 double GreedyDistanceTree(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
-                          int32_t i0, int32_t j0, QueryCounters& counters, GreedyTree& out) noexcept {
+                          int32_t i0, int32_t j0, CheckStats& counters, GreedyTree& out) noexcept {
   const PairView v(scene, a, b, X_AB);
   const double threshold = epsilon + v.slack;  // as in GreedyDistance
   out.nodes.clear();
@@ -100,7 +100,7 @@ namespace {
 // Best-first branch and bound shared by the exact and approximate queries: pops the closest
 // BV pair, stops when it cannot beat the best triangle pair by more than the factor
 // (1 + rel_err). Returns the lower bound min(best triangle, smallest unexplored BV distance).
-double BestFirst(const PairView& v, double rel_err, QueryCounters& counters, DistanceWorkspace& ws,
+double BestFirst(const PairView& v, double rel_err, CheckStats& counters, DistanceWorkspace& ws,
                  TrianglePairCache* cache) {
   double ub = std::numeric_limits<double>::infinity();
   int32_t best_a = -1, best_b = -1;
@@ -160,13 +160,13 @@ double BestFirst(const PairView& v, double rel_err, QueryCounters& counters, Dis
 
 }  // namespace
 
-double ExactDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, QueryCounters& counters,
+double ExactDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, CheckStats& counters,
                      DistanceWorkspace& ws, TrianglePairCache* cache) noexcept {
   return BestFirst(PairView(scene, a, b, X_AB), 0.0, counters, ws, cache);
 }
 
 double ApproxDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double rel_err,
-                      QueryCounters& counters, DistanceWorkspace& ws) noexcept {
+                      CheckStats& counters, DistanceWorkspace& ws) noexcept {
   return BestFirst(PairView(scene, a, b, X_AB), rel_err, counters, ws, nullptr);
 }
 

@@ -8,7 +8,7 @@
 
 namespace adcc {
 
-bool ObbCollide(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, QueryCounters& counters,
+bool ObbCollide(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, CheckStats& counters,
                 std::vector<std::pair<int32_t, int32_t>>& stack) noexcept {
   const flat::ObjectRecord& oa = scene.objects()[a];
   const flat::ObjectRecord& ob = scene.objects()[b];
@@ -62,7 +62,7 @@ StaticCheckResult StaticCheck(const CompiledScene& scene, const Config& q, bool 
   std::vector<std::pair<int32_t, int32_t>> stack;
   for (const flat::PairRecord& p : scene.pairs()) {
     const Pose X_AB = ObjectPose(scene, X_WF, p.a).inverse() * ObjectPose(scene, X_WF, p.b);
-    if (ObbCollide(scene, p.a, p.b, X_AB, result.counters, stack)) {
+    if (ObbCollide(scene, p.a, p.b, X_AB, result.stats, stack)) {
       result.collides = true;
       result.pairs.emplace_back(p.a, p.b);
       if (!all_pairs) break;

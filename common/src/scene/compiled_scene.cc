@@ -126,6 +126,7 @@ CompiledScene CompiledScene::View(std::span<const std::byte> bytes, std::shared_
   s.keep_alive_ = std::move(keep_alive);
   s.data_ = bytes.data();
   s.size_ = bytes.size();
+  s.id_ = SceneId::Of(bytes);
   return s;
 }
 
@@ -135,6 +136,7 @@ CompiledScene CompiledScene::Adopt(std::shared_ptr<std::byte[]> storage, size_t 
   s.data_ = storage.get();
   s.size_ = size;
   s.keep_alive_ = std::shared_ptr<const void>(std::move(storage), storage.get());
+  s.id_ = SceneId::Of(s.bytes());
   return s;
 }
 

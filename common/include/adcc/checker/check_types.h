@@ -1,11 +1,17 @@
 // Requests and results of the dynamic checkers: the types that the service's IDL mirrors.
 #pragma once
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "adcc/core/check_stats.h"
 #include "adcc/core/types.h"
+#include "adcc/scene/scene_id.h"
 
 namespace adcc {
 
@@ -44,34 +50,77 @@ struct CheckOptions {
   bool use_cache = true;
 };
 
-/// Work counters of one query.
-struct CheckStats {
-  uint64_t bv_tests = 0;
-  uint64_t tri_tests = 0;
-  uint64_t distance_queries = 0;  ///< eta evaluations (object pairs at configurations)
-  uint64_t fk_configs = 0;        ///< configurations at which forward kinematics ran
-  uint64_t queue_pops = 0;
-  uint64_t cache_hits = 0;        ///< segments answered or resumed from the cache
-  uint64_t resumed_entries = 0;   ///< queue entries restored from the cache
-  double time_us = 0;
-  CheckStats& operator+=(const CheckStats& o);
+/// Why a result is not a decided verdict (or why it failed). kOk for free and colliding.
+/// The values are part of the wire contract (idl/adcc.idl): append, never renumber.
+enum class ErrorCode : int32_t {
+  kOk = 0,
+  kInvalidArgument = 1,    ///< bad configuration, path or option (message names which)
+  kUnknownScene = 2,       ///< no scene with that id
+  kProtocolMismatch = 3,   ///< the client speaks another protocol version
+  kTooLarge = 4,           ///< a batch, path, upload or scene over a limit
+  kBusy = 5,               ///< admission queue full; retry later
+  kCancelled = 6,          ///< the request was cancelled before this path was decided
+  kDeadlineExceeded = 7,   ///< the request's deadline passed before this path was decided
+  kBudgetExhausted = 8,    ///< the work or time budget of the query ran out (undecided)
+  kResolutionLimit = 9,    ///< bisection reached floating-point resolution (grazing contact)
+  kSceneInvalid = 10,      ///< an uploaded scene failed to load or compile
+  kInternal = 11,          ///< an unexpected failure (e.g. out of memory) while checking
+  kUnavailable = 12,       ///< no server answered (client side)
 };
+const char* ErrorCodeName(ErrorCode c);
 
 struct Witness {
-  double t = 0;          ///< along the segment, in [0, 1]
+  double t = 0;          ///< along the colliding segment, in [0, 1]
   int32_t segment = 0;   ///< for paths: which segment
-  Config q;              ///< the colliding configuration
-  uint32_t a = 0, b = 0; ///< object indices of the pair
+  Config q;              ///< the colliding configuration (distance <= epsilon + clearance)
+  uint32_t a = 0, b = 0; ///< object indices of the pair (CompiledScene::object_name)
 };
 
+/// The answer for one path (a segment is a two-waypoint path).
 struct CheckResult {
   Verdict verdict = Verdict::kFree;
-  std::string message;  ///< for invalid / undecided
-  Witness witness;      ///< when colliding
-  /// Certified-free fraction from q_a (for paths: of the colliding segment; the segments
-  /// before it are free). 1 for free results.
+  ErrorCode error = ErrorCode::kOk;  ///< set for undecided and invalid results
+  std::string message;               ///< human-readable reason for undecided / invalid
+  std::optional<Witness> witness;    ///< set iff verdict == kColliding
+  /// Certified-free prefix of the path, in segment units: s in [0, segments], where
+  /// s = k + f means segments 0..k-1 and fraction f of segment k (from its first waypoint)
+  /// are certified free. `segments` for free results; 0 for undecided and invalid ones.
   double free_prefix = 1.0;
   CheckStats stats;
+};
+
+/// A batch of paths against one compiled scene, all sharing one set of options. Maps one to
+/// one onto the wire's CheckRequest (the service adds client and request ids).
+struct CheckRequest {
+  SceneId scene;  ///< the scene the waypoints are for; empty = whatever scene is given
+  std::vector<std::vector<Config>> paths;
+  CheckOptions options;
+};
+
+/// A request of two-waypoint paths, one per segment.
+inline CheckRequest SegmentRequest(const std::vector<std::pair<Config, Config>>& segments, const CheckOptions& options,
+                                   const SceneId& scene = {}) {
+  CheckRequest r{scene, {}, options};
+  r.paths.reserve(segments.size());
+  for (const auto& [q_a, q_b] : segments) r.paths.push_back({q_a, q_b});
+  return r;
+}
+
+/// Run-time control of a query: a cancel flag and an absolute deadline, polled between
+/// queue pops (every 256). Both stop a query with an undecided result whose queues stay in
+/// the cache, so a later query resumes them.
+struct CheckControl {
+  const std::atomic<bool>* cancel = nullptr;
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  bool stop_requested() const {
+    return (cancel != nullptr && cancel->load(std::memory_order_relaxed)) ||
+           (deadline != std::chrono::steady_clock::time_point::max() && std::chrono::steady_clock::now() > deadline);
+  }
+  /// Which of the two stopped it (cancel wins).
+  ErrorCode stop_reason() const {
+    return cancel != nullptr && cancel->load(std::memory_order_relaxed) ? ErrorCode::kCancelled
+                                                                        : ErrorCode::kDeadlineExceeded;
+  }
 };
 
 }  // namespace adcc

@@ -59,12 +59,15 @@ class DynamicChecker {
   explicit DynamicChecker(std::shared_ptr<const CompiledScene> scene, std::shared_ptr<QueueCache> cache = nullptr);
 
   /// One straight segment q_a -> q_b. Invalid input yields Verdict::kInvalid, never a throw.
+  /// `control` can stop it early (cancel flag, deadline): the result is then undecided with
+  /// ErrorCode::kCancelled / kDeadlineExceeded and its queues stay in the cache.
   CheckResult CheckSegment(const Config& q_a, const Config& q_b, const CheckOptions& options,
-                           CheckerWorkspace& ws) const;
+                           CheckerWorkspace& ws, const CheckControl& control = {}) const;
   /// A path of straight segments through `waypoints` (II-D): one queue per segment under a
   /// path queue; stops at the first segment found colliding (witness.segment). free_prefix is
   /// then the certified prefix in segment units (2.5 = segments 0 and 1 and half of 2).
-  CheckResult CheckPath(const std::vector<Config>& waypoints, const CheckOptions& options, CheckerWorkspace& ws) const;
+  CheckResult CheckPath(const std::vector<Config>& waypoints, const CheckOptions& options, CheckerWorkspace& ws,
+                        const CheckControl& control = {}) const;
 
   /// OMPL's MotionValidator::checkMotion(s1, s2): true iff the segment is certified free.
   bool CheckMotion(const Config& q_a, const Config& q_b, const CheckOptions& options, CheckerWorkspace& ws) const {

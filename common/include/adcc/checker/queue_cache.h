@@ -1,5 +1,5 @@
 // The partial-queue cache (II-D): segment states kept between queries, keyed by the compiled
-// scene, the exact bits of the segment's endpoints, epsilon, clearance and method. Finished
+// scene's SHA-256 id (one cache may serve many scenes and clients), the exact bits of the segment's endpoints, epsilon, clearance and method. Finished
 // segments keep their answer; unfinished ones their queue, so a later query resumes them.
 // Bounded by a byte budget, least recently used first out. Safe to share between threads.
 #pragma once
@@ -12,11 +12,12 @@
 #include <vector>
 
 #include "adcc/checker/segment_state.h"
+#include "adcc/scene/scene_id.h"
 
 namespace adcc {
 
 struct QueueCacheKey {
-  uint64_t scene;          ///< the compiled scene's checksum
+  SceneId scene;           ///< the compiled scene's id
   std::vector<uint64_t> bits;  ///< q_a, q_b, epsilon, clearance, method, as raw bits
   bool operator==(const QueueCacheKey& o) const { return scene == o.scene && bits == o.bits; }
 };
@@ -30,7 +31,7 @@ class QueueCache {
  public:
   explicit QueueCache(size_t byte_budget = size_t{256} << 20) : budget_(byte_budget) {}
 
-  static QueueCacheKey MakeKey(uint64_t scene, const Config& q_a, const Config& q_b, const CheckOptions& options);
+  static QueueCacheKey MakeKey(const SceneId& scene, const Config& q_a, const Config& q_b, const CheckOptions& options);
 
   /// A finished segment: a copy of its state (queue empty). An unfinished one is *removed*
   /// and handed over, so that only one query at a time works on it. nullptr on a miss.
@@ -40,6 +41,7 @@ class QueueCache {
   void Put(const QueueCacheKey& key, std::shared_ptr<SegmentState> state);
 
   QueueCacheStats stats() const;
+  size_t byte_budget() const { return budget_; }
   void Clear();
 
  private:

@@ -43,18 +43,18 @@ inline double DistanceSlack(double scale) { return 1e-12 * (1.0 + scale); }
 /// 0 when the objects are closer than epsilon (or overlap), otherwise a lower bound > epsilon
 /// on their distance. X_AB is the pose of b's frame in a's.
 double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
-                      QueryCounters& counters, DistanceWorkspace& ws) noexcept;
+                      CheckStats& counters, DistanceWorkspace& ws) noexcept;
 
 /// Exact distance (0 on overlap) by best-first search over BV pairs, pruning pairs no closer
 /// than the best triangle pair so far; `cache` (optional) seeds and receives that pair.
-double ExactDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, QueryCounters& counters,
+double ExactDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, CheckStats& counters,
                      DistanceWorkspace& ws, TrianglePairCache* cache = nullptr) noexcept;
 
 /// Approximate distance with relative error `rel_err`: stops once no pair can improve the best
 /// by more than that factor, and returns a *lower bound* d with d <= distance <= (1+rel_err) d
 /// (the minimum of the best triangle distance and the smallest unexplored BV distance).
 double ApproxDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double rel_err,
-                      QueryCounters& counters, DistanceWorkspace& ws) noexcept;
+                      CheckStats& counters, DistanceWorkspace& ws) noexcept;
 
 /// The tree of BV pairs that GREEDY-DIST2 compared (Section VI). Node 0 is the pair it started
 /// from; an internal node was descended (its BVs were within epsilon) and has children at
@@ -75,7 +75,7 @@ struct GreedyTree {
 /// Returns 0 when triangles below the pair are closer than epsilon (the tree is then partial),
 /// else the lower bound of the root.
 double GreedyDistanceTree(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
-                          int32_t i0, int32_t j0, QueryCounters& counters, GreedyTree& out) noexcept;
+                          int32_t i0, int32_t j0, CheckStats& counters, GreedyTree& out) noexcept;
 
 enum class DistanceMethod { kGreedy, kExact, kApprox, kCollide };
 

@@ -7,31 +7,21 @@
 #include <utility>
 #include <vector>
 
+#include "adcc/core/check_stats.h"
 #include "adcc/core/types.h"
 #include "adcc/scene/compiled_scene.h"
 
 namespace adcc {
 
-/// Work counters shared by every query type.
-struct QueryCounters {
-  uint64_t bv_tests = 0;
-  uint64_t tri_tests = 0;
-  QueryCounters& operator+=(const QueryCounters& o) {
-    bv_tests += o.bv_tests;
-    tri_tests += o.tri_tests;
-    return *this;
-  }
-};
-
 /// Do objects a and b overlap, given X_AB (pose of b's frame in a's)? Counts BV and triangle
 /// tests. Allocation-free after the stack has grown once.
 bool ObbCollide(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB,
-                QueryCounters& counters, std::vector<std::pair<int32_t, int32_t>>& stack) noexcept;
+                CheckStats& counters, std::vector<std::pair<int32_t, int32_t>>& stack) noexcept;
 
 struct StaticCheckResult {
   bool collides = false;
   std::vector<std::pair<uint32_t, uint32_t>> pairs;  ///< colliding object pairs
-  QueryCounters counters;
+  CheckStats stats;
 };
 
 /// Tests every candidate pair at q (validated; throws ConfigurationError). With

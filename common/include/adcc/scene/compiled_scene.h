@@ -13,6 +13,7 @@
 
 #include "adcc/core/types.h"
 #include "adcc/scene/flat_layout.h"
+#include "adcc/scene/scene_id.h"
 
 namespace adcc {
 
@@ -29,6 +30,8 @@ class CompiledScene {
   static CompiledScene Adopt(std::shared_ptr<std::byte[]> storage, size_t size);
 
   bool valid() const { return data_ != nullptr; }
+  /// SHA-256 of the blob, computed once when the scene is made (FromBytes, View, Adopt).
+  const SceneId& id() const { return id_; }
   std::span<const std::byte> bytes() const { return {data_, size_}; }
   const flat::Header& header() const { return *reinterpret_cast<const flat::Header*>(data_); }
 
@@ -93,6 +96,7 @@ class CompiledScene {
   std::shared_ptr<const void> keep_alive_;
   const std::byte* data_ = nullptr;
   size_t size_ = 0;
+  SceneId id_;
 };
 
 /// Writes a compiled scene's blob to `path` (conventionally *.adccs). Throws InputError when the
