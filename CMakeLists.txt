@@ -36,7 +36,12 @@ find_package(Threads REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 scene ids
 
+include(GNUInstallDirs)
 add_subdirectory(common)
+find_package(CycloneDDS 0.10 REQUIRED)
+add_subdirectory(idl)     # the wire types (idlc)
+add_subdirectory(client)  # the DDS edge (adcc::wire) and adcc::client
+add_subdirectory(server)  # adccd
 add_subdirectory(cli)
 
 if(ADCC_BUILD_TESTS)

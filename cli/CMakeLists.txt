@@ -1,3 +1,5 @@
-add_executable(adcc adcc_main.cc)
-target_link_libraries(adcc PRIVATE adcc_core adcc_build_options CLI11::CLI11 nlohmann_json::nlohmann_json)
-install(TARGETS adcc RUNTIME DESTINATION bin)
+# adcc: one file per subcommand group (cli_common.h lists them).
+add_executable(adcc main.cc scene_commands.cc check_commands.cc service_commands.cc)
+target_link_libraries(adcc PRIVATE adcc_core adcc_client adcc_server adcc_build_options CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
+install(TARGETS adcc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

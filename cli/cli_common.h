@@ -1,0 +1,43 @@
+// What the subcommand groups of the adcc CLI share: scene arguments, loading, JSON, and the
+// registration pattern (each group adds its subcommands and sets the one to run).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+
+#include "adcc/scene/compiled_scene.h"
+
+namespace adcc::cli {
+
+using nlohmann::json;
+
+/// The subcommand chosen on the command line; returns the exit status.
+using Command = std::function<int()>;
+
+struct SceneArgs {
+  std::string scene;
+  std::string srdf;
+  bool json = false;
+};
+
+void AddSceneOptions(CLI::App* cmd, SceneArgs& a);
+
+/// A compiled scene file (*.adccs) loads as it is; anything else is compiled.
+CompiledScene Load(const SceneArgs& a);
+
+/// Exit statuses (docs/cli.md).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitError = 1;       ///< the service or the system failed
+inline constexpr int kExitInputError = 2;  ///< bad input: file, field, argument
+
+/// --domain, --interface, --connect-timeout for commands that talk to a daemon.
+void AddServiceOptions(CLI::App* cmd, uint32_t& domain, std::string& interface, double& connect_timeout);
+
+void RegisterSceneCommands(CLI::App& app, Command& selected);    // scene_commands.cc
+void RegisterCheckCommands(CLI::App& app, Command& selected);    // check_commands.cc
+void RegisterServiceCommands(CLI::App& app, Command& selected);  // service_commands.cc
+
+}  // namespace adcc::cli

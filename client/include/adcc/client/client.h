@@ -1,0 +1,129 @@
+// adcc::Client: a planner's handle on one or more adccd daemons over DDS.
+//
+//   adcc::Client client({.dds = {.domain = 17}});        // waits for a server
+//   adcc::RemoteScene scene = client.UploadScene("cell.yaml");  // once; compiles once per server
+//   adcc::CheckRequest request{scene.id, {{q_a, q_b}, {q_c, q_d, q_e}}, {}};
+//   adcc::BatchResult r = client.Check(request);          // blocking
+//   auto pending = client.CheckAsync(request, {.on_path = [](size_t i, const adcc::CheckResult&) {...}});
+//   client.Cancel(pending.request_id);                    // e.g. a collision found elsewhere
+//
+// Thread-safe: many threads may call one Client at once. Results reach only this client
+// (a content filter on its client id). A request that a server cannot take gets an error
+// (ErrorCode), never silence: the client's own timeout (deadline + grace) ends a call whose
+// server vanished. The core library (adcc::core) never sees DDS; this library does.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <future>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "adcc/checker/check_types.h"
+#include "adcc/wire/domain.h"
+#include "adcc/wire/remote_scene.h"
+
+namespace adcc {
+
+/// A call the service could not carry out (no server, upload rejected, ...).
+class ClientError : public std::runtime_error {
+ public:
+  ClientError(ErrorCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  ErrorCode code() const { return code_; }
+
+ private:
+  ErrorCode code_;
+};
+
+struct ClientOptions {
+  wire::DomainSettings dds;
+  std::string client_id;  ///< "" = "<host>-<pid>-<random>"
+  /// How long the constructor waits for a server to appear.
+  std::chrono::milliseconds connect_timeout{10'000};
+  /// Extra time past a request's deadline (or past `default_timeout` without one) before the
+  /// client gives up on a server's answer.
+  std::chrono::milliseconds grace{5'000};
+  std::chrono::milliseconds default_timeout{600'000};
+  /// How long an upload may take to compile on the server.
+  std::chrono::milliseconds upload_timeout{300'000};
+};
+
+/// What a server says about itself (ServerStatus in the IDL).
+struct ServerInfo {
+  std::string id, host;
+  int32_t pid = 0, protocol_version = 0;
+  uint32_t workers = 0, queued_paths = 0, running_paths = 0, requests_in_flight = 0;
+  uint32_t max_queued_paths = 0, max_paths_per_request = 0;
+  uint64_t requests_done = 0, paths_done = 0, cache_bytes = 0, cache_budget = 0, scene_bytes = 0;
+  double cache_hit_rate = 0, uptime_s = 0;
+  std::vector<SceneId> scenes;
+  bool alive = true;
+};
+
+/// The answer to one request: a result per path (request order), or a request-level error.
+struct BatchResult {
+  ErrorCode error = ErrorCode::kOk;
+  std::string message;
+  double retry_after_s = 0;  ///< with kBusy
+  std::string server_id;
+  uint64_t request_id = 0;
+  std::vector<CheckResult> paths;
+  CheckStats stats;  ///< summed over the paths, server side
+};
+
+struct CallOptions {
+  /// Past it the server answers with what is decided (the rest undecided, their queues
+  /// cached). 0 = the server's limit.
+  std::chrono::duration<double> deadline{0};
+  /// Each path's result as soon as it is decided (streamed), on the client's receive thread.
+  std::function<void(size_t path, const CheckResult& result)> on_path;
+  /// A specific server; "" = the least loaded live one.
+  std::string server_id;
+};
+
+class Client {
+ public:
+  /// Joins the DDS domain and waits up to `connect_timeout` for a server; throws
+  /// ClientError(kUnavailable) when none appears.
+  explicit Client(ClientOptions options = {});
+  ~Client();  ///< pending calls end with kUnavailable
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
+
+  const std::string& id() const;
+
+  /// Uploads `scene_arg` (builtin:NAME, a scene file or a URDF, with `srdf` for a bare URDF)
+  /// with every file it references, and waits until the server has compiled (or already
+  /// held) it. Throws ClientError (kSceneInvalid with the server's message, kTooLarge, ...)
+  /// or the local loader's InputError when a file is missing here.
+  RemoteScene UploadScene(const std::string& scene_arg, const std::string& srdf = "",
+                          const std::string& server_id = "");
+  /// A scene some server announced (durable scene status), or nullopt.
+  std::optional<RemoteScene> FindScene(const SceneId& id) const;
+
+  /// Sends `request` and returns at once: its id (for Cancel) and the final answer to come.
+  struct Pending {
+    uint64_t request_id = 0;
+    std::future<BatchResult> result;
+  };
+  Pending CheckAsync(const CheckRequest& request, CallOptions options = {});
+  /// Sends `request` and waits for its final answer.
+  BatchResult Check(const CheckRequest& request, CallOptions options = {});
+  /// Asks the server to drop the rest of request `request_id` (answered paths stay).
+  void Cancel(uint64_t request_id);
+
+  /// The servers currently alive in the domain.
+  std::vector<ServerInfo> Servers() const;
+  /// Waits until a server is alive; false on timeout.
+  bool WaitForServer(std::chrono::milliseconds timeout) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace adcc

@@ -1,0 +1,116 @@
+// The one place that touches Cyclone DDS entities: RAII handles, return-code checks, the
+// domain configuration (loopback by default), topic names and the QoS of every topic. The
+// server and the client both build on it; the core library (common/) never includes DDS.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <chrono>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "adcc/wire/domain.h"
+
+namespace adcc::wire {
+
+/// A DDS call failed; what() names the call and Cyclone's return code.
+class DdsError : public std::runtime_error {
+ public:
+  DdsError(const std::string& what, dds_return_t rc);
+  dds_return_t code() const { return rc_; }
+
+ private:
+  dds_return_t rc_;
+};
+
+/// Throws DdsError when `rc` < 0; returns it otherwise (entities are positive handles).
+dds_return_t Check(dds_return_t rc, const char* what);
+
+/// Owns one DDS entity (participant, topic, reader, writer, condition, waitset).
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t e) : e_(e) {}
+  ~Entity() { reset(); }
+  Entity(Entity&& o) noexcept : e_(o.e_) { o.e_ = 0; }
+  Entity& operator=(Entity&& o) noexcept {
+    if (this != &o) {
+      reset();
+      e_ = o.e_;
+      o.e_ = 0;
+    }
+    return *this;
+  }
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  dds_entity_t get() const { return e_; }
+  explicit operator bool() const { return e_ > 0; }
+  void reset() {
+    if (e_ > 0) dds_delete(e_);
+    e_ = 0;
+  }
+
+ private:
+  dds_entity_t e_ = 0;
+};
+
+/// The Cyclone DDS configuration XML for `s`.
+std::string CycloneConfigXml(const DomainSettings& s);
+
+/// Creates this process's domain `s.domain` with `s` (once; a later call with other
+/// settings for the same domain throws DdsError) and a participant in it.
+Entity CreateParticipant(const DomainSettings& s);
+
+/// Topic names (one per message type of idl/adcc.idl).
+namespace topics {
+inline constexpr const char* kCheckRequest = "adcc/check_request";
+inline constexpr const char* kCheckResult = "adcc/check_result";
+inline constexpr const char* kCancel = "adcc/cancel";
+inline constexpr const char* kSceneUpload = "adcc/scene_upload";
+inline constexpr const char* kSceneReply = "adcc/scene_reply";
+inline constexpr const char* kSceneStatus = "adcc/scene_status";
+inline constexpr const char* kServerStatus = "adcc/server_status";
+}  // namespace topics
+
+/// The QoS of each topic, chosen in one place (reasons in docs/service.md):
+///  - kCommand: requests, cancels, uploads, results, scene replies. RELIABLE, KEEP_ALL,
+///    VOLATILE: every message matters exactly once and none is useful to a late joiner;
+///    KEEP_ALL because instances are keyed by client id, so KEEP_LAST would overwrite a
+///    client's earlier, untaken requests. Writers block at most `max_blocking`.
+///  - kDurable: scene and server status. RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: a late
+///    joiner sees the current state of every instance at once. Automatic liveliness with the
+///    domain's lease, so a dead server's instances go NOT_ALIVE.
+enum class QosKind { kCommand, kDurable };
+struct QosDeleter {
+  void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
+};
+using Qos = std::unique_ptr<dds_qos_t, QosDeleter>;
+Qos MakeQos(QosKind kind, double lease_s = 2.0);
+
+/// A topic of `desc` named `name` in `participant`. `filter` (may be null) is a reader-side
+/// content filter, evaluated before samples reach a reader of this topic (results and
+/// replies are filtered on client id).
+Entity CreateTopic(const Entity& participant, const dds_topic_descriptor_t* desc, const char* name,
+                   const dds_topic_filter* filter = nullptr);
+
+/// Copies `s` into a bounded char array of N bytes, truncated at a UTF-8 character boundary.
+void CopyBounded(char* dst, size_t n, const std::string& s);
+template <size_t N>
+void CopyBounded(char (&dst)[N], const std::string& s) {
+  CopyBounded(dst, N, s);
+}
+/// A bounded char array as a string (stops at the first NUL or at N).
+template <size_t N>
+std::string FromBounded(const char (&src)[N]) {
+  size_t n = 0;
+  while (n < N && src[n] != '\0') ++n;
+  return std::string(src, n);
+}
+
+/// Waits until `entity`'s matched count (publication_matched for a writer,
+/// subscription_matched for a reader) is at least `count`, or the timeout passes.
+bool WaitMatched(dds_entity_t entity, bool writer, uint32_t count, std::chrono::milliseconds timeout);
+
+}  // namespace adcc::wire

@@ -1,0 +1,23 @@
+// Where the DDS participants of a process talk (no DDS headers here: clients include it).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace adcc::wire {
+
+/// The default is loopback only: 127.0.0.1, no multicast, unicast peer discovery of the
+/// processes on this host. For several hosts see docs/service.md ("Beyond one host").
+struct DomainSettings {
+  uint32_t domain = 0;
+  std::string interface = "127.0.0.1";  ///< a network interface name or address
+  std::vector<std::string> peers;       ///< unicast discovery peers; empty: `interface` itself
+  bool multicast = false;               ///< multicast discovery (a LAN without peer lists)
+  int max_participants = 32;            ///< participants per host (ParticipantIndex auto)
+  double lease_s = 2.0;                 ///< how soon a killed peer is noticed
+  /// Extra raw Cyclone XML appended inside <Domain> (e.g. a Security profile); "" = none.
+  std::string extra_xml;
+};
+
+}  // namespace adcc::wire

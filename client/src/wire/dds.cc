@@ -1,0 +1,140 @@
+#include "adcc/wire/dds.h"
+
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <thread>
+
+namespace adcc::wire {
+
+DdsError::DdsError(const std::string& what, dds_return_t rc)
+    : std::runtime_error(what + ": " + dds_strretcode(rc < 0 ? -rc : rc)), rc_(rc) {}
+
+dds_return_t Check(dds_return_t rc, const char* what) {
+  if (rc < 0) throw DdsError(what, rc);
+  return rc;
+}
+
+namespace {
+
+std::string Escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '&': o += "&amp;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+bool LooksLikeAddress(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789.:abcdefABCDEF[]") == std::string::npos &&
+         s.find_first_of(".:") != std::string::npos;
+}
+
+}  // namespace
+
+std::string CycloneConfigXml(const DomainSettings& s) {
+  std::string xml = "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface ";
+  xml += (LooksLikeAddress(s.interface) ? "address=\"" : "name=\"") + Escape(s.interface) + "\"/>";
+  xml += "</Interfaces><AllowMulticast>" + std::string(s.multicast ? "true" : "false") + "</AllowMulticast></General>";
+  xml += "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" +
+         std::to_string(s.max_participants) + "</MaxAutoParticipantIndex>";
+  if (!s.multicast || !s.peers.empty()) {
+    xml += "<Peers>";
+    if (s.peers.empty()) {
+      xml += "<Peer address=\"" + Escape(LooksLikeAddress(s.interface) ? s.interface : "127.0.0.1") + "\"/>";
+    } else {
+      for (const auto& p : s.peers) xml += "<Peer address=\"" + Escape(p) + "\"/>";
+    }
+    xml += "</Peers>";
+  }
+  char lease[32];
+  std::snprintf(lease, sizeof lease, "%gs", s.lease_s);
+  xml += "<LeaseDuration>" + std::string(lease) + "</LeaseDuration></Discovery>";
+  xml += s.extra_xml;
+  xml += "</Domain></CycloneDDS>";
+  return xml;
+}
+
+Entity CreateParticipant(const DomainSettings& s) {
+  // A process creates each domain once; its configuration cannot change afterwards.
+  static std::mutex mutex;
+  static std::map<uint32_t, std::string> created;
+  const std::string xml = CycloneConfigXml(s);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = created.find(s.domain);
+    if (it == created.end()) {
+      const dds_entity_t d = dds_create_domain(s.domain, xml.c_str());
+      if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) Check(d, "dds_create_domain");
+      created.emplace(s.domain, xml);
+    } else if (it->second != xml) {
+      throw DdsError("DDS domain " + std::to_string(s.domain) +
+                         " already exists in this process with another configuration",
+                     DDS_RETCODE_PRECONDITION_NOT_MET);
+    }
+  }
+  return Entity(Check(dds_create_participant(s.domain, nullptr, nullptr), "dds_create_participant"));
+}
+
+Qos MakeQos(QosKind kind, double lease_s) {
+  Qos q(dds_create_qos());
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  const dds_duration_t lease = static_cast<dds_duration_t>(lease_s * 1e9);
+  dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, lease);
+  switch (kind) {
+    case QosKind::kCommand:
+      dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+      // Bounded, so that a flood cannot make a reader allocate without limit: 4096 samples
+      // in all (requests are batches; one holds up to max_paths_per_request paths).
+      dds_qset_resource_limits(q.get(), 4096, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+      break;
+    case QosKind::kDurable:
+      dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+      break;
+  }
+  return q;
+}
+
+Entity CreateTopic(const Entity& participant, const dds_topic_descriptor_t* desc, const char* name,
+                   const dds_topic_filter* filter) {
+  Entity t(Check(dds_create_topic(participant.get(), desc, name, nullptr, nullptr), "dds_create_topic"));
+  if (filter != nullptr) Check(dds_set_topic_filter_extended(t.get(), filter), "dds_set_topic_filter_extended");
+  return t;
+}
+
+void CopyBounded(char* dst, size_t n, const std::string& s) {
+  size_t len = std::min(s.size(), n - 1);
+  // Do not cut a UTF-8 sequence in half: back up over continuation bytes.
+  if (len < s.size())
+    while (len > 0 && (static_cast<unsigned char>(s[len]) & 0xC0) == 0x80) --len;
+  std::memcpy(dst, s.data(), len);
+  dst[len] = '\0';
+}
+
+bool WaitMatched(dds_entity_t entity, bool writer, uint32_t count, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    uint32_t current = 0;
+    if (writer) {
+      dds_publication_matched_status_t st;
+      if (dds_get_publication_matched_status(entity, &st) == DDS_RETCODE_OK) current = st.current_count;
+    } else {
+      dds_subscription_matched_status_t st;
+      if (dds_get_subscription_matched_status(entity, &st) == DDS_RETCODE_OK) current = st.current_count;
+    }
+    if (current >= count) return true;
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
+}  // namespace adcc::wire

@@ -1,0 +1,44 @@
+// Structured logs: one JSON object per line on stderr, one line per event, so that logs can
+// be grepped by people and parsed by machines:
+//   {"ts":"2026-12-16T13:30:00.123Z","level":"info","event":"request_done","client":"...",...}
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <mutex>
+#include <string>
+
+namespace adcc::server {
+
+enum class LogLevel { kDebug = 0, kInfo = 1, kWarn = 2, kError = 3 };
+/// "debug", "info", "warn", "error"; throws std::invalid_argument for anything else.
+LogLevel ParseLogLevel(const std::string& s);
+
+class EventLog {
+ public:
+  explicit EventLog(LogLevel min = LogLevel::kInfo, std::FILE* out = stderr) : min_(min), out_(out) {}
+  bool enabled(LogLevel l) const { return l >= min_; }
+  /// Writes {"ts", "level", "event", ...fields}. Text that is not valid UTF-8 is replaced,
+  /// never thrown on.
+  void Log(LogLevel level, const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object());
+  void Info(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) {
+    Log(LogLevel::kInfo, event, std::move(fields));
+  }
+  void Warn(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) {
+    Log(LogLevel::kWarn, event, std::move(fields));
+  }
+  void Error(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) {
+    Log(LogLevel::kError, event, std::move(fields));
+  }
+  void Debug(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) {
+    Log(LogLevel::kDebug, event, std::move(fields));
+  }
+
+ private:
+  LogLevel min_;
+  std::FILE* out_;
+  std::mutex mutex_;
+};
+
+}  // namespace adcc::server

@@ -1,0 +1,66 @@
+// adccd, the batch checking daemon: intake -> fair scheduler -> worker pool -> result writer,
+// with the scene store in shared memory and one partial-queue cache for every client.
+//
+//   intake     reads requests, cancels and uploads from DDS; validates each (protocol
+//              version, server id, scene id, sizes, dof); answers errors at once; never
+//              blocks on a check
+//   scheduler  the CheckerPool's lanes, one per client: round-robin between clients;
+//              an admission limit on queued paths answers `busy` with a retry hint
+//   workers    CheckerPool threads (default: one per core), sharing the QueueCache
+//   results    streams each path's result when asked, then exactly one final message per
+//              accepted request (also across cancel, deadline, client loss and shutdown)
+//   scenes     uploads compile on their own thread into SceneStore (POSIX shm)
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "adcc/server/event_log.h"
+#include "adcc/server/scene_store.h"
+#include "adcc/wire/dds.h"
+
+namespace adcc::server {
+
+struct ServerConfig {
+  wire::DomainSettings dds;           ///< domain id, interface (loopback by default), peers
+  std::string server_id;              ///< "" = "<host>-<pid>"
+  int threads = 0;                    ///< worker threads; <= 0: one per core
+  size_t cache_bytes = size_t{512} << 20;  ///< partial-queue cache budget
+  SceneStoreOptions store;
+  size_t max_paths_per_request = 100'000;
+  size_t max_waypoints_per_path = 10'000;
+  size_t max_values_per_request = 20'000'000;  ///< doubles over all paths of one request
+  size_t max_queued_paths = 1'000'000;         ///< admission limit (busy past it)
+  size_t max_upload_bytes = size_t{256} << 20;
+  size_t max_pending_uploads = 8;
+  double max_deadline_s = 3600;       ///< cap on a request's deadline (and the default)
+  std::vector<std::string> preload;   ///< scene arguments compiled at start (e.g. builtin:demo)
+  std::string models_dir;             ///< shared robot models for builtin scenes ("" = none)
+  bool allow_remote_shutdown = false; ///< (reserved) scene removal/shutdown over the wire
+  LogLevel log_level = LogLevel::kInfo;
+};
+
+class Server {
+ public:
+  /// Creates the DDS entities, the pool and the store, and attaches the scenes already in
+  /// shared memory. Throws wire::DdsError / std::runtime_error when it cannot start.
+  explicit Server(ServerConfig config);
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  /// Serves until Stop(); then cancels what is in flight, answers it, and returns.
+  void Run();
+  /// Thread-safe; may be called from a signal-handling thread.
+  void Stop();
+
+  const std::string& id() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace adcc::server

@@ -1,0 +1,83 @@
+// adccd: the adcc batch checking daemon. See `adccd --help` and docs/service.md.
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "adcc/server/server.h"
+
+namespace {
+
+// Signals are waited for on a thread of their own (sigwait), so that Stop() runs in normal
+// context rather than inside an async-signal handler.
+void BlockStopSignals(sigset_t& set) {
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  adcc::server::ServerConfig cfg;
+  CLI::App app{"adccd: the adcc batch checking daemon (certified dynamic collision checking over DDS)"};
+  app.set_config("--config", "", "read options from a TOML/INI file (keys are the long option names)");
+  app.add_option("--domain", cfg.dds.domain, "DDS domain id")->capture_default_str();
+  app.add_option("--interface", cfg.dds.interface, "network interface (name or address) DDS uses")->capture_default_str();
+  app.add_option("--peer", cfg.dds.peers, "unicast discovery peer address (repeatable; default: the interface)");
+  app.add_flag("--multicast", cfg.dds.multicast, "allow multicast discovery (LAN)");
+  app.add_option("--lease", cfg.dds.lease_s, "DDS lease duration in seconds (how soon a dead peer is noticed)")
+      ->capture_default_str();
+  app.add_option("--server-id", cfg.server_id, "server id on the wire (default <host>-<pid>)");
+  app.add_option("--threads", cfg.threads, "worker threads (0 = one per core)")->capture_default_str();
+  app.add_option("--cache-mb", [&](const std::vector<std::string>& v) {
+       cfg.cache_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
+       return true;
+     }, "partial-queue cache budget in MiB (default 512)");
+  app.add_option("--shm-prefix", cfg.store.prefix, "scene segments are /dev/shm/<prefix>.<scene id>")
+      ->capture_default_str();
+  app.add_option("--max-scene-mb", [&](const std::vector<std::string>& v) {
+       cfg.store.max_scene_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
+       return true;
+     }, "largest compiled scene in MiB (default 1024)");
+  app.add_option("--max-scenes-mb", [&](const std::vector<std::string>& v) {
+       cfg.store.max_total_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
+       return true;
+     }, "all scenes held, in MiB (default 8192)");
+  app.add_option("--max-upload-mb", [&](const std::vector<std::string>& v) {
+       cfg.max_upload_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
+       return true;
+     }, "largest scene upload in MiB (default 256)");
+  app.add_option("--max-paths", cfg.max_paths_per_request, "paths per request")->capture_default_str();
+  app.add_option("--max-waypoints", cfg.max_waypoints_per_path, "waypoints per path")->capture_default_str();
+  app.add_option("--max-queued-paths", cfg.max_queued_paths, "admission limit; past it requests get 'busy'")
+      ->capture_default_str();
+  app.add_option("--max-deadline", cfg.max_deadline_s, "cap on (and default of) a request's deadline, seconds")
+      ->capture_default_str();
+  app.add_option("--preload", cfg.preload, "compile this scene at start (builtin:NAME or a file; repeatable)");
+  std::string level = "info";
+  app.add_option("--log-level", level, "debug, info, warn or error")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    cfg.log_level = adcc::server::ParseLogLevel(level);
+    sigset_t stop_signals;
+    BlockStopSignals(stop_signals);  // before any thread starts, so all inherit the mask
+    adcc::server::Server server(cfg);
+    std::thread waiter([&] {
+      int sig = 0;
+      sigwait(&stop_signals, &sig);
+      server.Stop();
+    });
+    server.Run();
+    // Run() also returns on a waitset failure: wake the signal thread so it can be joined.
+    pthread_kill(waiter.native_handle(), SIGTERM);
+    waiter.join();
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "{\"level\":\"error\",\"event\":\"startup_failed\",\"error\":\"%s\"}\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,646 @@
+#include "adcc/server/server.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <unordered_map>
+
+#include "adcc/checker/checker_pool.h"
+#include "adcc/checker/queue_cache.h"
+#include "adcc/core/errors.h"
+#include "adcc/scene/scene_compiler.h"
+#include "adcc/scene/scene_file.h"
+#include "adcc/wire/convert.h"
+#include "adcc/wire/scene_info.h"
+
+namespace adcc::server {
+
+using json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::string DefaultServerId() {
+  char host[128] = "host";
+  gethostname(host, sizeof host - 1);
+  return std::string(host).substr(0, 40) + "-" + std::to_string(getpid());
+}
+
+/// One upload copied out of its DDS sample, waiting for the compile thread.
+struct Upload {
+  std::string client_id;
+  uint64_t upload_id = 0;
+  std::string entry, srdf;
+  std::vector<std::pair<std::string, std::string>> files;  // path, bytes
+  SceneId bundle_hash;  ///< SHA-256 over entry, srdf and files: the same bundle compiles once
+};
+
+SceneId HashUpload(const Upload& u) {
+  std::string all;
+  auto add = [&](const std::string& s) {
+    const uint64_t n = s.size();
+    all.append(reinterpret_cast<const char*>(&n), sizeof n);
+    all += s;
+  };
+  add(u.entry);
+  add(u.srdf);
+  for (const auto& [p, b] : u.files) {
+    add(p);
+    add(b);
+  }
+  return SceneId::Of({reinterpret_cast<const std::byte*>(all.data()), all.size()});
+}
+
+}  // namespace
+
+/// A held scene with what the wire needs of it.
+struct SceneEntry {
+  StoredScene stored;
+  std::vector<std::string> object_names;
+};
+
+struct Server::Impl {
+  ServerConfig cfg;
+  EventLog log;
+  std::string id;
+  Clock::time_point started = Clock::now();
+  SceneStore store;
+  std::shared_ptr<QueueCache> cache;
+  std::unique_ptr<CheckerPool> pool;
+
+  wire::Entity participant;
+  wire::Entity t_request, t_result, t_cancel, t_upload, t_reply, t_scene_status, t_server_status;
+  wire::Entity r_request, r_cancel, r_upload;
+  wire::Entity w_result, w_reply, w_scene_status, w_server_status;
+  wire::Entity waitset, guard;
+
+  std::mutex mutex;  // guards the maps below
+  std::unordered_map<SceneId, std::shared_ptr<const SceneEntry>, SceneIdHash> scenes;
+  std::map<std::pair<std::string, uint64_t>, std::shared_ptr<std::atomic<bool>>> in_flight;
+  std::unordered_map<SceneId, SceneId, SceneIdHash> bundle_to_scene;
+  std::atomic<uint64_t> requests_done{0}, paths_done{0};
+
+  std::mutex upload_mutex;
+  std::condition_variable upload_cv;
+  std::deque<Upload> uploads;
+  bool stopping_uploads = false;
+  std::thread compiler;
+
+  std::atomic<bool> stop{false};
+
+  explicit Impl(ServerConfig c)
+      : cfg(std::move(c)), log(cfg.log_level), id(cfg.server_id.empty() ? DefaultServerId() : cfg.server_id),
+        store(cfg.store) {
+    if (id.size() > 64) throw InputError("--server-id", "", "at most 64 characters, got " + std::to_string(id.size()));
+    cache = std::make_shared<QueueCache>(cfg.cache_bytes);
+    pool = std::make_unique<CheckerPool>(CheckerPoolOptions{cfg.threads, cache});
+    CreateEntities();
+    for (const std::string& bad : store.AttachExisting()) log.Warn("segment_rejected", {{"segment", bad}});
+    for (const StoredScene& s : store.All()) {
+      AddScene(s);
+      log.Info("scene_attached", {{"scene", s.scene->id().hex()}, {"name", s.scene->name()},
+                                  {"bytes", s.scene->bytes().size()}});
+    }
+    for (const std::string& arg : cfg.preload) Preload(arg);
+    compiler = std::thread([this] { CompileLoop(); });
+  }
+
+  ~Impl() {
+    {
+      std::lock_guard<std::mutex> lock(upload_mutex);
+      stopping_uploads = true;
+    }
+    upload_cv.notify_all();
+    if (compiler.joinable()) compiler.join();
+    pool.reset();  // answers what is queued before the writers go
+  }
+
+  void CreateEntities() {
+    participant = wire::CreateParticipant(cfg.dds);
+    t_request = wire::CreateTopic(participant, &adcc_wire_CheckRequest_desc, wire::topics::kCheckRequest);
+    t_result = wire::CreateTopic(participant, &adcc_wire_CheckResult_desc, wire::topics::kCheckResult);
+    t_cancel = wire::CreateTopic(participant, &adcc_wire_Cancel_desc, wire::topics::kCancel);
+    t_upload = wire::CreateTopic(participant, &adcc_wire_SceneUpload_desc, wire::topics::kSceneUpload);
+    t_reply = wire::CreateTopic(participant, &adcc_wire_SceneReply_desc, wire::topics::kSceneReply);
+    t_scene_status = wire::CreateTopic(participant, &adcc_wire_SceneStatus_desc, wire::topics::kSceneStatus);
+    t_server_status = wire::CreateTopic(participant, &adcc_wire_ServerStatus_desc, wire::topics::kServerStatus);
+    const wire::Qos command = wire::MakeQos(wire::QosKind::kCommand, cfg.dds.lease_s);
+    const wire::Qos durable = wire::MakeQos(wire::QosKind::kDurable, cfg.dds.lease_s);
+    auto reader = [&](const wire::Entity& t, const wire::Qos& q) {
+      return wire::Entity(wire::Check(dds_create_reader(participant.get(), t.get(), q.get(), nullptr), "dds_create_reader"));
+    };
+    auto writer = [&](const wire::Entity& t, const wire::Qos& q) {
+      return wire::Entity(wire::Check(dds_create_writer(participant.get(), t.get(), q.get(), nullptr), "dds_create_writer"));
+    };
+    r_request = reader(t_request, command);
+    r_cancel = reader(t_cancel, command);
+    r_upload = reader(t_upload, command);
+    w_result = writer(t_result, command);
+    w_reply = writer(t_reply, command);
+    w_scene_status = writer(t_scene_status, durable);
+    w_server_status = writer(t_server_status, durable);
+    waitset = wire::Entity(wire::Check(dds_create_waitset(participant.get()), "dds_create_waitset"));
+    guard = wire::Entity(wire::Check(dds_create_guardcondition(participant.get()), "dds_create_guardcondition"));
+    wire::Check(dds_waitset_attach(waitset.get(), guard.get(), 0), "dds_waitset_attach");
+    for (const wire::Entity* r : {&r_request, &r_cancel, &r_upload}) {
+      const dds_entity_t rc = wire::Check(dds_create_readcondition(r->get(), DDS_ANY_STATE), "dds_create_readcondition");
+      wire::Check(dds_waitset_attach(waitset.get(), rc, r->get()), "dds_waitset_attach");
+    }
+  }
+
+  // -- scenes --------------------------------------------------------------------------
+
+  std::shared_ptr<const SceneEntry> AddScene(const StoredScene& s) {
+    auto e = std::make_shared<SceneEntry>();
+    e->stored = s;
+    for (size_t i = 0; i < s.scene->objects().size(); ++i) e->object_names.emplace_back(s.scene->object_name(i));
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      scenes[s.scene->id()] = e;
+    }
+    PublishSceneStatus(*e);
+    return e;
+  }
+
+  std::shared_ptr<const SceneEntry> FindScene(const SceneId& sid) {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = scenes.find(sid);
+    return it == scenes.end() ? nullptr : it->second;
+  }
+
+  void PublishSceneStatus(const SceneEntry& e) {
+    wire::SceneInfoMessage info(*e.stored.scene, e.stored.attached ? 1 : 0);
+    adcc_wire_SceneStatus st{};
+    wire::CopyBounded(st.server_id, id);
+    wire::CopyBounded(st.scene_id, e.stored.scene->id().hex());
+    st.info = *info.get();
+    const dds_return_t rc = dds_write(w_scene_status.get(), &st);
+    if (rc < 0) log.Error("dds_write_failed", {{"topic", wire::topics::kSceneStatus}, {"rc", dds_strretcode(-rc)}});
+  }
+
+  void Preload(const std::string& arg) {
+    const auto t0 = Clock::now();
+    const CompiledScene compiled = CompileScene(LoadSceneArgument(arg));
+    const StoredScene s = store.Publish(compiled);
+    AddScene(s);
+    log.Info("scene_preloaded", {{"scene", s.scene->id().hex()}, {"argument", arg}, {"name", s.scene->name()},
+                                 {"bytes", s.scene->bytes().size()},
+                                 {"ms", std::chrono::duration<double, std::milli>(Clock::now() - t0).count()}});
+  }
+
+  void Reply(const Upload& u, ErrorCode error, const std::string& message, const SceneEntry* e) {
+    std::optional<wire::SceneInfoMessage> info;
+    adcc_wire_SceneReply r{};
+    wire::CopyBounded(r.client_id, u.client_id);
+    r.upload_id = u.upload_id;
+    r.protocol_version = wire::kProtocolVersion;
+    wire::CopyBounded(r.server_id, id);
+    r.error = static_cast<int32_t>(error);
+    r.message = const_cast<char*>(message.c_str());
+    if (e != nullptr) {
+      info.emplace(*e->stored.scene, e->stored.attached ? 1 : 0);
+      r.info = *info->get();
+    } else {
+      r.info.state = 2;  // failed
+    }
+    const dds_return_t rc = dds_write(w_reply.get(), &r);
+    if (rc < 0) log.Error("dds_write_failed", {{"topic", wire::topics::kSceneReply}, {"rc", dds_strretcode(-rc)}});
+  }
+
+  void CompileLoop() {
+    for (;;) {
+      Upload u;
+      {
+        std::unique_lock<std::mutex> lock(upload_mutex);
+        upload_cv.wait(lock, [&] { return stopping_uploads || !uploads.empty(); });
+        if (stopping_uploads) return;
+        u = std::move(uploads.front());
+        uploads.pop_front();
+      }
+      Compile(u);
+    }
+  }
+
+  void Compile(const Upload& u) {
+    const auto t0 = Clock::now();
+    json fields = {{"client", u.client_id}, {"upload", u.upload_id}, {"entry", u.entry}, {"files", u.files.size()}};
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      auto it = bundle_to_scene.find(u.bundle_hash);
+      if (it != bundle_to_scene.end()) {
+        auto s = scenes.find(it->second);
+        if (s != scenes.end()) {
+          auto e = s->second;
+          lock.unlock();
+          fields["scene"] = e->stored.scene->id().hex();
+          log.Info("upload_known", fields);
+          Reply(u, ErrorCode::kOk, "", e.get());
+          return;
+        }
+      }
+    }
+    try {
+      SceneDescription d = LoadUpload(u);
+      const CompiledScene compiled = CompileScene(d);
+      if (auto known = FindScene(compiled.id())) {
+        RememberBundle(u, compiled.id());
+        fields["scene"] = compiled.id().hex();
+        log.Info("upload_known", fields);
+        Reply(u, ErrorCode::kOk, "", known.get());
+        return;
+      }
+      const StoredScene s = store.Publish(compiled);
+      auto e = AddScene(s);
+      RememberBundle(u, compiled.id());
+      fields["scene"] = compiled.id().hex();
+      fields["bytes"] = compiled.bytes().size();
+      fields["ms"] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      log.Info("scene_compiled", fields);
+      Reply(u, ErrorCode::kOk, "", e.get());
+    } catch (const SceneTooLarge& ex) {
+      fields["error"] = ex.what();
+      log.Warn("upload_rejected", fields);
+      Reply(u, ErrorCode::kTooLarge, ex.what(), nullptr);
+    } catch (const InputError& ex) {
+      fields["error"] = ex.what();
+      log.Warn("upload_rejected", fields);
+      Reply(u, ErrorCode::kSceneInvalid, ex.what(), nullptr);
+    } catch (const std::exception& ex) {
+      fields["error"] = ex.what();
+      log.Error("upload_failed", fields);
+      Reply(u, ErrorCode::kInternal, std::string("compiling the scene failed: ") + ex.what(), nullptr);
+    }
+  }
+
+  void RememberBundle(const Upload& u, const SceneId& sid) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (bundle_to_scene.size() > 4096) bundle_to_scene.clear();  // bounded memo
+    bundle_to_scene[u.bundle_hash] = sid;
+  }
+
+  SceneDescription LoadUpload(const Upload& u);
+
+  // -- intake --------------------------------------------------------------------------
+
+  void WriteFinalError(const std::string& client, uint64_t request, ErrorCode code, const std::string& message,
+                       double retry_after_s, uint32_t paths_total) {
+    wire::ResultMessage m(client, request, id, true);
+    m.SetError(code, message, retry_after_s);
+    m.SetTotals(paths_total, {});
+    Write(m);
+    log.Warn("request_rejected", {{"client", client}, {"request", request}, {"error", ErrorCodeName(code)},
+                                  {"message", message}});
+  }
+
+  void Write(wire::ResultMessage& m) {
+    const dds_return_t rc = dds_write(w_result.get(), m.Finish());
+    if (rc < 0) log.Error("dds_write_failed", {{"topic", wire::topics::kCheckResult}, {"rc", dds_strretcode(-rc)}});
+  }
+
+  void HandleRequest(const adcc_wire_CheckRequest& m) {
+    const std::string client = wire::FromBounded(m.client_id);
+    const uint64_t request = m.request_id;
+    const uint32_t n = m.paths._length;
+    if (client.empty()) {
+      log.Warn("request_dropped", {{"reason", "empty client_id: nowhere to answer"}});
+      return;
+    }
+    const std::string target = wire::FromBounded(m.server_id);
+    if (!target.empty() && target != id) return;  // addressed to another server
+    auto reject = [&](ErrorCode code, const std::string& message, double retry = 0) {
+      WriteFinalError(client, request, code, message, retry, n);
+    };
+    if (m.protocol_version != wire::kProtocolVersion)
+      return reject(ErrorCode::kProtocolMismatch, "the client speaks protocol version " +
+                                                      std::to_string(m.protocol_version) + ", server " + id +
+                                                      " speaks version " + std::to_string(wire::kProtocolVersion));
+    const auto key = std::make_pair(client, request);
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (in_flight.count(key) != 0) {
+        log.Info("request_duplicate", {{"client", client}, {"request", request}});
+        return;  // a re-send of a request in flight: its one final message is still coming
+      }
+    }
+    const std::string scene_hex = wire::FromBounded(m.scene_id);
+    const auto sid = SceneId::FromHex(scene_hex);
+    if (!sid) return reject(ErrorCode::kInvalidArgument, "scene_id '" + scene_hex + "' is not 64 hex digits");
+    const auto entry = FindScene(*sid);
+    if (entry == nullptr)
+      return reject(ErrorCode::kUnknownScene, "server " + id + " holds no scene " + scene_hex + " (upload it first)");
+    const CompiledScene& scene = *entry->stored.scene;
+    const auto options = wire::FromWire(m.options);
+    if (!options) return reject(ErrorCode::kInvalidArgument, "unknown method code " + std::to_string(m.options.method));
+    if (n > cfg.max_paths_per_request)
+      return reject(ErrorCode::kTooLarge, "the request has " + std::to_string(n) + " paths, the limit is " +
+                                              std::to_string(cfg.max_paths_per_request));
+    if (m.dof != scene.dof())
+      return reject(ErrorCode::kInvalidArgument, "the request has dof " + std::to_string(m.dof) + ", scene '" +
+                                                     std::string(scene.name()) + "' has " + std::to_string(scene.dof()));
+    uint64_t values = 0;
+    for (uint32_t i = 0; i < n; ++i) values += m.paths._buffer[i].q._length;
+    if (values > cfg.max_values_per_request)
+      return reject(ErrorCode::kTooLarge, "the request carries " + std::to_string(values) +
+                                              " configuration values, the limit is " +
+                                              std::to_string(cfg.max_values_per_request));
+    if (!(m.deadline_s >= 0) || !std::isfinite(m.deadline_s))
+      return reject(ErrorCode::kInvalidArgument, "deadline_s must be a finite number >= 0");
+    const CheckerPoolStats ps = pool->stats();
+    if (ps.queued_paths + n > cfg.max_queued_paths) {
+      // Retry hint: the time the queue ahead needs at the rate paths have been finishing.
+      const double up = std::chrono::duration<double>(Clock::now() - started).count();
+      const double rate = ps.paths_done > 0 ? ps.paths_done / std::max(up, 1e-3) : 100.0;
+      return reject(ErrorCode::kBusy,
+                    "server " + id + " has " + std::to_string(ps.queued_paths) + " paths queued (limit " +
+                        std::to_string(cfg.max_queued_paths) + ")",
+                    std::clamp(ps.queued_paths / rate, 0.05, 60.0));
+    }
+
+    // Per-path problems make that path invalid, not the request.
+    const size_t dof = scene.dof();
+    auto job = std::make_shared<Job>();
+    job->client = client;
+    job->request = request;
+    job->stream = m.stream;
+    job->entry = entry;
+    job->results.resize(n);
+    CheckRequest core;
+    core.scene = *sid;
+    core.options = *options;
+    for (uint32_t i = 0; i < n; ++i) {
+      const auto& q = m.paths._buffer[i].q;
+      std::string problem;
+      ErrorCode code = ErrorCode::kInvalidArgument;
+      if (dof == 0 || q._length % dof != 0) {
+        problem = "path " + std::to_string(i) + ": " + std::to_string(q._length) + " values is not a multiple of dof " +
+                  std::to_string(dof);
+      } else if (q._length / dof < 2) {
+        problem = "path " + std::to_string(i) + ": " + std::to_string(q._length / dof) + " waypoint(s), at least 2 needed";
+      } else if (q._length / dof > cfg.max_waypoints_per_path) {
+        code = ErrorCode::kTooLarge;
+        problem = "path " + std::to_string(i) + ": " + std::to_string(q._length / dof) + " waypoints, the limit is " +
+                  std::to_string(cfg.max_waypoints_per_path);
+      }
+      if (!problem.empty()) {
+        CheckResult& r = job->results[i];
+        r.verdict = Verdict::kInvalid;
+        r.error = code;
+        r.message = problem;
+        r.free_prefix = 0.0;
+        continue;
+      }
+      std::vector<Config> waypoints;
+      for (size_t w = 0; w < q._length / dof; ++w)
+        waypoints.push_back(Eigen::Map<const VecX>(q._buffer + w * dof, static_cast<Eigen::Index>(dof)));
+      core.paths.push_back(std::move(waypoints));
+      job->index.push_back(i);
+    }
+    const double deadline_s = m.deadline_s > 0 ? std::min(m.deadline_s, cfg.max_deadline_s) : cfg.max_deadline_s;
+    JobControl control;
+    control.lane = std::hash<std::string>()(client);
+    control.cancel = std::make_shared<std::atomic<bool>>(false);
+    control.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(deadline_s));
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      in_flight[key] = control.cancel;
+    }
+    log.Debug("request_accepted", {{"client", client}, {"request", request}, {"paths", n}, {"scene", scene_hex}});
+    job->t0 = Clock::now();
+    pool->Submit(
+        entry->stored.scene, std::move(core), control,
+        [this, job](size_t k, const CheckResult& r) {
+          if (!job->stream) return;
+          wire::ResultMessage msg(job->client, job->request, id, false);
+          msg.AddPath(job->index[k], r, &job->entry->object_names);
+          msg.SetTotals(static_cast<uint32_t>(job->results.size()), r.stats);
+          Write(msg);
+        },
+        [this, job, key](std::vector<CheckResult> results) {
+          for (size_t k = 0; k < results.size(); ++k) job->results[job->index[k]] = std::move(results[k]);
+          FinishJob(*job);
+          std::lock_guard<std::mutex> lock(mutex);
+          in_flight.erase(key);
+        });
+  }
+
+  struct Job {
+    std::string client;
+    uint64_t request = 0;
+    bool stream = false;
+    std::shared_ptr<const SceneEntry> entry;
+    std::vector<CheckResult> results;  ///< every path of the request, in order
+    std::vector<uint32_t> index;       ///< pool path k -> request path index
+    Clock::time_point t0;
+  };
+
+  void FinishJob(const Job& job) {
+    wire::ResultMessage msg(job.client, job.request, id, true);
+    CheckStats total;
+    size_t counts[4] = {0, 0, 0, 0};
+    for (uint32_t i = 0; i < job.results.size(); ++i) {
+      msg.AddPath(i, job.results[i], &job.entry->object_names);
+      total += job.results[i].stats;
+      ++counts[static_cast<int>(job.results[i].verdict)];
+    }
+    msg.SetTotals(static_cast<uint32_t>(job.results.size()), total);
+    Write(msg);
+    ++requests_done;
+    paths_done += job.results.size();
+    log.Info("request_done", {{"client", job.client},
+                              {"request", job.request},
+                              {"paths", job.results.size()},
+                              {"free", counts[0]},
+                              {"colliding", counts[1]},
+                              {"undecided", counts[2]},
+                              {"invalid", counts[3]},
+                              {"bv_tests", total.bv_tests},
+                              {"cache_hits", total.cache_hits},
+                              {"ms", std::chrono::duration<double, std::milli>(Clock::now() - job.t0).count()}});
+  }
+
+  void CancelClient(const std::string& client, const char* why) {
+    size_t n = 0;
+    std::lock_guard<std::mutex> lock(mutex);
+    for (auto& [key, flag] : in_flight)
+      if (key.first == client) {
+        flag->store(true);
+        ++n;
+      }
+    if (n > 0) log.Info("client_requests_cancelled", {{"client", client}, {"requests", n}, {"reason", why}});
+  }
+
+  void HandleCancel(const adcc_wire_Cancel& c) {
+    const std::string target = wire::FromBounded(c.server_id);
+    if (!target.empty() && target != id) return;
+    const std::string client = wire::FromBounded(c.client_id);
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = in_flight.find({client, c.request_id});
+    if (it != in_flight.end()) {
+      it->second->store(true);
+      log.Info("request_cancelled", {{"client", client}, {"request", c.request_id}});
+    }
+  }
+
+  void HandleUpload(const adcc_wire_SceneUpload& m) {
+    Upload u;
+    u.client_id = wire::FromBounded(m.client_id);
+    u.upload_id = m.upload_id;
+    const std::string target = wire::FromBounded(m.server_id);
+    if (u.client_id.empty() || (!target.empty() && target != id)) return;
+    if (m.protocol_version != wire::kProtocolVersion)
+      return Reply(u, ErrorCode::kProtocolMismatch,
+                   "the client speaks protocol version " + std::to_string(m.protocol_version) + ", server " + id +
+                       " speaks version " + std::to_string(wire::kProtocolVersion),
+                   nullptr);
+    uint64_t bytes = 0;
+    for (uint32_t i = 0; i < m.files._length; ++i) bytes += m.files._buffer[i].bytes._length;
+    if (bytes > cfg.max_upload_bytes)
+      return Reply(u, ErrorCode::kTooLarge,
+                   "the upload carries " + std::to_string(bytes) + " bytes, the limit is " +
+                       std::to_string(cfg.max_upload_bytes),
+                   nullptr);
+    u.entry = wire::FromBounded(m.entry);
+    u.srdf = wire::FromBounded(m.srdf);
+    for (uint32_t i = 0; i < m.files._length; ++i) {
+      const auto& f = m.files._buffer[i];
+      u.files.emplace_back(wire::FromBounded(f.path),
+                           std::string(reinterpret_cast<const char*>(f.bytes._buffer), f.bytes._length));
+    }
+    u.bundle_hash = HashUpload(u);
+    std::lock_guard<std::mutex> lock(upload_mutex);
+    if (uploads.size() >= cfg.max_pending_uploads)
+      return Reply(u, ErrorCode::kBusy, std::to_string(uploads.size()) + " uploads are waiting to compile", nullptr);
+    uploads.push_back(std::move(u));
+    upload_cv.notify_one();
+  }
+
+  /// Takes every sample of `reader`, calling on_data for valid ones and on_gone(key sample)
+  /// for instances whose writers are all gone.
+  template <typename T, typename OnData, typename OnGone>
+  void Drain(dds_entity_t reader, OnData on_data, OnGone on_gone) {
+    constexpr int kMax = 16;
+    for (;;) {
+      void* buf[kMax] = {nullptr};
+      dds_sample_info_t info[kMax];
+      const int n = dds_take(reader, buf, info, kMax, kMax);
+      if (n <= 0) return;
+      for (int i = 0; i < n; ++i) {
+        const T& s = *static_cast<const T*>(buf[i]);
+        try {
+          if (info[i].valid_data) {
+            on_data(s);
+          } else if (info[i].instance_state != DDS_IST_ALIVE) {
+            on_gone(s);  // invalid samples carry the key fields
+          }
+        } catch (const std::exception& e) {
+          log.Error("intake_error", {{"error", e.what()}});
+        }
+      }
+      dds_return_loan(reader, buf, n);
+    }
+  }
+
+  void PublishServerStatus() {
+    const CheckerPoolStats ps = pool->stats();
+    const QueueCacheStats cs = cache->stats();
+    adcc_wire_ServerStatus st{};
+    wire::CopyBounded(st.server_id, id);
+    st.protocol_version = wire::kProtocolVersion;
+    char host[128] = "";
+    gethostname(host, sizeof host - 1);
+    wire::CopyBounded(st.host, host);
+    st.pid = getpid();
+    st.workers = static_cast<uint32_t>(pool->threads());
+    st.queued_paths = static_cast<uint32_t>(ps.queued_paths);
+    st.running_paths = static_cast<uint32_t>(ps.running_paths);
+    st.max_queued_paths = static_cast<uint32_t>(cfg.max_queued_paths);
+    st.max_paths_per_request = static_cast<uint32_t>(cfg.max_paths_per_request);
+    st.requests_done = requests_done.load();
+    st.paths_done = paths_done.load();
+    st.cache_bytes = cs.bytes;
+    st.cache_budget = cache->byte_budget();
+    st.cache_hit_rate = cs.hits + cs.misses > 0 ? double(cs.hits) / double(cs.hits + cs.misses) : 0.0;
+    st.scene_bytes = store.total_bytes();
+    st.uptime_s = std::chrono::duration<double>(Clock::now() - started).count();
+    std::vector<std::array<char, 65>> ids;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      st.requests_in_flight = static_cast<uint32_t>(in_flight.size());
+      for (const auto& [sid, e] : scenes) {
+        ids.emplace_back();
+        wire::CopyBounded(ids.back().data(), 65, sid.hex());
+      }
+    }
+    st.scenes._buffer = reinterpret_cast<char(*)[65]>(ids.data());
+    st.scenes._length = st.scenes._maximum = static_cast<uint32_t>(ids.size());
+    st.scenes._release = false;
+    const dds_return_t rc = dds_write(w_server_status.get(), &st);
+    if (rc < 0) log.Error("dds_write_failed", {{"topic", wire::topics::kServerStatus}, {"rc", dds_strretcode(-rc)}});
+  }
+
+  void Run() {
+    log.Info("server_started", {{"server", id},
+                                {"domain", cfg.dds.domain},
+                                {"interface", cfg.dds.interface},
+                                {"workers", pool->threads()},
+                                {"scenes", store.All().size()},
+                                {"protocol", wire::kProtocolVersion}});
+    auto next_status = Clock::now();
+    dds_attach_t triggered[8];
+    while (!stop.load()) {
+      if (Clock::now() >= next_status) {
+        PublishServerStatus();
+        next_status = Clock::now() + std::chrono::seconds(1);
+      }
+      const dds_return_t n = dds_waitset_wait(waitset.get(), triggered, 8, DDS_MSECS(250));
+      if (n < 0) {
+        log.Error("waitset_failed", {{"rc", dds_strretcode(-n)}});
+        break;
+      }
+      Drain<adcc_wire_CheckRequest>(
+          r_request.get(), [&](const adcc_wire_CheckRequest& m) { HandleRequest(m); },
+          [&](const adcc_wire_CheckRequest& m) { CancelClient(wire::FromBounded(m.client_id), "client gone"); });
+      Drain<adcc_wire_Cancel>(
+          r_cancel.get(), [&](const adcc_wire_Cancel& m) { HandleCancel(m); }, [](const adcc_wire_Cancel&) {});
+      Drain<adcc_wire_SceneUpload>(
+          r_upload.get(), [&](const adcc_wire_SceneUpload& m) { HandleUpload(m); }, [](const adcc_wire_SceneUpload&) {});
+    }
+    // Shutdown: everything in flight is cancelled, so its final messages go out now.
+    size_t cancelled = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      for (auto& [key, flag] : in_flight) {
+        flag->store(true);
+        ++cancelled;
+      }
+    }
+    PublishServerStatus();
+    pool.reset();
+    log.Info("server_stopped", {{"server", id}, {"cancelled_requests", cancelled}, {"requests_done", requests_done.load()}});
+  }
+};
+
+SceneDescription Server::Impl::LoadUpload(const Upload& u) {
+  if (u.files.empty() && u.entry.rfind("builtin:", 0) == 0) return LoadSceneArgument(u.entry);
+  throw InputError(u.entry, "", "uploads with files need scene bundles, which this server build does not read yet");
+}
+
+Server::Server(ServerConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
+Server::~Server() = default;
+
+void Server::Run() { impl_->Run(); }
+
+void Server::Stop() {
+  impl_->stop.store(true);
+  dds_set_guardcondition(impl_->guard.get(), true);
+}
+
+const std::string& Server::id() const { return impl_->id; }
+
+}  // namespace adcc::server
