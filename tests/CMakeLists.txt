@@ -6,12 +6,13 @@ include(GoogleTest)
 file(GLOB_RECURSE ADCC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 add_executable(adcc_tests ${ADCC_TEST_SOURCES} test_util.cc)
 target_include_directories(adcc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(adcc_tests PRIVATE adcc_core adcc_build_options GTest::gtest_main fcl)
+target_link_libraries(adcc_tests PRIVATE adcc_core adcc_client adcc_wire adcc_server adcc_build_options GTest::gtest_main fcl)
 target_compile_definitions(adcc_tests PRIVATE
   ADCC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   ADCC_SHARED_DIR="${ADCC_SHARED_DIR}"
-  ADCC_CLI_PATH="$<TARGET_FILE:adcc>")
-add_dependencies(adcc_tests adcc)
+  ADCC_CLI_PATH="$<TARGET_FILE:adcc>"
+  ADCCD_PATH="$<TARGET_FILE:adccd>")
+add_dependencies(adcc_tests adcc adccd)
 # Tests whose name contains "Long" are the slow randomized sweeps: CI runs them with a bounded
 # sample (ADCC_LONG_SAMPLES), developers can run them in full.
 gtest_discover_tests(adcc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

@@ -1,0 +1,118 @@
+// Starts adccd for a test, on loopback with a private DDS domain id and a private
+// shared-memory prefix, and stops it (SIGTERM, then SIGKILL) at the end.
+#pragma once
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/mman.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "adcc/client/client.h"
+#include "adcc/server/scene_store.h"
+
+extern char** environ;
+
+namespace adcc::test {
+
+/// A DDS domain id and shm prefix no other test process uses (one per process).
+inline uint32_t PrivateDomain() { return 100 + static_cast<uint32_t>(getpid() % 120); }
+inline std::string PrivatePrefix() { return "adcctest" + std::to_string(getpid()); }
+
+class Daemon {
+ public:
+  explicit Daemon(std::vector<std::string> args, uint32_t domain = PrivateDomain(), std::string prefix = PrivatePrefix())
+      : domain_(domain), prefix_(std::move(prefix)) {
+    log_path_ = (std::filesystem::temp_directory_path() /
+                 ("adccd-" + std::to_string(getpid()) + "-" + std::to_string(counter()++) + ".log"))
+                    .string();
+    args.insert(args.begin(), {ADCCD_PATH, "--domain", std::to_string(domain_), "--shm-prefix", prefix_});
+    Start(args);
+  }
+  ~Daemon() { Stop(); }
+
+  void Start(const std::vector<std::string>& args) {
+    args_ = args;
+    std::vector<char*> argv;
+    for (const auto& a : args_) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 2, log_path_.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    const int rc = posix_spawn(&pid_, ADCCD_PATH, &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) pid_ = -1;
+  }
+  /// SIGTERM (clean shutdown) and wait; returns the exit status.
+  int Stop(int sig = SIGTERM) {
+    if (pid_ <= 0) return -1;
+    kill(pid_, sig);
+    int status = 0;
+    for (int i = 0; i < 100; ++i) {
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return status;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    kill(pid_, SIGKILL);
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return status;
+  }
+  /// Restarts with the same arguments (after Stop or a kill).
+  void Restart() {
+    Stop();
+    Start(args_);
+  }
+  bool running() const { return pid_ > 0; }
+  std::string log() const {
+    std::ifstream in(log_path_);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  /// Waits until the log contains `text`.
+  bool WaitForLog(const std::string& text, std::chrono::milliseconds timeout) const {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      if (log().find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+  ClientOptions client_options() const {
+    ClientOptions o;
+    o.dds.domain = domain_;
+    o.connect_timeout = std::chrono::milliseconds(15'000);
+    return o;
+  }
+  uint32_t domain() const { return domain_; }
+  const std::string& prefix() const { return prefix_; }
+  /// Removes this daemon's shared-memory segments (tests leave none behind).
+  void RemoveSegments() const {
+    for (const auto& s : server::SceneStore::ListSegments(prefix_)) shm_unlink(("/" + s.name).c_str());
+  }
+
+ private:
+  static int& counter() {
+    static int n = 0;
+    return n;
+  }
+  uint32_t domain_;
+  std::string prefix_, log_path_;
+  std::vector<std::string> args_;
+  pid_t pid_ = -1;
+};
+
+}  // namespace adcc::test

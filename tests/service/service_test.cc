@@ -1,0 +1,460 @@
+// Integration tests of adccd + adcc::Client on loopback: each test starts its own daemon
+// with a private DDS domain id and shared-memory prefix, and stops it at the end.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+
+#include <atomic>
+#include <limits>
+#include <thread>
+
+#include "adcc/checker/checker_pool.h"
+#include "adcc/checker/segment_sampler.h"
+#include "adcc/scene/builtin_scenes.h"
+#include "adcc/scene/scene_compiler.h"
+#include "adcc/wire/convert.h"
+#include "adcc/wire/dds.h"
+#include "service/daemon_fixture.h"
+
+namespace adcc {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::shared_ptr<const CompiledScene> Builtin(const std::string& name) {
+  return std::make_shared<const CompiledScene>(CompileScene(MakeBuiltinScene(name)));
+}
+
+std::vector<std::pair<Config, Config>> Segments(const std::shared_ptr<const CompiledScene>& scene, size_t n,
+                                                uint64_t seed, SegmentKind kind = SegmentKind::kAny) {
+  SegmentSamplerOptions so;
+  so.seed = seed;
+  so.kind = kind;
+  return SampleSegments(DynamicChecker(scene), n, so);
+}
+
+void ExpectSameResults(const std::vector<CheckResult>& remote, const std::vector<CheckResult>& local) {
+  ASSERT_EQ(remote.size(), local.size());
+  for (size_t i = 0; i < local.size(); ++i) {
+    EXPECT_EQ(remote[i].verdict, local[i].verdict) << "path " << i;
+    EXPECT_EQ(remote[i].error, local[i].error) << "path " << i;
+    EXPECT_EQ(remote[i].free_prefix, local[i].free_prefix) << "path " << i;
+    EXPECT_EQ(remote[i].witness.has_value(), local[i].witness.has_value()) << "path " << i;
+    if (remote[i].witness && local[i].witness) {
+      EXPECT_EQ(remote[i].witness->t, local[i].witness->t);
+      EXPECT_EQ(remote[i].witness->segment, local[i].witness->segment);
+      EXPECT_EQ(remote[i].witness->a, local[i].witness->a);
+      EXPECT_EQ(remote[i].witness->b, local[i].witness->b);
+      EXPECT_EQ(remote[i].witness->q, local[i].witness->q);
+    }
+    EXPECT_EQ(remote[i].stats.bv_tests, local[i].stats.bv_tests) << "path " << i;
+  }
+}
+
+struct ServiceTest : ::testing::Test {
+  void TearDown() override {
+    if (daemon) {
+      daemon->Stop();
+      daemon->RemoveSegments();
+    }
+  }
+  std::unique_ptr<test::Daemon> daemon;
+};
+
+TEST_F(ServiceTest, RemoteVerdictsEqualInProcessForEveryMethod) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "2"});
+  Client client(daemon->client_options());
+  const RemoteScene remote = client.UploadScene("builtin:demo");
+  const auto scene = Builtin("demo");
+  ASSERT_EQ(remote.id, scene->id()) << "the server compiles the same blob as this process";
+  EXPECT_EQ(remote.dof(), scene->dof());
+  EXPECT_EQ(remote.object_names.size(), scene->objects().size());
+
+  auto segs = Segments(scene, 30, 3, SegmentKind::kAny);
+  auto colliding = Segments(scene, 10, 4, SegmentKind::kColliding);
+  segs.insert(segs.end(), colliding.begin(), colliding.end());
+  CheckerPool pool({.threads = 1});
+  for (CheckMethod m : {CheckMethod::kAdaptive, CheckMethod::kRefined, CheckMethod::kFixed}) {
+    CheckOptions o;
+    o.method = m;
+    o.use_cache = false;
+    CheckRequest request = SegmentRequest(segs, o, scene->id());
+    // Two paths of several waypoints too.
+    request.paths.push_back({segs[0].first, segs[0].second, segs[1].second, segs[2].second});
+    request.paths.push_back({segs[31].first, segs[31].second, segs[32].first});
+    const BatchResult r = client.Check(request);
+    ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+    SCOPED_TRACE(CheckMethodName(m));
+    ExpectSameResults(r.paths, pool.Check(scene, request));
+    size_t coll = 0;
+    for (const auto& p : r.paths) coll += p.verdict == Verdict::kColliding ? 1 : 0;
+    EXPECT_GE(coll, 10u);
+  }
+}
+
+TEST_F(ServiceTest, StreamsEachPathThenOneFinalMessage) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "2", "--preload", "builtin:demo"});
+  Client client(daemon->client_options());
+  const auto scene = Builtin("demo");
+  CheckOptions o;
+  o.use_cache = false;
+  const CheckRequest request = SegmentRequest(Segments(scene, 40, 5), o, scene->id());
+  std::mutex m;
+  std::vector<int> seen(40, 0);
+  CallOptions call;
+  call.on_path = [&](size_t i, const CheckResult&) {
+    std::lock_guard<std::mutex> lock(m);
+    if (i < seen.size()) ++seen[i];
+  };
+  const BatchResult r = client.Check(request, call);
+  ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+  ASSERT_EQ(r.paths.size(), 40u);
+  // Streamed messages precede the final one on one reliable writer: all are in by now.
+  std::lock_guard<std::mutex> lock(m);
+  for (size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], 1) << "path " << i;
+}
+
+TEST_F(ServiceTest, RestartedDaemonReattachesScenesWithoutCompiling) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:demo"});
+  const auto scene = Builtin("demo");
+  {
+    Client client(daemon->client_options());
+    const auto r = client.Check(SegmentRequest(Segments(scene, 5, 6), {}, scene->id()));
+    ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+  }
+  ASSERT_TRUE(daemon->WaitForLog("scene_preloaded", 5s));
+  daemon->Stop(SIGKILL);  // a crash: nothing is cleaned up
+  // Restart without --preload: the scene must come from shared memory.
+  daemon->Start({ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(),
+                 "--threads", "1"});
+  Client client(daemon->client_options());
+  ASSERT_TRUE(daemon->WaitForLog("\"event\":\"scene_attached\"", 10s)) << daemon->log();
+  const std::string log = daemon->log();
+  EXPECT_NE(log.find(scene->id().hex()), std::string::npos);
+  // Asked by id alone (no upload), the restarted daemon answers.
+  const auto r = client.Check(SegmentRequest(Segments(scene, 5, 7), {}, scene->id()));
+  EXPECT_EQ(r.error, ErrorCode::kOk) << r.message;
+  EXPECT_EQ(r.paths.size(), 5u);
+  // An upload of the same scene is recognised, not recompiled.
+  const RemoteScene again = client.UploadScene("builtin:demo");
+  EXPECT_EQ(again.id, scene->id());
+  EXPECT_EQ(again.state, 1) << "attached from shared memory";
+}
+
+TEST_F(ServiceTest, CorruptOrForeignSegmentsAreNeverTrusted) {
+  const auto scene = Builtin("demo");
+  const std::string prefix = test::PrivatePrefix();
+  // A segment named after the demo scene's id whose blob has one flipped byte, and a second
+  // with the right bytes but world-readable.
+  {
+    server::SceneStore store({prefix});
+    store.Publish(*scene);
+  }
+  const std::string name = server::SceneStore::SegmentName(prefix, scene->id());
+  {
+    const int fd = shm_open(name.c_str(), O_RDWR, 0);
+    ASSERT_GE(fd, 0);
+    struct stat st;
+    fstat(fd, &st);
+    auto* p = static_cast<unsigned char*>(mmap(nullptr, st.st_size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0));
+    p[st.st_size - 10] ^= 0x5a;
+    munmap(p, st.st_size);
+    close(fd);
+  }
+  SceneId other = scene->id();
+  other.bytes[0] ^= 1;
+  const std::string wrong_name = server::SceneStore::SegmentName(prefix, other);
+  {
+    const int fd = shm_open(wrong_name.c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(fd, 0);
+    fchmod(fd, 0644);
+    ASSERT_EQ(ftruncate(fd, 4096), 0);
+    close(fd);
+  }
+  const auto listed = server::SceneStore::ListSegments(prefix);
+  ASSERT_EQ(listed.size(), 2u);
+  for (const auto& s : listed) EXPECT_FALSE(s.valid) << s.name;
+
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1"});
+  Client client(daemon->client_options());
+  ASSERT_TRUE(daemon->WaitForLog("segment_rejected", 5s));
+  const std::string log = daemon->log();
+  EXPECT_NE(log.find("not owner-only"), std::string::npos) << log;
+  EXPECT_NE(log.find("invalid blob"), std::string::npos) << log;
+  const auto r = client.Check(SegmentRequest(Segments(scene, 2, 8), {}, scene->id()));
+  EXPECT_EQ(r.error, ErrorCode::kUnknownScene) << "a corrupt segment must not be served";
+  // An upload replaces the corrupt segment with a valid one.
+  const RemoteScene up = client.UploadScene("builtin:demo");
+  EXPECT_EQ(up.id, scene->id());
+  EXPECT_EQ(client.Check(SegmentRequest(Segments(scene, 2, 9), {}, scene->id())).error, ErrorCode::kOk);
+}
+
+TEST_F(ServiceTest, BadInputGetsItsErrorAndTheDaemonKeepsServing) {
+  daemon = std::make_unique<test::Daemon>(
+      std::vector<std::string>{"--threads", "1", "--preload", "builtin:demo", "--max-paths", "50"});
+  Client client(daemon->client_options());
+  const auto scene = Builtin("demo");
+  const auto segs = Segments(scene, 4, 10);
+  auto good = [&] {
+    const auto r = client.Check(SegmentRequest(segs, {}, scene->id()));
+    EXPECT_EQ(r.error, ErrorCode::kOk) << r.message;
+    EXPECT_EQ(r.paths.size(), segs.size());
+  };
+
+  SceneId unknown = scene->id();
+  unknown.bytes[5] ^= 0xff;
+  auto r = client.Check(SegmentRequest(segs, {}, unknown));
+  EXPECT_EQ(r.error, ErrorCode::kUnknownScene);
+  EXPECT_NE(r.message.find(unknown.hex()), std::string::npos) << r.message;
+  good();
+
+  CheckRequest wrong_dof = SegmentRequest(segs, {}, scene->id());
+  for (auto& p : wrong_dof.paths)
+    for (auto& q : p) q.conservativeResize(q.size() + 1);
+  r = client.Check(wrong_dof);
+  EXPECT_EQ(r.error, ErrorCode::kInvalidArgument);
+  EXPECT_NE(r.message.find("dof"), std::string::npos) << r.message;
+  good();
+
+  CheckRequest per_path = SegmentRequest(segs, {}, scene->id());
+  per_path.paths[1][0][2] = std::numeric_limits<double>::quiet_NaN();
+  per_path.paths[2][1][0] = std::numeric_limits<double>::infinity();
+  per_path.paths[3] = {per_path.paths[3][0]};  // one waypoint: not a path
+  r = client.Check(per_path);
+  ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+  ASSERT_EQ(r.paths.size(), 4u);
+  EXPECT_NE(r.paths[0].verdict, Verdict::kInvalid);
+  for (int i : {1, 2, 3}) {
+    EXPECT_EQ(r.paths[i].verdict, Verdict::kInvalid) << i;
+    EXPECT_EQ(r.paths[i].error, ErrorCode::kInvalidArgument) << i;
+  }
+  EXPECT_NE(r.paths[1].message.find("not finite"), std::string::npos) << r.paths[1].message;
+  EXPECT_NE(r.paths[3].message.find("waypoint"), std::string::npos) << r.paths[3].message;
+  good();
+
+  r = client.Check(SegmentRequest(Segments(scene, 51, 11), {}, scene->id()));
+  EXPECT_EQ(r.error, ErrorCode::kTooLarge);
+  EXPECT_NE(r.message.find("51"), std::string::npos) << r.message;
+  good();
+
+  CheckOptions bad_eps;
+  bad_eps.epsilon = -1;
+  r = client.Check(SegmentRequest(segs, bad_eps, scene->id()));
+  ASSERT_EQ(r.error, ErrorCode::kOk);
+  for (const auto& p : r.paths) EXPECT_EQ(p.verdict, Verdict::kInvalid);
+  good();
+
+  CallOptions neg;
+  neg.deadline = std::chrono::duration<double>(-1.0);
+  r = client.Check(SegmentRequest(segs, {}, scene->id()), neg);
+  EXPECT_EQ(r.error, ErrorCode::kInvalidArgument) << r.message;
+  good();
+
+  EXPECT_THROW(client.UploadScene("builtin:no_such_scene"), ClientError);
+  good();
+}
+
+TEST_F(ServiceTest, OtherProtocolVersionGetsAnErrorNamingBoth) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:demo"});
+  Client client(daemon->client_options());  // waits for the daemon
+  // A raw DDS peer speaking version 99.
+  wire::DomainSettings dds;
+  dds.domain = daemon->domain();
+  wire::Entity pp = wire::CreateParticipant(dds);
+  wire::Entity t_req = wire::CreateTopic(pp, &adcc_wire_CheckRequest_desc, wire::topics::kCheckRequest);
+  wire::Entity t_res = wire::CreateTopic(pp, &adcc_wire_CheckResult_desc, wire::topics::kCheckResult);
+  const wire::Qos q = wire::MakeQos(wire::QosKind::kCommand);
+  wire::Entity w(wire::Check(dds_create_writer(pp.get(), t_req.get(), q.get(), nullptr), "writer"));
+  wire::Entity rd(wire::Check(dds_create_reader(pp.get(), t_res.get(), q.get(), nullptr), "reader"));
+  ASSERT_TRUE(wire::WaitMatched(w.get(), true, 1, 10s));
+  ASSERT_TRUE(wire::WaitMatched(rd.get(), false, 1, 10s));
+  const auto scene = Builtin("demo");
+  wire::RequestMessage m("raw-peer", 42, "", SegmentRequest(Segments(scene, 2, 12), {}, scene->id()), 0, false);
+  m.get()->protocol_version = 99;
+  ASSERT_GE(dds_write(w.get(), m.get()), 0);
+  bool answered = false;
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (!answered && std::chrono::steady_clock::now() < until) {
+    void* buf[4] = {nullptr};
+    dds_sample_info_t info[4];
+    const int n = dds_take(rd.get(), buf, info, 4, 4);
+    for (int i = 0; i < n; ++i) {
+      const auto* s = static_cast<const adcc_wire_CheckResult*>(buf[i]);
+      if (!info[i].valid_data || wire::FromBounded(s->client_id) != "raw-peer") continue;
+      answered = true;
+      EXPECT_TRUE(s->final);
+      EXPECT_EQ(s->request_id, 42u);
+      EXPECT_EQ(s->error, static_cast<int32_t>(ErrorCode::kProtocolMismatch));
+      const std::string msg = s->message;
+      EXPECT_NE(msg.find("99"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("version " + std::to_string(wire::kProtocolVersion)), std::string::npos) << msg;
+    }
+    if (n > 0) dds_return_loan(rd.get(), buf, n);
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_TRUE(answered);
+  EXPECT_EQ(client.Check(SegmentRequest(Segments(scene, 2, 13), {}, scene->id())).error, ErrorCode::kOk);
+}
+
+TEST_F(ServiceTest, ConcurrentClientsGetOnlyTheirOwnResults) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "2", "--preload", "builtin:demo"});
+  const auto scene = Builtin("demo");
+  CheckerPool pool({.threads = 1});
+  constexpr int kClients = 3, kRequests = 4;
+  std::atomic<int> failures{0};
+  std::vector<std::thread> threads;
+  for (int c = 0; c < kClients; ++c)
+    threads.emplace_back([&, c] {
+      Client client(daemon->client_options());
+      for (int k = 0; k < kRequests; ++k) {
+        CheckOptions o;
+        o.use_cache = false;
+        // Distinct sizes per client and request, so a foreign result could not pass.
+        const CheckRequest req = SegmentRequest(Segments(scene, 5 + 3 * c + k, 100 * c + k), o, scene->id());
+        const auto r = client.Check(req);
+        const auto local = pool.Check(scene, req);
+        if (r.error != ErrorCode::kOk || r.paths.size() != local.size()) {
+          ++failures;
+          continue;
+        }
+        for (size_t i = 0; i < local.size(); ++i)
+          if (r.paths[i].verdict != local[i].verdict || r.paths[i].stats.bv_tests != local[i].stats.bv_tests) ++failures;
+      }
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(failures.load(), 0);
+}
+
+// A batch heavy enough to outlast the deadline and the cancel below (2 workers).
+CheckRequest HeavyRequest(const std::shared_ptr<const CompiledScene>& scene, size_t n) {
+  CheckOptions o;
+  o.epsilon = 0;
+  o.use_cache = false;
+  return SegmentRequest(Segments(scene, n, 14), o, scene->id());
+}
+
+TEST_F(ServiceTest, DeadlineReturnsWhatIsDecided) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c"});
+  Client client(daemon->client_options());
+  const auto scene = Builtin("fig11c");
+  CallOptions call;
+  call.deadline = std::chrono::duration<double>(0.3);
+  const auto t0 = std::chrono::steady_clock::now();
+  const BatchResult r = client.Check(HeavyRequest(scene, 3000), call);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+  size_t decided = 0, late = 0;
+  for (const auto& p : r.paths) {
+    if (p.verdict == Verdict::kFree || p.verdict == Verdict::kColliding) ++decided;
+    if (p.error == ErrorCode::kDeadlineExceeded) {
+      ++late;
+      EXPECT_EQ(p.verdict, Verdict::kUndecided);
+    }
+  }
+  EXPECT_GT(decided, 0u);
+  EXPECT_GT(late, 0u);
+  EXPECT_EQ(decided + late, r.paths.size());
+  EXPECT_LT(took, 10.0) << "the final message comes soon after the deadline";
+}
+
+TEST_F(ServiceTest, CancelStopsTheRestOfARequest) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c"});
+  Client client(daemon->client_options());
+  const auto scene = Builtin("fig11c");
+  auto pending = client.CheckAsync(HeavyRequest(scene, 3000));
+  std::this_thread::sleep_for(300ms);
+  client.Cancel(pending.request_id);
+  ASSERT_EQ(pending.result.wait_for(10s), std::future_status::ready);
+  const BatchResult r = pending.result.get();
+  ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+  size_t cancelled = 0;
+  for (const auto& p : r.paths) cancelled += p.error == ErrorCode::kCancelled ? 1 : 0;
+  EXPECT_GT(cancelled, 0u);
+  EXPECT_TRUE(daemon->WaitForLog("request_cancelled", 2s));
+}
+
+TEST_F(ServiceTest, OneSegmentIsNotQueuedBehindAnotherClientsBatch) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c"});
+  const auto scene = Builtin("fig11c");
+  Client big(daemon->client_options()), small(daemon->client_options());
+  auto batch = big.CheckAsync(HeavyRequest(scene, 3000));
+  std::this_thread::sleep_for(200ms);
+  CheckOptions o;
+  o.use_cache = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  const BatchResult probe = small.Check(SegmentRequest(Segments(scene, 1, 15), o, scene->id()));
+  const double probe_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(probe.error, ErrorCode::kOk);
+  const bool batch_still_running = batch.result.wait_for(0s) != std::future_status::ready;
+  EXPECT_TRUE(batch_still_running) << "the probe must not wait for the batch (answered in " << probe_s << " s)";
+  big.Cancel(batch.request_id);
+  batch.result.wait_for(10s);
+}
+
+TEST_F(ServiceTest, KilledClientsWorkIsDroppedOthersAreServed) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c",
+                                                                    "--lease", "1"});
+  // The victim is another process: `adcc submit` of a long batch, killed mid-request.
+  const std::string segfile = std::filesystem::temp_directory_path() / ("victim-" + std::to_string(getpid()) + ".txt");
+  {
+    const auto scene = Builtin("fig11c");
+    std::ofstream f(segfile);
+    for (const auto& [a, b] : Segments(scene, 3000, 16)) {
+      for (int i = 0; i < a.size(); ++i) f << a[i] << ' ';
+      for (int i = 0; i < b.size(); ++i) f << b[i] << ' ';
+      f << '\n';
+    }
+  }
+  const std::string cmd = std::string(ADCC_CLI_PATH) + " submit --scene builtin:fig11c --epsilon 0 --segments " +
+                          segfile + " --domain " + std::to_string(daemon->domain()) + " > /dev/null 2>&1 & echo $!";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  int victim = 0;
+  ASSERT_EQ(fscanf(p, "%d", &victim), 1);
+  pclose(p);
+  ASSERT_TRUE(daemon->WaitForLog("\"event\":\"upload_known\"", 10s)) << daemon->log();
+  std::this_thread::sleep_for(500ms);
+  kill(victim, SIGKILL);
+  // Its requests are cancelled once its lease runs out (1 s here).
+  EXPECT_TRUE(daemon->WaitForLog("client_requests_cancelled", 8s)) << daemon->log();
+  Client other(daemon->client_options());
+  const auto scene = Builtin("fig11c");
+  const auto r = other.Check(SegmentRequest(Segments(scene, 3, 17), {}, scene->id()));
+  EXPECT_EQ(r.error, ErrorCode::kOk) << r.message;
+  std::filesystem::remove(segfile);
+}
+
+TEST_F(ServiceTest, CleanShutdownAnswersWhatIsInFlight) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c"});
+  Client client(daemon->client_options());
+  const auto scene = Builtin("fig11c");
+  auto pending = client.CheckAsync(HeavyRequest(scene, 3000));
+  std::this_thread::sleep_for(300ms);
+  const int status = daemon->Stop(SIGTERM);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  ASSERT_EQ(pending.result.wait_for(5s), std::future_status::ready) << "the final message was sent before exit";
+  const BatchResult r = pending.result.get();
+  ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+  size_t cancelled = 0;
+  for (const auto& x : r.paths) cancelled += x.error == ErrorCode::kCancelled ? 1 : 0;
+  EXPECT_GT(cancelled, 0u);
+}
+
+TEST(ClientTest, NoServerIsAClearError) {
+  ClientOptions o;
+  o.dds.domain = test::PrivateDomain();
+  o.connect_timeout = std::chrono::milliseconds(500);
+  try {
+    Client client(o);
+    ADD_FAILURE() << "connected to nothing";
+  } catch (const ClientError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kUnavailable);
+    EXPECT_NE(std::string(e.what()).find("no adccd server"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace adcc
