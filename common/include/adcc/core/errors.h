@@ -8,20 +8,27 @@
 #include <stdexcept>
 #include <string>
 
+#include "adcc/core/utf8.h"
+
 namespace adcc {
 
 /// Base of every error caused by user input. `source()` is the file (or "<config>",
-/// "<request>", "builtin:NAME"), `element()` the XML element, YAML field or index.
+/// "<request>", "builtin:NAME"), `element()` the XML element, YAML field or index. All three
+/// parts are made valid UTF-8 (invalid bytes become U+FFFD): they often quote the input file,
+/// and they end up in JSON replies.
 class InputError : public std::runtime_error {
  public:
-  InputError(std::string source, std::string element, const std::string& message)
-      : std::runtime_error(Compose(source, element, message)),
-        source_(std::move(source)),
-        element_(std::move(element)) {}
+  InputError(const std::string& source, const std::string& element, const std::string& message)
+      : InputError(ValidUtf8(source), ValidUtf8(element), ValidUtf8(message), Valid{}) {}
   const std::string& source() const noexcept { return source_; }
   const std::string& element() const noexcept { return element_; }
 
  private:
+  struct Valid {};
+  InputError(std::string source, std::string element, const std::string& message, Valid)
+      : std::runtime_error(Compose(source, element, message)),
+        source_(std::move(source)),
+        element_(std::move(element)) {}
   static std::string Compose(const std::string& source, const std::string& element,
                              const std::string& message) {
     std::string s = source;

@@ -1,0 +1,20 @@
+// UTF-8 at the root: every string taken from a file (names, messages quoting file content) is
+// made valid UTF-8 where it enters, so JSON writers and DDS strings downstream never see
+// invalid bytes (nlohmann::json throws type_error.316 on them).
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace adcc {
+
+/// True when `text` is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, nothing
+/// above U+10FFFF).
+bool IsValidUtf8(std::string_view text) noexcept;
+
+/// `text` with every maximal invalid subsequence replaced by U+FFFD (the W3C/Unicode
+/// "substitution of maximal subparts" practice); valid input comes back unchanged, so a Latin-1
+/// name stays recognisable and distinct bytes stay distinct where they can.
+std::string ValidUtf8(std::string_view text);
+
+}  // namespace adcc
