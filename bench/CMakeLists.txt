@@ -7,7 +7,7 @@ function(adcc_bench name source)
   target_link_libraries(${name} PRIVATE adcc_core adcc_build_options)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE ADCC_BENCH_RESULTS_DIR="${ADCC_BENCH_RESULTS_DIR}"
-    ADCC_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    ADCC_BENCH_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" ADCC_SHARED_DIR="${ADCC_SHARED_DIR}")
 endfunction()
 
 adcc_bench(adcc_bench_table1 table1_distance.cc)

@@ -7,7 +7,19 @@
 #include <fstream>
 #include <string>
 
+#include "adcc/scene/load_options.h"
+
 namespace adcc::bench {
+
+/// The shared robot models ($ADCC_SHARED_MODELS, else ADCC_SHARED_DIR/models), or "" when absent.
+inline std::string ModelsDir() { return ModelsDirFromEnvironment(std::string(ADCC_SHARED_DIR) + "/models"); }
+
+/// Options for the builtin scenes: the IRB 2400 scenes use the shared model when present.
+inline LoadOptions BuiltinOptions() {
+  LoadOptions o;
+  o.models_dir = ModelsDir();
+  return o;
+}
 
 inline std::string CpuName() {
   std::ifstream f("/proc/cpuinfo");

@@ -50,7 +50,7 @@ inline Aggregate Run(const DynamicChecker& checker, const Segments& segs, CheckO
 }
 
 inline std::shared_ptr<const CompiledScene> Builtin(const std::string& name) {
-  return std::make_shared<const CompiledScene>(CompileScene(MakeBuiltinScene(name)));
+  return std::make_shared<const CompiledScene>(CompileScene(MakeBuiltinScene(name, BuiltinOptions())));
 }
 
 /// Samples n segments of the kind; `undecided` (optional) receives the number of candidates

@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<Result> results;
-  const std::string shared = SharedModelsDir();
+  const std::string shared = bench::ModelsDir();
   for (const char* m : {"abb_irb2400", "ur5", "franka_fer_arm", "kuka_iiwa14"}) {
     if (shared.empty()) break;
     results.push_back(Measure(m, CompileScene(LoadSceneArgument(shared + "/" + m + "/robot.urdf")), segments));

@@ -57,7 +57,7 @@ struct Row {
 };
 
 Row Measure(const std::string& name, int samples) {
-  const CompiledScene scene = CompileScene(MakeBuiltinScene(name));
+  const CompiledScene scene = CompileScene(MakeBuiltinScene(name, bench::BuiltinOptions()));
   std::vector<int> pair_ids;
   for (size_t i = 0; i < scene.pairs().size(); ++i) {
     const auto& p = scene.pairs()[i];

@@ -1,3 +1,5 @@
 add_executable(adcc adcc_main.cc)
 target_link_libraries(adcc PRIVATE adcc_core adcc_build_options CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The default of --models-dir; the library itself knows no shared folder (LoadOptions::models_dir).
+target_compile_definitions(adcc PRIVATE ADCC_SHARED_DIR="${ADCC_SHARED_DIR}")
 install(TARGETS adcc RUNTIME DESTINATION bin)

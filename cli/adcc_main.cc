@@ -20,11 +20,14 @@
 #include "adcc/checker/batch_checker.h"
 #include "adcc/checker/segment_sampler.h"
 #include "adcc/core/errors.h"
+#include "adcc/core/format.h"
+#include "adcc/core/logger.h"
 #include "adcc/geometry/mesh_io.h"
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/proximity/distance_queries.h"
 #include "adcc/proximity/static_check.h"
 #include "adcc/scene/builtin_scenes.h"
+#include "adcc/scene/load_options.h"
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/scene_file.h"
 
@@ -35,6 +38,9 @@ using nlohmann::json;
 struct SceneArgs {
   std::string scene;
   std::string srdf;
+  // The library knows no shared folder: the CLI's default is $ADCC_SHARED_MODELS, else the one
+  // baked into this executable.
+  std::string models_dir = adcc::ModelsDirFromEnvironment(std::string(ADCC_SHARED_DIR) + "/models");
   bool json = false;
 };
 
@@ -42,14 +48,28 @@ void AddSceneOptions(CLI::App* cmd, SceneArgs& a) {
   cmd->add_option("--scene", a.scene, "scene file (.yaml/.json), URDF file, compiled scene (.adccs), or builtin:NAME")
       ->required();
   cmd->add_option("--srdf", a.srdf, "SRDF with disabled collision pairs (for a bare URDF)");
+  cmd->add_option("--models-dir", a.models_dir,
+                  "shared robot models for builtin scenes (default: $ADCC_SHARED_MODELS, else the build's shared "
+                  "folder; '' = procedural robots)")
+      ->capture_default_str();
   cmd->add_flag("--json", a.json, "print one JSON document");
+}
+
+// Loader warnings go to stderr; ROS_PACKAGE_PATH is searched after a URDF's own folders.
+adcc::LoadOptions Options(const SceneArgs& a) {
+  static const adcc::StderrLogger logger(adcc::LogLevel::kWarn);
+  adcc::LoadOptions o;
+  o.logger = &logger;
+  o.models_dir = a.models_dir;
+  o.fallback_package_paths = adcc::PackagePathsFromEnvironment();
+  return o;
 }
 
 // A compiled scene file (*.adccs, from `adcc scene compile`) loads as it is; anything else is
 // a scene description to compile.
 adcc::CompiledScene Load(const SceneArgs& a) {
   if (a.scene.size() > 6 && a.scene.substr(a.scene.size() - 6) == ".adccs") return adcc::LoadCompiledScene(a.scene);
-  return adcc::CompileScene(adcc::LoadSceneArgument(a.scene, a.srdf));
+  return adcc::CompileScene(adcc::LoadSceneArgument(a.scene, a.srdf, Options(a)));
 }
 
 const char* KindName(int32_t kind) {
@@ -190,7 +210,7 @@ int Distance(const SceneArgs& a, const std::string& config, const std::string& m
   const adcc::CompiledScene scene = Load(a);
   const adcc::Config q = scene.ParseConfig(config, "--config");
   if (!(epsilon >= 0.0) || !std::isfinite(epsilon))
-    throw adcc::InputError("--epsilon", "", "must be a finite number >= 0, got " + std::to_string(epsilon));
+    throw adcc::InputError("--epsilon", "", "must be a finite number >= 0, got " + adcc::FormatNumber(epsilon));
   std::vector<adcc::Pose> X_WF;
   adcc::ForwardKinematics(scene, q.data(), X_WF);
   adcc::DistanceWorkspace ws;

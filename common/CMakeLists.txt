@@ -10,7 +10,6 @@ target_link_libraries(adcc_core
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE $<BUILD_INTERFACE:adcc_build_options> fcl assimp::assimp urdfdom::urdfdom_model yaml-cpp
           tinyxml2::tinyxml2)
-target_compile_definitions(adcc_core PRIVATE ADCC_SHARED_DIR="${ADCC_SHARED_DIR}")
 set_target_properties(adcc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The installable package: find_package(adcc) gives adcc::core (see tests/cmake_consumer).

@@ -18,6 +18,12 @@ std::string SharedModel(const std::string& name) {
   return std::filesystem::exists(p) ? p : "";
 }
 
+LoadOptions SharedModelsOptions() {
+  LoadOptions o;
+  o.models_dir = ModelsDirFromEnvironment(std::string(ADCC_SHARED_DIR) + "/models");
+  return o;
+}
+
 int RunCli(const std::string& args, std::string* out, std::string* err) {
   const std::string err_file = std::filesystem::temp_directory_path() /
                                ("adcc_cli_err_" + std::to_string(::getpid()) + ".txt");

@@ -8,12 +8,38 @@
 #include <string>
 #include <vector>
 
+#include <mutex>
+
+#include "adcc/core/logger.h"
+#include "adcc/scene/load_options.h"
+
 namespace adcc::test {
+
+/// A Logger that keeps every message, as "LEVEL: message".
+class RecordingLogger final : public Logger {
+ public:
+  void Log(LogLevel level, std::string_view message) const override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    lines_.push_back(std::string(LogLevelName(level)) + ": " + std::string(message));
+  }
+  std::vector<std::string> lines() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return lines_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::vector<std::string> lines_;
+};
 
 inline std::string DataPath(const std::string& name) { return std::string(ADCC_TEST_DATA_DIR) + "/" + name; }
 
 /// `../shared/models/<name>`, or "" when the shared folder is absent.
 std::string SharedModel(const std::string& name);
+
+/// LoadOptions with models_dir = the shared models folder ($ADCC_SHARED_MODELS, else
+/// ADCC_SHARED_DIR/models; "" when absent, so the builtin scenes fall back to procedural robots).
+LoadOptions SharedModelsOptions();
 
 /// Runs the adcc CLI with `args`; returns exit status, fills stdout (stderr is kept apart).
 int RunCli(const std::string& args, std::string* out, std::string* err = nullptr);

@@ -72,7 +72,7 @@ TEST(DistanceQueries, BoundsOnBuiltinScenes) {
   for (const auto& info : ListBuiltinScenes()) {
     SCOPED_TRACE(info.name);
     Tally t;
-    CheckBounds(CompileScene(MakeBuiltinScene(info.name)), 8 * test::SampleScale(), 21, t);
+    CheckBounds(CompileScene(MakeBuiltinScene(info.name, test::SharedModelsOptions())), 8 * test::SampleScale(), 21, t);
     EXPECT_GT(t.free_pairs, 0);
   }
 }

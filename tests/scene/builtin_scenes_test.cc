@@ -195,7 +195,7 @@ TEST(BuiltinScenes, EveryListedSceneIsWellFormedWithThePapersCounts) {
     EXPECT_TRUE(names.insert(info.name).second);
     EXPECT_FALSE(info.description.empty());
     const auto t0 = std::chrono::steady_clock::now();
-    const SceneDescription s = MakeBuiltinScene(info.name);
+    const SceneDescription s = MakeBuiltinScene(info.name, test::SharedModelsOptions());
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_LT(seconds, 2.0);  // aim is < 0.5 s; slack for loaded machines and debug builds
@@ -222,7 +222,6 @@ TEST(BuiltinScenes, TableIIReferenceLengths) {
   EXPECT_EQ(MakeBuiltinScene("fig11c").reference_length, 0.5);
   EXPECT_DOUBLE_EQ(MakeBuiltinScene("fig12a").reference_length, 1.16);
   EXPECT_DOUBLE_EQ(MakeBuiltinScene("fig12d").reference_length, 1.32);
-  ScopedEnv no_models("ADCC_SHARED_MODELS", "/nonexistent");
   EXPECT_DOUBLE_EQ(MakeBuiltinScene("fig11a").reference_length, 1.77);
   EXPECT_DOUBLE_EQ(MakeBuiltinScene("fig12c").reference_length, 1.59);
 }
@@ -256,22 +255,33 @@ TEST(BuiltinScenes, UnknownNameThrowsListingTheKnownOnes) {
   EXPECT_THROW(MakeFig14Scene("floor", NAN), InputError);
 }
 
-TEST(BuiltinScenes, SharedModelsDirFollowsTheEnvironment) {
+TEST(BuiltinScenes, ModelsDirFromEnvironmentPrefersTheEnvironment) {
   {
     ScopedEnv env("ADCC_SHARED_MODELS", "/nonexistent");
-    EXPECT_EQ(SharedModelsDir(), "");
+    EXPECT_EQ(ModelsDirFromEnvironment(test::DataPath("")), "");
+  }
+  {
+    ScopedEnv env("ADCC_SHARED_MODELS", "");  // empty: the fallback
+    EXPECT_EQ(ModelsDirFromEnvironment(test::DataPath("urdf")), test::DataPath("urdf"));
+    EXPECT_EQ(ModelsDirFromEnvironment("/nonexistent"), "");
   }
   const std::string irb = test::SharedModel("abb_irb2400");
   if (!irb.empty()) {
     ScopedEnv env("ADCC_SHARED_MODELS", std::filesystem::path(irb).parent_path().c_str());
-    EXPECT_EQ(SharedModelsDir(), std::filesystem::path(irb).parent_path().string());
+    EXPECT_EQ(ModelsDirFromEnvironment("/nonexistent"), std::filesystem::path(irb).parent_path().string());
   }
 }
 
+// The library reads no environment: without LoadOptions::models_dir the IRB scenes are procedural
+// whatever ADCC_SHARED_MODELS says.
 TEST(BuiltinScenes, WithoutSharedModelsTheIrbScenesUseTheProceduralArm) {
-  ScopedEnv no_models("ADCC_SHARED_MODELS", "/nonexistent");
+  const std::string irb = test::SharedModel("abb_irb2400");
+  ScopedEnv env("ADCC_SHARED_MODELS", irb.empty() ? "/nonexistent" : std::filesystem::path(irb).parent_path().c_str());
+  LoadOptions missing;
+  missing.models_dir = "/nonexistent";
   for (const char* name : {"fig11a", "fig12c"}) {
     SCOPED_TRACE(name);
+    EXPECT_TRUE(IsProcedural(MakeBuiltinScene(name, missing).robots[0].robot));
     const SceneDescription s = MakeBuiltinScene(name);
     ExpectWellFormed(s);
     bool procedural = false;
@@ -285,13 +295,15 @@ TEST(BuiltinScenes, WithoutSharedModelsTheIrbScenesUseTheProceduralArm) {
 
 TEST(BuiltinScenes, WithTheSharedIrb2400TheIrbScenesLoadIt) {
   ADCC_REQUIRE_SHARED_MODEL(irb, "abb_irb2400");
-  const SceneDescription s = MakeBuiltinScene("fig11a");
+  LoadOptions with_models;
+  with_models.models_dir = std::filesystem::path(irb).parent_path().string();
+  const SceneDescription s = MakeBuiltinScene("fig11a", with_models);
   ASSERT_EQ(s.robots.size(), 1u);
   EXPECT_FALSE(IsProcedural(s.robots[0].robot));
   EXPECT_EQ(s.robots[0].robot.name, "irb2400");
   EXPECT_FALSE(s.robots[0].robot.disabled_pairs.empty());  // from robot.srdf
   EXPECT_NEAR(s.reference_length, 0.767, 0.001);           // the URDF's forearm, metres
-  const SceneDescription c = MakeBuiltinScene("fig12c");
+  const SceneDescription c = MakeBuiltinScene("fig12c", with_models);
   ASSERT_EQ(c.robots.size(), 6u);
   for (const RobotInstance& r : c.robots) EXPECT_FALSE(IsProcedural(r.robot));
 }
@@ -445,12 +457,12 @@ Config RandomConfig(const SceneDescription& s, std::mt19937& rng) {
   return Eigen::Map<Config>(q.data(), static_cast<Eigen::Index>(q.size()));
 }
 
-void ExpectHomeFreeAndAMix(const std::vector<std::string>& names) {
+void ExpectHomeFreeAndAMix(const std::vector<std::string>& names, const LoadOptions& options) {
   std::mt19937 rng(20050601);
   const int samples = 100 * test::SampleScale();
   for (const std::string& name : names) {
     SCOPED_TRACE(name);
-    const SceneDescription s = MakeBuiltinScene(name);
+    const SceneDescription s = MakeBuiltinScene(name, options);
     const FclScene fcl_scene(s);
     Config home = Config::Zero(Dof(s));
     if (name.rfind("fig14", 0) == 0) home = Fig14StartConfiguration();
@@ -471,12 +483,11 @@ void ExpectHomeFreeAndAMix(const std::vector<std::string>& names) {
 TEST(BuiltinScenes, HomeIsFreeAndRandomConfigurationsMix) {
   std::vector<std::string> names;
   for (const BuiltinSceneInfo& info : ListBuiltinScenes()) names.push_back(info.name);
-  ExpectHomeFreeAndAMix(names);
+  ExpectHomeFreeAndAMix(names, test::SharedModelsOptions());
 }
 
 TEST(BuiltinScenes, HomeIsFreeAndRandomConfigurationsMixWithTheProceduralIrb) {
-  ScopedEnv no_models("ADCC_SHARED_MODELS", "/nonexistent");
-  ExpectHomeFreeAndAMix({"fig11a", "fig12c"});
+  ExpectHomeFreeAndAMix({"fig11a", "fig12c"}, LoadOptions{});
 }
 
 }  // namespace

@@ -66,7 +66,7 @@ TEST(BvhInvariants, ArmAndBox) { CheckScene(CompileScene(test::MakeArmAndBox(3, 
 TEST(BvhInvariants, BuiltinScenes) {
   for (const auto& info : ListBuiltinScenes()) {
     SCOPED_TRACE(info.name);
-    CheckScene(CompileScene(MakeBuiltinScene(info.name)));
+    CheckScene(CompileScene(MakeBuiltinScene(info.name, test::SharedModelsOptions())));
   }
 }
 

@@ -203,14 +203,24 @@ TEST(UrdfLoader, StringNotARobot) {
 TEST(UrdfSrdf, AddsPairsSkipsUnknownAndDuplicates) {
   RobotDescription r = LoadUrdfFile(DataPath("urdf/arm3r.urdf"));
   const std::string srdf = DataPath("urdf/arm3r.srdf");
+  test::RecordingLogger logger;
+  LoadOptions options;
+  options.logger = &logger;
   testing::internal::CaptureStderr();
-  ApplySrdfFile(srdf, r);
+  ApplySrdfFile(srdf, r, options);
   const std::string err = testing::internal::GetCapturedStderr();
   ASSERT_EQ(r.disabled_pairs.size(), 2u);
   EXPECT_EQ(r.disabled_pairs[0], std::make_pair(std::string("base_link"), std::string("link_1")));
   EXPECT_EQ(r.disabled_pairs[1], std::make_pair(std::string("link_1"), std::string("link_3")));
-  EXPECT_EQ(err, "adcc: warning: " + srdf +
-                     ": skipped 1 disable_collisions naming unknown links 'gripper_finger'\n");
+  EXPECT_EQ(err, "");  // the library never prints: the warning goes to the caller's logger
+  EXPECT_EQ(logger.lines(), std::vector<std::string>{"warn: " + srdf +
+                                                     ": skipped 1 disable_collisions naming unknown links 'gripper_finger'"});
+  // Without a logger: silent.
+  RobotDescription r2 = LoadUrdfFile(DataPath("urdf/arm3r.urdf"));
+  testing::internal::CaptureStderr();
+  ApplySrdfFile(srdf, r2);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(r2.disabled_pairs, r.disabled_pairs);
 }
 
 TEST(UrdfSrdf, MalformedAndMissingThrow) {
@@ -303,12 +313,16 @@ TEST(UrdfSharedModels, AbbSrdfApplies) {
 TEST(UrdfSharedModels, FetchSrdfWarnsButApplies) {
   ADCC_REQUIRE_SHARED_MODEL(dir, "fetch");
   RobotDescription r = LoadUrdfFile(dir + "/robot.urdf");
+  test::RecordingLogger logger;
+  LoadOptions options;
+  options.logger = &logger;
   testing::internal::CaptureStderr();
-  EXPECT_NO_THROW(ApplySrdfFile(dir + "/robot.srdf", r));
-  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NO_THROW(ApplySrdfFile(dir + "/robot.srdf", r, options));
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   EXPECT_FALSE(r.disabled_pairs.empty());
-  EXPECT_NE(err.find("disable_collisions naming unknown links"), std::string::npos);
-  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1);  // one line, however many pairs
+  const std::vector<std::string> lines = logger.lines();
+  ASSERT_EQ(lines.size(), 1u);  // one message, however many pairs
+  EXPECT_NE(lines[0].find("disable_collisions naming unknown links"), std::string::npos);
   for (const auto& [a, b] : r.disabled_pairs) {
     EXPECT_NO_FATAL_FAILURE(Link(r, a));
     EXPECT_NO_FATAL_FAILURE(Link(r, b));

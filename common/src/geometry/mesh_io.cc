@@ -6,9 +6,10 @@
 #include <assimp/scene.h>
 
 #include <filesystem>
-#include <fstream>
 
 #include "adcc/core/errors.h"
+#include "adcc/scene/file_source.h"
+#include "internal/assimp_io.h"
 
 namespace adcc {
 namespace {
@@ -33,13 +34,16 @@ void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& X_pare
 
 }  // namespace
 
-TriangleMesh LoadMesh(const std::string& path, const Vec3& scale) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw MeshError(path, "", "mesh file not found");
-  if (!std::ifstream(path).good()) throw MeshError(path, "", "mesh file cannot be read");
+TriangleMesh LoadMesh(const std::string& path, const Vec3& scale) { return LoadMesh(DiskFileSource(), path, scale); }
+
+TriangleMesh LoadMesh(const FileSource& files, const std::string& path, const Vec3& scale) {
+  if (!files.Exists(path)) throw MeshError(path, "", "mesh file not found");
   if (!scale.allFinite() || (scale.array() == 0.0).any())
     throw MeshError(path, "scale", "mesh scale must be finite and non-zero");
   Assimp::Importer importer;
+  // Every file assimp opens (the mesh and its companions) comes from `files`; the importer
+  // owns the IOSystem.
+  importer.SetIOHandler(new internal::FileSourceIOSystem(files));
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // ROS tools ignore Collada's up axis; the <unit> scale stays in the root transform.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);

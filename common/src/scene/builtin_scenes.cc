@@ -9,15 +9,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
 #include <functional>
 #include <limits>
 #include <map>
 
 #include "adcc/core/errors.h"
+#include "adcc/core/format.h"
 #include "adcc/geometry/shapes.h"
+#include "adcc/scene/file_source.h"
 #include "adcc/scene/urdf_loader.h"
+#include "internal/load_context.h"
 
 namespace adcc {
 namespace {
@@ -296,14 +297,16 @@ struct ArmChoice {
   double forearm = 0.0;  // joint 3 to wrist centre, scene units (L_ref)
 };
 
-ArmChoice IrbArm(const std::string& name, double procedural_scale, int procedural_triangles) {
+ArmChoice IrbArm(const std::string& name, double procedural_scale, int procedural_triangles,
+                 const LoadOptions& options) {
   ArmChoice c;
-  const std::string dir = SharedModelsDir();
+  const FileSource& files = internal::FilesOf(options);
+  const std::string& dir = options.models_dir;
   const std::string urdf = dir.empty() ? "" : dir + "/abb_irb2400/robot.urdf";
-  if (!urdf.empty() && std::filesystem::exists(urdf)) {
-    c.robot = LoadUrdfFile(urdf);
+  if (!urdf.empty() && files.Exists(urdf)) {
+    c.robot = LoadUrdfFile(urdf, options);
     const std::string srdf = dir + "/abb_irb2400/robot.srdf";
-    if (std::filesystem::exists(srdf)) ApplySrdfFile(srdf, c.robot);
+    if (files.Exists(srdf)) ApplySrdfFile(srdf, c.robot, options);
     c.scale = 1.0;
     // Measured, not assumed: joint 4 and joint 5 origins give the forearm.
     Vec3 p = Vec3::Zero();
@@ -370,9 +373,9 @@ SceneDescription MakeFig1a() {
 // Fig. 11a: an IRB 2400 (shared URDF, else the procedural proxy at forearm 1.77 = Table II) in
 // a cage of 36 thin bars (432 triangles). The cage's half-width 1.1 (in IRB metres) is inside
 // the arm's reach (~1.6), so random configurations often poke through the walls between bars.
-SceneDescription MakeFig11a() {
+SceneDescription MakeFig11a(const LoadOptions& options) {
   SceneDescription s;
-  ArmChoice arm = IrbArm("irb2400", 1.77 / kIrbForearm, 2991);
+  ArmChoice arm = IrbArm("irb2400", 1.77 / kIrbForearm, 2991, options);
   const double k = arm.scale, w = 1.1 * k, h = 2.4 * k, t = 0.04 * k;
   s.reference_length = arm.forearm;
   s.robots.push_back(Instance(std::move(arm.robot)));
@@ -482,14 +485,14 @@ TriangleMesh MakeCarBody(double k, bool fine) {
 // |y| = 2.05 (12c) or 2.5 (12d, whose arms carry the 0.5 torch; IRB metres, scaled), each
 // facing the body: at q = 0 the forearms point at the body and stop short of it; neighbours
 // can reach each other.
-SceneDescription MakeSixArmsAroundCar(bool irb) {
+SceneDescription MakeSixArmsAroundCar(bool irb, const LoadOptions& options) {
   SceneDescription s;
   double k = 1.0;
   for (int i = 0; i < 6; ++i) {
     const std::string name = (irb ? "irb2400_" : "f200_") + std::to_string(i + 1);
     RobotDescription r;
     if (irb) {
-      ArmChoice arm = IrbArm(name, 1.59 / kIrbForearm, 3594);
+      ArmChoice arm = IrbArm(name, 1.59 / kIrbForearm, 3594, options);
       k = arm.scale;
       s.reference_length = arm.forearm;
       r = std::move(arm.robot);
@@ -556,7 +559,7 @@ SceneDescription MakeFig14Scene(const std::string& variant, double clearance) {
     throw InputError(source, "variant", "unknown Fig. 14 variant; known: floor, box, narrow_box");
   if (!(clearance > 0.0) || !std::isfinite(clearance))
     throw InputError(source, "clearance",
-                     "expected a positive finite clearance, got " + std::to_string(clearance));
+                     "expected a positive finite clearance, got " + FormatNumber(clearance));
   const double k = kFig14Forearm / kIrbForearm;
   const Config q_a = Fig14StartConfiguration();
 
@@ -618,19 +621,20 @@ std::vector<BuiltinSceneInfo> ListBuiltinScenes() {
   };
 }
 
-SceneDescription MakeBuiltinScene(const std::string& name) {
-  static const std::map<std::string, std::function<SceneDescription()>> kBuilders = {
-      {"demo", MakeDemo},
-      {"fig1a", MakeFig1a},
+SceneDescription MakeBuiltinScene(const std::string& name, const LoadOptions& options) {
+  using Options = const LoadOptions&;
+  static const std::map<std::string, std::function<SceneDescription(Options)>> kBuilders = {
+      {"demo", [](Options) { return MakeDemo(); }},
+      {"fig1a", [](Options) { return MakeFig1a(); }},
       {"fig11a", MakeFig11a},
-      {"fig11c", [] { return MakeFig11c(1); }},
-      {"fig11c_9", [] { return MakeFig11c(9); }},
-      {"fig12a", MakeFig12a},
-      {"fig12c", [] { return MakeSixArmsAroundCar(true); }},
-      {"fig12d", [] { return MakeSixArmsAroundCar(false); }},
-      {"fig14_floor", [] { return MakeFig14Scene("floor", kFig14DefaultClearance); }},
-      {"fig14_box", [] { return MakeFig14Scene("box", kFig14DefaultClearance); }},
-      {"fig14_narrow_box", [] { return MakeFig14Scene("narrow_box", kFig14DefaultClearance); }},
+      {"fig11c", [](Options) { return MakeFig11c(1); }},
+      {"fig11c_9", [](Options) { return MakeFig11c(9); }},
+      {"fig12a", [](Options) { return MakeFig12a(); }},
+      {"fig12c", [](Options o) { return MakeSixArmsAroundCar(true, o); }},
+      {"fig12d", [](Options o) { return MakeSixArmsAroundCar(false, o); }},
+      {"fig14_floor", [](Options) { return MakeFig14Scene("floor", kFig14DefaultClearance); }},
+      {"fig14_box", [](Options) { return MakeFig14Scene("box", kFig14DefaultClearance); }},
+      {"fig14_narrow_box", [](Options) { return MakeFig14Scene("narrow_box", kFig14DefaultClearance); }},
   };
   const auto it = kBuilders.find(name);
   if (it == kBuilders.end()) {
@@ -639,27 +643,12 @@ SceneDescription MakeBuiltinScene(const std::string& name) {
       known += (known.empty() ? "" : ", ") + info.name;
     throw InputError("builtin:" + name, "", "unknown builtin scene; known: " + known);
   }
-  SceneDescription s = it->second();
+  SceneDescription s = it->second(options);
   s.name = name;
   s.source = "builtin:" + name;
   for (RobotInstance& inst : s.robots)  // URDF robots keep their file as source
     if (inst.robot.source.rfind("builtin:", 0) == 0) inst.robot.source = s.source;
   return s;
-}
-
-std::string SharedModelsDir() {
-  // The environment wins so tests and users can point elsewhere (or at nothing).
-  const char* env = std::getenv("ADCC_SHARED_MODELS");
-  std::string dir;
-  if (env != nullptr && *env != '\0') {
-    dir = env;
-  } else {
-#ifdef ADCC_SHARED_DIR
-    dir = std::string(ADCC_SHARED_DIR) + "/models";
-#endif
-  }
-  std::error_code ec;
-  return !dir.empty() && std::filesystem::is_directory(dir, ec) ? dir : "";
 }
 
 }  // namespace adcc

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "adcc/core/errors.h"
+#include "adcc/core/format.h"
 #include "adcc/scene/scene_description.h"
 #include "internal/checksum.h"
 
@@ -154,8 +155,8 @@ void CompiledScene::ValidateConfig(const Config& q, const std::string& what) con
     if (!std::isfinite(q[i])) throw ConfigurationError(what, where, "value is not finite");
     if (!d[i].continuous && (q[i] < d[i].lower || q[i] > d[i].upper))
       throw ConfigurationError(what, where,
-                               std::to_string(q[i]) + " is outside the joint limits [" + std::to_string(d[i].lower) +
-                                   ", " + std::to_string(d[i].upper) + "]");
+                               FormatNumber(q[i]) + " is outside the joint limits [" + FormatNumber(d[i].lower) +
+                                   ", " + FormatNumber(d[i].upper) + "]");
   }
 }
 

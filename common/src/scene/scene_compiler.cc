@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "adcc/core/errors.h"
+#include "adcc/core/format.h"
 #include "adcc/geometry/enclosing_sphere.h"
 #include "internal/bvh_build.h"
 #include "internal/checksum.h"
@@ -92,8 +93,8 @@ std::unordered_map<std::string, int32_t> AddRobot(Build& b, const RobotInstance&
     if (IsMoving(j.type)) {
       if (!j.axis.allFinite() || j.axis.norm() < 1e-12) fail(el, "axis must be a non-zero finite vector");
       if (j.type != JointType::kContinuous && !(j.lower <= j.upper && std::isfinite(j.lower) && std::isfinite(j.upper)))
-        fail(el, "limits must be finite with lower <= upper, got [" + std::to_string(j.lower) + ", " +
-                     std::to_string(j.upper) + "]");
+        fail(el, "limits must be finite with lower <= upper, got [" + FormatNumber(j.lower) + ", " +
+                     FormatNumber(j.upper) + "]");
     }
     if (!j.X_PJ.matrix().allFinite()) fail(el, "origin is not finite");
   }

@@ -6,17 +6,18 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 #include <tuple>
 
 #include "adcc/core/errors.h"
+#include "adcc/core/utf8.h"
 #include "adcc/geometry/mesh_io.h"
 #include "adcc/geometry/shapes.h"
 #include "adcc/scene/builtin_scenes.h"
+#include "adcc/scene/file_source.h"
 #include "adcc/scene/urdf_loader.h"
+#include "internal/load_context.h"
 
 namespace adcc {
 namespace {
@@ -36,7 +37,8 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 // Everything a field check needs: the file for messages and its folder for relative paths.
 class SceneParser {
  public:
-  explicit SceneParser(std::string path) : path_(std::move(path)) {
+  SceneParser(std::string path, const LoadOptions& options)
+      : path_(std::move(path)), options_(options), files_(internal::FilesOf(options)) {
     base_dir_ = fs::path(path_).parent_path();
     if (base_dir_.empty()) base_dir_ = ".";
   }
@@ -116,6 +118,8 @@ class SceneParser {
     if (!n.IsScalar() || n.Scalar().empty()) Expected(field, n, "a non-empty string");
     return n.Scalar();
   }
+  // A name from the file, made valid UTF-8 (file paths stay as they are: they must still open).
+  std::string Text(const YAML::Node& n, const std::string& field) const { return ValidUtf8(String(n, field)); }
   bool Bool(const YAML::Node& n, const std::string& field) const {
     bool v = false;
     if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) Expected(field, n, "true or false");
@@ -151,8 +155,7 @@ class SceneParser {
     if (s.rfind("file://", 0) == 0) s = s.substr(7);
     fs::path p(s);
     if (p.is_relative()) p = base_dir_ / p;
-    std::error_code ec;
-    if (!fs::is_regular_file(p, ec))
+    if (!files_.Exists(p.string()))
       Fail(field, n,
            std::string(what) + " file '" + n.Scalar() + "' not found (looked for " +
                p.lexically_normal().string() + ")");
@@ -172,8 +175,10 @@ class SceneParser {
   ObstacleDescription ParseObstacle(const YAML::Node& n, const std::string& field);
 
   std::string path_;
+  const LoadOptions& options_;
+  const FileSource& files_;
   fs::path base_dir_;
-  MeshSearchPath search_;
+  LoadOptions search_;  // options_ with the scene's package_paths first
   std::map<std::string, std::string> names_;  // object name -> field that defined it
 };
 
@@ -187,8 +192,8 @@ RobotInstance SceneParser::ParseRobot(const YAML::Node& n, const std::string& fi
   const std::string urdf = File(Require(n, "urdf", field), field + ".urdf", "URDF");
   RobotInstance instance;
   instance.robot = LoadUrdfFile(urdf, search_);
-  if (n["srdf"]) ApplySrdfFile(File(n["srdf"], field + ".srdf", "SRDF"), instance.robot);
-  if (n["name"]) instance.robot.name = String(n["name"], field + ".name");
+  if (n["srdf"]) ApplySrdfFile(File(n["srdf"], field + ".srdf", "SRDF"), instance.robot, search_);
+  if (n["name"]) instance.robot.name = Text(n["name"], field + ".name");
   Name(instance.robot.name, n["name"] ? field + ".name" : field, n);
   if (n["base"]) instance.X_WB = ParsePose(n["base"], field + ".base");
   instance.moving_obstacle = moving;
@@ -198,7 +203,7 @@ RobotInstance SceneParser::ParseRobot(const YAML::Node& n, const std::string& fi
 ObstacleDescription SceneParser::ParseObstacle(const YAML::Node& n, const std::string& field) {
   CheckKeys(n, field, {"name", "box", "cylinder", "sphere", "mesh", "pose"});
   ObstacleDescription ob;
-  ob.name = String(Require(n, "name", field), field + ".name");
+  ob.name = Text(Require(n, "name", field), field + ".name");
   Name(ob.name, field + ".name", n["name"]);
   std::string shapes;
   int count = 0;
@@ -230,7 +235,7 @@ ObstacleDescription SceneParser::ParseObstacle(const YAML::Node& n, const std::s
         Expected(f + ".scale", n["mesh"]["scale"], "non-zero scale factors");
     }
     try {
-      ob.mesh = LoadMesh(file, scale);
+      ob.mesh = LoadMesh(files_, file, scale);
     } catch (const MeshError& e) {
       throw MeshError(path_, f + ".file", e.what());
     }
@@ -245,8 +250,8 @@ SceneDescription SceneParser::Parse(const YAML::Node& root) {
             {"name", "reference_length", "package_paths", "exclude_adjacent", "robots",
              "moving_obstacles", "obstacles", "disabled_pairs"});
   SceneDescription scene;
-  scene.source = path_;
-  scene.name = root["name"] ? String(root["name"], "name") : fs::path(path_).stem().string();
+  scene.source = ValidUtf8(path_);
+  scene.name = ValidUtf8(root["name"] ? String(root["name"], "name") : fs::path(path_).stem().string());
   if (root["reference_length"]) {
     scene.reference_length = Number(root["reference_length"], "reference_length");
     if (scene.reference_length < 0.0)
@@ -254,6 +259,8 @@ SceneDescription SceneParser::Parse(const YAML::Node& root) {
   }
   if (root["exclude_adjacent"])
     scene.exclude_adjacent = Bool(root["exclude_adjacent"], "exclude_adjacent");
+  search_ = options_;
+  search_.package_paths.clear();
   if (const YAML::Node pp = root["package_paths"]) {
     if (!pp.IsSequence()) Expected("package_paths", pp, "a list of folders");
     for (size_t i = 0; i < pp.size(); ++i) {
@@ -262,6 +269,7 @@ SceneDescription SceneParser::Parse(const YAML::Node& root) {
       search_.package_paths.push_back(p.lexically_normal().string());
     }
   }
+  for (const std::string& p : options_.package_paths) search_.package_paths.push_back(p);
 
   // A list field, or an empty list when absent or null. (yaml-cpp throws when asked the type
   // of a missing key's node, so test IsDefined first.)
@@ -289,7 +297,7 @@ SceneDescription SceneParser::Parse(const YAML::Node& root) {
     for (size_t i = 0; i < dp.size(); ++i) {
       const std::string f = "disabled_pairs[" + std::to_string(i) + "]";
       if (!dp[i].IsSequence() || dp[i].size() != 2) Expected(f, dp[i], "a list of 2 object names");
-      scene.disabled_pairs.emplace_back(String(dp[i][0], f + "[0]"), String(dp[i][1], f + "[1]"));
+      scene.disabled_pairs.emplace_back(Text(dp[i][0], f + "[0]"), Text(dp[i][1], f + "[1]"));
     }
   }
   return scene;
@@ -297,14 +305,12 @@ SceneDescription SceneParser::Parse(const YAML::Node& root) {
 
 }  // namespace
 
-SceneDescription LoadSceneFile(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw SceneFileError(path, "", "scene file not found");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneFileError(path, "", "scene file cannot be read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
+SceneDescription LoadSceneFile(const std::string& path, const LoadOptions& options) {
+  const FileSource& files = internal::FilesOf(options);
+  if (!files.Exists(path)) throw SceneFileError(path, "", "scene file not found");
+  std::optional<std::string> read = files.Read(path);
+  if (!read) throw SceneFileError(path, "", "scene file cannot be read");
+  std::string text = std::move(*read);
   // JSON is YAML, except that yaml-cpp rejects tab indentation; JSON allows tabs only as
   // whitespace (a raw tab inside a string is invalid JSON), so mapping them to spaces is exact.
   if (EndsWith(Lower(path), ".json")) std::replace(text.begin(), text.end(), '\t', ' ');
@@ -317,14 +323,15 @@ SceneDescription LoadSceneFile(const std::string& path) {
                              ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
   }
   try {
-    return SceneParser(path).Parse(root);
+    return SceneParser(path, options).Parse(root);
   } catch (const YAML::Exception& e) {
     // Conversion corner cases yaml-cpp throws for rather than reporting; keep the file name.
     throw SceneFileError(path, "", std::string("malformed scene: ") + e.what());
   }
 }
 
-SceneDescription LoadSceneArgument(const std::string& scene, const std::string& srdf) {
+SceneDescription LoadSceneArgument(const std::string& scene, const std::string& srdf,
+                                   const LoadOptions& options) {
   static const std::string kBuiltin = "builtin:";
   const std::string lower = Lower(scene);
   const bool is_urdf = EndsWith(lower, ".urdf");
@@ -335,22 +342,21 @@ SceneDescription LoadSceneArgument(const std::string& scene, const std::string& 
                      "an SRDF file (" + srdf +
                          ") applies only to a bare .urdf scene; put it in the scene file's "
                          "robots[i].srdf instead");
-  if (scene.rfind(kBuiltin, 0) == 0) return MakeBuiltinScene(scene.substr(kBuiltin.size()));
+  if (scene.rfind(kBuiltin, 0) == 0) return MakeBuiltinScene(scene.substr(kBuiltin.size()), options);
   if (!is_urdf && !is_scene_file)
     throw InputError(
         scene, "",
         "unrecognised scene; expected builtin:NAME, a scene file (.yaml, .yml, .json) or a "
         "URDF file (.urdf)");
-  std::error_code ec;
-  if (!fs::is_regular_file(scene, ec)) throw InputError(scene, "", "scene file not found");
-  if (is_scene_file) return LoadSceneFile(scene);
+  if (!internal::FilesOf(options).Exists(scene)) throw InputError(scene, "", "scene file not found");
+  if (is_scene_file) return LoadSceneFile(scene, options);
 
   SceneDescription out;
   RobotInstance instance;
-  instance.robot = LoadUrdfFile(scene);
-  if (!srdf.empty()) ApplySrdfFile(srdf, instance.robot);
+  instance.robot = LoadUrdfFile(scene, options);
+  if (!srdf.empty()) ApplySrdfFile(srdf, instance.robot, options);
   out.name = instance.robot.name;
-  out.source = scene;
+  out.source = ValidUtf8(scene);
   out.robots.push_back(std::move(instance));
   return out;
 }

@@ -5,17 +5,19 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <set>
 #include <sstream>
 
 #include "adcc/core/errors.h"
+#include "adcc/core/format.h"
+#include "adcc/core/logger.h"
+#include "adcc/core/utf8.h"
 #include "adcc/geometry/mesh_io.h"
 #include "adcc/geometry/shapes.h"
+#include "adcc/scene/file_source.h"
+#include "internal/load_context.h"
 
 namespace adcc {
 namespace {
@@ -24,9 +26,13 @@ namespace fs = std::filesystem;
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
-// urdfdom reports why it rejected a file only through console_bridge. Swapping the global
-// handler for the duration of one parse lets us put that reason into the exception; the mutex
-// keeps concurrent loads from restoring each other's handler.
+// urdfdom reports why it rejected a file, and its warnings, only through console_bridge's one
+// process-wide output handler. So each parse swaps in a capturing handler and restores the
+// previous one afterwards: the reason goes into the exception, warnings to the caller's Logger,
+// nothing to stderr. The handler is global state, so a process-wide mutex serialises parse +
+// capture + restore: concurrent loads on several threads must not restore each other's handler
+// or capture each other's messages. (Only this short XML parse is serialised; meshes load in
+// parallel.) Code outside adcc that logs through console_bridge during the parse lands here too.
 class CapturingHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char* /*filename*/,
@@ -34,26 +40,35 @@ class CapturingHandler : public console_bridge::OutputHandler {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
       if (!errors.empty()) errors += "; ";
       errors += text;
-    } else if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
-      std::fprintf(stderr, "adcc: urdfdom warning: %s\n", text.c_str());
+    } else {
+      warnings.push_back(text);
     }
   }
   std::string errors;
+  std::vector<std::string> warnings;
 };
 
-urdf::ModelInterfaceSharedPtr ParseWithUrdfdom(const std::string& xml, std::string* errors) {
+urdf::ModelInterfaceSharedPtr ParseWithUrdfdom(const std::string& xml, const std::string& source,
+                                               const Logger* logger, std::string* errors) {
   static std::mutex mutex;
-  std::lock_guard<std::mutex> lock(mutex);
   CapturingHandler handler;
-  console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr model;
-  try {
-    model = urdf::parseURDF(xml);
-  } catch (const std::exception& e) {
-    handler.errors += (handler.errors.empty() ? "" : "; ") + std::string(e.what());
-    model.reset();
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    console_bridge::useOutputHandler(&handler);
+    try {
+      model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      handler.errors += (handler.errors.empty() ? "" : "; ") + std::string(e.what());
+      model.reset();
+    } catch (...) {
+      console_bridge::restorePreviousOutputHandler();
+      throw;
+    }
+    console_bridge::restorePreviousOutputHandler();
   }
-  console_bridge::restorePreviousOutputHandler();
+  // The logger runs outside the lock: it is the caller's code.
+  for (const std::string& w : handler.warnings) Log(logger, LogLevel::kWarn, ValidUtf8(source + ": urdfdom: " + w));
   *errors = handler.errors;
   return model;
 }
@@ -85,33 +100,19 @@ const tinyxml2::XMLElement* ParseRobotXml(tinyxml2::XMLDocument& doc, const std:
   return root;
 }
 
-std::string ReadTextFile(const std::string& path, const char* what) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec))
-    throw RobotModelError(path, "", std::string(what) + " file not found");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw RobotModelError(path, "", std::string(what) + " file cannot be read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+std::string ReadTextFile(const FileSource& files, const std::string& path, const char* what) {
+  if (!files.Exists(path)) throw RobotModelError(path, "", std::string(what) + " file not found");
+  std::optional<std::string> text = files.Read(path);
+  if (!text) throw RobotModelError(path, "", std::string(what) + " file cannot be read");
+  return std::move(*text);
 }
 
-// ---- mesh path resolution (see MeshSearchPath) ----
+// ---- mesh path resolution (see LoadOptions) ----
 
-std::vector<std::string> SearchRoots(const MeshSearchPath& search) {
-  std::vector<std::string> roots = search.package_paths;
-  if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
-    std::stringstream ss(env);
-    std::string entry;
-    while (std::getline(ss, entry, ':'))
-      if (!entry.empty()) roots.push_back(entry);
-  }
-  return roots;
-}
-
-// Candidate files for a URDF mesh filename, most specific first.
+// Candidate files for a URDF mesh filename, most specific first. Only lexical path operations
+// and files.Absolute: the same candidates come out for a bundle as for the disk it was made from.
 std::vector<fs::path> MeshCandidates(const std::string& filename, const std::string& base_dir,
-                                     const MeshSearchPath& search) {
+                                     const LoadOptions& search, const FileSource& files) {
   std::vector<fs::path> out;
   const fs::path base = base_dir.empty() ? fs::path(".") : fs::path(base_dir);
   static const std::string kPackage = "package://";
@@ -121,7 +122,6 @@ std::vector<fs::path> MeshCandidates(const std::string& filename, const std::str
     const size_t slash = rest_all.find('/');
     const std::string package = rest_all.substr(0, slash);
     const std::string rest = slash == std::string::npos ? "" : rest_all.substr(slash + 1);
-    const std::vector<std::string> roots = SearchRoots(search);
     // Explicit search paths: a workspace holding the package (P/NAME/rest) or the package
     // folder itself (P/rest).
     for (const std::string& root : search.package_paths) {
@@ -129,18 +129,20 @@ std::vector<fs::path> MeshCandidates(const std::string& filename, const std::str
       out.push_back(fs::path(root) / rest);
     }
     // The URDF usually lives inside its own package (NAME/urdf/robot.urdf), or beside it in a
-    // workspace: walk up from the URDF's folder.
-    std::error_code ec;
-    fs::path dir = fs::weakly_canonical(fs::absolute(base, ec), ec);
+    // workspace: walk up from the URDF's folder, to "/" on the disk or to the root ("") of a
+    // relative (in-memory) tree.
+    std::string dir = files.Absolute(base.string());
+    if (dir == ".") dir.clear();
     for (;;) {
-      if (dir.filename() == package) out.push_back(dir / rest);
-      out.push_back(dir / package / rest);
-      if (!dir.has_parent_path() || dir.parent_path() == dir) break;
-      dir = dir.parent_path();
+      const fs::path d(dir);
+      if (!dir.empty() && d.filename() == package) out.push_back(d / rest);
+      out.push_back(d / package / rest);
+      if (dir.empty() || dir == "/") break;
+      dir = d.parent_path().string();
     }
-    for (size_t i = search.package_paths.size(); i < roots.size(); ++i) {
-      out.push_back(fs::path(roots[i]) / package / rest);
-      out.push_back(fs::path(roots[i]) / rest);
+    for (const std::string& root : search.fallback_package_paths) {
+      out.push_back(fs::path(root) / package / rest);
+      out.push_back(fs::path(root) / rest);
     }
     return out;
   }
@@ -154,13 +156,12 @@ std::vector<fs::path> MeshCandidates(const std::string& filename, const std::str
 }
 
 std::string ResolveMesh(const std::string& filename, const std::string& base_dir,
-                        const MeshSearchPath& search, const std::string& source,
-                        const std::string& element) {
-  const std::vector<fs::path> candidates = MeshCandidates(filename, base_dir, search);
+                        const LoadOptions& search, const FileSource& files,
+                        const std::string& source, const std::string& element) {
+  const std::vector<fs::path> candidates = MeshCandidates(filename, base_dir, search, files);
   std::string searched;
   for (const fs::path& c : candidates) {
-    std::error_code ec;
-    if (fs::is_regular_file(c, ec)) return c.lexically_normal().string();
+    if (files.Exists(c.string())) return c.lexically_normal().string();
     if (!searched.empty()) searched += ", ";
     searched += c.lexically_normal().string();
   }
@@ -181,21 +182,13 @@ Pose ToPose(const urdf::Pose& p) {
 
 Vec3 ToVec3(const urdf::Vector3& v) { return Vec3(v.x, v.y, v.z); }
 
-std::string Num(double v) {
-  std::ostringstream ss;
-  ss << v;
-  return ss.str();
-}
+std::string Num(double v) { return FormatNumber(v); }
 
-std::string VecText(const Vec3& v) {
-  std::ostringstream ss;
-  ss << "(" << v.x() << " " << v.y() << " " << v.z() << ")";
-  return ss.str();
-}
+std::string VecText(const Vec3& v) { return "(" + Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z()) + ")"; }
 
 TriangleMesh CollisionMesh(const urdf::Collision& collision, const std::string& source,
                            const std::string& element, const std::string& base_dir,
-                           const MeshSearchPath& search) {
+                           const LoadOptions& search, const FileSource& files) {
   if (!collision.geometry) throw RobotModelError(source, element, "collision has no <geometry>");
   const urdf::Geometry& g = *collision.geometry;
   // The shape constructors throw std::invalid_argument for non-positive sizes; report those
@@ -214,9 +207,9 @@ TriangleMesh CollisionMesh(const urdf::Collision& collision, const std::string& 
         return MakeSphere(static_cast<const urdf::Sphere&>(g).radius);
       case urdf::Geometry::MESH: {
         const auto& m = static_cast<const urdf::Mesh&>(g);
-        const std::string path = ResolveMesh(m.filename, base_dir, search, source, element);
+        const std::string path = ResolveMesh(m.filename, base_dir, search, files, source, element);
         try {
-          return LoadMesh(path, ToVec3(m.scale));
+          return LoadMesh(files, path, ToVec3(m.scale));
         } catch (const MeshError& e) {
           throw MeshError(source, element, "mesh " + Quote(m.filename) + ": " + e.what());
         }
@@ -248,8 +241,20 @@ void CheckJointType(const tinyxml2::XMLElement& joint, const std::string& source
 
 }  // namespace
 
+LoadOptions WithSearch(const MeshSearchPath& search) {
+  LoadOptions o;
+  o.package_paths = search.package_paths;
+  return o;
+}
+
 RobotDescription LoadUrdfString(const std::string& xml, const std::string& source,
                                 const std::string& base_dir, const MeshSearchPath& search) {
+  return LoadUrdfString(xml, source, base_dir, WithSearch(search));
+}
+
+RobotDescription LoadUrdfString(const std::string& xml, const std::string& source,
+                                const std::string& base_dir, const LoadOptions& options) {
+  const FileSource& files = internal::FilesOf(options);
   // tinyxml2 first: it reports syntax errors with a line number, and it keeps the file's
   // element order, which urdfdom's maps lose (the configuration order follows the file).
   tinyxml2::XMLDocument doc;
@@ -263,27 +268,29 @@ RobotDescription LoadUrdfString(const std::string& xml, const std::string& sourc
   }
 
   std::string urdfdom_errors;
-  const urdf::ModelInterfaceSharedPtr model = ParseWithUrdfdom(xml, &urdfdom_errors);
+  const urdf::ModelInterfaceSharedPtr model = ParseWithUrdfdom(xml, source, options.logger, &urdfdom_errors);
   if (!model)
     throw RobotModelError(source, "",
                           "urdfdom rejected the robot" +
                               (urdfdom_errors.empty() ? std::string() : ": " + urdfdom_errors));
 
+  // Names come from the file: made valid UTF-8 here, the same way everywhere (SRDF pairs too),
+  // so they still match one another.
   RobotDescription robot;
-  robot.name = model->getName();
-  robot.source = source;
-  if (model->getRoot()) robot.root_link = model->getRoot()->name;
+  robot.name = ValidUtf8(model->getName());
+  robot.source = ValidUtf8(source);
+  if (model->getRoot()) robot.root_link = ValidUtf8(model->getRoot()->name);
 
   for (const std::string& link_name : link_order) {
     const urdf::LinkConstSharedPtr link = model->getLink(link_name);
     if (!link)
       throw RobotModelError(source, "link " + Quote(link_name), "link missing after parsing");
     LinkDescription out;
-    out.name = link_name;
+    out.name = ValidUtf8(link_name);
     for (size_t i = 0; i < link->collision_array.size(); ++i) {
       const urdf::CollisionSharedPtr& c = link->collision_array[i];
       const std::string element = "link " + Quote(link_name) + " collision " + std::to_string(i);
-      const TriangleMesh mesh = CollisionMesh(*c, source, element, base_dir, search);
+      const TriangleMesh mesh = CollisionMesh(*c, source, element, base_dir, options, files);
       out.collision.Append(mesh, ToPose(c->origin));  // collision origin: X_LinkCollision
     }
     robot.links.push_back(std::move(out));
@@ -294,9 +301,9 @@ RobotDescription LoadUrdfString(const std::string& xml, const std::string& sourc
     const std::string element = "joint " + Quote(joint_name);
     if (!j) throw RobotModelError(source, element, "joint missing after parsing");
     JointDescription out;
-    out.name = joint_name;
-    out.parent_link = j->parent_link_name;
-    out.child_link = j->child_link_name;
+    out.name = ValidUtf8(joint_name);
+    out.parent_link = ValidUtf8(j->parent_link_name);
+    out.child_link = ValidUtf8(j->child_link_name);
     out.X_PJ = ToPose(j->parent_to_joint_origin_transform);
     switch (j->type) {
       case urdf::Joint::REVOLUTE:
@@ -340,7 +347,7 @@ RobotDescription LoadUrdfString(const std::string& xml, const std::string& sourc
       if (!model->getJoint(j->mimic->joint_name))
         throw RobotModelError(source, element,
                               "mimic names unknown joint " + Quote(j->mimic->joint_name));
-      out.mimic = MimicDescription{j->mimic->joint_name, j->mimic->multiplier, j->mimic->offset};
+      out.mimic = MimicDescription{ValidUtf8(j->mimic->joint_name), j->mimic->multiplier, j->mimic->offset};
     }
     robot.joints.push_back(std::move(out));
   }
@@ -348,14 +355,18 @@ RobotDescription LoadUrdfString(const std::string& xml, const std::string& sourc
 }
 
 RobotDescription LoadUrdfFile(const std::string& path, const MeshSearchPath& search) {
-  const std::string xml = ReadTextFile(path, "URDF");
-  std::string base_dir = fs::path(path).parent_path().string();
-  if (base_dir.empty()) base_dir = ".";
-  return LoadUrdfString(xml, path, base_dir, search);
+  return LoadUrdfFile(path, WithSearch(search));
 }
 
-void ApplySrdfFile(const std::string& path, RobotDescription& robot) {
-  const std::string text = ReadTextFile(path, "SRDF");
+RobotDescription LoadUrdfFile(const std::string& path, const LoadOptions& options) {
+  const std::string xml = ReadTextFile(internal::FilesOf(options), path, "URDF");
+  std::string base_dir = fs::path(path).parent_path().string();
+  if (base_dir.empty()) base_dir = ".";
+  return LoadUrdfString(xml, path, base_dir, options);
+}
+
+void ApplySrdfFile(const std::string& path, RobotDescription& robot, const LoadOptions& options) {
+  const std::string text = ReadTextFile(internal::FilesOf(options), path, "SRDF");
   tinyxml2::XMLDocument doc;
   const tinyxml2::XMLElement* root = ParseRobotXml(doc, text, path);
   auto has_link = [&](const std::string& name) {
@@ -372,15 +383,16 @@ void ApplySrdfFile(const std::string& path, RobotDescription& robot) {
   size_t skipped = 0;
   for (const auto* e = root->FirstChildElement("disable_collisions"); e;
        e = e->NextSiblingElement("disable_collisions")) {
-    const char* a = e->Attribute("link1");
-    const char* b = e->Attribute("link2");
-    if (a == nullptr || b == nullptr)
+    const char* a_raw = e->Attribute("link1");
+    const char* b_raw = e->Attribute("link2");
+    if (a_raw == nullptr || b_raw == nullptr)
       throw RobotModelError(path, "disable_collisions at line " + std::to_string(e->GetLineNum()),
                             "expected attributes link1 and link2");
+    const std::string a = ValidUtf8(a_raw), b = ValidUtf8(b_raw);  // as the URDF's link names
     // Reduced models (fetch here) drop links their SRDF still names: skip, do not fail.
-    const char* unknown = !has_link(a) ? a : !has_link(b) ? b : nullptr;
+    const std::string* unknown = !has_link(a) ? &a : !has_link(b) ? &b : nullptr;
     if (unknown != nullptr) {
-      unknown_links.insert(unknown);
+      unknown_links.insert(*unknown);
       ++skipped;
       continue;
     }
@@ -390,8 +402,8 @@ void ApplySrdfFile(const std::string& path, RobotDescription& robot) {
   if (!unknown_links.empty()) {
     std::string names;
     for (const auto& n : unknown_links) names += (names.empty() ? "'" : ", '") + n + "'";
-    std::fprintf(stderr, "adcc: warning: %s: skipped %zu disable_collisions naming unknown links %s\n",
-                 path.c_str(), skipped, names.c_str());
+    Log(options.logger, LogLevel::kWarn,
+        ValidUtf8(path + ": skipped " + std::to_string(skipped) + " disable_collisions naming unknown links " + names));
   }
 }
 

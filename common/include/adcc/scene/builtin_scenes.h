@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "adcc/scene/load_options.h"
 #include "adcc/scene/scene_description.h"
 
 namespace adcc {
@@ -19,13 +20,11 @@ struct BuiltinSceneInfo {
 /// the rings' or the lattice's holes.
 std::vector<BuiltinSceneInfo> ListBuiltinScenes();
 
-/// Builds builtin scene `name` (without the "builtin:" prefix). Throws InputError listing the
-/// known names when it is unknown.
-SceneDescription MakeBuiltinScene(const std::string& name);
-
-/// The folder of the shared robot models (`<ADCC_SHARED_DIR>/models`, or the
-/// ADCC_SHARED_MODELS environment variable), or "" when absent.
-std::string SharedModelsDir();
+/// Builds builtin scene `name` (without the "builtin:" prefix). The IRB 2400 scenes (fig11a,
+/// fig12c) load `abb_irb2400/robot.urdf` (+ robot.srdf) from options.models_dir through
+/// options.files when it is there, else they use a procedural 6R arm; the other scenes read no
+/// files. Throws InputError listing the known names when it is unknown.
+SceneDescription MakeBuiltinScene(const std::string& name, const LoadOptions& options = {});
 
 /// Fig. 14 (Tables VIII-X), the bad case: a 6R arm (forearm 1.16, 2,502 triangles, the
 /// end-effector link_6 1,080) whose joint 1 axis is vertical. At Fig14StartConfiguration()
