@@ -75,6 +75,46 @@ TEST(Cli, SceneCheckAndDistanceJson) {
   }
 }
 
+// A Latin-1 URDF (names and error messages quoting invalid UTF-8) still gives parseable JSON.
+TEST(Cli, Latin1UrdfGivesValidJson) {
+  std::string out, err;
+  ASSERT_EQ(test::RunCli("scene info --scene " + test::DataPath("urdf/latin1_names.urdf") + " --json", &out, &err), 0)
+      << err;
+  const json info = json::parse(out);
+  EXPECT_EQ(info["dof"], 1);
+  EXPECT_EQ(info["joints"][0]["name"], "\xEF\xBF\xBDpaule");
+  ASSERT_EQ(test::RunCli("scene check --scene " + test::DataPath("urdf/latin1_names.urdf") + " --config 0 --json", &out,
+                         &err),
+            0)
+      << err;
+  EXPECT_NO_THROW(json::parse(out));
+  EXPECT_EQ(test::RunCli("scene info --scene " + test::DataPath("urdf/bad_latin1_mesh.urdf") + " --json", &out, &err), 2);
+  const json e = json::parse(out);
+  EXPECT_NE(e["error"].get<std::string>().find("not found"), std::string::npos);
+}
+
+TEST(Cli, OutOfLimitsValuesPrintShort) {
+  std::string out, err;
+  EXPECT_EQ(test::RunCli("scene check --scene builtin:demo --config 1e308,0,0,0,0,0 --json", &out, &err), 2);
+  const std::string msg = json::parse(out)["error"].get<std::string>();
+  EXPECT_NE(msg.find("1e+308 is outside the joint limits"), std::string::npos) << msg;
+  EXPECT_LT(msg.size(), 200u) << msg;
+}
+
+TEST(Cli, ModelsDirOption) {
+  std::string out;
+  ASSERT_EQ(test::RunCli("scene info --scene builtin:fig11a --models-dir /nonexistent --json", &out), 0);
+  const json procedural = json::parse(out);
+  EXPECT_GT(procedural["triangles"].get<int>(), 3000);  // the procedural arm, ~3k triangles + cage
+  const std::string irb = test::SharedModel("abb_irb2400");
+  if (irb.empty()) GTEST_SKIP() << "shared models absent";
+  ASSERT_EQ(test::RunCli("scene info --scene builtin:fig11a --models-dir " +
+                             std::filesystem::path(irb).parent_path().string() + " --json",
+                         &out),
+            0);
+  EXPECT_NE(json::parse(out)["triangles"], procedural["triangles"]);
+}
+
 TEST(Cli, BadInputExitsTwoNamingTheProblem) {
   std::string out, err;
   EXPECT_EQ(test::RunCli("scene info --scene /nonexistent/scene.yaml", &out, &err), 2);

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "adcc/core/errors.h"
+#include "adcc/core/utf8.h"
 #include "adcc/geometry/mesh_io.h"
 #include "adcc/geometry/shapes.h"
 #include "test_util.h"
@@ -229,6 +230,39 @@ TEST(UrdfSrdf, MalformedAndMissingThrow) {
                                    {"bad_syntax.srdf", "XML syntax error at line"});
   ExpectThrowWith<RobotModelError>([&] { ApplySrdfFile(DataPath("urdf/nope.srdf"), r); },
                                    {"nope.srdf", "not found"});
+}
+
+// ---- text from files is valid UTF-8 ----
+
+TEST(UrdfUtf8, Latin1NamesBecomeValidUtf8) {
+  const std::string fffd = "\xEF\xBF\xBD";
+  const RobotDescription r = LoadUrdfFile(DataPath("urdf/latin1_names.urdf"));
+  EXPECT_EQ(r.name, "robot_" + fffd);
+  ASSERT_EQ(r.links.size(), 2u);
+  EXPECT_EQ(r.links[1].name, "bras_" + fffd);
+  ASSERT_EQ(r.joints.size(), 1u);
+  EXPECT_EQ(r.joints[0].name, fffd + "paule");
+  EXPECT_EQ(r.joints[0].child_link, r.links[1].name);  // still matches its link
+  for (const LinkDescription& l : r.links) EXPECT_TRUE(IsValidUtf8(l.name));
+}
+
+TEST(UrdfUtf8, ErrorsQuotingLatin1AreValidUtf8) {
+  try {
+    LoadUrdfFile(DataPath("urdf/bad_latin1_mesh.urdf"));
+    FAIL() << "no throw";
+  } catch (const MeshError& e) {
+    EXPECT_TRUE(IsValidUtf8(e.what())) << e.what();
+    EXPECT_TRUE(IsValidUtf8(e.element()));
+    EXPECT_NE(std::string(e.what()).find("mod\xEF\xBF\xBDle.stl"), std::string::npos) << e.what();
+  }
+}
+
+TEST(UrdfErrors, HugeLimitsPrintShort) {
+  const std::string xml =
+      "<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='revolute'><parent link='a'/>"
+      "<child link='b'/><axis xyz='0 0 1'/><limit lower='1e308' upper='-1e308' effort='1' velocity='1'/></joint></robot>";
+  ExpectThrowWith<RobotModelError>([&] { LoadUrdfString(xml, "<string>", "."); },
+                                   {"lower=1e+308 upper=-1e+308"});
 }
 
 // ---- shared models (models/README.md) ----
