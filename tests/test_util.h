@@ -5,10 +5,9 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <string>
 #include <vector>
-
-#include <mutex>
 
 #include "adcc/core/logger.h"
 #include "adcc/scene/load_options.h"

@@ -88,7 +88,8 @@ TEST(Cli, Latin1UrdfGivesValidJson) {
             0)
       << err;
   EXPECT_NO_THROW(json::parse(out));
-  EXPECT_EQ(test::RunCli("scene info --scene " + test::DataPath("urdf/bad_latin1_mesh.urdf") + " --json", &out, &err), 2);
+  EXPECT_EQ(test::RunCli("scene info --scene " + test::DataPath("urdf/bad_latin1_mesh.urdf") + " --json", &out, &err),
+            2);
   const json e = json::parse(out);
   EXPECT_NE(e["error"].get<std::string>().find("not found"), std::string::npos);
 }

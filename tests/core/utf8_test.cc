@@ -31,11 +31,11 @@ TEST(Utf8, InvalidSequencesBecomeReplacementCharacters) {
   const std::pair<std::string, std::string> cases[] = {
       {"bras_\xE9", "bras_" + kFffd},
       {"\xE9paule", kFffd + "paule"},
-      {"\xE2\x82", kFffd},                     // truncated 3-byte sequence: one maximal subpart
+      {"\xE2\x82", kFffd},  // truncated 3-byte sequence: one maximal subpart
       {"\xE2\x82x", kFffd + "x"},
-      {"\xC0\xAF", kFffd + kFffd},             // overlong '/'
-      {"\xE0\x80\xAF", kFffd + kFffd + kFffd},  // overlong, second byte out of range
-      {"\xED\xA0\x80", kFffd + kFffd + kFffd},  // UTF-16 surrogate
+      {"\xC0\xAF", kFffd + kFffd},                          // overlong '/'
+      {"\xE0\x80\xAF", kFffd + kFffd + kFffd},              // overlong, second byte out of range
+      {"\xED\xA0\x80", kFffd + kFffd + kFffd},              // UTF-16 surrogate
       {"\xF4\x90\x80\x80", kFffd + kFffd + kFffd + kFffd},  // above U+10FFFF
       {"\x80\xBF", kFffd + kFffd},
       {"\xFF", kFffd},

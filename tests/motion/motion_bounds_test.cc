@@ -78,7 +78,8 @@ void CheckScene(const CompiledScene& s, int segments, uint32_t seed, double step
 TEST(MotionBounds, LambdaBoundsSampledCurvesOnBuiltinScenes) {
   for (const auto& info : ListBuiltinScenes()) {
     SCOPED_TRACE(info.name);
-    CheckScene(CompileScene(MakeBuiltinScene(info.name, test::SharedModelsOptions())), 4 * test::SampleScale(), 31, 0.3);
+    CheckScene(CompileScene(MakeBuiltinScene(info.name, test::SharedModelsOptions())), 4 * test::SampleScale(), 31,
+               0.3);
   }
 }
 

@@ -56,7 +56,8 @@ TEST(StaticCheck, KnownAnswers) {
 TEST(StaticCheck, AgreesWithFclOnBuiltinScenes) {
   for (const auto& info : ListBuiltinScenes()) {
     SCOPED_TRACE(info.name);
-    CompareWithFcl(CompileScene(MakeBuiltinScene(info.name, test::SharedModelsOptions())), 40 * test::SampleScale(), 11);
+    CompareWithFcl(CompileScene(MakeBuiltinScene(info.name, test::SharedModelsOptions())), 40 * test::SampleScale(),
+                   11);
   }
 }
 

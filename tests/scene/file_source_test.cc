@@ -108,7 +108,8 @@ TEST(FileSource, MultiFileMeshLoadsFromMemory) {
 
 TEST(FileSource, UrdfAndSrdfLoadFromMemory) {
   MemoryFileSource files;
-  files.Add("pkgs/adcc_test_pkg/urdf/multi_collision.urdf", ReadAll(DataPath("pkgs/adcc_test_pkg/urdf/multi_collision.urdf")));
+  files.Add("pkgs/adcc_test_pkg/urdf/multi_collision.urdf",
+            ReadAll(DataPath("pkgs/adcc_test_pkg/urdf/multi_collision.urdf")));
   files.Add("pkgs/adcc_test_pkg/meshes/cube.obj", ReadAll(DataPath("pkgs/adcc_test_pkg/meshes/cube.obj")));
   files.Add("pkgs/adcc_test_pkg/meshes/square.stl", ReadAll(DataPath("pkgs/adcc_test_pkg/meshes/square.stl")));
   LoadOptions o;
@@ -117,7 +118,8 @@ TEST(FileSource, UrdfAndSrdfLoadFromMemory) {
   const RobotDescription mem = LoadUrdfFile("pkgs/adcc_test_pkg/urdf/multi_collision.urdf", o);
   const RobotDescription disk = LoadUrdfFile(DataPath("pkgs/adcc_test_pkg/urdf/multi_collision.urdf"));
   ASSERT_EQ(mem.links.size(), disk.links.size());
-  for (size_t i = 0; i < mem.links.size(); ++i) EXPECT_EQ(mem.links[i].collision.vertices, disk.links[i].collision.vertices);
+  for (size_t i = 0; i < mem.links.size(); ++i)
+    EXPECT_EQ(mem.links[i].collision.vertices, disk.links[i].collision.vertices);
 
   files.Add("u/arm3r.urdf", ReadAll(DataPath("urdf/arm3r.urdf")));
   files.Add("u/arm3r.srdf", ReadAll(DataPath("urdf/arm3r.srdf")));

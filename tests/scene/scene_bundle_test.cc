@@ -183,8 +183,8 @@ TEST(SceneBundle, MissingMeshNamesTheMesh) {
   SceneBundle b = BundleScene(DataPath("scenes/two_arms.yaml"));
   std::erase_if(b.files, [](const BundleFile& f) { return f.path == "data/meshes/cube.obj"; });
   // As from the disk: a scene file's missing mesh is a SceneFileError of its field.
-  ExpectThrowWith<SceneFileError>([&] { LoadSceneBundle(b); },
-                                  {"obstacles[3].mesh.file", "'../meshes/cube.obj'", "data/meshes/cube.obj", "not found"});
+  ExpectThrowWith<SceneFileError>([&] { LoadSceneBundle(b); }, {"obstacles[3].mesh.file", "'../meshes/cube.obj'",
+                                                                "data/meshes/cube.obj", "not found"});
   b = BundleScene(DataPath("pkgs/adcc_test_pkg/urdf/multi_collision.urdf"));
   std::erase_if(b.files, [](const BundleFile& f) { return f.path.find("square.stl") != std::string::npos; });
   ExpectThrowWith<MeshError>([&] { LoadSceneBundle(b); }, {"package://adcc_test_pkg/meshes/square.stl", "not found"});
@@ -211,8 +211,9 @@ TEST(SceneBundle, ConcurrentLoadsKeepTheirOwnMessages) {
   const SceneBundle good = BundleScene(DataPath("scenes/two_arms.yaml"));
   SceneBundle bad;
   bad.entry = "bad.urdf";
-  bad.files = {{"bad.urdf", "<robot name='r'><link name='a'/><joint name='j' type='revolute'><parent link='a'/>"
-                            "<child link='nope'/><limit lower='0' upper='1'/></joint></robot>"}};
+  bad.files = {{"bad.urdf",
+                "<robot name='r'><link name='a'/><joint name='j' type='revolute'><parent link='a'/>"
+                "<child link='nope'/><limit lower='0' upper='1'/></joint></robot>"}};
   const CompiledScene expected = CompileScene(LoadSceneBundle(good));
   test::RecordingLogger logger;
   LoadOptions o;

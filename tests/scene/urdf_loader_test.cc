@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -214,8 +213,9 @@ TEST(UrdfSrdf, AddsPairsSkipsUnknownAndDuplicates) {
   EXPECT_EQ(r.disabled_pairs[0], std::make_pair(std::string("base_link"), std::string("link_1")));
   EXPECT_EQ(r.disabled_pairs[1], std::make_pair(std::string("link_1"), std::string("link_3")));
   EXPECT_EQ(err, "");  // the library never prints: the warning goes to the caller's logger
-  EXPECT_EQ(logger.lines(), std::vector<std::string>{"warn: " + srdf +
-                                                     ": skipped 1 disable_collisions naming unknown links 'gripper_finger'"});
+  EXPECT_EQ(logger.lines(),
+            std::vector<std::string>{"warn: " + srdf +
+                                     ": skipped 1 disable_collisions naming unknown links 'gripper_finger'"});
   // Without a logger: silent.
   RobotDescription r2 = LoadUrdfFile(DataPath("urdf/arm3r.urdf"));
   testing::internal::CaptureStderr();
@@ -260,9 +260,9 @@ TEST(UrdfUtf8, ErrorsQuotingLatin1AreValidUtf8) {
 TEST(UrdfErrors, HugeLimitsPrintShort) {
   const std::string xml =
       "<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='revolute'><parent link='a'/>"
-      "<child link='b'/><axis xyz='0 0 1'/><limit lower='1e308' upper='-1e308' effort='1' velocity='1'/></joint></robot>";
-  ExpectThrowWith<RobotModelError>([&] { LoadUrdfString(xml, "<string>", "."); },
-                                   {"lower=1e+308 upper=-1e+308"});
+      "<child link='b'/><axis xyz='0 0 1'/><limit lower='1e308' upper='-1e308' effort='1' "
+      "velocity='1'/></joint></robot>";
+  ExpectThrowWith<RobotModelError>([&] { LoadUrdfString(xml, "<string>", "."); }, {"lower=1e+308 upper=-1e+308"});
 }
 
 // ---- shared models (models/README.md) ----

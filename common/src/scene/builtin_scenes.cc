@@ -558,8 +558,7 @@ SceneDescription MakeFig14Scene(const std::string& variant, double clearance) {
       std::end(kFig14Variants))
     throw InputError(source, "variant", "unknown Fig. 14 variant; known: floor, box, narrow_box");
   if (!(clearance > 0.0) || !std::isfinite(clearance))
-    throw InputError(source, "clearance",
-                     "expected a positive finite clearance, got " + FormatNumber(clearance));
+    throw InputError(source, "clearance", "expected a positive finite clearance, got " + FormatNumber(clearance));
   const double k = kFig14Forearm / kIrbForearm;
   const Config q_a = Fig14StartConfiguration();
 

@@ -155,8 +155,8 @@ void CompiledScene::ValidateConfig(const Config& q, const std::string& what) con
     if (!std::isfinite(q[i])) throw ConfigurationError(what, where, "value is not finite");
     if (!d[i].continuous && (q[i] < d[i].lower || q[i] > d[i].upper))
       throw ConfigurationError(what, where,
-                               FormatNumber(q[i]) + " is outside the joint limits [" + FormatNumber(d[i].lower) +
-                                   ", " + FormatNumber(d[i].upper) + "]");
+                               FormatNumber(q[i]) + " is outside the joint limits [" + FormatNumber(d[i].lower) + ", " +
+                                   FormatNumber(d[i].upper) + "]");
   }
 }
 

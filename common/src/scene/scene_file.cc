@@ -178,7 +178,7 @@ class SceneParser {
   const LoadOptions& options_;
   const FileSource& files_;
   fs::path base_dir_;
-  LoadOptions search_;  // options_ with the scene's package_paths first
+  LoadOptions search_;                        // options_ with the scene's package_paths first
   std::map<std::string, std::string> names_;  // object name -> field that defined it
 };
 
@@ -330,8 +330,7 @@ SceneDescription LoadSceneFile(const std::string& path, const LoadOptions& optio
   }
 }
 
-SceneDescription LoadSceneArgument(const std::string& scene, const std::string& srdf,
-                                   const LoadOptions& options) {
+SceneDescription LoadSceneArgument(const std::string& scene, const std::string& srdf, const LoadOptions& options) {
   static const std::string kBuiltin = "builtin:";
   const std::string lower = Lower(scene);
   const bool is_urdf = EndsWith(lower, ".urdf");

@@ -48,8 +48,8 @@ class CapturingHandler : public console_bridge::OutputHandler {
   std::vector<std::string> warnings;
 };
 
-urdf::ModelInterfaceSharedPtr ParseWithUrdfdom(const std::string& xml, const std::string& source,
-                                               const Logger* logger, std::string* errors) {
+urdf::ModelInterfaceSharedPtr ParseWithUrdfdom(const std::string& xml, const std::string& source, const Logger* logger,
+                                               std::string* errors) {
   static std::mutex mutex;
   CapturingHandler handler;
   urdf::ModelInterfaceSharedPtr model;
@@ -155,9 +155,8 @@ std::vector<fs::path> MeshCandidates(const std::string& filename, const std::str
   return out;
 }
 
-std::string ResolveMesh(const std::string& filename, const std::string& base_dir,
-                        const LoadOptions& search, const FileSource& files,
-                        const std::string& source, const std::string& element) {
+std::string ResolveMesh(const std::string& filename, const std::string& base_dir, const LoadOptions& search,
+                        const FileSource& files, const std::string& source, const std::string& element) {
   const std::vector<fs::path> candidates = MeshCandidates(filename, base_dir, search, files);
   std::string searched;
   for (const fs::path& c : candidates) {
@@ -186,9 +185,8 @@ std::string Num(double v) { return FormatNumber(v); }
 
 std::string VecText(const Vec3& v) { return "(" + Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z()) + ")"; }
 
-TriangleMesh CollisionMesh(const urdf::Collision& collision, const std::string& source,
-                           const std::string& element, const std::string& base_dir,
-                           const LoadOptions& search, const FileSource& files) {
+TriangleMesh CollisionMesh(const urdf::Collision& collision, const std::string& source, const std::string& element,
+                           const std::string& base_dir, const LoadOptions& search, const FileSource& files) {
   if (!collision.geometry) throw RobotModelError(source, element, "collision has no <geometry>");
   const urdf::Geometry& g = *collision.geometry;
   // The shape constructors throw std::invalid_argument for non-positive sizes; report those
@@ -252,8 +250,8 @@ RobotDescription LoadUrdfString(const std::string& xml, const std::string& sourc
   return LoadUrdfString(xml, source, base_dir, WithSearch(search));
 }
 
-RobotDescription LoadUrdfString(const std::string& xml, const std::string& source,
-                                const std::string& base_dir, const LoadOptions& options) {
+RobotDescription LoadUrdfString(const std::string& xml, const std::string& source, const std::string& base_dir,
+                                const LoadOptions& options) {
   const FileSource& files = internal::FilesOf(options);
   // tinyxml2 first: it reports syntax errors with a line number, and it keeps the file's
   // element order, which urdfdom's maps lose (the configuration order follows the file).

@@ -29,11 +29,11 @@ struct BundleFile {
 };
 
 struct SceneBundle {
-  std::string entry;   ///< "builtin:NAME", or the scene file (.yaml/.yml/.json) or URDF among files
-  std::string srdf;    ///< the SRDF among files for a bare URDF entry, or ""
-  std::string source;  ///< SceneDescription::source on the client (it is part of the compiled blob)
-  std::string models_dir;                           ///< builtin entries: shared models folder, or ""
-  std::vector<std::string> package_paths;           ///< LoadOptions::package_paths, in the bundle
+  std::string entry;                       ///< "builtin:NAME", or the scene file (.yaml/.yml/.json) or URDF among files
+  std::string srdf;                        ///< the SRDF among files for a bare URDF entry, or ""
+  std::string source;                      ///< SceneDescription::source on the client (it is part of the compiled blob)
+  std::string models_dir;                  ///< builtin entries: shared models folder, or ""
+  std::vector<std::string> package_paths;  ///< LoadOptions::package_paths, in the bundle
   std::vector<std::string> fallback_package_paths;  ///< LoadOptions::fallback_package_paths, in the bundle
   std::vector<BundleFile> files;                    ///< in the order they were first read
 };

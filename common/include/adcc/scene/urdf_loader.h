@@ -33,8 +33,8 @@ RobotDescription LoadUrdfFile(const std::string& path, const LoadOptions& option
 /// Same, from a string; `source` names it in messages and `base_dir` resolves relative paths.
 RobotDescription LoadUrdfString(const std::string& xml, const std::string& source,
                                 const std::string& base_dir, const MeshSearchPath& search = {});
-RobotDescription LoadUrdfString(const std::string& xml, const std::string& source,
-                                const std::string& base_dir, const LoadOptions& options);
+RobotDescription LoadUrdfString(const std::string& xml, const std::string& source, const std::string& base_dir,
+                                const LoadOptions& options);
 
 /// Reads SRDF `<disable_collisions link1= link2=/>` into robot.disabled_pairs. Pairs naming
 /// links the robot lacks are skipped with one warning to options.logger (reduced models); a
