@@ -19,7 +19,9 @@ set(ADCC_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
 # Warnings and sanitizers go through an interface target, not global flags, so they do not
 # leak into consumers of the installed package.
 add_library(adcc_build_options INTERFACE)
-target_compile_options(adcc_build_options INTERFACE -Wall -Wextra -Wno-unused-parameter)
+# Designated initializers that leave defaulted members out are intended (C++20 style).
+target_compile_options(adcc_build_options INTERFACE -Wall -Wextra -Wno-unused-parameter
+  $<$<COMPILE_LANGUAGE:CXX>:-Wno-missing-field-initializers>)
 if(ADCC_SANITIZE)
   target_compile_options(adcc_build_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(adcc_build_options INTERFACE -fsanitize=address,undefined)

@@ -242,7 +242,11 @@ int Submit(const CheckArgs& a) {
   co.connect_timeout = std::chrono::milliseconds(static_cast<int64_t>(a.connect_timeout * 1000));
   Client client(co);
   // The scene goes up once (the server compiles a bundle once and remembers it).
-  const RemoteScene scene = client.UploadScene(a.scene.scene, a.scene.srdf, a.server);
+  UploadOptions up;
+  up.srdf = a.scene.srdf;
+  up.load = Options(a.scene);
+  up.server_id = a.server;
+  const RemoteScene scene = client.UploadScene(a.scene.scene, up);
   std::shared_ptr<const CompiledScene> local;
   if (a.random) local = std::make_shared<const CompiledScene>(Load(a.scene));  // to sample from
   const std::vector<Item> items = ReadItems(a, scene.dof(), local);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "adcc/scene/compiled_scene.h"
+#include "adcc/scene/load_options.h"
 
 namespace adcc::cli {
 
@@ -20,11 +21,16 @@ using Command = std::function<int()>;
 struct SceneArgs {
   std::string scene;
   std::string srdf;
+  // The library knows no shared folder: the CLI's default is $ADCC_SHARED_MODELS, else the one
+  // baked into this executable.
+  std::string models_dir;
   bool json = false;
 };
 
 void AddSceneOptions(CLI::App* cmd, SceneArgs& a);
 
+/// Loader warnings go to stderr; ROS_PACKAGE_PATH is searched after a URDF's own folders.
+LoadOptions Options(const SceneArgs& a);
 /// A compiled scene file (*.adccs) loads as it is; anything else is compiled.
 CompiledScene Load(const SceneArgs& a);
 

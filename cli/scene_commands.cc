@@ -5,6 +5,8 @@
 #include <string>
 
 #include "adcc/core/errors.h"
+#include "adcc/core/format.h"
+#include "adcc/core/logger.h"
 #include "adcc/geometry/mesh_io.h"
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/proximity/distance_queries.h"
@@ -20,12 +22,26 @@ void AddSceneOptions(CLI::App* cmd, SceneArgs& a) {
   cmd->add_option("--scene", a.scene, "scene file (.yaml/.json), URDF file, compiled scene (.adccs), or builtin:NAME")
       ->required();
   cmd->add_option("--srdf", a.srdf, "SRDF with disabled collision pairs (for a bare URDF)");
+  a.models_dir = ModelsDirFromEnvironment(std::string(ADCC_SHARED_DIR) + "/models");
+  cmd->add_option("--models-dir", a.models_dir,
+                  "shared robot models for builtin scenes (default: $ADCC_SHARED_MODELS, else the build's shared "
+                  "folder; '' = procedural robots)")
+      ->capture_default_str();
   cmd->add_flag("--json", a.json, "print one JSON document");
+}
+
+LoadOptions Options(const SceneArgs& a) {
+  static const StderrLogger logger(LogLevel::kWarn);
+  LoadOptions o;
+  o.logger = &logger;
+  o.models_dir = a.models_dir;
+  o.fallback_package_paths = PackagePathsFromEnvironment();
+  return o;
 }
 
 CompiledScene Load(const SceneArgs& a) {
   if (a.scene.size() > 6 && a.scene.substr(a.scene.size() - 6) == ".adccs") return LoadCompiledScene(a.scene);
-  return CompileScene(LoadSceneArgument(a.scene, a.srdf));
+  return CompileScene(LoadSceneArgument(a.scene, a.srdf, Options(a)));
 }
 
 namespace {
@@ -168,7 +184,7 @@ int Distance(const SceneArgs& a, const std::string& config, const std::string& m
   const CompiledScene scene = Load(a);
   const Config q = scene.ParseConfig(config, "--config");
   if (!(epsilon >= 0.0) || !std::isfinite(epsilon))
-    throw InputError("--epsilon", "", "must be a finite number >= 0, got " + std::to_string(epsilon));
+    throw InputError("--epsilon", "", "must be a finite number >= 0, got " + FormatNumber(epsilon));
   std::vector<Pose> X_WF;
   ForwardKinematics(scene, q.data(), X_WF);
   DistanceWorkspace ws;

@@ -7,9 +7,8 @@ target_include_directories(adcc_wire PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
 target_link_libraries(adcc_wire PUBLIC adcc_core adcc_idl CycloneDDS::ddsc PRIVATE $<BUILD_INTERFACE:adcc_build_options>)
 set_target_properties(adcc_wire PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME wire)
 
-add_library(adcc_client STATIC src/client/client.cc src/client/client_bundle.cc)
+add_library(adcc_client STATIC src/client/client.cc)
 add_library(adcc::client ALIAS adcc_client)
-target_include_directories(adcc_client PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/client)
 target_link_libraries(adcc_client PUBLIC adcc_core PRIVATE adcc_wire $<BUILD_INTERFACE:adcc_build_options>)
 target_include_directories(adcc_client PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                               $<INSTALL_INTERFACE:include>)

@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-deadline", cfg.max_deadline_s, "cap on (and default of) a request's deadline, seconds")
       ->capture_default_str();
   app.add_option("--preload", cfg.preload, "compile this scene at start (builtin:NAME or a file; repeatable)");
+  app.add_option("--models-dir", cfg.models_dir, "shared robot models for --preload builtin scenes ('' = procedural)");
   std::string level = "info";
   app.add_option("--log-level", level, "debug, info, warn or error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);

@@ -15,6 +15,8 @@
 #include "adcc/checker/queue_cache.h"
 #include "adcc/core/errors.h"
 #include "adcc/scene/scene_compiler.h"
+#include "adcc/scene/load_options.h"
+#include "adcc/scene/scene_bundle.h"
 #include "adcc/scene/scene_file.h"
 #include "adcc/wire/convert.h"
 #include "adcc/wire/scene_info.h"
@@ -36,9 +38,8 @@ std::string DefaultServerId() {
 struct Upload {
   std::string client_id;
   uint64_t upload_id = 0;
-  std::string entry, srdf;
-  std::vector<std::pair<std::string, std::string>> files;  // path, bytes
-  SceneId bundle_hash;  ///< SHA-256 over entry, srdf and files: the same bundle compiles once
+  SceneBundle bundle;
+  SceneId bundle_hash;  ///< SHA-256 over the whole bundle: the same bundle compiles once
 };
 
 SceneId HashUpload(const Upload& u) {
@@ -48,11 +49,15 @@ SceneId HashUpload(const Upload& u) {
     all.append(reinterpret_cast<const char*>(&n), sizeof n);
     all += s;
   };
-  add(u.entry);
-  add(u.srdf);
-  for (const auto& [p, b] : u.files) {
-    add(p);
-    add(b);
+  const SceneBundle& b = u.bundle;
+  for (const std::string* s : {&b.entry, &b.srdf, &b.source, &b.models_dir}) add(*s);
+  for (const auto* list : {&b.package_paths, &b.fallback_package_paths}) {
+    add(std::to_string(list->size()));
+    for (const auto& p : *list) add(p);
+  }
+  for (const auto& f : b.files) {
+    add(f.path);
+    add(f.bytes);
   }
   return SceneId::Of({reinterpret_cast<const std::byte*>(all.data()), all.size()});
 }
@@ -130,8 +135,8 @@ struct Server::Impl {
     t_reply = wire::CreateTopic(participant, &adcc_wire_SceneReply_desc, wire::topics::kSceneReply);
     t_scene_status = wire::CreateTopic(participant, &adcc_wire_SceneStatus_desc, wire::topics::kSceneStatus);
     t_server_status = wire::CreateTopic(participant, &adcc_wire_ServerStatus_desc, wire::topics::kServerStatus);
-    const wire::Qos command = wire::MakeQos(wire::QosKind::kCommand, cfg.dds.lease_s);
-    const wire::Qos durable = wire::MakeQos(wire::QosKind::kDurable, cfg.dds.lease_s);
+    const wire::Qos command = wire::MakeQos(wire::QosKind::kCommand);
+    const wire::Qos durable = wire::MakeQos(wire::QosKind::kDurable);
     auto reader = [&](const wire::Entity& t, const wire::Qos& q) {
       return wire::Entity(wire::Check(dds_create_reader(participant.get(), t.get(), q.get(), nullptr), "dds_create_reader"));
     };
@@ -186,7 +191,10 @@ struct Server::Impl {
 
   void Preload(const std::string& arg) {
     const auto t0 = Clock::now();
-    const CompiledScene compiled = CompileScene(LoadSceneArgument(arg));
+    LoadOptions o;
+    o.logger = &log;
+    o.models_dir = cfg.models_dir;
+    const CompiledScene compiled = CompileScene(LoadSceneArgument(arg, "", o));
     const StoredScene s = store.Publish(compiled);
     AddScene(s);
     log.Info("scene_preloaded", {{"scene", s.scene->id().hex()}, {"argument", arg}, {"name", s.scene->name()},
@@ -229,7 +237,8 @@ struct Server::Impl {
 
   void Compile(const Upload& u) {
     const auto t0 = Clock::now();
-    json fields = {{"client", u.client_id}, {"upload", u.upload_id}, {"entry", u.entry}, {"files", u.files.size()}};
+    json fields = {{"client", u.client_id}, {"upload", u.upload_id}, {"entry", u.bundle.entry},
+                   {"files", u.bundle.files.size()}};
     {
       std::unique_lock<std::mutex> lock(mutex);
       auto it = bundle_to_scene.find(u.bundle_hash);
@@ -505,12 +514,18 @@ struct Server::Impl {
                    "the upload carries " + std::to_string(bytes) + " bytes, the limit is " +
                        std::to_string(cfg.max_upload_bytes),
                    nullptr);
-    u.entry = wire::FromBounded(m.entry);
-    u.srdf = wire::FromBounded(m.srdf);
+    SceneBundle& b = u.bundle;
+    b.entry = wire::FromBounded(m.entry);
+    b.srdf = wire::FromBounded(m.srdf);
+    b.source = m.source != nullptr ? m.source : "";
+    b.models_dir = m.models_dir != nullptr ? m.models_dir : "";
+    for (uint32_t i = 0; i < m.package_paths._length; ++i) b.package_paths.emplace_back(m.package_paths._buffer[i]);
+    for (uint32_t i = 0; i < m.fallback_package_paths._length; ++i)
+      b.fallback_package_paths.emplace_back(m.fallback_package_paths._buffer[i]);
     for (uint32_t i = 0; i < m.files._length; ++i) {
       const auto& f = m.files._buffer[i];
-      u.files.emplace_back(wire::FromBounded(f.path),
-                           std::string(reinterpret_cast<const char*>(f.bytes._buffer), f.bytes._length));
+      b.files.push_back({wire::FromBounded(f.path),
+                         std::string(reinterpret_cast<const char*>(f.bytes._buffer), f.bytes._length)});
     }
     u.bundle_hash = HashUpload(u);
     std::lock_guard<std::mutex> lock(upload_mutex);
@@ -626,9 +641,12 @@ struct Server::Impl {
   }
 };
 
+// Untrusted: LoadSceneBundle reads only the bundle's bytes (never the disk) and rejects
+// absolute, '..' and duplicate paths.
 SceneDescription Server::Impl::LoadUpload(const Upload& u) {
-  if (u.files.empty() && u.entry.rfind("builtin:", 0) == 0) return LoadSceneArgument(u.entry);
-  throw InputError(u.entry, "", "uploads with files need scene bundles, which this server build does not read yet");
+  LoadOptions o;
+  o.logger = &log;
+  return LoadSceneBundle(u.bundle, o);
 }
 
 Server::Server(ServerConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}

@@ -384,7 +384,9 @@ TEST(DynamicChecker, SameAnswersForAnyThreadCount) {
     ASSERT_EQ(r1[i].verdict, r2[i].verdict);
     ASSERT_EQ(r1[i].verdict, r4[i].verdict);
     ASSERT_EQ(r1[i].witness.has_value(), r2[i].witness.has_value());
-    if (r1[i].witness) ASSERT_EQ(r1[i].witness->t, r2[i].witness->t);
+    if (r1[i].witness) {
+      ASSERT_EQ(r1[i].witness->t, r2[i].witness->t);
+    }
     ASSERT_EQ(r1[i].stats.bv_tests, r4[i].stats.bv_tests);
   }
   // The pool can be reused for many batches.

@@ -3,12 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <cmath>
 #include <filesystem>
 #include <map>
 
 #include "adcc/core/errors.h"
+#include "adcc/core/utf8.h"
 #include "adcc/geometry/mesh_io.h"
 #include "adcc/geometry/shapes.h"
 #include "test_util.h"
@@ -203,14 +203,25 @@ TEST(UrdfLoader, StringNotARobot) {
 TEST(UrdfSrdf, AddsPairsSkipsUnknownAndDuplicates) {
   RobotDescription r = LoadUrdfFile(DataPath("urdf/arm3r.urdf"));
   const std::string srdf = DataPath("urdf/arm3r.srdf");
+  test::RecordingLogger logger;
+  LoadOptions options;
+  options.logger = &logger;
   testing::internal::CaptureStderr();
-  ApplySrdfFile(srdf, r);
+  ApplySrdfFile(srdf, r, options);
   const std::string err = testing::internal::GetCapturedStderr();
   ASSERT_EQ(r.disabled_pairs.size(), 2u);
   EXPECT_EQ(r.disabled_pairs[0], std::make_pair(std::string("base_link"), std::string("link_1")));
   EXPECT_EQ(r.disabled_pairs[1], std::make_pair(std::string("link_1"), std::string("link_3")));
-  EXPECT_EQ(err, "adcc: warning: " + srdf +
-                     ": skipped 1 disable_collisions naming unknown links 'gripper_finger'\n");
+  EXPECT_EQ(err, "");  // the library never prints: the warning goes to the caller's logger
+  EXPECT_EQ(logger.lines(),
+            std::vector<std::string>{"warn: " + srdf +
+                                     ": skipped 1 disable_collisions naming unknown links 'gripper_finger'"});
+  // Without a logger: silent.
+  RobotDescription r2 = LoadUrdfFile(DataPath("urdf/arm3r.urdf"));
+  testing::internal::CaptureStderr();
+  ApplySrdfFile(srdf, r2);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(r2.disabled_pairs, r.disabled_pairs);
 }
 
 TEST(UrdfSrdf, MalformedAndMissingThrow) {
@@ -219,6 +230,39 @@ TEST(UrdfSrdf, MalformedAndMissingThrow) {
                                    {"bad_syntax.srdf", "XML syntax error at line"});
   ExpectThrowWith<RobotModelError>([&] { ApplySrdfFile(DataPath("urdf/nope.srdf"), r); },
                                    {"nope.srdf", "not found"});
+}
+
+// ---- text from files is valid UTF-8 ----
+
+TEST(UrdfUtf8, Latin1NamesBecomeValidUtf8) {
+  const std::string fffd = "\xEF\xBF\xBD";
+  const RobotDescription r = LoadUrdfFile(DataPath("urdf/latin1_names.urdf"));
+  EXPECT_EQ(r.name, "robot_" + fffd);
+  ASSERT_EQ(r.links.size(), 2u);
+  EXPECT_EQ(r.links[1].name, "bras_" + fffd);
+  ASSERT_EQ(r.joints.size(), 1u);
+  EXPECT_EQ(r.joints[0].name, fffd + "paule");
+  EXPECT_EQ(r.joints[0].child_link, r.links[1].name);  // still matches its link
+  for (const LinkDescription& l : r.links) EXPECT_TRUE(IsValidUtf8(l.name));
+}
+
+TEST(UrdfUtf8, ErrorsQuotingLatin1AreValidUtf8) {
+  try {
+    LoadUrdfFile(DataPath("urdf/bad_latin1_mesh.urdf"));
+    FAIL() << "no throw";
+  } catch (const MeshError& e) {
+    EXPECT_TRUE(IsValidUtf8(e.what())) << e.what();
+    EXPECT_TRUE(IsValidUtf8(e.element()));
+    EXPECT_NE(std::string(e.what()).find("mod\xEF\xBF\xBDle.stl"), std::string::npos) << e.what();
+  }
+}
+
+TEST(UrdfErrors, HugeLimitsPrintShort) {
+  const std::string xml =
+      "<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='revolute'><parent link='a'/>"
+      "<child link='b'/><axis xyz='0 0 1'/><limit lower='1e308' upper='-1e308' effort='1' "
+      "velocity='1'/></joint></robot>";
+  ExpectThrowWith<RobotModelError>([&] { LoadUrdfString(xml, "<string>", "."); }, {"lower=1e+308 upper=-1e+308"});
 }
 
 // ---- shared models (models/README.md) ----
@@ -303,12 +347,16 @@ TEST(UrdfSharedModels, AbbSrdfApplies) {
 TEST(UrdfSharedModels, FetchSrdfWarnsButApplies) {
   ADCC_REQUIRE_SHARED_MODEL(dir, "fetch");
   RobotDescription r = LoadUrdfFile(dir + "/robot.urdf");
+  test::RecordingLogger logger;
+  LoadOptions options;
+  options.logger = &logger;
   testing::internal::CaptureStderr();
-  EXPECT_NO_THROW(ApplySrdfFile(dir + "/robot.srdf", r));
-  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NO_THROW(ApplySrdfFile(dir + "/robot.srdf", r, options));
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   EXPECT_FALSE(r.disabled_pairs.empty());
-  EXPECT_NE(err.find("disable_collisions naming unknown links"), std::string::npos);
-  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1);  // one line, however many pairs
+  const std::vector<std::string> lines = logger.lines();
+  ASSERT_EQ(lines.size(), 1u);  // one message, however many pairs
+  EXPECT_NE(lines[0].find("disable_collisions naming unknown links"), std::string::npos);
   for (const auto& [a, b] : r.disabled_pairs) {
     EXPECT_NO_FATAL_FAILURE(Link(r, a));
     EXPECT_NO_FATAL_FAILURE(Link(r, b));

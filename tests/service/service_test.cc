@@ -13,6 +13,7 @@
 
 #include "adcc/checker/checker_pool.h"
 #include "adcc/checker/segment_sampler.h"
+#include "adcc/core/errors.h"
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/wire/convert.h"
@@ -253,7 +254,22 @@ TEST_F(ServiceTest, BadInputGetsItsErrorAndTheDaemonKeepsServing) {
   EXPECT_EQ(r.error, ErrorCode::kInvalidArgument) << r.message;
   good();
 
-  EXPECT_THROW(client.UploadScene("builtin:no_such_scene"), ClientError);
+  EXPECT_THROW(client.UploadScene("builtin:no_such_scene"), InputError) << "a local error, before anything is sent";
+  // A bundle the server cannot load: a scene file naming a mesh whose bytes are garbage.
+  SceneBundle garbage;
+  garbage.entry = "cell/scene.yaml";
+  garbage.files = {{"cell/scene.yaml", "obstacles:\n  - name: rock\n    mesh: {file: rock.stl}\n"},
+                   {"cell/rock.stl", std::string(300, '\x7f')}};
+  try {
+    client.UploadBundle(garbage);
+    ADD_FAILURE() << "a garbage mesh compiled";
+  } catch (const ClientError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kSceneInvalid) << e.what();
+    EXPECT_NE(std::string(e.what()).find("rock.stl"), std::string::npos) << e.what();
+  }
+  SceneBundle escape = garbage;
+  escape.files[1].path = "../etc/rock.stl";
+  EXPECT_THROW(client.UploadBundle(escape), ClientError);
   good();
 }
 

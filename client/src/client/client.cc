@@ -11,7 +11,6 @@
 #include "adcc/wire/convert.h"
 #include "adcc/wire/dds.h"
 #include "adcc/wire/scene_info.h"
-#include "client_bundle.h"
 
 namespace adcc {
 
@@ -113,8 +112,8 @@ struct Client::Impl {
     t_reply = wire::CreateTopic(participant, &adcc_wire_SceneReply_desc, wire::topics::kSceneReply, &reply_filter);
     t_scene_status = wire::CreateTopic(participant, &adcc_wire_SceneStatus_desc, wire::topics::kSceneStatus);
     t_server_status = wire::CreateTopic(participant, &adcc_wire_ServerStatus_desc, wire::topics::kServerStatus);
-    const wire::Qos command = wire::MakeQos(wire::QosKind::kCommand, opt.dds.lease_s);
-    const wire::Qos durable = wire::MakeQos(wire::QosKind::kDurable, opt.dds.lease_s);
+    const wire::Qos command = wire::MakeQos(wire::QosKind::kCommand);
+    const wire::Qos durable = wire::MakeQos(wire::QosKind::kDurable);
     auto reader = [&](const wire::Entity& t, const wire::Qos& q) {
       return wire::Entity(wire::Check(dds_create_reader(participant.get(), t.get(), q.get(), nullptr), "dds_create_reader"));
     };
@@ -367,8 +366,7 @@ struct Client::Impl {
                                                           : "server " + call->server + " did not answer in time"));
   }
 
-  RemoteScene Upload(const std::string& scene_arg, const std::string& srdf, const std::string& server_id) {
-    const internal::UploadBundle bundle = internal::MakeUploadBundle(scene_arg, srdf);
+  RemoteScene Upload(const SceneBundle& bundle, const std::string& server_id) {
     const uint64_t uid = next_upload++;
     auto up = std::make_shared<UploadCall>();
     auto future = up->promise.get_future();
@@ -386,11 +384,19 @@ struct Client::Impl {
     wire::CopyBounded(m.server_id, target);
     wire::CopyBounded(m.entry, bundle.entry);
     wire::CopyBounded(m.srdf, bundle.srdf);
+    m.source = const_cast<char*>(bundle.source.c_str());
+    m.models_dir = const_cast<char*>(bundle.models_dir.c_str());
+    std::vector<char*> packages, fallbacks;
+    for (const auto& p : bundle.package_paths) packages.push_back(const_cast<char*>(p.c_str()));
+    for (const auto& p : bundle.fallback_package_paths) fallbacks.push_back(const_cast<char*>(p.c_str()));
+    m.package_paths = {static_cast<uint32_t>(packages.size()), static_cast<uint32_t>(packages.size()), packages.data(), false};
+    m.fallback_package_paths = {static_cast<uint32_t>(fallbacks.size()), static_cast<uint32_t>(fallbacks.size()),
+                                fallbacks.data(), false};
     std::vector<adcc_wire_File> files(bundle.files.size());
     for (size_t i = 0; i < files.size(); ++i) {
-      wire::CopyBounded(files[i].path, bundle.files[i].first);
-      files[i].bytes._buffer = reinterpret_cast<uint8_t*>(const_cast<char*>(bundle.files[i].second.data()));
-      files[i].bytes._length = files[i].bytes._maximum = static_cast<uint32_t>(bundle.files[i].second.size());
+      wire::CopyBounded(files[i].path, bundle.files[i].path);
+      files[i].bytes._buffer = reinterpret_cast<uint8_t*>(const_cast<char*>(bundle.files[i].bytes.data()));
+      files[i].bytes._length = files[i].bytes._maximum = static_cast<uint32_t>(bundle.files[i].bytes.size());
       files[i].bytes._release = false;
     }
     m.files._buffer = files.data();
@@ -400,7 +406,7 @@ struct Client::Impl {
     if (future.wait_for(opt.upload_timeout) != std::future_status::ready) {
       std::lock_guard<std::mutex> lock(mutex);
       upload_calls.erase(uid);
-      throw ClientError(ErrorCode::kDeadlineExceeded, "server " + target + " did not answer the upload of '" + scene_arg +
+      throw ClientError(ErrorCode::kDeadlineExceeded, "server " + target + " did not answer the upload of '" + bundle.entry +
                                                           "' within " + std::to_string(opt.upload_timeout.count()) + " ms");
     }
     return future.get();
@@ -412,8 +418,12 @@ Client::~Client() = default;
 
 const std::string& Client::id() const { return impl_->id; }
 
-RemoteScene Client::UploadScene(const std::string& scene_arg, const std::string& srdf, const std::string& server_id) {
-  return impl_->Upload(scene_arg, srdf, server_id);
+RemoteScene Client::UploadScene(const std::string& scene_arg, const UploadOptions& options) {
+  return impl_->Upload(BundleScene(scene_arg, options.srdf, options.load), options.server_id);
+}
+
+RemoteScene Client::UploadBundle(const SceneBundle& bundle, const std::string& server_id) {
+  return impl_->Upload(bundle, server_id);
 }
 
 std::optional<RemoteScene> Client::FindScene(const SceneId& id) const {

@@ -83,11 +83,13 @@ Entity CreateParticipant(const DomainSettings& s) {
   return Entity(Check(dds_create_participant(s.domain, nullptr, nullptr), "dds_create_participant"));
 }
 
-Qos MakeQos(QosKind kind, double lease_s) {
+Qos MakeQos(QosKind kind) {
   Qos q(dds_create_qos());
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  const dds_duration_t lease = static_cast<dds_duration_t>(lease_s * 1e9);
-  dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, lease);
+  // Liveliness stays AUTOMATIC with an infinite lease: a dead peer is noticed through its
+  // participant's lease (the domain's LeaseDuration), and readers and writers whose processes
+  // use different leases still match (a reader requesting a shorter lease than a writer
+  // offers would not).
   switch (kind) {
     case QosKind::kCommand:
       dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);

@@ -24,6 +24,8 @@
 #include <vector>
 
 #include "adcc/checker/check_types.h"
+#include "adcc/scene/load_options.h"
+#include "adcc/scene/scene_bundle.h"
 #include "adcc/wire/domain.h"
 #include "adcc/wire/remote_scene.h"
 
@@ -75,6 +77,12 @@ struct BatchResult {
   CheckStats stats;  ///< summed over the paths, server side
 };
 
+struct UploadOptions {
+  std::string srdf;          ///< SRDF for a bare URDF scene argument
+  LoadOptions load;          ///< how the files are found here (models_dir, package paths)
+  std::string server_id;     ///< "" = the least loaded live server
+};
+
 struct CallOptions {
   /// Past it the server answers with what is decided (the rest undecided, their queues
   /// cached). 0 = the server's limit.
@@ -96,12 +104,13 @@ class Client {
 
   const std::string& id() const;
 
-  /// Uploads `scene_arg` (builtin:NAME, a scene file or a URDF, with `srdf` for a bare URDF)
-  /// with every file it references, and waits until the server has compiled (or already
-  /// held) it. Throws ClientError (kSceneInvalid with the server's message, kTooLarge, ...)
-  /// or the local loader's InputError when a file is missing here.
-  RemoteScene UploadScene(const std::string& scene_arg, const std::string& srdf = "",
-                          const std::string& server_id = "");
+  /// Uploads `scene_arg` (builtin:NAME, a scene file or a URDF) as a bundle with every file it
+  /// references (scene_bundle.h), and waits until the server has compiled it, or found it
+  /// already compiled. Throws ClientError (kSceneInvalid with the server's message, kTooLarge,
+  /// kBusy, ...) or the local loader's InputError when a file is missing here.
+  RemoteScene UploadScene(const std::string& scene_arg, const UploadOptions& options = {});
+  /// Uploads a bundle made elsewhere (BundleScene).
+  RemoteScene UploadBundle(const SceneBundle& bundle, const std::string& server_id = "");
   /// A scene some server announced (durable scene status), or nullopt.
   std::optional<RemoteScene> FindScene(const SceneId& id) const;
 

@@ -80,14 +80,14 @@ inline constexpr const char* kServerStatus = "adcc/server_status";
 ///    KEEP_ALL because instances are keyed by client id, so KEEP_LAST would overwrite a
 ///    client's earlier, untaken requests. Writers block at most `max_blocking`.
 ///  - kDurable: scene and server status. RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: a late
-///    joiner sees the current state of every instance at once. Automatic liveliness with the
-///    domain's lease, so a dead server's instances go NOT_ALIVE.
+///    joiner sees the current state of every instance at once. A dead server's instances go
+///    NOT_ALIVE when its participant's lease (DomainSettings::lease_s) runs out.
 enum class QosKind { kCommand, kDurable };
 struct QosDeleter {
   void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
 };
 using Qos = std::unique_ptr<dds_qos_t, QosDeleter>;
-Qos MakeQos(QosKind kind, double lease_s = 2.0);
+Qos MakeQos(QosKind kind);
 
 /// A topic of `desc` named `name` in `participant`. `filter` (may be null) is a reader-side
 /// content filter, evaluated before samples reach a reader of this topic (results and

@@ -9,36 +9,39 @@
 #include <mutex>
 #include <string>
 
+#include "adcc/core/logger.h"
+
 namespace adcc::server {
 
-enum class LogLevel { kDebug = 0, kInfo = 1, kWarn = 2, kError = 3 };
 /// "debug", "info", "warn", "error"; throws std::invalid_argument for anything else.
 LogLevel ParseLogLevel(const std::string& s);
 
-class EventLog {
+class EventLog : public Logger {
  public:
   explicit EventLog(LogLevel min = LogLevel::kInfo, std::FILE* out = stderr) : min_(min), out_(out) {}
   bool enabled(LogLevel l) const { return l >= min_; }
+  /// As the core's Logger (loader warnings): {"event": "loader", "message": ...}.
+  void Log(LogLevel level, std::string_view message) const override;
   /// Writes {"ts", "level", "event", ...fields}. Text that is not valid UTF-8 is replaced,
   /// never thrown on.
-  void Log(LogLevel level, const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object());
-  void Info(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) {
+  void Log(LogLevel level, const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) const;
+  void Info(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) const {
     Log(LogLevel::kInfo, event, std::move(fields));
   }
-  void Warn(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) {
+  void Warn(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) const {
     Log(LogLevel::kWarn, event, std::move(fields));
   }
-  void Error(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) {
+  void Error(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) const {
     Log(LogLevel::kError, event, std::move(fields));
   }
-  void Debug(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) {
+  void Debug(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) const {
     Log(LogLevel::kDebug, event, std::move(fields));
   }
 
  private:
   LogLevel min_;
   std::FILE* out_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
 };
 
 }  // namespace adcc::server
