@@ -1,23 +1,67 @@
 #!/usr/bin/env bash
-# Quick start, command 1: install what is missing, build, and run the main job on the builtin
-# demo scene: compile it, check two configurations statically, then check a batch of random
-# motions dynamically (each certified free or colliding along its whole length) on 2 threads.
-# (The DDS daemon and a remote client batch join this demo when the service lands.)
+# Quick start, command 1: install what is missing, build, and run the main job: the adccd daemon
+# on loopback (127.0.0.1, DDS domain $ADCC_DEMO_DOMAIN, default 42) with the builtin demo scene,
+# then client batches against it through `adcc submit`, checked against the same batch in
+# process, then a clean shutdown of the daemon.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh > build.log 2>&1 || { tail -40 build.log >&2; echo "build failed (build.log)" >&2; exit 1; }
 ADCC=build/cli/adcc
+ADCCD=build/server/adccd
+DOMAIN=${ADCC_DEMO_DOMAIN:-42}
+PREFIX=adccdemo
+LOG=build/adccd-demo.log
+
 echo
-echo "== adcc scene info --scene builtin:demo"
-$ADCC scene info --scene builtin:demo
+echo "== adccd --domain $DOMAIN --preload builtin:demo   (loopback only; log: $LOG)"
+$ADCCD --domain "$DOMAIN" --threads 2 --preload builtin:demo --shm-prefix "$PREFIX" 2> "$LOG" &
+DAEMON=$!
+stop_daemon() {
+  if kill -0 "$DAEMON" 2> /dev/null; then
+    kill -TERM "$DAEMON"
+    wait "$DAEMON" || true
+  fi
+  $ADCC scenes list --prefix "$PREFIX" --json | python3 -c 'import json,sys; [print(s["scene_id"]) for s in json.load(sys.stdin)["segments"] if s.get("scene_id")]' |
+    while read -r id; do $ADCC scenes remove --prefix "$PREFIX" "$id" > /dev/null; done
+}
+trap stop_daemon EXIT
+
 echo
-echo "== adcc scene check: the home configuration, then the arm folded down into the table"
-$ADCC scene check --scene builtin:demo --config 0,0,0,0,0,0
-$ADCC scene check --scene builtin:demo --config 0,1.5,1.0,0,0,0
+echo "== adcc status"
+$ADCC status --domain "$DOMAIN" --connect-timeout 20
+
 echo
-echo "== adcc check: 16 random motions, adaptive bisection, epsilon 1e-3, 2 threads"
-$ADCC check --scene builtin:demo --random 16 --seed 7 --threads 2
+echo "== adcc submit: 16 random motions of the demo arm, certified by the daemon (adaptive, epsilon 1e-3)"
+$ADCC submit --scene builtin:demo --random 16 --seed 7 --domain "$DOMAIN"
+
 echo
-echo "== adcc check: 6 random colliding motions: the pair, where, and the certified-free prefix"
-$ADCC check --scene builtin:demo --random 6 --seed 7 --colliding --threads 2
+echo "== adcc submit: 6 colliding motions: the pair, where, and the certified-free prefix"
+$ADCC submit --scene builtin:demo --random 6 --seed 7 --colliding --domain "$DOMAIN"
+
+echo
+echo "== the same 200-motion batch through the daemon and in process: same verdicts?"
+$ADCC submit --scene builtin:demo --random 200 --seed 11 --domain "$DOMAIN" --json > build/demo-remote.jsonl
+$ADCC check --scene builtin:demo --random 200 --seed 11 --threads 2 --json > build/demo-local.jsonl
+python3 - build/demo-remote.jsonl build/demo-local.jsonl <<'PY'
+import json, sys
+remote = [json.loads(l) for l in open(sys.argv[1])]
+local = [json.loads(l) for l in open(sys.argv[2])]
+keys = lambda r: (r["verdict"], r.get("witness", {}).get("t"), r.get("free_prefix"))
+same = sum(keys(a) == keys(b) for a, b in zip(remote, local))
+verdicts = {v: sum(r["verdict"] == v for r in remote) for v in ("free", "colliding", "undecided", "invalid")}
+print(f"{len(remote)} motions: {verdicts}; identical to in-process: {same}/{len(local)}")
+sys.exit(0 if same == len(local) == len(remote) else 1)
+PY
+
+echo
+echo "== adcc submit again: the daemon's partial-queue cache answers what it has seen"
+$ADCC submit --scene builtin:demo --random 200 --seed 11 --domain "$DOMAIN" --json |
+  python3 -c 'import json,sys; r=[json.loads(l) for l in sys.stdin]; h=sum(x["stats"]["cache_hits"] for x in r); print(len(r), "motions,", h, "answered from the cache")'
+
+echo
+echo "== adcc status; then SIGTERM: the daemon answers what is in flight and stops"
+$ADCC status --domain "$DOMAIN"
+stop_daemon
+trap - EXIT
+tail -n 2 "$LOG"

@@ -5,3 +5,6 @@ set(CMAKE_CXX_STANDARD 20)
 find_package(adcc 0.1 REQUIRED)
 add_executable(consumer consumer.cc)
 target_link_libraries(consumer PRIVATE adcc::core)
+# The client library links too (adcc::client pulls in Cyclone DDS through the package).
+add_executable(consumer_client consumer_client.cc)
+target_link_libraries(consumer_client PRIVATE adcc::client)

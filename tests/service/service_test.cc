@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <limits>
+#include <random>
 #include <thread>
 
 #include "adcc/checker/checker_pool.h"
@@ -16,6 +17,8 @@
 #include "adcc/core/errors.h"
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
+#include "adcc/scene/scene_file.h"
+#include "test_util.h"
 #include "adcc/wire/convert.h"
 #include "adcc/wire/dds.h"
 #include "service/daemon_fixture.h"
@@ -418,7 +421,7 @@ TEST_F(ServiceTest, KilledClientsWorkIsDroppedOthersAreServed) {
   {
     const auto scene = Builtin("fig11c");
     std::ofstream f(segfile);
-    for (const auto& [a, b] : Segments(scene, 3000, 16)) {
+    for (const auto& [a, b] : Segments(scene, 6000, 16)) {
       for (int i = 0; i < a.size(); ++i) f << a[i] << ' ';
       for (int i = 0; i < b.size(); ++i) f << b[i] << ' ';
       f << '\n';
@@ -457,6 +460,97 @@ TEST_F(ServiceTest, CleanShutdownAnswersWhatIsInFlight) {
   size_t cancelled = 0;
   for (const auto& x : r.paths) cancelled += x.error == ErrorCode::kCancelled ? 1 : 0;
   EXPECT_GT(cancelled, 0u);
+}
+
+TEST_F(ServiceTest, UploadsASceneFileWithEveryFileItReads) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1"});
+  Client client(daemon->client_options());
+  // Three URDFs, an SRDF, meshes and a package:// reference: none of it is on the server's
+  // search path, all of it travels in the bundle.
+  const std::string file = test::DataPath("scenes/two_arms.yaml");
+  const RemoteScene remote = client.UploadScene(file);
+  const auto local = std::make_shared<const CompiledScene>(CompileScene(LoadSceneArgument(file)));
+  EXPECT_EQ(remote.id, local->id()) << "the server compiled exactly the blob this process compiles";
+  ASSERT_EQ(remote.joint_names.size(), local->dof());
+  for (size_t i = 0; i < local->dof(); ++i) EXPECT_EQ(remote.joint_names[i], local->dof_name(i));
+  CheckOptions o;
+  o.use_cache = false;
+  // Random segments within the joint limits (endpoints may collide: the answers must agree).
+  std::mt19937 rng(18);
+  std::vector<std::pair<Config, Config>> segs;
+  auto random_q = [&] {
+    Config q(local->dof());
+    for (size_t i = 0; i < local->dof(); ++i)
+      q[i] = std::uniform_real_distribution<double>(local->dofs()[i].lower, local->dofs()[i].upper)(rng);
+    return q;
+  };
+  for (int k = 0; k < 20; ++k) segs.emplace_back(random_q(), random_q());
+  const CheckRequest request = SegmentRequest(segs, o, local->id());
+  const auto r = client.Check(request);
+  ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+  CheckerPool pool({.threads = 1});
+  ExpectSameResults(r.paths, pool.Check(local, request));
+  // The same bundle again compiles nothing.
+  EXPECT_EQ(client.UploadScene(file).id, remote.id);
+  EXPECT_TRUE(daemon->WaitForLog("upload_known", 2s));
+}
+
+TEST_F(ServiceTest, TwoDaemonsOnOneHostShareOneSegment) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:demo"});
+  test::Daemon second({"--threads", "1", "--preload", "builtin:demo", "--server-id", "second"}, daemon->domain(),
+                      daemon->prefix());
+  Client client(daemon->client_options());
+  const auto scene = Builtin("demo");
+  ASSERT_TRUE(second.WaitForLog("server_started", 10s)) << second.log();
+  EXPECT_EQ(server::SceneStore::ListSegments(daemon->prefix()).size(), 1u) << "one segment, mapped by both";
+  // Both answer, each when addressed.
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (client.Servers().size() < 2 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(50ms);
+  ASSERT_EQ(client.Servers().size(), 2u);
+  for (const ServerInfo& s : client.Servers()) {
+    CallOptions call;
+    call.server_id = s.id;
+    const auto r = client.Check(SegmentRequest(Segments(scene, 3, 19), {}, scene->id()), call);
+    EXPECT_EQ(r.error, ErrorCode::kOk) << r.message;
+    EXPECT_EQ(r.server_id, s.id);
+  }
+  second.Stop();
+}
+
+TEST_F(ServiceTest, FullAdmissionQueueAnswersBusyWithARetryHint) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c",
+                                                                    "--max-queued-paths", "3100"});
+  Client client(daemon->client_options());
+  const auto scene = Builtin("fig11c");
+  // Both built before either is sent, so the first has barely started when the second comes.
+  const CheckRequest heavy = HeavyRequest(scene, 3000), more = HeavyRequest(scene, 1000);
+  auto first = client.CheckAsync(heavy);
+  std::this_thread::sleep_for(50ms);
+  const BatchResult busy = client.Check(more);
+  EXPECT_EQ(busy.error, ErrorCode::kBusy) << busy.message;
+  EXPECT_GT(busy.retry_after_s, 0.0);
+  EXPECT_NE(busy.message.find("limit 3100"), std::string::npos) << busy.message;
+  client.Cancel(first.request_id);
+  ASSERT_EQ(first.result.wait_for(10s), std::future_status::ready);
+  EXPECT_EQ(first.result.get().error, ErrorCode::kOk);
+}
+
+TEST_F(ServiceTest, ReadsItsOptionsFromAConfigFile) {
+  const std::string cfg = std::filesystem::temp_directory_path() / ("adccd-" + std::to_string(getpid()) + ".toml");
+  {
+    std::ofstream f(cfg);
+    f << "# adccd configuration\nthreads = 1\npreload = [\"builtin:demo\"]\nserver-id = \"from-config\"\n"
+      << "log-level = \"debug\"\n";
+  }
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--config", cfg});
+  Client client(daemon->client_options());
+  ASSERT_EQ(client.Servers().size(), 1u);
+  EXPECT_EQ(client.Servers()[0].id, "from-config");
+  EXPECT_EQ(client.Servers()[0].workers, 1u);
+  const auto scene = Builtin("demo");
+  EXPECT_EQ(client.Check(SegmentRequest(Segments(scene, 2, 20), {}, scene->id())).error, ErrorCode::kOk);
+  EXPECT_TRUE(daemon->WaitForLog("request_accepted", 2s)) << "debug events are logged";
+  std::filesystem::remove(cfg);
 }
 
 TEST(ClientTest, NoServerIsAClearError) {
