@@ -125,15 +125,20 @@ json ResultJson(const std::vector<std::string>& objects, size_t index, const Che
   if (r.error != ErrorCode::kOk) j["error"] = ErrorCodeName(r.error);
   if (r.witness) {
     auto name = [&](uint32_t i) { return i < objects.size() ? objects[i] : "object " + std::to_string(i); };
-    json w = {{"t", r.witness->t}, {"q", ConfigJson(r.witness->q)}, {"a", name(r.witness->a)}, {"b", name(r.witness->b)}};
+    json w = {
+        {"t", r.witness->t}, {"q", ConfigJson(r.witness->q)}, {"a", name(r.witness->a)}, {"b", name(r.witness->b)}};
     if (path) w["segment"] = r.witness->segment;
     j["witness"] = w;
   }
   if (r.verdict == Verdict::kColliding || r.verdict == Verdict::kFree) j["free_prefix"] = r.free_prefix;
-  j["stats"] = {{"bv_tests", r.stats.bv_tests},     {"tri_tests", r.stats.tri_tests},
-                {"fk_configs", r.stats.fk_configs}, {"distance_queries", r.stats.distance_queries},
-                {"queue_pops", r.stats.queue_pops}, {"cache_hits", r.stats.cache_hits},
-                {"resumed_entries", r.stats.resumed_entries}, {"time_ns", r.stats.time_ns}};
+  j["stats"] = {{"bv_tests", r.stats.bv_tests},
+                {"tri_tests", r.stats.tri_tests},
+                {"fk_configs", r.stats.fk_configs},
+                {"distance_queries", r.stats.distance_queries},
+                {"queue_pops", r.stats.queue_pops},
+                {"cache_hits", r.stats.cache_hits},
+                {"resumed_entries", r.stats.resumed_entries},
+                {"time_ns", r.stats.time_ns}};
   return j;
 }
 
@@ -145,7 +150,9 @@ std::vector<std::string> ObjectNames(const CompiledScene& scene) {
 
 CheckOptions OptionsOf(const CheckArgs& a) {
   CheckOptions o;
-  o.method = a.method == "fixed" ? CheckMethod::kFixed : a.method == "refined" ? CheckMethod::kRefined : CheckMethod::kAdaptive;
+  o.method = a.method == "fixed"     ? CheckMethod::kFixed
+             : a.method == "refined" ? CheckMethod::kRefined
+                                     : CheckMethod::kAdaptive;
   o.epsilon = a.epsilon;
   o.delta = a.delta;
   o.clearance = a.clearance;

@@ -48,9 +48,12 @@ namespace {
 
 const char* KindName(int32_t kind) {
   switch (static_cast<flat::ObjectKind>(kind)) {
-    case flat::ObjectKind::kRobotLink: return "robot_link";
-    case flat::ObjectKind::kFixedObstacle: return "fixed_obstacle";
-    case flat::ObjectKind::kMovingObstacle: return "moving_obstacle";
+    case flat::ObjectKind::kRobotLink:
+      return "robot_link";
+    case flat::ObjectKind::kFixedObstacle:
+      return "fixed_obstacle";
+    case flat::ObjectKind::kMovingObstacle:
+      return "moving_obstacle";
   }
   return "unknown";
 }
@@ -74,7 +77,8 @@ int SceneList(bool as_json) {
     std::cout << json{{"scenes", out}}.dump() << "\n";
   } else {
     for (const auto& s : out)
-      std::printf("builtin:%-18s %s\n", s["name"].get<std::string>().c_str(), s["description"].get<std::string>().c_str());
+      std::printf("builtin:%-18s %s\n", s["name"].get<std::string>().c_str(),
+                  s["description"].get<std::string>().c_str());
   }
   return 0;
 }
@@ -103,21 +107,30 @@ int SceneInfo(const SceneArgs& a) {
                        {"moving", o.motion_count > 0}});
   }
   const auto& pc = scene.pair_counts();
-  json pairs = {{"all", pc.all},       {"candidates", pc.candidates}, {"rigid", pc.rigid},
-                {"adjacent", pc.adjacent}, {"disabled", pc.disabled},  {"culled", pc.culled},
+  json pairs = {{"all", pc.all},
+                {"candidates", pc.candidates},
+                {"rigid", pc.rigid},
+                {"adjacent", pc.adjacent},
+                {"disabled", pc.disabled},
+                {"culled", pc.culled},
                 {"before_culling", pc.candidates + pc.culled}};
   if (a.json) {
-    std::cout << json{{"name", scene.name()},     {"source", scene.source()}, {"dof", scene.dof()},
-                      {"joints", joints},         {"objects", objects},       {"pairs", pairs},
-                      {"triangles", triangles},   {"blob_bytes", scene.bytes().size()},
+    std::cout << json{{"name", scene.name()},
+                      {"source", scene.source()},
+                      {"dof", scene.dof()},
+                      {"joints", joints},
+                      {"objects", objects},
+                      {"pairs", pairs},
+                      {"triangles", triangles},
+                      {"blob_bytes", scene.bytes().size()},
                       {"reference_length", scene.reference_length()}}
                      .dump()
               << "\n";
     return 0;
   }
   std::printf("scene %s (%s)\n", std::string(scene.name()).c_str(), std::string(scene.source()).c_str());
-  std::printf("  %zu DOF, %zu objects, %llu triangles, compiled blob %zu bytes\n", scene.dof(),
-              scene.objects().size(), static_cast<unsigned long long>(triangles), scene.bytes().size());
+  std::printf("  %zu DOF, %zu objects, %llu triangles, compiled blob %zu bytes\n", scene.dof(), scene.objects().size(),
+              static_cast<unsigned long long>(triangles), scene.bytes().size());
   std::printf("\nconfiguration order:\n");
   for (size_t i = 0; i < joints.size(); ++i)
     std::printf("  %3zu  %-32s %-10s [%9.4f, %9.4f]%s\n", i, joints[i]["name"].get<std::string>().c_str(),
@@ -128,12 +141,13 @@ int SceneInfo(const SceneArgs& a) {
     std::printf("  %-36s %10llu %10llu %s\n", o["name"].get<std::string>().c_str(),
                 static_cast<unsigned long long>(o["triangles"].get<uint64_t>()),
                 static_cast<unsigned long long>(o["bvh_nodes"].get<uint64_t>()), o["kind"].get<std::string>().c_str());
-  std::printf("\npairs: %llu in all; %llu rigid, %llu adjacent, %llu disabled; %llu before culling, %llu culled, "
-              "%llu candidates\n",
-              static_cast<unsigned long long>(pc.all), static_cast<unsigned long long>(pc.rigid),
-              static_cast<unsigned long long>(pc.adjacent), static_cast<unsigned long long>(pc.disabled),
-              static_cast<unsigned long long>(pc.candidates + pc.culled), static_cast<unsigned long long>(pc.culled),
-              static_cast<unsigned long long>(pc.candidates));
+  std::printf(
+      "\npairs: %llu in all; %llu rigid, %llu adjacent, %llu disabled; %llu before culling, %llu culled, "
+      "%llu candidates\n",
+      static_cast<unsigned long long>(pc.all), static_cast<unsigned long long>(pc.rigid),
+      static_cast<unsigned long long>(pc.adjacent), static_cast<unsigned long long>(pc.disabled),
+      static_cast<unsigned long long>(pc.candidates + pc.culled), static_cast<unsigned long long>(pc.culled),
+      static_cast<unsigned long long>(pc.candidates));
   return 0;
 }
 
@@ -152,7 +166,8 @@ int SceneCheck(const SceneArgs& a, const std::string& config) {
   } else {
     std::printf("%s\n", r.collides ? "collides" : "free");
     for (const auto& [i, j] : r.pairs)
-      std::printf("  %s  <->  %s\n", std::string(scene.object_name(i)).c_str(), std::string(scene.object_name(j)).c_str());
+      std::printf("  %s  <->  %s\n", std::string(scene.object_name(i)).c_str(),
+                  std::string(scene.object_name(j)).c_str());
   }
   return 0;
 }
@@ -190,7 +205,9 @@ int Distance(const SceneArgs& a, const std::string& config, const std::string& m
   DistanceWorkspace ws;
   std::vector<std::pair<int32_t, int32_t>> stack;
   json pairs = json::array();
-  if (!a.json) std::printf("%-30s %-30s %14s %9s %9s\n", "a", "b", method == "collide" ? "collides" : "distance", "bv_tests", "tri_tests");
+  if (!a.json)
+    std::printf("%-30s %-30s %14s %9s %9s\n", "a", "b", method == "collide" ? "collides" : "distance", "bv_tests",
+                "tri_tests");
   for (const auto& p : scene.pairs()) {
     const Pose X_AB = ObjectPose(scene, X_WF, p.a).inverse() * ObjectPose(scene, X_WF, p.b);
     CheckStats c;
@@ -219,7 +236,6 @@ int Distance(const SceneArgs& a, const std::string& config, const std::string& m
   return 0;
 }
 
-
 }  // namespace
 
 void RegisterSceneCommands(CLI::App& app, Command& selected) {
@@ -233,14 +249,14 @@ void RegisterSceneCommands(CLI::App& app, Command& selected) {
   static Args a;
   CLI::App* scene_cmd = app.add_subcommand("scene", "inspect, check and export scenes");
   scene_cmd->require_subcommand(1);
-    CLI::App* list = scene_cmd->add_subcommand("list", "list the builtin scenes");
+  CLI::App* list = scene_cmd->add_subcommand("list", "list the builtin scenes");
   list->add_flag("--json", a.list_json, "print one JSON document");
-      CLI::App* info = scene_cmd->add_subcommand("info", "joints, objects, BVH sizes, candidate pairs");
+  CLI::App* info = scene_cmd->add_subcommand("info", "joints, objects, BVH sizes, candidate pairs");
   AddSceneOptions(info, a.info);
   CLI::App* check = scene_cmd->add_subcommand("check", "static collision check at one configuration");
   AddSceneOptions(check, a.check);
   check->add_option("--config", a.check_config, "comma-separated joint values, in `scene info` order")->required();
-      CLI::App* comp = scene_cmd->add_subcommand("compile", "compile a scene to a file that loads without recompiling");
+  CLI::App* comp = scene_cmd->add_subcommand("compile", "compile a scene to a file that loads without recompiling");
   AddSceneOptions(comp, a.compile);
   comp->add_option("-o,--output", a.compile_output, "output file (*.adccs)")->required();
   CLI::App* exp = scene_cmd->add_subcommand("export", "write the scene at a configuration as one mesh file");
@@ -248,7 +264,7 @@ void RegisterSceneCommands(CLI::App& app, Command& selected) {
   exp->add_option("--config", a.export_config, "comma-separated joint values (default: all zeros)");
   exp->add_option("-o,--output", a.export_output, "output file (.obj, .stl, .ply, .gltf, .glb)")->required();
 
-        CLI::App* dist = app.add_subcommand("distance", "distance bounds of every candidate pair at one configuration");
+  CLI::App* dist = app.add_subcommand("distance", "distance bounds of every candidate pair at one configuration");
   AddSceneOptions(dist, a.dist);
   dist->add_option("--config", a.dist_config, "comma-separated joint values, in `scene info` order")->required();
   dist->add_option("--method", a.dist_method, "greedy (GREEDY-DIST), exact, approx (rel. error 0.2), collide (OBB)")
@@ -260,7 +276,8 @@ void RegisterSceneCommands(CLI::App& app, Command& selected) {
   check->callback([&selected] { selected = [] { return SceneCheck(a.check, a.check_config); }; });
   comp->callback([&selected] { selected = [] { return SceneCompile(a.compile, a.compile_output); }; });
   exp->callback([&selected] { selected = [] { return SceneExport(a.exp, a.export_config, a.export_output); }; });
-  dist->callback([&selected] { selected = [] { return Distance(a.dist, a.dist_config, a.dist_method, a.dist_epsilon); }; });
+  dist->callback(
+      [&selected] { selected = [] { return Distance(a.dist, a.dist_config, a.dist_method, a.dist_epsilon); }; });
 }
 
 }  // namespace adcc::cli

@@ -54,15 +54,15 @@ int Status(const StatusArgs& a) {
     return kExitOk;
   }
   for (const auto& s : servers)
-    std::printf("server %s (host %s, pid %d, protocol %d): %u workers, %u queued / %u running paths, %u requests in "
-                "flight, %llu done; cache %.1f / %.0f MiB, hit rate %.2f; %zu scenes (%.1f MiB); up %.0f s\n",
-                s["server_id"].get<std::string>().c_str(), s["host"].get<std::string>().c_str(), s["pid"].get<int>(),
-                s["protocol_version"].get<int>(), s["workers"].get<unsigned>(), s["queued_paths"].get<unsigned>(),
-                s["running_paths"].get<unsigned>(), s["requests_in_flight"].get<unsigned>(),
-                static_cast<unsigned long long>(s["requests_done"].get<uint64_t>()),
-                s["cache_bytes"].get<double>() / (1 << 20), s["cache_budget"].get<double>() / (1 << 20),
-                s["cache_hit_rate"].get<double>(), s["scenes"].size(), s["scene_bytes"].get<double>() / (1 << 20),
-                s["uptime_s"].get<double>());
+    std::printf(
+        "server %s (host %s, pid %d, protocol %d): %u workers, %u queued / %u running paths, %u requests in "
+        "flight, %llu done; cache %.1f / %.0f MiB, hit rate %.2f; %zu scenes (%.1f MiB); up %.0f s\n",
+        s["server_id"].get<std::string>().c_str(), s["host"].get<std::string>().c_str(), s["pid"].get<int>(),
+        s["protocol_version"].get<int>(), s["workers"].get<unsigned>(), s["queued_paths"].get<unsigned>(),
+        s["running_paths"].get<unsigned>(), s["requests_in_flight"].get<unsigned>(),
+        static_cast<unsigned long long>(s["requests_done"].get<uint64_t>()), s["cache_bytes"].get<double>() / (1 << 20),
+        s["cache_budget"].get<double>() / (1 << 20), s["cache_hit_rate"].get<double>(), s["scenes"].size(),
+        s["scene_bytes"].get<double>() / (1 << 20), s["uptime_s"].get<double>());
   return kExitOk;
 }
 
@@ -105,7 +105,8 @@ int ScenesRemove(const ScenesArgs& a) {
   if (a.json) {
     std::cout << json{{"scene_id", a.id}, {"removed", removed}}.dump() << "\n";
   } else {
-    std::printf("%s %s\n", removed ? "removed" : "no segment for", server::SceneStore::SegmentName(a.prefix, *id).c_str());
+    std::printf("%s %s\n", removed ? "removed" : "no segment for",
+                server::SceneStore::SegmentName(a.prefix, *id).c_str());
   }
   return removed ? kExitOk : kExitInputError;
 }

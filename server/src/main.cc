@@ -25,31 +25,44 @@ int main(int argc, char** argv) {
   CLI::App app{"adccd: the adcc batch checking daemon (certified dynamic collision checking over DDS)"};
   app.set_config("--config", "", "read options from a TOML/INI file (keys are the long option names)");
   app.add_option("--domain", cfg.dds.domain, "DDS domain id")->capture_default_str();
-  app.add_option("--interface", cfg.dds.interface, "network interface (name or address) DDS uses")->capture_default_str();
+  app.add_option("--interface", cfg.dds.interface, "network interface (name or address) DDS uses")
+      ->capture_default_str();
   app.add_option("--peer", cfg.dds.peers, "unicast discovery peer address (repeatable; default: the interface)");
   app.add_flag("--multicast", cfg.dds.multicast, "allow multicast discovery (LAN)");
   app.add_option("--lease", cfg.dds.lease_s, "DDS lease duration in seconds (how soon a dead peer is noticed)")
       ->capture_default_str();
   app.add_option("--server-id", cfg.server_id, "server id on the wire (default <host>-<pid>)");
   app.add_option("--threads", cfg.threads, "worker threads (0 = one per core)")->capture_default_str();
-  app.add_option("--cache-mb", [&](const std::vector<std::string>& v) {
-       cfg.cache_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
-       return true;
-     }, "partial-queue cache budget in MiB (default 512)");
+  app.add_option(
+      "--cache-mb",
+      [&](const std::vector<std::string>& v) {
+        cfg.cache_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
+        return true;
+      },
+      "partial-queue cache budget in MiB (default 512)");
   app.add_option("--shm-prefix", cfg.store.prefix, "scene segments are /dev/shm/<prefix>.<scene id>")
       ->capture_default_str();
-  app.add_option("--max-scene-mb", [&](const std::vector<std::string>& v) {
-       cfg.store.max_scene_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
-       return true;
-     }, "largest compiled scene in MiB (default 1024)");
-  app.add_option("--max-scenes-mb", [&](const std::vector<std::string>& v) {
-       cfg.store.max_total_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
-       return true;
-     }, "all scenes held, in MiB (default 8192)");
-  app.add_option("--max-upload-mb", [&](const std::vector<std::string>& v) {
-       cfg.max_upload_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
-       return true;
-     }, "largest scene upload in MiB (default 256)");
+  app.add_option(
+      "--max-scene-mb",
+      [&](const std::vector<std::string>& v) {
+        cfg.store.max_scene_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
+        return true;
+      },
+      "largest compiled scene in MiB (default 1024)");
+  app.add_option(
+      "--max-scenes-mb",
+      [&](const std::vector<std::string>& v) {
+        cfg.store.max_total_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
+        return true;
+      },
+      "all scenes held, in MiB (default 8192)");
+  app.add_option(
+      "--max-upload-mb",
+      [&](const std::vector<std::string>& v) {
+        cfg.max_upload_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
+        return true;
+      },
+      "largest scene upload in MiB (default 256)");
   app.add_option("--max-paths", cfg.max_paths_per_request, "paths per request")->capture_default_str();
   app.add_option("--max-waypoints", cfg.max_waypoints_per_path, "waypoints per path")->capture_default_str();
   app.add_option("--max-queued-paths", cfg.max_queued_paths, "admission limit; past it requests get 'busy'")

@@ -149,7 +149,8 @@ std::vector<std::string> SceneStore::AttachExisting() {
       continue;
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    if (s.scene->bytes().size() > options_.max_scene_bytes || total_ + s.scene->bytes().size() > options_.max_total_bytes) {
+    if (s.scene->bytes().size() > options_.max_scene_bytes ||
+        total_ + s.scene->bytes().size() > options_.max_total_bytes) {
       rejected.push_back(name + ": over this daemon's scene byte limits");
       continue;
     }

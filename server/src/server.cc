@@ -100,7 +100,9 @@ struct Server::Impl {
   std::atomic<bool> stop{false};
 
   explicit Impl(ServerConfig c)
-      : cfg(std::move(c)), log(cfg.log_level), id(cfg.server_id.empty() ? DefaultServerId() : cfg.server_id),
+      : cfg(std::move(c)),
+        log(cfg.log_level),
+        id(cfg.server_id.empty() ? DefaultServerId() : cfg.server_id),
         store(cfg.store) {
     if (id.size() > 64) throw InputError("--server-id", "", "at most 64 characters, got " + std::to_string(id.size()));
     cache = std::make_shared<QueueCache>(cfg.cache_bytes);
@@ -109,8 +111,8 @@ struct Server::Impl {
     for (const std::string& bad : store.AttachExisting()) log.Warn("segment_rejected", {{"segment", bad}});
     for (const StoredScene& s : store.All()) {
       AddScene(s);
-      log.Info("scene_attached", {{"scene", s.scene->id().hex()}, {"name", s.scene->name()},
-                                  {"bytes", s.scene->bytes().size()}});
+      log.Info("scene_attached",
+               {{"scene", s.scene->id().hex()}, {"name", s.scene->name()}, {"bytes", s.scene->bytes().size()}});
     }
     for (const std::string& arg : cfg.preload) Preload(arg);
     compiler = std::thread([this] { CompileLoop(); });
@@ -138,10 +140,12 @@ struct Server::Impl {
     const wire::Qos command = wire::MakeQos(wire::QosKind::kCommand);
     const wire::Qos durable = wire::MakeQos(wire::QosKind::kDurable);
     auto reader = [&](const wire::Entity& t, const wire::Qos& q) {
-      return wire::Entity(wire::Check(dds_create_reader(participant.get(), t.get(), q.get(), nullptr), "dds_create_reader"));
+      return wire::Entity(
+          wire::Check(dds_create_reader(participant.get(), t.get(), q.get(), nullptr), "dds_create_reader"));
     };
     auto writer = [&](const wire::Entity& t, const wire::Qos& q) {
-      return wire::Entity(wire::Check(dds_create_writer(participant.get(), t.get(), q.get(), nullptr), "dds_create_writer"));
+      return wire::Entity(
+          wire::Check(dds_create_writer(participant.get(), t.get(), q.get(), nullptr), "dds_create_writer"));
     };
     r_request = reader(t_request, command);
     r_cancel = reader(t_cancel, command);
@@ -154,7 +158,8 @@ struct Server::Impl {
     guard = wire::Entity(wire::Check(dds_create_guardcondition(participant.get()), "dds_create_guardcondition"));
     wire::Check(dds_waitset_attach(waitset.get(), guard.get(), 0), "dds_waitset_attach");
     for (const wire::Entity* r : {&r_request, &r_cancel, &r_upload}) {
-      const dds_entity_t rc = wire::Check(dds_create_readcondition(r->get(), DDS_ANY_STATE), "dds_create_readcondition");
+      const dds_entity_t rc =
+          wire::Check(dds_create_readcondition(r->get(), DDS_ANY_STATE), "dds_create_readcondition");
       wire::Check(dds_waitset_attach(waitset.get(), rc, r->get()), "dds_waitset_attach");
     }
   }
@@ -197,7 +202,9 @@ struct Server::Impl {
     const CompiledScene compiled = CompileScene(LoadSceneArgument(arg, "", o));
     const StoredScene s = store.Publish(compiled);
     AddScene(s);
-    log.Info("scene_preloaded", {{"scene", s.scene->id().hex()}, {"argument", arg}, {"name", s.scene->name()},
+    log.Info("scene_preloaded", {{"scene", s.scene->id().hex()},
+                                 {"argument", arg},
+                                 {"name", s.scene->name()},
                                  {"bytes", s.scene->bytes().size()},
                                  {"ms", std::chrono::duration<double, std::milli>(Clock::now() - t0).count()}});
   }
@@ -237,8 +244,8 @@ struct Server::Impl {
 
   void Compile(const Upload& u) {
     const auto t0 = Clock::now();
-    json fields = {{"client", u.client_id}, {"upload", u.upload_id}, {"entry", u.bundle.entry},
-                   {"files", u.bundle.files.size()}};
+    json fields = {
+        {"client", u.client_id}, {"upload", u.upload_id}, {"entry", u.bundle.entry}, {"files", u.bundle.files.size()}};
     {
       std::unique_lock<std::mutex> lock(mutex);
       auto it = bundle_to_scene.find(u.bundle_hash);
@@ -303,8 +310,8 @@ struct Server::Impl {
     m.SetError(code, message, retry_after_s);
     m.SetTotals(paths_total, {});
     Write(m);
-    log.Warn("request_rejected", {{"client", client}, {"request", request}, {"error", ErrorCodeName(code)},
-                                  {"message", message}});
+    log.Warn("request_rejected",
+             {{"client", client}, {"request", request}, {"error", ErrorCodeName(code)}, {"message", message}});
   }
 
   void Write(wire::ResultMessage& m) {
@@ -351,7 +358,8 @@ struct Server::Impl {
                                               std::to_string(cfg.max_paths_per_request));
     if (m.dof != scene.dof())
       return reject(ErrorCode::kInvalidArgument, "the request has dof " + std::to_string(m.dof) + ", scene '" +
-                                                     std::string(scene.name()) + "' has " + std::to_string(scene.dof()));
+                                                     std::string(scene.name()) + "' has " +
+                                                     std::to_string(scene.dof()));
     uint64_t values = 0;
     for (uint32_t i = 0; i < n; ++i) values += m.paths._buffer[i].q._length;
     if (values > cfg.max_values_per_request)
@@ -390,7 +398,8 @@ struct Server::Impl {
         problem = "path " + std::to_string(i) + ": " + std::to_string(q._length) + " values is not a multiple of dof " +
                   std::to_string(dof);
       } else if (q._length / dof < 2) {
-        problem = "path " + std::to_string(i) + ": " + std::to_string(q._length / dof) + " waypoint(s), at least 2 needed";
+        problem =
+            "path " + std::to_string(i) + ": " + std::to_string(q._length / dof) + " waypoint(s), at least 2 needed";
       } else if (q._length / dof > cfg.max_waypoints_per_path) {
         code = ErrorCode::kTooLarge;
         problem = "path " + std::to_string(i) + ": " + std::to_string(q._length / dof) + " waypoints, the limit is " +
@@ -414,7 +423,8 @@ struct Server::Impl {
     JobControl control;
     control.lane = std::hash<std::string>()(client);
     control.cancel = std::make_shared<std::atomic<bool>>(false);
-    control.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(deadline_s));
+    control.deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(deadline_s));
     {
       std::lock_guard<std::mutex> lock(mutex);
       in_flight[key] = control.cancel;
@@ -524,8 +534,8 @@ struct Server::Impl {
       b.fallback_package_paths.emplace_back(m.fallback_package_paths._buffer[i]);
     for (uint32_t i = 0; i < m.files._length; ++i) {
       const auto& f = m.files._buffer[i];
-      b.files.push_back({wire::FromBounded(f.path),
-                         std::string(reinterpret_cast<const char*>(f.bytes._buffer), f.bytes._length)});
+      b.files.push_back(
+          {wire::FromBounded(f.path), std::string(reinterpret_cast<const char*>(f.bytes._buffer), f.bytes._length)});
     }
     u.bundle_hash = HashUpload(u);
     std::lock_guard<std::mutex> lock(upload_mutex);
@@ -624,7 +634,8 @@ struct Server::Impl {
       Drain<adcc_wire_Cancel>(
           r_cancel.get(), [&](const adcc_wire_Cancel& m) { HandleCancel(m); }, [](const adcc_wire_Cancel&) {});
       Drain<adcc_wire_SceneUpload>(
-          r_upload.get(), [&](const adcc_wire_SceneUpload& m) { HandleUpload(m); }, [](const adcc_wire_SceneUpload&) {});
+          r_upload.get(), [&](const adcc_wire_SceneUpload& m) { HandleUpload(m); },
+          [](const adcc_wire_SceneUpload&) {});
     }
     // Shutdown: everything in flight is cancelled, so its final messages go out now.
     size_t cancelled = 0;
@@ -637,7 +648,8 @@ struct Server::Impl {
     }
     PublishServerStatus();
     pool.reset();
-    log.Info("server_stopped", {{"server", id}, {"cancelled_requests", cancelled}, {"requests_done", requests_done.load()}});
+    log.Info("server_stopped",
+             {{"server", id}, {"cancelled_requests", cancelled}, {"requests_done", requests_done.load()}});
   }
 };
 

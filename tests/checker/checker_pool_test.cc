@@ -52,10 +52,13 @@ TEST(CheckerPool, OneSegmentIsNotStuckBehindAnotherLanesBatch) {
   std::vector<int> order;  // lane of every finished path, in completion order
   std::promise<void> big_done, small_done;
   size_t big_finished_at_submit = 0;
-  pool.Submit(DemoScene(), big, {.lane = 1}, [&](size_t, const CheckResult&) {
-    std::lock_guard<std::mutex> lock(m);
-    order.push_back(1);
-  }, [&](std::vector<CheckResult>) { big_done.set_value(); });
+  pool.Submit(
+      DemoScene(), big, {.lane = 1},
+      [&](size_t, const CheckResult&) {
+        std::lock_guard<std::mutex> lock(m);
+        order.push_back(1);
+      },
+      [&](std::vector<CheckResult>) { big_done.set_value(); });
   // Let the batch get going, then submit the probe from another lane.
   for (;;) {
     {
@@ -67,10 +70,13 @@ TEST(CheckerPool, OneSegmentIsNotStuckBehindAnotherLanesBatch) {
     }
     std::this_thread::yield();
   }
-  pool.Submit(DemoScene(), small, {.lane = 2}, [&](size_t, const CheckResult&) {
-    std::lock_guard<std::mutex> lock(m);
-    order.push_back(2);
-  }, [&](std::vector<CheckResult>) { small_done.set_value(); });
+  pool.Submit(
+      DemoScene(), small, {.lane = 2},
+      [&](size_t, const CheckResult&) {
+        std::lock_guard<std::mutex> lock(m);
+        order.push_back(2);
+      },
+      [&](std::vector<CheckResult>) { small_done.set_value(); });
   small_done.get_future().wait();
   big_done.get_future().wait();
   std::lock_guard<std::mutex> lock(m);
@@ -89,12 +95,15 @@ TEST(CheckerPool, CancelAnswersTheRestOnce) {
   auto cancel = std::make_shared<std::atomic<bool>>(false);
   std::atomic<int> done_calls{0}, path_calls{0};
   std::promise<std::vector<CheckResult>> done;
-  pool.Submit(DemoScene(), request, {.lane = 0, .cancel = cancel}, [&](size_t, const CheckResult&) {
-    if (++path_calls == 2) cancel->store(true);
-  }, [&](std::vector<CheckResult> r) {
-    ++done_calls;
-    done.set_value(std::move(r));
-  });
+  pool.Submit(
+      DemoScene(), request, {.lane = 0, .cancel = cancel},
+      [&](size_t, const CheckResult&) {
+        if (++path_calls == 2) cancel->store(true);
+      },
+      [&](std::vector<CheckResult> r) {
+        ++done_calls;
+        done.set_value(std::move(r));
+      });
   const auto results = done.get_future().get();
   EXPECT_EQ(done_calls.load(), 1);
   EXPECT_EQ(path_calls.load(), 60);
@@ -147,7 +156,8 @@ TEST(CheckerPool, CancelAndDeadlineStopALongQueryInsideTheChecker) {
 
   auto cancel = std::make_shared<std::atomic<bool>>(false);
   std::promise<CheckResult> done;
-  pool.Submit(scene, request, {.cancel = cancel}, nullptr, [&](std::vector<CheckResult> v) { done.set_value(v.at(0)); });
+  pool.Submit(scene, request, {.cancel = cancel}, nullptr,
+              [&](std::vector<CheckResult> v) { done.set_value(v.at(0)); });
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   cancel->store(true);
   const CheckResult c = done.get_future().get();
@@ -170,8 +180,9 @@ TEST(CheckerPool, WrongSceneAndNullSceneAreErrors) {
 TEST(CheckerPool, ThrowingCallbackDoesNotKillAWorker) {
   CheckerPool pool({.threads = 1});
   std::promise<void> done;
-  pool.Submit(DemoScene(), RandomRequest(4, 61), {}, [](size_t, const CheckResult&) { throw std::runtime_error("x"); },
-              [&](std::vector<CheckResult>) { done.set_value(); });
+  pool.Submit(
+      DemoScene(), RandomRequest(4, 61), {}, [](size_t, const CheckResult&) { throw std::runtime_error("x"); },
+      [&](std::vector<CheckResult>) { done.set_value(); });
   done.get_future().wait();
   EXPECT_EQ(pool.Check(DemoScene(), RandomRequest(4, 62)).size(), 4u);
 }

@@ -30,7 +30,8 @@ inline std::string PrivatePrefix() { return "adcctest" + std::to_string(getpid()
 
 class Daemon {
  public:
-  explicit Daemon(std::vector<std::string> args, uint32_t domain = PrivateDomain(), std::string prefix = PrivatePrefix())
+  explicit Daemon(std::vector<std::string> args, uint32_t domain = PrivateDomain(),
+                  std::string prefix = PrivatePrefix())
       : domain_(domain), prefix_(std::move(prefix)) {
     log_path_ = (std::filesystem::temp_directory_path() /
                  ("adccd-" + std::to_string(getpid()) + "-" + std::to_string(counter()++) + ".log"))

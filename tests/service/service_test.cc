@@ -132,8 +132,8 @@ TEST_F(ServiceTest, RestartedDaemonReattachesScenesWithoutCompiling) {
   ASSERT_TRUE(daemon->WaitForLog("scene_preloaded", 5s));
   daemon->Stop(SIGKILL);  // a crash: nothing is cleaned up
   // Restart without --preload: the scene must come from shared memory.
-  daemon->Start({ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(),
-                 "--threads", "1"});
+  daemon->Start(
+      {ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--threads", "1"});
   Client client(daemon->client_options());
   ASSERT_TRUE(daemon->WaitForLog("\"event\":\"scene_attached\"", 10s)) << daemon->log();
   const std::string log = daemon->log();
@@ -340,7 +340,8 @@ TEST_F(ServiceTest, ConcurrentClientsGetOnlyTheirOwnResults) {
           continue;
         }
         for (size_t i = 0; i < local.size(); ++i)
-          if (r.paths[i].verdict != local[i].verdict || r.paths[i].stats.bv_tests != local[i].stats.bv_tests) ++failures;
+          if (r.paths[i].verdict != local[i].verdict || r.paths[i].stats.bv_tests != local[i].stats.bv_tests)
+            ++failures;
       }
     });
   for (auto& t : threads) t.join();
@@ -414,8 +415,8 @@ TEST_F(ServiceTest, OneSegmentIsNotQueuedBehindAnotherClientsBatch) {
 }
 
 TEST_F(ServiceTest, KilledClientsWorkIsDroppedOthersAreServed) {
-  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c",
-                                                                    "--lease", "1"});
+  daemon = std::make_unique<test::Daemon>(
+      std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c", "--lease", "1"});
   // The victim is another process: `adcc submit` of a long batch, killed mid-request.
   const std::string segfile = std::filesystem::temp_directory_path() / ("victim-" + std::to_string(getpid()) + ".txt");
   {
@@ -460,6 +461,27 @@ TEST_F(ServiceTest, CleanShutdownAnswersWhatIsInFlight) {
   size_t cancelled = 0;
   for (const auto& x : r.paths) cancelled += x.error == ErrorCode::kCancelled ? 1 : 0;
   EXPECT_GT(cancelled, 0u);
+}
+
+TEST_F(ServiceTest, KilledAndRestartedDaemonLosesNoVerdict) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c"});
+  const auto scene = Builtin("fig11c");
+  Client client(daemon->client_options());
+  const CheckRequest heavy = HeavyRequest(scene, 1500);
+  auto pending = client.CheckAsync(heavy);
+  std::this_thread::sleep_for(300ms);
+  daemon->Stop(SIGKILL);  // mid-request: no final message was sent
+  daemon->Start(
+      {ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--threads", "2"});
+  // The client notices the lost server (its lease), re-sends the request with the same id to
+  // the restarted one, which re-attached the scene from shared memory.
+  ASSERT_EQ(pending.result.wait_for(60s), std::future_status::ready);
+  const BatchResult r = pending.result.get();
+  ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+  ASSERT_EQ(r.paths.size(), heavy.paths.size());
+  CheckerPool pool({.threads = 2});
+  ExpectSameResults(r.paths, pool.Check(scene, heavy));
+  EXPECT_NE(daemon->log().find("scene_attached"), std::string::npos);
 }
 
 TEST_F(ServiceTest, UploadsASceneFileWithEveryFileItReads) {
@@ -518,8 +540,8 @@ TEST_F(ServiceTest, TwoDaemonsOnOneHostShareOneSegment) {
 }
 
 TEST_F(ServiceTest, FullAdmissionQueueAnswersBusyWithARetryHint) {
-  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c",
-                                                                    "--max-queued-paths", "3100"});
+  daemon = std::make_unique<test::Daemon>(
+      std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c", "--max-queued-paths", "3100"});
   Client client(daemon->client_options());
   const auto scene = Builtin("fig11c");
   // Both built before either is sent, so the first has barely started when the second comes.

@@ -115,10 +115,12 @@ struct Client::Impl {
     const wire::Qos command = wire::MakeQos(wire::QosKind::kCommand);
     const wire::Qos durable = wire::MakeQos(wire::QosKind::kDurable);
     auto reader = [&](const wire::Entity& t, const wire::Qos& q) {
-      return wire::Entity(wire::Check(dds_create_reader(participant.get(), t.get(), q.get(), nullptr), "dds_create_reader"));
+      return wire::Entity(
+          wire::Check(dds_create_reader(participant.get(), t.get(), q.get(), nullptr), "dds_create_reader"));
     };
     auto writer = [&](const wire::Entity& t, const wire::Qos& q) {
-      return wire::Entity(wire::Check(dds_create_writer(participant.get(), t.get(), q.get(), nullptr), "dds_create_writer"));
+      return wire::Entity(
+          wire::Check(dds_create_writer(participant.get(), t.get(), q.get(), nullptr), "dds_create_writer"));
     };
     w_request = writer(t_request, command);
     w_cancel = writer(t_cancel, command);
@@ -131,7 +133,8 @@ struct Client::Impl {
     guard = wire::Entity(wire::Check(dds_create_guardcondition(participant.get()), "dds_create_guardcondition"));
     wire::Check(dds_waitset_attach(waitset.get(), guard.get(), 0), "dds_waitset_attach");
     for (const wire::Entity* r : {&r_result, &r_reply, &r_scene_status, &r_server_status}) {
-      const dds_entity_t rc = wire::Check(dds_create_readcondition(r->get(), DDS_ANY_STATE), "dds_create_readcondition");
+      const dds_entity_t rc =
+          wire::Check(dds_create_readcondition(r->get(), DDS_ANY_STATE), "dds_create_readcondition");
       wire::Check(dds_waitset_attach(waitset.get(), rc, r->get()), "dds_waitset_attach");
     }
     receiver = std::thread([this] { ReceiveLoop(); });
@@ -170,7 +173,8 @@ struct Client::Impl {
     };
     if (!wire::WaitMatched(w_request.get(), true, 1, left()) || !wire::WaitMatched(r_result.get(), false, 1, left()) ||
         !wire::WaitMatched(w_upload.get(), true, 1, left()) || !wire::WaitMatched(r_reply.get(), false, 1, left()))
-      throw ClientError(ErrorCode::kUnavailable, "a server is announced but its request/result endpoints did not match");
+      throw ClientError(ErrorCode::kUnavailable,
+                        "a server is announced but its request/result endpoints did not match");
   }
 
   bool AnyAliveLocked() const {
@@ -264,8 +268,8 @@ struct Client::Impl {
     const ErrorCode code = wire::ErrorFromWire(m.error);
     if (code != ErrorCode::kOk) {
       up->promise.set_exception(std::make_exception_ptr(
-          ClientError(code, std::string("server ") + wire::FromBounded(m.server_id) + " rejected the scene: " +
-                                (m.message != nullptr ? m.message : ""))));
+          ClientError(code, std::string("server ") + wire::FromBounded(m.server_id) +
+                                " rejected the scene: " + (m.message != nullptr ? m.message : ""))));
       return;
     }
     RemoteScene s = wire::FromWire(m.info, wire::FromBounded(m.server_id));
@@ -389,7 +393,8 @@ struct Client::Impl {
     std::vector<char*> packages, fallbacks;
     for (const auto& p : bundle.package_paths) packages.push_back(const_cast<char*>(p.c_str()));
     for (const auto& p : bundle.fallback_package_paths) fallbacks.push_back(const_cast<char*>(p.c_str()));
-    m.package_paths = {static_cast<uint32_t>(packages.size()), static_cast<uint32_t>(packages.size()), packages.data(), false};
+    m.package_paths = {static_cast<uint32_t>(packages.size()), static_cast<uint32_t>(packages.size()), packages.data(),
+                       false};
     m.fallback_package_paths = {static_cast<uint32_t>(fallbacks.size()), static_cast<uint32_t>(fallbacks.size()),
                                 fallbacks.data(), false};
     std::vector<adcc_wire_File> files(bundle.files.size());
@@ -406,8 +411,9 @@ struct Client::Impl {
     if (future.wait_for(opt.upload_timeout) != std::future_status::ready) {
       std::lock_guard<std::mutex> lock(mutex);
       upload_calls.erase(uid);
-      throw ClientError(ErrorCode::kDeadlineExceeded, "server " + target + " did not answer the upload of '" + bundle.entry +
-                                                          "' within " + std::to_string(opt.upload_timeout.count()) + " ms");
+      throw ClientError(ErrorCode::kDeadlineExceeded, "server " + target + " did not answer the upload of '" +
+                                                          bundle.entry + "' within " +
+                                                          std::to_string(opt.upload_timeout.count()) + " ms");
     }
     return future.get();
   }

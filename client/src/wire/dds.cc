@@ -22,11 +22,20 @@ std::string Escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -75,9 +84,9 @@ Entity CreateParticipant(const DomainSettings& s) {
       if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET) Check(d, "dds_create_domain");
       created.emplace(s.domain, xml);
     } else if (it->second != xml) {
-      throw DdsError("DDS domain " + std::to_string(s.domain) +
-                         " already exists in this process with another configuration",
-                     DDS_RETCODE_PRECONDITION_NOT_MET);
+      throw DdsError(
+          "DDS domain " + std::to_string(s.domain) + " already exists in this process with another configuration",
+          DDS_RETCODE_PRECONDITION_NOT_MET);
     }
   }
   return Entity(Check(dds_create_participant(s.domain, nullptr, nullptr), "dds_create_participant"));

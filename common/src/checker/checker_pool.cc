@@ -14,8 +14,8 @@ struct CheckerPool::Job {
   DoneCallback on_done;
   DynamicChecker checker;
   std::vector<CheckResult> results;
-  size_t next = 0;                 ///< next path to hand out (under the pool's mutex)
-  std::atomic<size_t> remaining;   ///< paths not yet finished
+  size_t next = 0;                ///< next path to hand out (under the pool's mutex)
+  std::atomic<size_t> remaining;  ///< paths not yet finished
 
   Job(std::shared_ptr<const CompiledScene> s, CheckRequest r, JobControl c, PathCallback p, DoneCallback d,
       std::shared_ptr<QueueCache> cache)
@@ -33,8 +33,8 @@ namespace {
 
 CheckResult ErrorResult(ErrorCode code, std::string message) {
   CheckResult r;
-  r.verdict = code == ErrorCode::kInvalidArgument || code == ErrorCode::kUnknownScene ? Verdict::kInvalid
-                                                                                       : Verdict::kUndecided;
+  r.verdict =
+      code == ErrorCode::kInvalidArgument || code == ErrorCode::kUnknownScene ? Verdict::kInvalid : Verdict::kUndecided;
   r.error = code;
   r.message = std::move(message);
   r.free_prefix = 0.0;
@@ -153,8 +153,9 @@ void CheckerPool::RunItem(Job& job, size_t path, CheckerWorkspace& ws) {
   CheckResult result;
   if (control.stop_requested()) {
     const ErrorCode why = control.stop_reason();
-    result = ErrorResult(why, why == ErrorCode::kCancelled ? "cancelled before the path was started"
-                                                           : "the request's deadline passed before the path was started");
+    result =
+        ErrorResult(why, why == ErrorCode::kCancelled ? "cancelled before the path was started"
+                                                      : "the request's deadline passed before the path was started");
   } else {
     try {
       result = job.checker.CheckPath(job.request.paths[path], job.request.options, ws, control);

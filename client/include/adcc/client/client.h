@@ -78,9 +78,9 @@ struct BatchResult {
 };
 
 struct UploadOptions {
-  std::string srdf;          ///< SRDF for a bare URDF scene argument
-  LoadOptions load;          ///< how the files are found here (models_dir, package paths)
-  std::string server_id;     ///< "" = the least loaded live server
+  std::string srdf;       ///< SRDF for a bare URDF scene argument
+  LoadOptions load;       ///< how the files are found here (models_dir, package paths)
+  std::string server_id;  ///< "" = the least loaded live server
 };
 
 struct CallOptions {

@@ -14,9 +14,9 @@ struct RemoteScene {
   std::string server_id;
   int state = 0;  ///< 0 compiled from an upload, 1 attached from shared memory, 2 failed
   std::string name;
-  std::vector<std::string> joint_names;  ///< configuration order
-  VecX lower, upper;                     ///< joint limits (continuous joints: -inf, inf)
-  std::vector<std::string> object_names; ///< witnesses name objects by index into these
+  std::vector<std::string> joint_names;   ///< configuration order
+  VecX lower, upper;                      ///< joint limits (continuous joints: -inf, inf)
+  std::vector<std::string> object_names;  ///< witnesses name objects by index into these
   uint32_t pairs = 0;
   uint64_t triangles = 0, bytes = 0;
   size_t dof() const { return joint_names.size(); }

@@ -54,26 +54,26 @@ struct CheckOptions {
 /// The values are part of the wire contract (idl/adcc.idl): append, never renumber.
 enum class ErrorCode : int32_t {
   kOk = 0,
-  kInvalidArgument = 1,    ///< bad configuration, path or option (message names which)
-  kUnknownScene = 2,       ///< no scene with that id
-  kProtocolMismatch = 3,   ///< the client speaks another protocol version
-  kTooLarge = 4,           ///< a batch, path, upload or scene over a limit
-  kBusy = 5,               ///< admission queue full; retry later
-  kCancelled = 6,          ///< the request was cancelled before this path was decided
-  kDeadlineExceeded = 7,   ///< the request's deadline passed before this path was decided
-  kBudgetExhausted = 8,    ///< the work or time budget of the query ran out (undecided)
-  kResolutionLimit = 9,    ///< bisection reached floating-point resolution (grazing contact)
-  kSceneInvalid = 10,      ///< an uploaded scene failed to load or compile
-  kInternal = 11,          ///< an unexpected failure (e.g. out of memory) while checking
-  kUnavailable = 12,       ///< no server answered (client side)
+  kInvalidArgument = 1,   ///< bad configuration, path or option (message names which)
+  kUnknownScene = 2,      ///< no scene with that id
+  kProtocolMismatch = 3,  ///< the client speaks another protocol version
+  kTooLarge = 4,          ///< a batch, path, upload or scene over a limit
+  kBusy = 5,              ///< admission queue full; retry later
+  kCancelled = 6,         ///< the request was cancelled before this path was decided
+  kDeadlineExceeded = 7,  ///< the request's deadline passed before this path was decided
+  kBudgetExhausted = 8,   ///< the work or time budget of the query ran out (undecided)
+  kResolutionLimit = 9,   ///< bisection reached floating-point resolution (grazing contact)
+  kSceneInvalid = 10,     ///< an uploaded scene failed to load or compile
+  kInternal = 11,         ///< an unexpected failure (e.g. out of memory) while checking
+  kUnavailable = 12,      ///< no server answered (client side)
 };
 const char* ErrorCodeName(ErrorCode c);
 
 struct Witness {
-  double t = 0;          ///< along the colliding segment, in [0, 1]
-  int32_t segment = 0;   ///< for paths: which segment
-  Config q;              ///< the colliding configuration (distance <= epsilon + clearance)
-  uint32_t a = 0, b = 0; ///< object indices of the pair (CompiledScene::object_name)
+  double t = 0;           ///< along the colliding segment, in [0, 1]
+  int32_t segment = 0;    ///< for paths: which segment
+  Config q;               ///< the colliding configuration (distance <= epsilon + clearance)
+  uint32_t a = 0, b = 0;  ///< object indices of the pair (CompiledScene::object_name)
 };
 
 /// The answer for one path (a segment is a two-waypoint path).

@@ -24,7 +24,8 @@ class EventLog : public Logger {
   void Log(LogLevel level, std::string_view message) const override;
   /// Writes {"ts", "level", "event", ...fields}. Text that is not valid UTF-8 is replaced,
   /// never thrown on.
-  void Log(LogLevel level, const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) const;
+  void Log(LogLevel level, const std::string& event,
+           nlohmann::ordered_json fields = nlohmann::ordered_json::object()) const;
   void Info(const std::string& event, nlohmann::ordered_json fields = nlohmann::ordered_json::object()) const {
     Log(LogLevel::kInfo, event, std::move(fields));
   }

@@ -22,9 +22,9 @@
 namespace adcc::server {
 
 struct SceneStoreOptions {
-  std::string prefix = "adcc";                  ///< segments are /dev/shm/<prefix>.<64 hex>
-  size_t max_scene_bytes = size_t{1} << 30;     ///< one compiled scene
-  size_t max_total_bytes = size_t{8} << 30;     ///< all scenes this daemon holds
+  std::string prefix = "adcc";               ///< segments are /dev/shm/<prefix>.<64 hex>
+  size_t max_scene_bytes = size_t{1} << 30;  ///< one compiled scene
+  size_t max_total_bytes = size_t{8} << 30;  ///< all scenes this daemon holds
 };
 
 /// A scene too large for the store's limits.
@@ -40,9 +40,9 @@ struct StoredScene {
 
 /// One segment as `adcc scenes list` shows it.
 struct SegmentInfo {
-  std::string name;   ///< without the leading '/'
+  std::string name;  ///< without the leading '/'
   SceneId id;
-  size_t bytes = 0;   ///< segment size
+  size_t bytes = 0;  ///< segment size
   bool valid = false;
   std::string problem;     ///< why it is not valid
   std::string scene_name;  ///< when valid

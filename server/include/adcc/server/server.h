@@ -24,9 +24,9 @@
 namespace adcc::server {
 
 struct ServerConfig {
-  wire::DomainSettings dds;           ///< domain id, interface (loopback by default), peers
-  std::string server_id;              ///< "" = "<host>-<pid>"
-  int threads = 0;                    ///< worker threads; <= 0: one per core
+  wire::DomainSettings dds;                ///< domain id, interface (loopback by default), peers
+  std::string server_id;                   ///< "" = "<host>-<pid>"
+  int threads = 0;                         ///< worker threads; <= 0: one per core
   size_t cache_bytes = size_t{512} << 20;  ///< partial-queue cache budget
   SceneStoreOptions store;
   size_t max_paths_per_request = 100'000;
@@ -35,10 +35,10 @@ struct ServerConfig {
   size_t max_queued_paths = 1'000'000;         ///< admission limit (busy past it)
   size_t max_upload_bytes = size_t{256} << 20;
   size_t max_pending_uploads = 8;
-  double max_deadline_s = 3600;       ///< cap on a request's deadline (and the default)
-  std::vector<std::string> preload;   ///< scene arguments compiled at start (e.g. builtin:demo)
-  std::string models_dir;             ///< shared robot models for builtin scenes ("" = none)
-  bool allow_remote_shutdown = false; ///< (reserved) scene removal/shutdown over the wire
+  double max_deadline_s = 3600;        ///< cap on a request's deadline (and the default)
+  std::vector<std::string> preload;    ///< scene arguments compiled at start (e.g. builtin:demo)
+  std::string models_dir;              ///< shared robot models for builtin scenes ("" = none)
+  bool allow_remote_shutdown = false;  ///< (reserved) scene removal/shutdown over the wire
   LogLevel log_level = LogLevel::kInfo;
 };
 
