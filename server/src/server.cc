@@ -16,6 +16,7 @@
 #include "adcc/core/errors.h"
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/load_options.h"
+#include "adcc/server/request_intake.h"
 #include "adcc/scene/scene_bundle.h"
 #include "adcc/scene/scene_file.h"
 #include "adcc/wire/convert.h"
@@ -72,6 +73,7 @@ struct SceneEntry {
 
 struct Server::Impl {
   ServerConfig cfg;
+  IntakeLimits limits;
   EventLog log;
   std::string id;
   Clock::time_point started = Clock::now();
@@ -320,6 +322,8 @@ struct Server::Impl {
   }
 
   void HandleRequest(const adcc_wire_CheckRequest& m) {
+    const std::string target = wire::FromBounded(m.server_id);
+    if (!target.empty() && target != id) return;  // addressed to another server
     const std::string client = wire::FromBounded(m.client_id);
     const uint64_t request = m.request_id;
     const uint32_t n = m.paths._length;
@@ -327,15 +331,12 @@ struct Server::Impl {
       log.Warn("request_dropped", {{"reason", "empty client_id: nowhere to answer"}});
       return;
     }
-    const std::string target = wire::FromBounded(m.server_id);
-    if (!target.empty() && target != id) return;  // addressed to another server
-    auto reject = [&](ErrorCode code, const std::string& message, double retry = 0) {
-      WriteFinalError(client, request, code, message, retry, n);
+    auto reject = [&](const RequestError& e, double retry = 0) {
+      WriteFinalError(client, request, e.code, e.message, retry, n);
     };
-    if (m.protocol_version != wire::kProtocolVersion)
-      return reject(ErrorCode::kProtocolMismatch, "the client speaks protocol version " +
-                                                      std::to_string(m.protocol_version) + ", server " + id +
-                                                      " speaks version " + std::to_string(wire::kProtocolVersion));
+    auto header = ParseHeader(m, id);
+    if (auto* e = std::get_if<RequestError>(&header)) return reject(*e);
+    const RequestHeader& h = std::get<RequestHeader>(header);
     const auto key = std::make_pair(client, request);
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -344,95 +345,40 @@ struct Server::Impl {
         return;  // a re-send of a request in flight: its one final message is still coming
       }
     }
-    const std::string scene_hex = wire::FromBounded(m.scene_id);
-    const auto sid = SceneId::FromHex(scene_hex);
-    if (!sid) return reject(ErrorCode::kInvalidArgument, "scene_id '" + scene_hex + "' is not 64 hex digits");
-    const auto entry = FindScene(*sid);
+    const auto entry = FindScene(h.scene);
     if (entry == nullptr)
-      return reject(ErrorCode::kUnknownScene, "server " + id + " holds no scene " + scene_hex + " (upload it first)");
-    const CompiledScene& scene = *entry->stored.scene;
-    const auto options = wire::FromWire(m.options);
-    if (!options) return reject(ErrorCode::kInvalidArgument, "unknown method code " + std::to_string(m.options.method));
-    if (n > cfg.max_paths_per_request)
-      return reject(ErrorCode::kTooLarge, "the request has " + std::to_string(n) + " paths, the limit is " +
-                                              std::to_string(cfg.max_paths_per_request));
-    if (m.dof != scene.dof())
-      return reject(ErrorCode::kInvalidArgument, "the request has dof " + std::to_string(m.dof) + ", scene '" +
-                                                     std::string(scene.name()) + "' has " +
-                                                     std::to_string(scene.dof()));
-    uint64_t values = 0;
-    for (uint32_t i = 0; i < n; ++i) values += m.paths._buffer[i].q._length;
-    if (values > cfg.max_values_per_request)
-      return reject(ErrorCode::kTooLarge, "the request carries " + std::to_string(values) +
-                                              " configuration values, the limit is " +
-                                              std::to_string(cfg.max_values_per_request));
-    if (!(m.deadline_s >= 0) || !std::isfinite(m.deadline_s))
-      return reject(ErrorCode::kInvalidArgument, "deadline_s must be a finite number >= 0");
+      return reject({ErrorCode::kUnknownScene, "server " + id + " holds no scene " + h.scene.hex() + " (upload it first)"});
+    auto decoded = DecodeRequest(m, h, *entry->stored.scene, limits);
+    if (auto* e = std::get_if<RequestError>(&decoded)) return reject(*e);
+    DecodedRequest& d = std::get<DecodedRequest>(decoded);
     const CheckerPoolStats ps = pool->stats();
-    if (ps.queued_paths + n > cfg.max_queued_paths) {
+    if (ps.queued_paths + d.request.paths.size() > cfg.max_queued_paths) {
       // Retry hint: the time the queue ahead needs at the rate paths have been finishing.
       const double up = std::chrono::duration<double>(Clock::now() - started).count();
       const double rate = ps.paths_done > 0 ? ps.paths_done / std::max(up, 1e-3) : 100.0;
-      return reject(ErrorCode::kBusy,
-                    "server " + id + " has " + std::to_string(ps.queued_paths) + " paths queued (limit " +
-                        std::to_string(cfg.max_queued_paths) + ")",
+      return reject({ErrorCode::kBusy, "server " + id + " has " + std::to_string(ps.queued_paths) +
+                                           " paths queued (limit " + std::to_string(cfg.max_queued_paths) + ")"},
                     std::clamp(ps.queued_paths / rate, 0.05, 60.0));
     }
-
-    // Per-path problems make that path invalid, not the request.
-    const size_t dof = scene.dof();
     auto job = std::make_shared<Job>();
     job->client = client;
     job->request = request;
-    job->stream = m.stream;
+    job->stream = d.stream;
     job->entry = entry;
-    job->results.resize(n);
-    CheckRequest core;
-    core.scene = *sid;
-    core.options = *options;
-    for (uint32_t i = 0; i < n; ++i) {
-      const auto& q = m.paths._buffer[i].q;
-      std::string problem;
-      ErrorCode code = ErrorCode::kInvalidArgument;
-      if (dof == 0 || q._length % dof != 0) {
-        problem = "path " + std::to_string(i) + ": " + std::to_string(q._length) + " values is not a multiple of dof " +
-                  std::to_string(dof);
-      } else if (q._length / dof < 2) {
-        problem =
-            "path " + std::to_string(i) + ": " + std::to_string(q._length / dof) + " waypoint(s), at least 2 needed";
-      } else if (q._length / dof > cfg.max_waypoints_per_path) {
-        code = ErrorCode::kTooLarge;
-        problem = "path " + std::to_string(i) + ": " + std::to_string(q._length / dof) + " waypoints, the limit is " +
-                  std::to_string(cfg.max_waypoints_per_path);
-      }
-      if (!problem.empty()) {
-        CheckResult& r = job->results[i];
-        r.verdict = Verdict::kInvalid;
-        r.error = code;
-        r.message = problem;
-        r.free_prefix = 0.0;
-        continue;
-      }
-      std::vector<Config> waypoints;
-      for (size_t w = 0; w < q._length / dof; ++w)
-        waypoints.push_back(Eigen::Map<const VecX>(q._buffer + w * dof, static_cast<Eigen::Index>(dof)));
-      core.paths.push_back(std::move(waypoints));
-      job->index.push_back(i);
-    }
-    const double deadline_s = m.deadline_s > 0 ? std::min(m.deadline_s, cfg.max_deadline_s) : cfg.max_deadline_s;
+    job->results = std::move(d.results);
+    job->index = std::move(d.index);
     JobControl control;
     control.lane = std::hash<std::string>()(client);
     control.cancel = std::make_shared<std::atomic<bool>>(false);
-    control.deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(deadline_s));
+    control.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(d.deadline_s));
     {
       std::lock_guard<std::mutex> lock(mutex);
       in_flight[key] = control.cancel;
     }
-    log.Debug("request_accepted", {{"client", client}, {"request", request}, {"paths", n}, {"scene", scene_hex}});
+    log.Debug("request_accepted", {{"client", client}, {"request", request}, {"paths", n}, {"scene", h.scene.hex()}});
     job->t0 = Clock::now();
     pool->Submit(
-        entry->stored.scene, std::move(core), control,
+        entry->stored.scene, std::move(d.request), control,
         [this, job](size_t k, const CheckResult& r) {
           if (!job->stream) return;
           wire::ResultMessage msg(job->client, job->request, id, false);
