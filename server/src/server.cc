@@ -103,6 +103,7 @@ struct Server::Impl {
 
   explicit Impl(ServerConfig c)
       : cfg(std::move(c)),
+        limits{cfg.max_paths_per_request, cfg.max_waypoints_per_path, cfg.max_values_per_request, cfg.max_deadline_s},
         log(cfg.log_level),
         id(cfg.server_id.empty() ? DefaultServerId() : cfg.server_id),
         store(cfg.store) {
