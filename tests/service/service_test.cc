@@ -348,6 +348,36 @@ TEST_F(ServiceTest, ConcurrentClientsGetOnlyTheirOwnResults) {
   EXPECT_EQ(failures.load(), 0);
 }
 
+TEST_F(ServiceTest, OneClientServesManyThreads) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "2", "--preload", "builtin:demo"});
+  const auto scene = Builtin("demo");
+  Client client(daemon->client_options());
+  CheckerPool pool({.threads = 1});
+  std::atomic<int> failures{0}, streamed{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 6; ++t)
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < 5; ++k) {
+        CheckOptions o;
+        o.use_cache = false;
+        const CheckRequest req = SegmentRequest(Segments(scene, 1 + (t * 7 + k) % 9, 1000 + 10 * t + k), o, scene->id());
+        CallOptions call;
+        if (k % 2 == 0) call.on_path = [&](size_t, const CheckResult&) { ++streamed; };
+        const auto r = client.Check(req, call);
+        const auto local = pool.Check(scene, req);
+        if (r.error != ErrorCode::kOk || r.paths.size() != local.size()) {
+          ++failures;
+          continue;
+        }
+        for (size_t i = 0; i < local.size(); ++i)
+          if (r.paths[i].verdict != local[i].verdict || r.paths[i].stats.bv_tests != local[i].stats.bv_tests) ++failures;
+      }
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(failures.load(), 0);
+  EXPECT_GT(streamed.load(), 0);
+}
+
 // A batch heavy enough to outlast the deadline and the cancel below (2 workers).
 CheckRequest HeavyRequest(const std::shared_ptr<const CompiledScene>& scene, size_t n) {
   CheckOptions o;
