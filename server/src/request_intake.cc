@@ -26,7 +26,8 @@ std::variant<DecodedRequest, RequestError> DecodeRequest(const adcc_wire_CheckRe
                                                          const CompiledScene& scene, const IntakeLimits& limits) {
   const uint32_t n = m.paths._length;
   const auto options = wire::FromWire(m.options);
-  if (!options) return RequestError{ErrorCode::kInvalidArgument, "unknown method code " + std::to_string(m.options.method)};
+  if (!options)
+    return RequestError{ErrorCode::kInvalidArgument, "unknown method code " + std::to_string(m.options.method)};
   if (n > limits.max_paths_per_request)
     return RequestError{ErrorCode::kTooLarge, "the request has " + std::to_string(n) + " paths, the limit is " +
                                                   std::to_string(limits.max_paths_per_request)};

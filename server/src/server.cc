@@ -348,7 +348,8 @@ struct Server::Impl {
     }
     const auto entry = FindScene(h.scene);
     if (entry == nullptr)
-      return reject({ErrorCode::kUnknownScene, "server " + id + " holds no scene " + h.scene.hex() + " (upload it first)"});
+      return reject(
+          {ErrorCode::kUnknownScene, "server " + id + " holds no scene " + h.scene.hex() + " (upload it first)"});
     auto decoded = DecodeRequest(m, h, *entry->stored.scene, limits);
     if (auto* e = std::get_if<RequestError>(&decoded)) return reject(*e);
     DecodedRequest& d = std::get<DecodedRequest>(decoded);
@@ -371,7 +372,8 @@ struct Server::Impl {
     JobControl control;
     control.lane = std::hash<std::string>()(client);
     control.cancel = std::make_shared<std::atomic<bool>>(false);
-    control.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(d.deadline_s));
+    control.deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(d.deadline_s));
     {
       std::lock_guard<std::mutex> lock(mutex);
       in_flight[key] = control.cancel;

@@ -24,8 +24,12 @@ extern char** environ;
 
 namespace adcc::test {
 
-/// A DDS domain id and shm prefix no other test process uses (one per process).
-inline uint32_t PrivateDomain() { return 100 + static_cast<uint32_t>(getpid() % 120); }
+/// A DDS domain id no other test process uses, and a new one for each call within a process
+/// (a daemon killed by one test must not linger, for its lease, in the next test's domain).
+inline uint32_t PrivateDomain() {
+  static uint32_t calls = 0;
+  return 100 + static_cast<uint32_t>((getpid() * 13 + calls++) % 120);
+}
 inline std::string PrivatePrefix() { return "adcctest" + std::to_string(getpid()); }
 
 class Daemon {

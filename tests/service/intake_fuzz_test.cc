@@ -79,7 +79,8 @@ struct RandomMessage {
       const size_t waypoints = rng() % 5;
       size_t len = waypoints * scene.dof();
       if (rng() % 6 == 0) len = rng() % 40;
-      for (size_t k = 0; k < len; ++k) q[i].push_back(rng() % 4 == 0 ? Nasty(rng) : std::uniform_real_distribution<double>(-1, 1)(rng));
+      for (size_t k = 0; k < len; ++k)
+        q[i].push_back(rng() % 4 == 0 ? Nasty(rng) : std::uniform_real_distribution<double>(-1, 1)(rng));
       paths[i].q = {static_cast<uint32_t>(q[i].size()), static_cast<uint32_t>(q[i].size()), q[i].data(), false};
     }
     msg.paths = {static_cast<uint32_t>(paths.size()), static_cast<uint32_t>(paths.size()), paths.data(), false};
@@ -164,11 +165,21 @@ void Mutate(std::string& bytes, std::mt19937_64& rng) {
   for (int e = 0; e < edits && !bytes.empty(); ++e) {
     const size_t at = rng() % bytes.size();
     switch (rng() % 5) {
-      case 0: bytes[at] = static_cast<char>(rng()); break;                      // any byte
-      case 1: bytes[at] = static_cast<char>(0x80 | (rng() & 0x7f)); break;      // not UTF-8 alone
-      case 2: bytes.erase(at, 1 + rng() % 16); break;                           // cut
-      case 3: bytes.insert(at, bytes.substr(rng() % bytes.size(), 1 + rng() % 24)); break;  // repeat
-      case 4: bytes.insert(at, "\xe9\xff\x00<>\"'&{}[]:-", 1 + rng() % 13); break;   // hostile tokens
+      case 0:
+        bytes[at] = static_cast<char>(rng());
+        break;  // any byte
+      case 1:
+        bytes[at] = static_cast<char>(0x80 | (rng() & 0x7f));
+        break;  // not UTF-8 alone
+      case 2:
+        bytes.erase(at, 1 + rng() % 16);
+        break;  // cut
+      case 3:
+        bytes.insert(at, bytes.substr(rng() % bytes.size(), 1 + rng() % 24));
+        break;  // repeat
+      case 4:
+        bytes.insert(at, "\xe9\xff\x00<>\"'&{}[]:-", 1 + rng() % 13);
+        break;  // hostile tokens
     }
   }
 }
@@ -177,8 +188,8 @@ TEST(IntakeFuzz, MutatedBundlesLoadOrFailWithATypedError) {
   // Seed corpus: scene files with URDFs, SRDFs, meshes and package:// references, and the
   // Latin-1 inputs that once aborted the CLI (invalid UTF-8 in names and messages).
   std::vector<SceneBundle> corpus;
-  for (const std::string f : {"scenes/two_arms.yaml", "scenes/one_arm.json", "urdf/arm3r.urdf", "urdf/latin1_names.urdf",
-                              "urdf/bad_latin1_mesh.urdf", "urdf/prismatic_mimic.urdf"}) {
+  for (const std::string f : {"scenes/two_arms.yaml", "scenes/one_arm.json", "urdf/arm3r.urdf",
+                              "urdf/latin1_names.urdf", "urdf/bad_latin1_mesh.urdf", "urdf/prismatic_mimic.urdf"}) {
     try {
       corpus.push_back(BundleScene(test::DataPath(f), f == "urdf/arm3r.urdf" ? test::DataPath("urdf/arm3r.srdf") : ""));
     } catch (const InputError&) {

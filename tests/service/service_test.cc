@@ -360,7 +360,8 @@ TEST_F(ServiceTest, OneClientServesManyThreads) {
       for (int k = 0; k < 5; ++k) {
         CheckOptions o;
         o.use_cache = false;
-        const CheckRequest req = SegmentRequest(Segments(scene, 1 + (t * 7 + k) % 9, 1000 + 10 * t + k), o, scene->id());
+        const CheckRequest req =
+            SegmentRequest(Segments(scene, 1 + (t * 7 + k) % 9, 1000 + 10 * t + k), o, scene->id());
         CallOptions call;
         if (k % 2 == 0) call.on_path = [&](size_t, const CheckResult&) { ++streamed; };
         const auto r = client.Check(req, call);
@@ -370,7 +371,8 @@ TEST_F(ServiceTest, OneClientServesManyThreads) {
           continue;
         }
         for (size_t i = 0; i < local.size(); ++i)
-          if (r.paths[i].verdict != local[i].verdict || r.paths[i].stats.bv_tests != local[i].stats.bv_tests) ++failures;
+          if (r.paths[i].verdict != local[i].verdict || r.paths[i].stats.bv_tests != local[i].stats.bv_tests)
+            ++failures;
       }
     });
   for (auto& t : threads) t.join();
@@ -567,6 +569,38 @@ TEST_F(ServiceTest, TwoDaemonsOnOneHostShareOneSegment) {
     EXPECT_EQ(r.server_id, s.id);
   }
   second.Stop();
+}
+
+TEST_F(ServiceTest, ABatchSpreadsOverTwoDaemonsAndSurvivesLosingOne) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--server-id", "first"});
+  test::Daemon second({"--threads", "1", "--server-id", "second"}, daemon->domain(), daemon->prefix());
+  Client client(daemon->client_options());
+  const auto until = std::chrono::steady_clock::now() + 10s;
+  while (client.Servers().size() < 2 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(50ms);
+  ASSERT_EQ(client.Servers().size(), 2u);
+  const RemoteScene up = client.UploadScene("builtin:fig11c");  // to both
+  const auto scene = Builtin("fig11c");
+  ASSERT_EQ(up.id, scene->id());
+  CheckerPool pool({.threads = 2});
+  CheckOptions o;
+  o.use_cache = false;
+  const CheckRequest request = SegmentRequest(Segments(scene, 200, 21), o, scene->id());
+  const BatchResult r = client.Check(request);
+  ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+  EXPECT_NE(r.server_id.find("first"), std::string::npos) << r.server_id;
+  EXPECT_NE(r.server_id.find("second"), std::string::npos) << r.server_id;
+  const auto local = pool.Check(scene, request);
+  ExpectSameResults(r.paths, local);
+
+  // One of the two dies mid-batch: its share goes to the other, no verdict is lost.
+  const CheckRequest heavy = HeavyRequest(scene, 1500);
+  auto pending = client.CheckAsync(heavy);
+  std::this_thread::sleep_for(300ms);
+  second.Stop(SIGKILL);
+  ASSERT_EQ(pending.result.wait_for(60s), std::future_status::ready);
+  const BatchResult h = pending.result.get();
+  ASSERT_EQ(h.error, ErrorCode::kOk) << h.message;
+  ExpectSameResults(h.paths, pool.Check(scene, heavy));
 }
 
 TEST_F(ServiceTest, FullAdmissionQueueAnswersBusyWithARetryHint) {

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <condition_variable>
 #include <map>
 #include <mutex>
@@ -73,11 +74,23 @@ struct Client::Impl {
   wire::Entity r_result, r_reply, r_scene_status, r_server_status;
   wire::Entity waitset, guard;
 
-  struct Call {
-    CheckRequest request;  ///< kept to re-send after a lost server
-    CallOptions options;
+  /// What the caller waits for: one batch, answered by one or more shares (one per server).
+  struct Batch {
     std::promise<BatchResult> promise;
-    std::string server;  ///< "" while no live server has it
+    std::function<void(size_t, const CheckResult&)> on_path;
+    BatchResult result;  ///< paths sized to the request; filled as shares finish
+    size_t shares_left = 0;
+    std::vector<uint64_t> shares;      ///< wire request ids
+    std::vector<std::string> servers;  ///< that answered
+  };
+  /// One wire request: a share of a batch for one server.
+  struct Call {
+    CheckRequest request;       ///< the share's paths; kept to re-send after a lost server
+    std::vector<size_t> index;  ///< share path k -> batch path
+    std::shared_ptr<Batch> batch;
+    CallOptions options;
+    std::string server;                ///< "" while no live server has it
+    std::vector<std::string> refused;  ///< servers that answered busy / unknown scene
     Clock::time_point give_up;
     bool sent = false;
   };
@@ -87,7 +100,8 @@ struct Client::Impl {
 
   mutable std::mutex mutex;
   mutable std::condition_variable changed;
-  std::map<uint64_t, std::shared_ptr<Call>> calls;
+  std::map<uint64_t, std::shared_ptr<Call>> calls;     // by wire request id
+  std::map<uint64_t, std::shared_ptr<Batch>> batches;  // by the id Pending gives the caller
   std::map<uint64_t, std::shared_ptr<UploadCall>> upload_calls;
   std::map<std::string, ServerInfo> servers;
   std::map<std::string, std::map<std::string, RemoteScene>> scenes;  // server -> scene hex -> info
@@ -145,17 +159,9 @@ struct Client::Impl {
     dds_set_guardcondition(guard.get(), true);
     if (receiver.joinable()) receiver.join();
     std::lock_guard<std::mutex> lock(mutex);
-    for (auto& [rid, call] : calls) call->promise.set_value(Failed(rid, ErrorCode::kUnavailable, "the client closed"));
+    for (auto& [rid, call] : calls) FailShareLocked(*call, ErrorCode::kUnavailable, "the client closed");
     for (auto& [uid, up] : upload_calls)
       up->promise.set_exception(std::make_exception_ptr(ClientError(ErrorCode::kUnavailable, "the client closed")));
-  }
-
-  static BatchResult Failed(uint64_t rid, ErrorCode code, std::string message) {
-    BatchResult r;
-    r.request_id = rid;
-    r.error = code;
-    r.message = std::move(message);
-    return r;
   }
 
   // Connects: a live server, and request writer / result reader matched with it.
@@ -183,22 +189,36 @@ struct Client::Impl {
     return false;
   }
 
-  /// The least loaded live server (queued work per worker), or "" when none is alive.
-  std::string PickServerLocked(const std::string& wanted) const {
+  /// Live servers that hold `scene` (all live servers when none does), with their free
+  /// capacity: workers / (1 + queued work per worker).
+  std::vector<std::pair<std::string, double>> CandidatesLocked(const SceneId& scene,
+                                                               const std::vector<std::string>& refused) const {
+    std::vector<std::pair<std::string, double>> holders, live;
+    for (const auto& [sid, s] : servers) {
+      if (!s.alive || std::find(refused.begin(), refused.end(), sid) != refused.end()) continue;
+      const double w = std::max(1u, s.workers);
+      const double capacity = w / (1.0 + double(s.queued_paths + s.running_paths) / w);
+      live.emplace_back(sid, capacity);
+      auto held = scenes.find(sid);
+      if (held != scenes.end() && held->second.count(scene.hex()) != 0) holders.emplace_back(sid, capacity);
+    }
+    return holders.empty() ? live : holders;
+  }
+
+  /// The server for a share: `wanted` if alive, else the candidate with the most free capacity.
+  std::string PickServerLocked(const std::string& wanted, const SceneId& scene,
+                               const std::vector<std::string>& refused = {}) const {
     if (!wanted.empty()) {
       auto it = servers.find(wanted);
       return it != servers.end() && it->second.alive ? wanted : "";
     }
     std::string best;
-    double load = 0;
-    for (const auto& [sid, s] : servers) {
-      if (!s.alive) continue;
-      const double l = double(s.queued_paths + s.running_paths) / std::max(1u, s.workers);
-      if (best.empty() || l < load) {
+    double capacity = -1;
+    for (const auto& [sid, c] : CandidatesLocked(scene, refused))
+      if (c > capacity) {
         best = sid;
-        load = l;
+        capacity = c;
       }
-    }
     return best;
   }
 
@@ -209,21 +229,84 @@ struct Client::Impl {
     call.sent = rc >= 0;
   }
 
+  // Spreads a batch over the live servers that hold its scene, in proportion to their free
+  // capacity (smooth weighted round-robin, so heavy stretches of a batch are interleaved),
+  // one share per server; a single server, a chosen server or a one-path batch is one share.
   Pending Submit(const CheckRequest& request, CallOptions options) {
-    auto call = std::make_shared<Call>();
-    call->request = request;
-    call->options = std::move(options);
-    const auto budget = call->options.deadline.count() > 0
-                            ? std::chrono::duration_cast<Clock::duration>(call->options.deadline)
-                            : std::chrono::duration_cast<Clock::duration>(opt.default_timeout);
-    call->give_up = Clock::now() + budget + opt.grace;
-    const uint64_t rid = next_request++;
-    Pending p{rid, call->promise.get_future()};
+    auto batch = std::make_shared<Batch>();
+    batch->on_path = options.on_path;
+    batch->result.paths.resize(request.paths.size());
+    const auto budget = options.deadline.count() > 0 ? std::chrono::duration_cast<Clock::duration>(options.deadline)
+                                                     : std::chrono::duration_cast<Clock::duration>(opt.default_timeout);
+    const auto give_up = Clock::now() + budget + opt.grace;
     std::lock_guard<std::mutex> lock(mutex);
-    call->server = PickServerLocked(call->options.server_id);
-    if (!call->server.empty()) SendLocked(rid, *call);
-    calls.emplace(rid, call);  // unsent calls go out when a server appears (or time out)
-    return p;
+    std::vector<std::pair<std::string, double>> targets;
+    if (options.server_id.empty() && request.paths.size() > 1) targets = CandidatesLocked(request.scene, {});
+    if (targets.size() < 2) targets = {{PickServerLocked(options.server_id, request.scene), 1.0}};
+    std::vector<std::shared_ptr<Call>> shares(targets.size());
+    for (auto& c : shares) {
+      c = std::make_shared<Call>();
+      c->request.scene = request.scene;
+      c->request.options = request.options;
+      c->batch = batch;
+      c->options = options;
+      c->give_up = give_up;
+    }
+    std::vector<double> credit(targets.size(), 0.0);
+    double total = 0;
+    for (const auto& t : targets) total += t.second;
+    for (size_t i = 0; i < request.paths.size(); ++i) {
+      size_t best = 0;
+      for (size_t k = 0; k < targets.size(); ++k) {
+        credit[k] += targets[k].second;
+        if (credit[k] > credit[best]) best = k;
+      }
+      credit[best] -= total;
+      shares[best]->request.paths.push_back(request.paths[i]);
+      shares[best]->index.push_back(i);
+    }
+    uint64_t batch_id = 0;
+    for (size_t k = 0; k < shares.size(); ++k) {
+      if (shares[k]->index.empty() && !(k == 0 && request.paths.empty())) continue;
+      const uint64_t rid = next_request++;
+      if (batch_id == 0) batch_id = rid;  // the caller's id is its first share's wire id
+      shares[k]->server = targets[k].first;
+      if (!shares[k]->server.empty()) SendLocked(rid, *shares[k]);
+      calls.emplace(rid, shares[k]);  // unsent shares go out when a server appears (or time out)
+      batch->shares.push_back(rid);
+      ++batch->shares_left;
+    }
+    batch->result.request_id = batch_id;
+    batches.emplace(batch_id, batch);
+    return Pending{batch_id, batch->promise.get_future()};
+  }
+
+  /// Ends a share with a request-level error: its paths are undecided, never free.
+  void FailShareLocked(Call& c, ErrorCode code, const std::string& message, double retry_after_s = 0) {
+    Batch& b = *c.batch;
+    for (size_t k = 0; k < c.index.size(); ++k) {
+      CheckResult& r = b.result.paths[c.index[k]];
+      r.verdict = Verdict::kUndecided;
+      r.error = code;
+      r.message = message;
+      r.free_prefix = 0.0;
+    }
+    if (b.result.error == ErrorCode::kOk) {
+      b.result.error = code;
+      b.result.message = message;
+      b.result.retry_after_s = retry_after_s;
+    }
+    FinishShareLocked(c);
+  }
+
+  void FinishShareLocked(Call& c) {
+    Batch& b = *c.batch;
+    if (!c.server.empty() && std::find(b.servers.begin(), b.servers.end(), c.server) == b.servers.end())
+      b.servers.push_back(c.server);
+    if (--b.shares_left > 0) return;
+    for (size_t i = 0; i < b.servers.size(); ++i) b.result.server_id += (i ? "," : "") + b.servers[i];
+    batches.erase(b.result.request_id);
+    b.promise.set_value(std::move(b.result));
   }
 
   void OnResult(const adcc_wire_CheckResult& m) {
@@ -233,27 +316,44 @@ struct Client::Impl {
       auto it = calls.find(m.request_id);
       if (it == calls.end()) return;  // a late duplicate, or another life of this id
       call = it->second;
-      if (m.final) calls.erase(it);
+      if (m.final) {
+        const ErrorCode code = wire::ErrorFromWire(m.error);
+        const std::string server = wire::FromBounded(m.server_id);
+        const std::string message = m.message != nullptr ? m.message : "";
+        if (code == ErrorCode::kBusy || code == ErrorCode::kUnknownScene) {
+          // Another server may take it (same request id: a server answers an id once).
+          call->refused.push_back(server);
+          const std::string other =
+              call->options.server_id.empty() ? PickServerLocked("", call->request.scene, call->refused) : "";
+          if (!other.empty()) {
+            call->server = other;
+            SendLocked(m.request_id, *call);
+            return;
+          }
+        }
+        calls.erase(it);
+        if (code != ErrorCode::kOk) {
+          call->server = server;
+          FailShareLocked(*call, code, message, m.retry_after_s);
+          return;
+        }
+        Batch& b = *call->batch;
+        for (uint32_t i = 0; i < m.paths._length; ++i) {
+          const auto& p = m.paths._buffer[i];
+          if (p.index < call->index.size()) b.result.paths[call->index[p.index]] = wire::FromWire(p);
+        }
+        b.result.stats += wire::FromWire(m.stats);
+        call->server = server;
+        FinishShareLocked(*call);
+        return;
+      }
     }
-    if (!m.final) {
-      if (call->options.on_path)
-        for (uint32_t i = 0; i < m.paths._length; ++i)
-          call->options.on_path(m.paths._buffer[i].index, wire::FromWire(m.paths._buffer[i]));
-      return;
-    }
-    BatchResult r;
-    r.request_id = m.request_id;
-    r.error = wire::ErrorFromWire(m.error);
-    r.message = m.message != nullptr ? m.message : "";
-    r.retry_after_s = m.retry_after_s;
-    r.server_id = wire::FromBounded(m.server_id);
-    r.stats = wire::FromWire(m.stats);
-    r.paths.resize(m.paths._length);
-    for (uint32_t i = 0; i < m.paths._length; ++i) {
-      const auto& p = m.paths._buffer[i];
-      if (p.index < r.paths.size()) r.paths[p.index] = wire::FromWire(p);
-    }
-    call->promise.set_value(std::move(r));
+    // A streamed path: the caller's callback runs on the receive thread, outside the lock.
+    if (call->batch->on_path)
+      for (uint32_t i = 0; i < m.paths._length; ++i) {
+        const auto& p = m.paths._buffer[i];
+        if (p.index < call->index.size()) call->batch->on_path(call->index[p.index], wire::FromWire(p));
+      }
   }
 
   void OnReply(const adcc_wire_SceneReply& m) {
@@ -344,30 +444,28 @@ struct Client::Impl {
     }
   }
 
-  // Re-sends requests whose server was lost, and ends calls nobody answered in time.
+  // Re-sends shares whose server was lost (same request id, to a live server holding the
+  // scene), and ends shares nobody answered in time.
   void Housekeeping() {
-    std::vector<std::pair<uint64_t, std::shared_ptr<Call>>> expired;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      const auto now = Clock::now();
-      for (auto it = calls.begin(); it != calls.end();) {
-        Call& c = *it->second;
-        if (now > c.give_up) {
-          expired.emplace_back(it->first, it->second);
-          it = calls.erase(it);
-          continue;
-        }
-        if (c.server.empty() || !c.sent) {
-          c.server = PickServerLocked(c.options.server_id);
-          if (!c.server.empty()) SendLocked(it->first, c);  // same request id: idempotent
-        }
-        ++it;
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto now = Clock::now();
+    for (auto it = calls.begin(); it != calls.end();) {
+      Call& c = *it->second;
+      if (now > c.give_up) {
+        auto call = it->second;
+        it = calls.erase(it);
+        if (c.server.empty())
+          FailShareLocked(*call, ErrorCode::kUnavailable, "no live server took the request before its deadline");
+        else
+          FailShareLocked(*call, ErrorCode::kDeadlineExceeded, "server " + c.server + " did not answer in time");
+        continue;
       }
+      if (c.server.empty() || !c.sent) {
+        c.server = PickServerLocked(c.options.server_id, c.request.scene, c.refused);
+        if (!c.server.empty()) SendLocked(it->first, c);
+      }
+      ++it;
     }
-    for (auto& [rid, call] : expired)
-      call->promise.set_value(Failed(rid, call->server.empty() ? ErrorCode::kUnavailable : ErrorCode::kDeadlineExceeded,
-                                     call->server.empty() ? "no live server took the request before its deadline"
-                                                          : "server " + call->server + " did not answer in time"));
   }
 
   RemoteScene Upload(const SceneBundle& bundle, const std::string& server_id) {
@@ -377,7 +475,7 @@ struct Client::Impl {
     std::string target;
     {
       std::lock_guard<std::mutex> lock(mutex);
-      target = PickServerLocked(server_id);
+      target = PickServerLocked(server_id, SceneId{});
       if (target.empty()) throw ClientError(ErrorCode::kUnavailable, "no live server to upload the scene to");
       upload_calls.emplace(uid, up);
     }
@@ -425,11 +523,27 @@ Client::~Client() = default;
 const std::string& Client::id() const { return impl_->id; }
 
 RemoteScene Client::UploadScene(const std::string& scene_arg, const UploadOptions& options) {
-  return impl_->Upload(BundleScene(scene_arg, options.srdf, options.load), options.server_id);
+  return UploadBundle(BundleScene(scene_arg, options.srdf, options.load), options.server_id);
 }
 
 RemoteScene Client::UploadBundle(const SceneBundle& bundle, const std::string& server_id) {
-  return impl_->Upload(bundle, server_id);
+  if (!server_id.empty()) return impl_->Upload(bundle, server_id);
+  // To every live server, so that batches can spread over all of them.
+  std::vector<std::string> live;
+  for (const ServerInfo& s : Servers()) live.push_back(s.id);
+  if (live.empty()) throw ClientError(ErrorCode::kUnavailable, "no live server to upload the scene to");
+  std::optional<RemoteScene> first;
+  std::exception_ptr error;
+  for (const std::string& sid : live) {
+    try {
+      RemoteScene s = impl_->Upload(bundle, sid);
+      if (!first) first = std::move(s);
+    } catch (const ClientError&) {
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (!first) std::rethrow_exception(error);
+  return *first;
 }
 
 std::optional<RemoteScene> Client::FindScene(const SceneId& id) const {
@@ -450,19 +564,24 @@ BatchResult Client::Check(const CheckRequest& request, CallOptions options) {
 }
 
 void Client::Cancel(uint64_t request_id) {
-  std::string server;
+  std::vector<std::pair<uint64_t, std::string>> shares;
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
-    auto it = impl_->calls.find(request_id);
-    if (it == impl_->calls.end()) return;
-    server = it->second->server;
+    auto b = impl_->batches.find(request_id);
+    if (b == impl_->batches.end()) return;
+    for (uint64_t rid : b->second->shares) {
+      auto c = impl_->calls.find(rid);
+      if (c != impl_->calls.end()) shares.emplace_back(rid, c->second->server);
+    }
   }
-  adcc_wire_Cancel c{};
-  wire::CopyBounded(c.client_id, impl_->id);
-  c.request_id = request_id;
-  c.protocol_version = wire::kProtocolVersion;
-  wire::CopyBounded(c.server_id, server);
-  dds_write(impl_->w_cancel.get(), &c);
+  for (const auto& [rid, server] : shares) {
+    adcc_wire_Cancel c{};
+    wire::CopyBounded(c.client_id, impl_->id);
+    c.request_id = rid;
+    c.protocol_version = wire::kProtocolVersion;
+    wire::CopyBounded(c.server_id, server);
+    dds_write(impl_->w_cancel.get(), &c);
+  }
 }
 
 std::vector<ServerInfo> Client::Servers() const {
