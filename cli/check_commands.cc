@@ -27,9 +27,9 @@ struct CheckArgs {
   uint64_t max_bv_tests = 200'000'000;
   int threads = 1;
   // submit only
-  uint32_t domain = 0;
-  std::string interface = "127.0.0.1", server;
-  double deadline = 0, connect_timeout = 10;
+  ServiceArgs service;
+  std::string server;
+  double deadline = 0;
 };
 
 struct Item {
@@ -243,11 +243,7 @@ int Check(const CheckArgs& a) {
 }
 
 int Submit(const CheckArgs& a) {
-  ClientOptions co;
-  co.dds.domain = a.domain;
-  co.dds.interface = a.interface;
-  co.connect_timeout = std::chrono::milliseconds(static_cast<int64_t>(a.connect_timeout * 1000));
-  Client client(co);
+  Client client(ClientOptionsOf(a.service));
   // The scene goes up once (the server compiles a bundle once and remembers it).
   UploadOptions up;
   up.srdf = a.scene.srdf;
@@ -293,10 +289,19 @@ void AddBatchOptions(CLI::App* cmd, CheckArgs& a) {
 
 }  // namespace
 
-void AddServiceOptions(CLI::App* cmd, uint32_t& domain, std::string& interface, double& connect_timeout) {
-  cmd->add_option("--domain", domain, "DDS domain id of the daemon")->capture_default_str();
-  cmd->add_option("--interface", interface, "network interface DDS uses")->capture_default_str();
-  cmd->add_option("--connect-timeout", connect_timeout, "seconds to wait for a server")->capture_default_str();
+void AddServiceOptions(CLI::App* cmd, ServiceArgs& a) {
+  cmd->add_option("--domain", a.dds.domain, "DDS domain id of the daemons")->capture_default_str();
+  cmd->add_option("--interface", a.dds.interface, "network interface (address or name) DDS uses")->capture_default_str();
+  cmd->add_option("--peer", a.dds.peers, "unicast discovery peer (repeatable; default: the interface)");
+  cmd->add_flag("--multicast", a.dds.multicast, "allow multicast discovery (LAN)");
+  cmd->add_option("--connect-timeout", a.connect_timeout, "seconds to wait for a server")->capture_default_str();
+}
+
+ClientOptions ClientOptionsOf(const ServiceArgs& a) {
+  ClientOptions o;
+  o.dds = a.dds;
+  o.connect_timeout = std::chrono::milliseconds(static_cast<int64_t>(a.connect_timeout * 1000));
+  return o;
 }
 
 void RegisterCheckCommands(CLI::App& app, Command& selected) {
@@ -308,7 +313,7 @@ void RegisterCheckCommands(CLI::App& app, Command& selected) {
 
   CLI::App* sub = app.add_subcommand("submit", "the same batch as `adcc check`, checked by an adccd daemon");
   AddBatchOptions(sub, submit);
-  AddServiceOptions(sub, submit.domain, submit.interface, submit.connect_timeout);
+  AddServiceOptions(sub, submit.service);
   sub->add_option("--server", submit.server, "a specific server id (default: the least loaded)");
   sub->add_option("--deadline", submit.deadline, "seconds; past it the rest is undecided (default: none)");
   sub->callback([&selected] { selected = [] { return Submit(submit); }; });

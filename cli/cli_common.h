@@ -8,6 +8,7 @@
 #include <functional>
 #include <string>
 
+#include "adcc/client/client.h"
 #include "adcc/scene/compiled_scene.h"
 #include "adcc/scene/load_options.h"
 
@@ -39,8 +40,14 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitError = 1;       ///< the service or the system failed
 inline constexpr int kExitInputError = 2;  ///< bad input: file, field, argument
 
-/// --domain, --interface, --connect-timeout for commands that talk to a daemon.
-void AddServiceOptions(CLI::App* cmd, uint32_t& domain, std::string& interface, double& connect_timeout);
+/// Where the daemons are, for commands that talk to them.
+struct ServiceArgs {
+  wire::DomainSettings dds;
+  double connect_timeout = 10;  ///< seconds
+};
+/// --domain, --interface, --peer, --multicast, --connect-timeout.
+void AddServiceOptions(CLI::App* cmd, ServiceArgs& a);
+ClientOptions ClientOptionsOf(const ServiceArgs& a);
 
 void RegisterSceneCommands(CLI::App& app, Command& selected);    // scene_commands.cc
 void RegisterCheckCommands(CLI::App& app, Command& selected);    // check_commands.cc

@@ -12,18 +12,12 @@ namespace adcc::cli {
 namespace {
 
 struct StatusArgs {
-  uint32_t domain = 0;
-  std::string interface = "127.0.0.1";
-  double connect_timeout = 5;
+  ServiceArgs service;
   bool json = false;
 };
 
 int Status(const StatusArgs& a) {
-  ClientOptions co;
-  co.dds.domain = a.domain;
-  co.dds.interface = a.interface;
-  co.connect_timeout = std::chrono::milliseconds(static_cast<int64_t>(a.connect_timeout * 1000));
-  Client client(co);
+  Client client(ClientOptionsOf(a.service));
   // The durable status of every server arrives within a moment of discovery.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   json servers = json::array();
@@ -50,7 +44,7 @@ int Status(const StatusArgs& a) {
                        {"uptime_s", s.uptime_s}});
   }
   if (a.json) {
-    std::cout << json{{"domain", a.domain}, {"servers", servers}}.dump() << "\n";
+    std::cout << json{{"domain", a.service.dds.domain}, {"servers", servers}}.dump() << "\n";
     return kExitOk;
   }
   for (const auto& s : servers)
@@ -117,7 +111,8 @@ void RegisterServiceCommands(CLI::App& app, Command& selected) {
   static StatusArgs status;
   static ScenesArgs list, remove;
   CLI::App* st = app.add_subcommand("status", "what the adccd daemons in a DDS domain report");
-  AddServiceOptions(st, status.domain, status.interface, status.connect_timeout);
+  status.service.connect_timeout = 5;
+  AddServiceOptions(st, status.service);
   st->add_flag("--json", status.json, "print one JSON document");
   st->callback([&selected] { selected = [] { return Status(status); }; });
 
