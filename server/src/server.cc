@@ -82,10 +82,10 @@ struct Server::Impl {
   std::unique_ptr<CheckerPool> pool;
 
   wire::Entity participant;
-  wire::Entity t_request, t_result, t_cancel, t_upload, t_reply, t_scene_status, t_server_status;
+  wire::Topics topics;
   wire::Entity r_request, r_cancel, r_upload;
   wire::Entity w_result, w_reply, w_scene_status, w_server_status;
-  wire::Entity waitset, guard;
+  std::unique_ptr<wire::Waitset> waitset;
 
   std::mutex mutex;  // guards the maps below
   std::unordered_map<SceneId, std::shared_ptr<const SceneEntry>, SceneIdHash> scenes;
@@ -133,38 +133,17 @@ struct Server::Impl {
 
   void CreateEntities() {
     participant = wire::CreateParticipant(cfg.dds);
-    t_request = wire::CreateTopic(participant, &adcc_wire_CheckRequest_desc, wire::topics::kCheckRequest);
-    t_result = wire::CreateTopic(participant, &adcc_wire_CheckResult_desc, wire::topics::kCheckResult);
-    t_cancel = wire::CreateTopic(participant, &adcc_wire_Cancel_desc, wire::topics::kCancel);
-    t_upload = wire::CreateTopic(participant, &adcc_wire_SceneUpload_desc, wire::topics::kSceneUpload);
-    t_reply = wire::CreateTopic(participant, &adcc_wire_SceneReply_desc, wire::topics::kSceneReply);
-    t_scene_status = wire::CreateTopic(participant, &adcc_wire_SceneStatus_desc, wire::topics::kSceneStatus);
-    t_server_status = wire::CreateTopic(participant, &adcc_wire_ServerStatus_desc, wire::topics::kServerStatus);
-    const wire::Qos command = wire::MakeQos(wire::QosKind::kCommand);
-    const wire::Qos durable = wire::MakeQos(wire::QosKind::kDurable);
-    auto reader = [&](const wire::Entity& t, const wire::Qos& q) {
-      return wire::Entity(
-          wire::Check(dds_create_reader(participant.get(), t.get(), q.get(), nullptr), "dds_create_reader"));
-    };
-    auto writer = [&](const wire::Entity& t, const wire::Qos& q) {
-      return wire::Entity(
-          wire::Check(dds_create_writer(participant.get(), t.get(), q.get(), nullptr), "dds_create_writer"));
-    };
-    r_request = reader(t_request, command);
-    r_cancel = reader(t_cancel, command);
-    r_upload = reader(t_upload, command);
-    w_result = writer(t_result, command);
-    w_reply = writer(t_reply, command);
-    w_scene_status = writer(t_scene_status, durable);
-    w_server_status = writer(t_server_status, durable);
-    waitset = wire::Entity(wire::Check(dds_create_waitset(participant.get()), "dds_create_waitset"));
-    guard = wire::Entity(wire::Check(dds_create_guardcondition(participant.get()), "dds_create_guardcondition"));
-    wire::Check(dds_waitset_attach(waitset.get(), guard.get(), 0), "dds_waitset_attach");
-    for (const wire::Entity* r : {&r_request, &r_cancel, &r_upload}) {
-      const dds_entity_t rc =
-          wire::Check(dds_create_readcondition(r->get(), DDS_ANY_STATE), "dds_create_readcondition");
-      wire::Check(dds_waitset_attach(waitset.get(), rc, r->get()), "dds_waitset_attach");
-    }
+    topics = wire::CreateTopics(participant);
+    using wire::QosKind;
+    r_request = wire::CreateReader(participant, topics.request, QosKind::kCommand);
+    r_cancel = wire::CreateReader(participant, topics.cancel, QosKind::kCommand);
+    r_upload = wire::CreateReader(participant, topics.upload, QosKind::kCommand);
+    w_result = wire::CreateWriter(participant, topics.result, QosKind::kCommand);
+    w_reply = wire::CreateWriter(participant, topics.reply, QosKind::kCommand);
+    w_scene_status = wire::CreateWriter(participant, topics.scene_status, QosKind::kDurable);
+    w_server_status = wire::CreateWriter(participant, topics.server_status, QosKind::kDurable);
+    waitset = std::make_unique<wire::Waitset>(
+        participant, std::initializer_list<const wire::Entity*>{&r_request, &r_cancel, &r_upload});
   }
 
   // -- scenes --------------------------------------------------------------------------
@@ -494,30 +473,16 @@ struct Server::Impl {
     upload_cv.notify_one();
   }
 
-  /// Takes every sample of `reader`, calling on_data for valid ones and on_gone(key sample)
-  /// for instances whose writers are all gone.
-  template <typename T, typename OnData, typename OnGone>
-  void Drain(dds_entity_t reader, OnData on_data, OnGone on_gone) {
-    constexpr int kMax = 16;
-    for (;;) {
-      void* buf[kMax] = {nullptr};
-      dds_sample_info_t info[kMax];
-      const int n = dds_take(reader, buf, info, kMax, kMax);
-      if (n <= 0) return;
-      for (int i = 0; i < n; ++i) {
-        const T& s = *static_cast<const T*>(buf[i]);
-        try {
-          if (info[i].valid_data) {
-            on_data(s);
-          } else if (info[i].instance_state != DDS_IST_ALIVE) {
-            on_gone(s);  // invalid samples carry the key fields
-          }
-        } catch (const std::exception& e) {
-          log.Error("intake_error", {{"error", e.what()}});
-        }
+  /// A handler that logs instead of throwing: one bad sample must not stop the intake.
+  template <typename T, typename Fn>
+  auto Guarded(Fn fn) {
+    return [this, fn](const T& sample) {
+      try {
+        fn(sample);
+      } catch (const std::exception& e) {
+        log.Error("intake_error", {{"error", e.what()}});
       }
-      dds_return_loan(reader, buf, n);
-    }
+    };
   }
 
   void PublishServerStatus() {
@@ -566,24 +531,26 @@ struct Server::Impl {
                                 {"scenes", store.All().size()},
                                 {"protocol", wire::kProtocolVersion}});
     auto next_status = Clock::now();
-    dds_attach_t triggered[8];
     while (!stop.load()) {
       if (Clock::now() >= next_status) {
         PublishServerStatus();
         next_status = Clock::now() + std::chrono::seconds(1);
       }
-      const dds_return_t n = dds_waitset_wait(waitset.get(), triggered, 8, DDS_MSECS(250));
-      if (n < 0) {
-        log.Error("waitset_failed", {{"rc", dds_strretcode(-n)}});
+      try {
+        waitset->Wait(DDS_MSECS(250));
+      } catch (const wire::DdsError& e) {
+        log.Error("waitset_failed", {{"error", e.what()}});
         break;
       }
-      Drain<adcc_wire_CheckRequest>(
-          r_request.get(), [&](const adcc_wire_CheckRequest& m) { HandleRequest(m); },
-          [&](const adcc_wire_CheckRequest& m) { CancelClient(wire::FromBounded(m.client_id), "client gone"); });
-      Drain<adcc_wire_Cancel>(
-          r_cancel.get(), [&](const adcc_wire_Cancel& m) { HandleCancel(m); }, [](const adcc_wire_Cancel&) {});
-      Drain<adcc_wire_SceneUpload>(
-          r_upload.get(), [&](const adcc_wire_SceneUpload& m) { HandleUpload(m); },
+      using Request = adcc_wire_CheckRequest;
+      wire::TakeAll<Request>(
+          r_request.get(), Guarded<Request>([&](const Request& m) { HandleRequest(m); }),
+          Guarded<Request>([&](const Request& m) { CancelClient(wire::FromBounded(m.client_id), "client gone"); }));
+      wire::TakeAll<adcc_wire_Cancel>(r_cancel.get(),
+                                      Guarded<adcc_wire_Cancel>([&](const adcc_wire_Cancel& m) { HandleCancel(m); }),
+                                      [](const adcc_wire_Cancel&) {});
+      wire::TakeAll<adcc_wire_SceneUpload>(
+          r_upload.get(), Guarded<adcc_wire_SceneUpload>([&](const adcc_wire_SceneUpload& m) { HandleUpload(m); }),
           [](const adcc_wire_SceneUpload&) {});
     }
     // Shutdown: everything in flight is cancelled, so its final messages go out now.
@@ -617,7 +584,7 @@ void Server::Run() { impl_->Run(); }
 
 void Server::Stop() {
   impl_->stop.store(true);
-  dds_set_guardcondition(impl_->guard.get(), true);
+  impl_->waitset->Wake();
 }
 
 const std::string& Server::id() const { return impl_->id; }

@@ -69,10 +69,10 @@ struct Client::Impl {
   std::string id;
 
   wire::Entity participant;
-  wire::Entity t_request, t_result, t_cancel, t_upload, t_reply, t_scene_status, t_server_status;
+  wire::Topics topics;
   wire::Entity w_request, w_cancel, w_upload;
   wire::Entity r_result, r_reply, r_scene_status, r_server_status;
-  wire::Entity waitset, guard;
+  std::unique_ptr<wire::Waitset> waitset;
 
   /// What the caller waits for: one batch, answered by one or more shares (one per server).
   struct Batch {
@@ -119,44 +119,23 @@ struct Client::Impl {
     reply_filter.mode = DDS_TOPIC_FILTER_SAMPLE_ARG;
     reply_filter.f.sample_arg = &IsMyReply;
     reply_filter.arg = &id;
-    t_request = wire::CreateTopic(participant, &adcc_wire_CheckRequest_desc, wire::topics::kCheckRequest);
-    t_result = wire::CreateTopic(participant, &adcc_wire_CheckResult_desc, wire::topics::kCheckResult, &result_filter);
-    t_cancel = wire::CreateTopic(participant, &adcc_wire_Cancel_desc, wire::topics::kCancel);
-    t_upload = wire::CreateTopic(participant, &adcc_wire_SceneUpload_desc, wire::topics::kSceneUpload);
-    t_reply = wire::CreateTopic(participant, &adcc_wire_SceneReply_desc, wire::topics::kSceneReply, &reply_filter);
-    t_scene_status = wire::CreateTopic(participant, &adcc_wire_SceneStatus_desc, wire::topics::kSceneStatus);
-    t_server_status = wire::CreateTopic(participant, &adcc_wire_ServerStatus_desc, wire::topics::kServerStatus);
-    const wire::Qos command = wire::MakeQos(wire::QosKind::kCommand);
-    const wire::Qos durable = wire::MakeQos(wire::QosKind::kDurable);
-    auto reader = [&](const wire::Entity& t, const wire::Qos& q) {
-      return wire::Entity(
-          wire::Check(dds_create_reader(participant.get(), t.get(), q.get(), nullptr), "dds_create_reader"));
-    };
-    auto writer = [&](const wire::Entity& t, const wire::Qos& q) {
-      return wire::Entity(
-          wire::Check(dds_create_writer(participant.get(), t.get(), q.get(), nullptr), "dds_create_writer"));
-    };
-    w_request = writer(t_request, command);
-    w_cancel = writer(t_cancel, command);
-    w_upload = writer(t_upload, command);
-    r_result = reader(t_result, command);
-    r_reply = reader(t_reply, command);
-    r_scene_status = reader(t_scene_status, durable);
-    r_server_status = reader(t_server_status, durable);
-    waitset = wire::Entity(wire::Check(dds_create_waitset(participant.get()), "dds_create_waitset"));
-    guard = wire::Entity(wire::Check(dds_create_guardcondition(participant.get()), "dds_create_guardcondition"));
-    wire::Check(dds_waitset_attach(waitset.get(), guard.get(), 0), "dds_waitset_attach");
-    for (const wire::Entity* r : {&r_result, &r_reply, &r_scene_status, &r_server_status}) {
-      const dds_entity_t rc =
-          wire::Check(dds_create_readcondition(r->get(), DDS_ANY_STATE), "dds_create_readcondition");
-      wire::Check(dds_waitset_attach(waitset.get(), rc, r->get()), "dds_waitset_attach");
-    }
+    topics = wire::CreateTopics(participant, &result_filter, &reply_filter);
+    using wire::QosKind;
+    w_request = wire::CreateWriter(participant, topics.request, QosKind::kCommand);
+    w_cancel = wire::CreateWriter(participant, topics.cancel, QosKind::kCommand);
+    w_upload = wire::CreateWriter(participant, topics.upload, QosKind::kCommand);
+    r_result = wire::CreateReader(participant, topics.result, QosKind::kCommand);
+    r_reply = wire::CreateReader(participant, topics.reply, QosKind::kCommand);
+    r_scene_status = wire::CreateReader(participant, topics.scene_status, QosKind::kDurable);
+    r_server_status = wire::CreateReader(participant, topics.server_status, QosKind::kDurable);
+    waitset = std::make_unique<wire::Waitset>(participant, std::initializer_list<const wire::Entity*>{
+                                                               &r_result, &r_reply, &r_scene_status, &r_server_status});
     receiver = std::thread([this] { ReceiveLoop(); });
   }
 
   ~Impl() {
     stop.store(true);
-    dds_set_guardcondition(guard.get(), true);
+    waitset->Wake();
     if (receiver.joinable()) receiver.join();
     std::lock_guard<std::mutex> lock(mutex);
     for (auto& [rid, call] : calls) FailShareLocked(*call, ErrorCode::kUnavailable, "the client closed");
@@ -405,40 +384,23 @@ struct Client::Impl {
     changed.notify_all();
   }
 
-  template <typename T, typename OnData, typename OnGone>
-  void Drain(dds_entity_t reader, OnData on_data, OnGone on_gone) {
-    constexpr int kMax = 16;
-    for (;;) {
-      void* buf[kMax] = {nullptr};
-      dds_sample_info_t info[kMax];
-      const int n = dds_take(reader, buf, info, kMax, kMax);
-      if (n <= 0) return;
-      for (int i = 0; i < n; ++i) {
-        const T& s = *static_cast<const T*>(buf[i]);
-        if (info[i].valid_data) {
-          on_data(s);
-        } else if (info[i].instance_state != DDS_IST_ALIVE) {
-          on_gone(s);
-        }
-      }
-      dds_return_loan(reader, buf, n);
-    }
-  }
-
   void ReceiveLoop() {
-    dds_attach_t triggered[8];
     while (!stop.load()) {
-      dds_waitset_wait(waitset.get(), triggered, 8, DDS_MSECS(100));
+      try {
+        waitset->Wait(DDS_MSECS(100));
+      } catch (const wire::DdsError&) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));  // keep serving timeouts
+      }
       if (stop.load()) break;
-      Drain<adcc_wire_ServerStatus>(
+      wire::TakeAll<adcc_wire_ServerStatus>(
           r_server_status.get(), [&](const adcc_wire_ServerStatus& m) { OnServerStatus(m, true); },
           [&](const adcc_wire_ServerStatus& m) { OnServerStatus(m, false); });
-      Drain<adcc_wire_SceneStatus>(
+      wire::TakeAll<adcc_wire_SceneStatus>(
           r_scene_status.get(), [&](const adcc_wire_SceneStatus& m) { OnSceneStatus(m); },
           [](const adcc_wire_SceneStatus&) {});
-      Drain<adcc_wire_CheckResult>(
+      wire::TakeAll<adcc_wire_CheckResult>(
           r_result.get(), [&](const adcc_wire_CheckResult& m) { OnResult(m); }, [](const adcc_wire_CheckResult&) {});
-      Drain<adcc_wire_SceneReply>(
+      wire::TakeAll<adcc_wire_SceneReply>(
           r_reply.get(), [&](const adcc_wire_SceneReply& m) { OnReply(m); }, [](const adcc_wire_SceneReply&) {});
       Housekeeping();
     }

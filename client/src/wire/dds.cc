@@ -1,5 +1,7 @@
 #include "adcc/wire/dds.h"
 
+#include "adcc_service.h"
+
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -121,6 +123,48 @@ Entity CreateTopic(const Entity& participant, const dds_topic_descriptor_t* desc
   if (filter != nullptr) Check(dds_set_topic_filter_extended(t.get(), filter), "dds_set_topic_filter_extended");
   return t;
 }
+
+Topics CreateTopics(const Entity& participant, const dds_topic_filter* result_filter,
+                    const dds_topic_filter* reply_filter) {
+  Topics t;
+  t.request = CreateTopic(participant, &adcc_wire_CheckRequest_desc, topics::kCheckRequest);
+  t.result = CreateTopic(participant, &adcc_wire_CheckResult_desc, topics::kCheckResult, result_filter);
+  t.cancel = CreateTopic(participant, &adcc_wire_Cancel_desc, topics::kCancel);
+  t.upload = CreateTopic(participant, &adcc_wire_SceneUpload_desc, topics::kSceneUpload);
+  t.reply = CreateTopic(participant, &adcc_wire_SceneReply_desc, topics::kSceneReply, reply_filter);
+  t.scene_status = CreateTopic(participant, &adcc_wire_SceneStatus_desc, topics::kSceneStatus);
+  t.server_status = CreateTopic(participant, &adcc_wire_ServerStatus_desc, topics::kServerStatus);
+  return t;
+}
+
+Entity CreateReader(const Entity& participant, const Entity& topic, QosKind kind) {
+  const Qos q = MakeQos(kind);
+  return Entity(Check(dds_create_reader(participant.get(), topic.get(), q.get(), nullptr), "dds_create_reader"));
+}
+
+Entity CreateWriter(const Entity& participant, const Entity& topic, QosKind kind) {
+  const Qos q = MakeQos(kind);
+  return Entity(Check(dds_create_writer(participant.get(), topic.get(), q.get(), nullptr), "dds_create_writer"));
+}
+
+Waitset::Waitset(const Entity& participant, std::initializer_list<const Entity*> readers) {
+  waitset_ = Entity(Check(dds_create_waitset(participant.get()), "dds_create_waitset"));
+  guard_ = Entity(Check(dds_create_guardcondition(participant.get()), "dds_create_guardcondition"));
+  Check(dds_waitset_attach(waitset_.get(), guard_.get(), 0), "dds_waitset_attach");
+  for (const Entity* r : readers) {
+    // Read conditions belong to their reader and go with it.
+    const dds_entity_t rc = Check(dds_create_readcondition(r->get(), DDS_ANY_STATE), "dds_create_readcondition");
+    Check(dds_waitset_attach(waitset_.get(), rc, r->get()), "dds_waitset_attach");
+  }
+}
+
+void Waitset::Wait(dds_duration_t timeout) {
+  dds_attach_t triggered[8];
+  Check(dds_waitset_wait(waitset_.get(), triggered, 8, timeout), "dds_waitset_wait");
+  dds_set_guardcondition(guard_.get(), false);
+}
+
+void Waitset::Wake() { dds_set_guardcondition(guard_.get(), true); }
 
 void CopyBounded(char* dst, size_t n, const std::string& s) {
   size_t len = std::min(s.size(), n - 1);

@@ -5,6 +5,7 @@
 
 #include <dds/dds.h>
 
+#include <initializer_list>
 #include <chrono>
 #include <memory>
 #include <stdexcept>
@@ -94,6 +95,56 @@ Qos MakeQos(QosKind kind);
 /// replies are filtered on client id).
 Entity CreateTopic(const Entity& participant, const dds_topic_descriptor_t* desc, const char* name,
                    const dds_topic_filter* filter = nullptr);
+
+/// Every topic of the service in one participant. Results and replies may carry a reader-side
+/// filter (a client's own client id).
+struct Topics {
+  Entity request, result, cancel, upload, reply, scene_status, server_status;
+};
+Topics CreateTopics(const Entity& participant, const dds_topic_filter* result_filter = nullptr,
+                    const dds_topic_filter* reply_filter = nullptr);
+Entity CreateReader(const Entity& participant, const Entity& topic, QosKind kind);
+Entity CreateWriter(const Entity& participant, const Entity& topic, QosKind kind);
+
+/// A waitset that wakes on samples (in any state) of its readers, or on Wake() from any thread.
+class Waitset {
+ public:
+  Waitset(const Entity& participant, std::initializer_list<const Entity*> readers);
+  /// Returns after `timeout` or as soon as something is ready; throws DdsError on failure.
+  void Wait(dds_duration_t timeout);
+  void Wake();
+
+ private:
+  Entity waitset_, guard_;
+};
+
+/// Takes every sample of `reader` (loaned, always returned), calling on_data(sample) for valid
+/// samples and on_gone(sample) for invalid ones whose instance is no longer alive (their key
+/// fields tell which: a departed client, a dead server).
+template <typename T, typename OnData, typename OnGone>
+void TakeAll(dds_entity_t reader, OnData on_data, OnGone on_gone) {
+  constexpr int kMax = 16;
+  for (;;) {
+    void* buf[kMax] = {nullptr};
+    dds_sample_info_t info[kMax];
+    const int n = dds_take(reader, buf, info, kMax, kMax);
+    if (n <= 0) return;
+    struct Loan {
+      dds_entity_t reader;
+      void** buf;
+      int n;
+      ~Loan() { dds_return_loan(reader, buf, n); }
+    } loan{reader, buf, n};
+    for (int i = 0; i < n; ++i) {
+      const T& sample = *static_cast<const T*>(buf[i]);
+      if (info[i].valid_data) {
+        on_data(sample);
+      } else if (info[i].instance_state != DDS_IST_ALIVE) {
+        on_gone(sample);
+      }
+    }
+  }
+}
 
 /// Copies `s` into a bounded char array of N bytes, truncated at a UTF-8 character boundary.
 void CopyBounded(char* dst, size_t n, const std::string& s);
