@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -137,6 +138,17 @@ void SceneStore::AddLocked(const StoredScene& s) {
 
 std::vector<std::string> SceneStore::AttachExisting() {
   std::vector<std::string> rejected;
+  // Temporary segments of writers that died mid-copy (<prefix>-tmp.<pid>.<n>.<id>).
+  if (DIR* dir = opendir("/dev/shm")) {
+    const std::string lead = options_.prefix + "-tmp.";
+    while (dirent* e = readdir(dir)) {
+      const std::string n = e->d_name;
+      if (n.rfind(lead, 0) != 0) continue;
+      const long pid = std::strtol(n.c_str() + lead.size(), nullptr, 10);
+      if (pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) shm_unlink(("/" + n).c_str());
+    }
+    closedir(dir);
+  }
   for (const auto& [name, id] : ScanSegments(options_.prefix)) {
     if (!id) {
       rejected.push_back(name + ": name is not <prefix>.<64 hex digits>");
@@ -159,6 +171,10 @@ std::vector<std::string> SceneStore::AttachExisting() {
   return rejected;
 }
 
+// A segment is written under a private temporary name and then linked to its final name in
+// one step (link(2) fails if the name exists), so the final name only ever refers to a
+// complete segment: two daemons publishing the same scene at once cannot see each other's
+// half-written copy, and the loser simply attaches the winner's.
 StoredScene SceneStore::Publish(const CompiledScene& compiled) {
   const SceneId& id = compiled.id();
   const size_t blob = compiled.bytes().size();
@@ -174,40 +190,36 @@ StoredScene SceneStore::Publish(const CompiledScene& compiled) {
                           std::to_string(options_.max_total_bytes) + " bytes (" + std::to_string(total_) + " held)");
   }
   const std::string name = SegmentName(options_.prefix, id);
-  for (int attempt = 0;; ++attempt) {
-    const int fd = shm_open(name.c_str(), O_RDWR | O_CREAT | O_EXCL, 0600);
-    if (fd < 0 && errno == EEXIST) {
-      // Another daemon (or our previous life) made it: attach, waiting briefly for a writer
-      // that is still copying; an incomplete segment that stays so is stale and replaced.
-      std::string problem;
-      StoredScene s = Attach(id, &problem);
-      if (s.scene != nullptr) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        AddLocked(s);
-        return scenes_.at(id);
-      }
-      if (attempt < 20 && problem.find("incomplete") != std::string::npos) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        continue;
-      }
-      if (attempt >= 21) throw std::runtime_error("cannot publish segment " + name + ": " + problem);
-      shm_unlink(name.c_str());  // invalid or stale: never trusted, replaced by ours
-      continue;
+  static std::atomic<uint64_t> counter{0};
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    std::string problem;
+    StoredScene s = Attach(id, &problem);
+    if (s.scene != nullptr) {  // another daemon (or our previous life) published it
+      std::lock_guard<std::mutex> lock(mutex_);
+      AddLocked(s);
+      return scenes_.at(id);
     }
-    if (fd < 0) throw std::runtime_error(ErrnoText(("shm_open " + name).c_str()));
+    if (problem.rfind("shm_open", 0) != 0) {
+      // A complete segment under the final name that does not validate: corrupt or foreign,
+      // never trusted, replaced by ours (unlink fails for another user's, and we stop there).
+      if (shm_unlink(name.c_str()) != 0 && errno != ENOENT)
+        throw std::runtime_error("segment " + name + " is invalid (" + problem +
+                                 ") and cannot be removed: " + std::strerror(errno));
+    }
+    const std::string temp = "/" + options_.prefix + "-tmp." + std::to_string(getpid()) + "." +
+                             std::to_string(counter++) + "." + id.hex().substr(0, 16);
+    const int fd = shm_open(temp.c_str(), O_RDWR | O_CREAT | O_EXCL, 0600);
+    if (fd < 0) throw std::runtime_error(ErrnoText(("shm_open " + temp).c_str()));
     fchmod(fd, 0600);  // whatever the umask
     const size_t size = kHeaderBytes + blob;
-    if (ftruncate(fd, static_cast<off_t>(size)) != 0) {
-      const std::string err = ErrnoText("ftruncate");
-      close(fd);
-      shm_unlink(name.c_str());
-      throw std::runtime_error(err);
-    }
-    void* base = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+    void* base = ftruncate(fd, static_cast<off_t>(size)) == 0
+                     ? mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0)
+                     : MAP_FAILED;
     close(fd);
     if (base == MAP_FAILED) {
-      shm_unlink(name.c_str());
-      throw std::runtime_error(ErrnoText("mmap"));
+      const std::string err = ErrnoText("ftruncate/mmap");
+      shm_unlink(temp.c_str());
+      throw std::runtime_error(err);
     }
     auto* h = static_cast<SegmentHeader*>(base);
     std::memcpy(h->magic, kMagic, sizeof kMagic);
@@ -217,14 +229,20 @@ StoredScene SceneStore::Publish(const CompiledScene& compiled) {
     std::memcpy(static_cast<std::byte*>(base) + kHeaderBytes, compiled.bytes().data(), blob);
     std::atomic_ref<uint32_t>(h->ready).store(1, std::memory_order_release);
     munmap(base, size);
-    std::string problem;
-    StoredScene s = Attach(id, &problem);  // what workers use is the read-only mapping
+    const int linked = link(("/dev/shm" + temp).c_str(), ("/dev/shm" + name).c_str());
+    const int link_errno = errno;
+    shm_unlink(temp.c_str());
+    if (linked != 0 && link_errno != EEXIST)
+      throw std::runtime_error("cannot publish segment " + name + ": link: " + std::strerror(link_errno));
+    if (linked != 0) continue;  // someone published it first: attach theirs
+    s = Attach(id, &problem);   // what workers use is the read-only mapping
     if (s.scene == nullptr) throw std::runtime_error("segment " + name + " did not validate after writing: " + problem);
     s.attached = false;
     std::lock_guard<std::mutex> lock(mutex_);
     AddLocked(s);
     return scenes_.at(id);
   }
+  throw std::runtime_error("cannot publish segment " + name + ": it keeps changing under us");
 }
 
 std::optional<StoredScene> SceneStore::Find(const SceneId& id) const {

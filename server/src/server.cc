@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <condition_variable>
 #include <deque>
 #include <map>
@@ -20,6 +21,7 @@
 #include "adcc/scene/scene_bundle.h"
 #include "adcc/scene/scene_file.h"
 #include "adcc/wire/convert.h"
+#include "result_writer.h"
 #include "adcc/wire/scene_info.h"
 
 namespace adcc::server {
@@ -86,12 +88,14 @@ struct Server::Impl {
   wire::Entity r_request, r_cancel, r_upload;
   wire::Entity w_result, w_reply, w_scene_status, w_server_status;
   std::unique_ptr<wire::Waitset> waitset;
+  std::unique_ptr<ResultWriter> results;  ///< owns every write of check results
 
   std::mutex mutex;  // guards the maps below
   std::unordered_map<SceneId, std::shared_ptr<const SceneEntry>, SceneIdHash> scenes;
   std::map<std::pair<std::string, uint64_t>, std::shared_ptr<std::atomic<bool>>> in_flight;
   std::unordered_map<SceneId, SceneId, SceneIdHash> bundle_to_scene;
   std::atomic<uint64_t> requests_done{0}, paths_done{0};
+  std::atomic<uint64_t> queued_values{0};  ///< configuration values of accepted, unfinished requests
 
   std::mutex upload_mutex;
   std::condition_variable upload_cv;
@@ -128,20 +132,27 @@ struct Server::Impl {
     }
     upload_cv.notify_all();
     if (compiler.joinable()) compiler.join();
-    pool.reset();  // answers what is queued before the writers go
+    pool.reset();     // answers what is queued ...
+    results.reset();  // ... and writes it, before the DDS writers go
   }
 
   void CreateEntities() {
-    participant = wire::CreateParticipant(cfg.dds);
+    // Nothing larger than the largest upload or request may even be deserialised.
+    wire::DomainSettings dds = cfg.dds;
+    if (dds.max_sample_bytes == 0)
+      dds.max_sample_bytes =
+          std::max<uint64_t>(cfg.max_upload_bytes, cfg.max_values_per_request * sizeof(double)) + (uint64_t{16} << 20);
+    participant = wire::CreateParticipant(dds);
     topics = wire::CreateTopics(participant);
     using wire::QosKind;
     r_request = wire::CreateReader(participant, topics.request, QosKind::kCommand);
     r_cancel = wire::CreateReader(participant, topics.cancel, QosKind::kCommand);
-    r_upload = wire::CreateReader(participant, topics.upload, QosKind::kCommand);
+    r_upload = wire::CreateReader(participant, topics.upload, QosKind::kUpload);
     w_result = wire::CreateWriter(participant, topics.result, QosKind::kCommand);
     w_reply = wire::CreateWriter(participant, topics.reply, QosKind::kCommand);
     w_scene_status = wire::CreateWriter(participant, topics.scene_status, QosKind::kDurable);
     w_server_status = wire::CreateWriter(participant, topics.server_status, QosKind::kDurable);
+    results = std::make_unique<ResultWriter>(w_result.get(), log);
     waitset = std::make_unique<wire::Waitset>(
         participant, std::initializer_list<const wire::Entity*>{&r_request, &r_cancel, &r_upload});
   }
@@ -216,10 +227,17 @@ struct Server::Impl {
       {
         std::unique_lock<std::mutex> lock(upload_mutex);
         upload_cv.wait(lock, [&] { return stopping_uploads || !uploads.empty(); });
-        if (stopping_uploads) return;
+        if (stopping_uploads) {
+          // Shutting down: every upload still waiting gets its answer.
+          for (const Upload& left : uploads)
+            Reply(left, ErrorCode::kUnavailable, "server " + id + " shut down", nullptr);
+          uploads.clear();
+          return;
+        }
         u = std::move(uploads.front());
         uploads.pop_front();
       }
+      u.bundle_hash = HashUpload(u);
       Compile(u);
     }
   }
@@ -288,17 +306,18 @@ struct Server::Impl {
 
   void WriteFinalError(const std::string& client, uint64_t request, ErrorCode code, const std::string& message,
                        double retry_after_s, uint32_t paths_total) {
-    wire::ResultMessage m(client, request, id, true);
-    m.SetError(code, message, retry_after_s);
-    m.SetTotals(paths_total, {});
-    Write(m);
+    auto m = std::make_unique<wire::ResultMessage>(client, request, id, true);
+    m->SetError(code, message, retry_after_s);
+    m->SetTotals(paths_total, {});
+    results->Post(std::move(m), true, [this, client] { return !HasInFlight(client); });
     log.Warn("request_rejected",
              {{"client", client}, {"request", request}, {"error", ErrorCodeName(code)}, {"message", message}});
   }
 
-  void Write(wire::ResultMessage& m) {
-    const dds_return_t rc = dds_write(w_result.get(), m.Finish());
-    if (rc < 0) log.Error("dds_write_failed", {{"topic", wire::topics::kCheckResult}, {"rc", dds_strretcode(-rc)}});
+  bool HasInFlight(const std::string& client) {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = in_flight.lower_bound({client, 0});
+    return it != in_flight.end() && it->first.first == client;
   }
 
   void HandleRequest(const adcc_wire_CheckRequest& m) {
@@ -333,12 +352,17 @@ struct Server::Impl {
     if (auto* e = std::get_if<RequestError>(&decoded)) return reject(*e);
     DecodedRequest& d = std::get<DecodedRequest>(decoded);
     const CheckerPoolStats ps = pool->stats();
-    if (ps.queued_paths + d.request.paths.size() > cfg.max_queued_paths) {
+    uint64_t values = 0;
+    for (const auto& path : d.request.paths) values += path.size() * h_dof(*entry);
+    if (ps.queued_paths + d.request.paths.size() > cfg.max_queued_paths ||
+        queued_values.load() + values > cfg.max_queued_values) {
       // Retry hint: the time the queue ahead needs at the rate paths have been finishing.
       const double up = std::chrono::duration<double>(Clock::now() - started).count();
       const double rate = ps.paths_done > 0 ? ps.paths_done / std::max(up, 1e-3) : 100.0;
       return reject({ErrorCode::kBusy, "server " + id + " has " + std::to_string(ps.queued_paths) +
-                                           " paths queued (limit " + std::to_string(cfg.max_queued_paths) + ")"},
+                                           " paths queued (limit " + std::to_string(cfg.max_queued_paths) + ") with " +
+                                           std::to_string(queued_values.load()) + " configuration values (limit " +
+                                           std::to_string(cfg.max_queued_values) + ")"},
                     std::clamp(ps.queued_paths / rate, 0.05, 60.0));
     }
     auto job = std::make_shared<Job>();
@@ -348,6 +372,7 @@ struct Server::Impl {
     job->entry = entry;
     job->results = std::move(d.results);
     job->index = std::move(d.index);
+    job->values = values;
     JobControl control;
     control.lane = std::hash<std::string>()(client);
     control.cancel = std::make_shared<std::atomic<bool>>(false);
@@ -357,24 +382,46 @@ struct Server::Impl {
       std::lock_guard<std::mutex> lock(mutex);
       in_flight[key] = control.cancel;
     }
+    queued_values += values;
     log.Debug("request_accepted", {{"client", client}, {"request", request}, {"paths", n}, {"scene", h.scene.hex()}});
     job->t0 = Clock::now();
-    pool->Submit(
-        entry->stored.scene, std::move(d.request), control,
-        [this, job](size_t k, const CheckResult& r) {
-          if (!job->stream) return;
-          wire::ResultMessage msg(job->client, job->request, id, false);
-          msg.AddPath(job->index[k], r, &job->entry->object_names);
-          msg.SetTotals(static_cast<uint32_t>(job->results.size()), r.stats);
-          Write(msg);
-        },
-        [this, job, key](std::vector<CheckResult> results) {
-          for (size_t k = 0; k < results.size(); ++k) job->results[job->index[k]] = std::move(results[k]);
-          FinishJob(*job);
-          std::lock_guard<std::mutex> lock(mutex);
-          in_flight.erase(key);
-        });
+    try {
+      pool->Submit(
+          entry->stored.scene, std::move(d.request), control,
+          [this, job](size_t k, const CheckResult& r) {
+            if (!job->stream) return;
+            auto msg = std::make_unique<wire::ResultMessage>(job->client, job->request, id, false);
+            msg->AddPath(job->index[k], r, &job->entry->object_names);
+            msg->SetTotals(static_cast<uint32_t>(job->results.size()), r.stats);
+            results->Post(std::move(msg), false);
+          },
+          [this, job, key](std::vector<CheckResult> done) {
+            try {
+              for (size_t k = 0; k < done.size(); ++k) job->results[job->index[k]] = std::move(done[k]);
+              FinishJob(*job, key);
+            } catch (const std::exception& e) {  // e.g. out of memory building the final
+              {
+                std::lock_guard<std::mutex> lock(mutex);
+                in_flight.erase(key);
+              }
+              WriteFinalError(job->client, job->request, ErrorCode::kInternal,
+                              std::string("cannot answer the request: ") + e.what(), 0,
+                              static_cast<uint32_t>(job->results.size()));
+            }
+          });
+    } catch (const std::exception& e) {
+      // Accepted but not queued (e.g. out of memory): still exactly one final message.
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        in_flight.erase(key);
+      }
+      queued_values -= values;
+      WriteFinalError(client, request, ErrorCode::kInternal, std::string("cannot queue the request: ") + e.what(), 0,
+                      n);
+    }
   }
+
+  static uint64_t h_dof(const SceneEntry& e) { return e.stored.scene->dof(); }
 
   struct Job {
     std::string client;
@@ -383,20 +430,30 @@ struct Server::Impl {
     std::shared_ptr<const SceneEntry> entry;
     std::vector<CheckResult> results;  ///< every path of the request, in order
     std::vector<uint32_t> index;       ///< pool path k -> request path index
+    uint64_t values = 0;               ///< configuration values queued (admission)
     Clock::time_point t0;
   };
 
-  void FinishJob(const Job& job) {
-    wire::ResultMessage msg(job.client, job.request, id, true);
+  // Runs on a worker (the job's last path). The final message goes to the result writer; the
+  // request stays in flight (a re-send is a duplicate) until the final is written.
+  void FinishJob(const Job& job, const std::pair<std::string, uint64_t>& key) {
+    queued_values -= job.values;
+    auto msg = std::make_unique<wire::ResultMessage>(job.client, job.request, id, true);
     CheckStats total;
     size_t counts[4] = {0, 0, 0, 0};
     for (uint32_t i = 0; i < job.results.size(); ++i) {
-      msg.AddPath(i, job.results[i], &job.entry->object_names);
+      msg->AddPath(i, job.results[i], &job.entry->object_names);
       total += job.results[i].stats;
       ++counts[static_cast<int>(job.results[i].verdict)];
     }
-    msg.SetTotals(static_cast<uint32_t>(job.results.size()), total);
-    Write(msg);
+    msg->SetTotals(static_cast<uint32_t>(job.results.size()), total);
+    results->Post(std::move(msg), true, [this, key] {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        in_flight.erase(key);
+      }
+      return !HasInFlight(key.first);
+    });
     ++requests_done;
     paths_done += job.results.size();
     log.Info("request_done", {{"client", job.client},
@@ -445,8 +502,17 @@ struct Server::Impl {
                    "the client speaks protocol version " + std::to_string(m.protocol_version) + ", server " + id +
                        " speaks version " + std::to_string(wire::kProtocolVersion),
                    nullptr);
-    uint64_t bytes = 0;
-    for (uint32_t i = 0; i < m.files._length; ++i) bytes += m.files._buffer[i].bytes._length;
+    {
+      // Before copying anything: a full queue costs no copy and no hash.
+      std::lock_guard<std::mutex> lock(upload_mutex);
+      if (uploads.size() >= cfg.max_pending_uploads)
+        return Reply(u, ErrorCode::kBusy, std::to_string(uploads.size()) + " uploads are waiting to compile", nullptr);
+    }
+    uint64_t bytes = (m.source ? std::strlen(m.source) : 0) + (m.models_dir ? std::strlen(m.models_dir) : 0);
+    for (uint32_t i = 0; i < m.package_paths._length; ++i) bytes += std::strlen(m.package_paths._buffer[i]);
+    for (uint32_t i = 0; i < m.fallback_package_paths._length; ++i)
+      bytes += std::strlen(m.fallback_package_paths._buffer[i]);
+    for (uint32_t i = 0; i < m.files._length; ++i) bytes += m.files._buffer[i].bytes._length + sizeof(adcc_wire_File);
     if (bytes > cfg.max_upload_bytes)
       return Reply(u, ErrorCode::kTooLarge,
                    "the upload carries " + std::to_string(bytes) + " bytes, the limit is " +
@@ -465,11 +531,8 @@ struct Server::Impl {
       b.files.push_back(
           {wire::FromBounded(f.path), std::string(reinterpret_cast<const char*>(f.bytes._buffer), f.bytes._length)});
     }
-    u.bundle_hash = HashUpload(u);
     std::lock_guard<std::mutex> lock(upload_mutex);
-    if (uploads.size() >= cfg.max_pending_uploads)
-      return Reply(u, ErrorCode::kBusy, std::to_string(uploads.size()) + " uploads are waiting to compile", nullptr);
-    uploads.push_back(std::move(u));
+    uploads.push_back(std::move(u));  // hashed and compiled on the compile thread
     upload_cv.notify_one();
   }
 

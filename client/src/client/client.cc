@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <random>
@@ -62,6 +63,53 @@ ServerInfo FromWire(const adcc_wire_ServerStatus& s) {
   return i;
 }
 
+// Runs the callers' callbacks (streamed paths, then the final answer of a streamed batch) in
+// order on a thread of their own: a slow or throwing callback must not stall the receive
+// thread, whose reader would then fill and hold back the server's writer for every client.
+class Dispatcher {
+ public:
+  Dispatcher() : thread_([this] { Loop(); }) {}
+  ~Dispatcher() {  // runs what is queued, then stops
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  void Post(std::function<void()> fn) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.push_back(std::move(fn));
+    }
+    cv_.notify_one();
+  }
+
+ private:
+  void Loop() {
+    for (;;) {
+      std::function<void()> fn;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+        if (queue_.empty()) return;
+        fn = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      try {
+        fn();
+      } catch (...) {
+        // A caller's callback threw: theirs to handle; this thread keeps serving the others.
+      }
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<std::function<void()>> queue_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
 }  // namespace
 
 struct Client::Impl {
@@ -107,6 +155,7 @@ struct Client::Impl {
   std::map<std::string, std::map<std::string, RemoteScene>> scenes;  // server -> scene hex -> info
   std::atomic<uint64_t> next_request{1}, next_upload{1};
   std::atomic<bool> stop{false};
+  Dispatcher dispatcher;
   std::thread receiver;
 
   explicit Impl(ClientOptions o) : opt(std::move(o)), id(opt.client_id.empty() ? DefaultClientId() : opt.client_id) {
@@ -123,7 +172,7 @@ struct Client::Impl {
     using wire::QosKind;
     w_request = wire::CreateWriter(participant, topics.request, QosKind::kCommand);
     w_cancel = wire::CreateWriter(participant, topics.cancel, QosKind::kCommand);
-    w_upload = wire::CreateWriter(participant, topics.upload, QosKind::kCommand);
+    w_upload = wire::CreateWriter(participant, topics.upload, QosKind::kUpload);
     r_result = wire::CreateReader(participant, topics.result, QosKind::kCommand);
     r_reply = wire::CreateReader(participant, topics.reply, QosKind::kCommand);
     r_scene_status = wire::CreateReader(participant, topics.scene_status, QosKind::kDurable);
@@ -202,7 +251,10 @@ struct Client::Impl {
   }
 
   void SendLocked(uint64_t rid, Call& call) {
-    const double deadline = call.options.deadline.count();
+    // Without a deadline of its own, the server stops when this client would give up anyway.
+    const double deadline = call.options.deadline.count() != 0  // a negative one is the server's to refuse
+                                ? call.options.deadline.count()
+                                : std::chrono::duration<double>(opt.default_timeout).count();
     wire::RequestMessage m(id, rid, call.server, call.request, deadline, static_cast<bool>(call.options.on_path));
     const dds_return_t rc = dds_write(w_request.get(), m.get());
     call.sent = rc >= 0;
@@ -285,7 +337,12 @@ struct Client::Impl {
     if (--b.shares_left > 0) return;
     for (size_t i = 0; i < b.servers.size(); ++i) b.result.server_id += (i ? "," : "") + b.servers[i];
     batches.erase(b.result.request_id);
-    b.promise.set_value(std::move(b.result));
+    if (b.on_path) {
+      // After the streamed paths already queued for the caller's callback.
+      dispatcher.Post([batch = c.batch] { batch->promise.set_value(std::move(batch->result)); });
+    } else {
+      b.promise.set_value(std::move(b.result));
+    }
   }
 
   void OnResult(const adcc_wire_CheckResult& m) {
@@ -327,11 +384,13 @@ struct Client::Impl {
         return;
       }
     }
-    // A streamed path: the caller's callback runs on the receive thread, outside the lock.
+    // A streamed path: the caller's callback runs on the dispatcher thread, in order.
     if (call->batch->on_path)
       for (uint32_t i = 0; i < m.paths._length; ++i) {
         const auto& p = m.paths._buffer[i];
-        if (p.index < call->index.size()) call->batch->on_path(call->index[p.index], wire::FromWire(p));
+        if (p.index >= call->index.size()) continue;
+        dispatcher.Post(
+            [batch = call->batch, index = call->index[p.index], r = wire::FromWire(p)] { batch->on_path(index, r); });
       }
   }
 
@@ -377,6 +436,12 @@ struct Client::Impl {
     changed.notify_all();
   }
 
+  void OnSceneGone(const adcc_wire_SceneStatus& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = scenes.find(wire::FromBounded(m.server_id));
+    if (it != scenes.end()) it->second.erase(wire::FromBounded(m.scene_id));
+  }
+
   void OnSceneStatus(const adcc_wire_SceneStatus& m) {
     RemoteScene s = wire::FromWire(m.info, wire::FromBounded(m.server_id));
     std::lock_guard<std::mutex> lock(mutex);
@@ -397,7 +462,7 @@ struct Client::Impl {
           [&](const adcc_wire_ServerStatus& m) { OnServerStatus(m, false); });
       wire::TakeAll<adcc_wire_SceneStatus>(
           r_scene_status.get(), [&](const adcc_wire_SceneStatus& m) { OnSceneStatus(m); },
-          [](const adcc_wire_SceneStatus&) {});
+          [&](const adcc_wire_SceneStatus& m) { OnSceneGone(m); });
       wire::TakeAll<adcc_wire_CheckResult>(
           r_result.get(), [&](const adcc_wire_CheckResult& m) { OnResult(m); }, [](const adcc_wire_CheckResult&) {});
       wire::TakeAll<adcc_wire_SceneReply>(
@@ -408,6 +473,15 @@ struct Client::Impl {
 
   // Re-sends shares whose server was lost (same request id, to a live server holding the
   // scene), and ends shares nobody answered in time.
+  void SendCancel(uint64_t rid, const std::string& server) {
+    adcc_wire_Cancel c{};
+    wire::CopyBounded(c.client_id, id);
+    c.request_id = rid;
+    c.protocol_version = wire::kProtocolVersion;
+    wire::CopyBounded(c.server_id, server);
+    dds_write(w_cancel.get(), &c);
+  }
+
   void Housekeeping() {
     std::lock_guard<std::mutex> lock(mutex);
     const auto now = Clock::now();
@@ -415,6 +489,7 @@ struct Client::Impl {
       Call& c = *it->second;
       if (now > c.give_up) {
         auto call = it->second;
+        if (c.sent) SendCancel(it->first, c.server);  // the server need not go on for nobody
         it = calls.erase(it);
         if (c.server.empty())
           FailShareLocked(*call, ErrorCode::kUnavailable, "no live server took the request before its deadline");
@@ -468,12 +543,18 @@ struct Client::Impl {
     m.files._length = m.files._maximum = static_cast<uint32_t>(files.size());
     m.files._release = false;
     wire::Check(dds_write(w_upload.get(), &m), "dds_write (scene upload)");
-    if (future.wait_for(opt.upload_timeout) != std::future_status::ready) {
+    // Wait for the reply, but not for a server that went away meanwhile.
+    const auto until = Clock::now() + opt.upload_timeout;
+    while (future.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) {
       std::lock_guard<std::mutex> lock(mutex);
-      upload_calls.erase(uid);
-      throw ClientError(ErrorCode::kDeadlineExceeded, "server " + target + " did not answer the upload of '" +
-                                                          bundle.entry + "' within " +
-                                                          std::to_string(opt.upload_timeout.count()) + " ms");
+      auto it = servers.find(target);
+      const bool alive = it != servers.end() && it->second.alive;
+      if (!alive || Clock::now() > until) {
+        upload_calls.erase(uid);
+        throw ClientError(alive ? ErrorCode::kDeadlineExceeded : ErrorCode::kUnavailable,
+                          "server " + target + (alive ? " did not answer" : " went away before answering") +
+                              " the upload of '" + bundle.entry + "'");
+      }
     }
     return future.get();
   }
@@ -526,23 +607,21 @@ BatchResult Client::Check(const CheckRequest& request, CallOptions options) {
 }
 
 void Client::Cancel(uint64_t request_id) {
-  std::vector<std::pair<uint64_t, std::string>> shares;
-  {
-    std::lock_guard<std::mutex> lock(impl_->mutex);
-    auto b = impl_->batches.find(request_id);
-    if (b == impl_->batches.end()) return;
-    for (uint64_t rid : b->second->shares) {
-      auto c = impl_->calls.find(rid);
-      if (c != impl_->calls.end()) shares.emplace_back(rid, c->second->server);
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  auto b = impl_->batches.find(request_id);
+  if (b == impl_->batches.end()) return;
+  const std::vector<uint64_t> shares = b->second->shares;  // a share may finish the batch below
+  for (uint64_t rid : shares) {
+    auto c = impl_->calls.find(rid);
+    if (c == impl_->calls.end()) continue;
+    if (c->second->sent) {
+      impl_->SendCancel(rid, c->second->server);  // the server answers what is decided
+    } else {
+      // Never sent (no live server yet): nothing to stop but here.
+      auto call = c->second;
+      impl_->calls.erase(c);
+      impl_->FailShareLocked(*call, ErrorCode::kCancelled, "cancelled before any server took it");
     }
-  }
-  for (const auto& [rid, server] : shares) {
-    adcc_wire_Cancel c{};
-    wire::CopyBounded(c.client_id, impl_->id);
-    c.request_id = rid;
-    c.protocol_version = wire::kProtocolVersion;
-    wire::CopyBounded(c.server_id, server);
-    dds_write(impl_->w_cancel.get(), &c);
   }
 }
 

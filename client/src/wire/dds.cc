@@ -68,6 +68,8 @@ std::string CycloneConfigXml(const DomainSettings& s) {
   char lease[32];
   std::snprintf(lease, sizeof lease, "%gs", s.lease_s);
   xml += "<LeaseDuration>" + std::string(lease) + "</LeaseDuration></Discovery>";
+  if (s.max_sample_bytes > 0)
+    xml += "<Internal><MaxSampleSize>" + std::to_string(s.max_sample_bytes) + "B</MaxSampleSize></Internal>";
   xml += s.extra_xml;
   xml += "</Domain></CycloneDDS>";
   return xml;
@@ -108,6 +110,11 @@ Qos MakeQos(QosKind kind) {
       // Bounded, so that a flood cannot make a reader allocate without limit: 4096 samples
       // in all (requests are batches; one holds up to max_paths_per_request paths).
       dds_qset_resource_limits(q.get(), 4096, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+      break;
+    case QosKind::kUpload:
+      dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+      dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+      dds_qset_resource_limits(q.get(), 16, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);  // each up to 256 MiB
       break;
     case QosKind::kDurable:
       dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);

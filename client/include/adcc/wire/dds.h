@@ -83,7 +83,8 @@ inline constexpr const char* kServerStatus = "adcc/server_status";
 ///  - kDurable: scene and server status. RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1: a late
 ///    joiner sees the current state of every instance at once. A dead server's instances go
 ///    NOT_ALIVE when its participant's lease (DomainSettings::lease_s) runs out.
-enum class QosKind { kCommand, kDurable };
+///  - kUpload: as kCommand, but at most 16 samples held (each may be large).
+enum class QosKind { kCommand, kUpload, kDurable };
 struct QosDeleter {
   void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
 };
@@ -119,8 +120,10 @@ class Waitset {
 };
 
 /// Takes every sample of `reader` (loaned, always returned), calling on_data(sample) for valid
-/// samples and on_gone(sample) for invalid ones whose instance is no longer alive (their key
-/// fields tell which: a departed client, a dead server).
+/// samples, then on_gone(sample) for every sample whose instance is no longer alive (a
+/// departed client, a dead or stopped server). The two can come together: Cyclone adds an
+/// invalid sample for an unregister or dispose only when the instance's latest sample was
+/// already read; otherwise the state rides on the unread valid sample.
 template <typename T, typename OnData, typename OnGone>
 void TakeAll(dds_entity_t reader, OnData on_data, OnGone on_gone) {
   constexpr int kMax = 16;
@@ -137,11 +140,8 @@ void TakeAll(dds_entity_t reader, OnData on_data, OnGone on_gone) {
     } loan{reader, buf, n};
     for (int i = 0; i < n; ++i) {
       const T& sample = *static_cast<const T*>(buf[i]);
-      if (info[i].valid_data) {
-        on_data(sample);
-      } else if (info[i].instance_state != DDS_IST_ALIVE) {
-        on_gone(sample);
-      }
+      if (info[i].valid_data) on_data(sample);
+      if (info[i].instance_state != DDS_IST_ALIVE) on_gone(sample);
     }
   }
 }

@@ -16,6 +16,9 @@ struct DomainSettings {
   bool multicast = false;               ///< multicast discovery (a LAN without peer lists)
   int max_participants = 32;            ///< participants per host (ParticipantIndex auto)
   double lease_s = 2.0;                 ///< how soon a killed peer is noticed
+  /// Largest sample this process accepts off the wire (Cyclone's Internal/MaxSampleSize), so
+  /// that a peer cannot make it allocate without bound; 0 = Cyclone's default (2 GiB).
+  uint64_t max_sample_bytes = 0;
   /// Extra raw Cyclone XML appended inside <Domain> (e.g. a Security profile); "" = none.
   std::string extra_xml;
 };

@@ -33,6 +33,7 @@ struct ServerConfig {
   size_t max_waypoints_per_path = 10'000;
   size_t max_values_per_request = 20'000'000;  ///< doubles over all paths of one request
   size_t max_queued_paths = 1'000'000;         ///< admission limit (busy past it)
+  size_t max_queued_values = 100'000'000;      ///< ... and on their configuration values (800 MB)
   size_t max_upload_bytes = size_t{256} << 20;
   size_t max_pending_uploads = 8;
   double max_deadline_s = 3600;        ///< cap on a request's deadline (and the default)
