@@ -639,6 +639,36 @@ TEST_F(ServiceTest, ReadsItsOptionsFromAConfigFile) {
   std::filesystem::remove(cfg);
 }
 
+TEST_F(ServiceTest, AStoppedServerIsNoLongerOffered) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1"});
+  Client client(daemon->client_options());
+  ASSERT_EQ(client.Servers().size(), 1u);
+  daemon->Stop(SIGTERM);  // its last status and its disposal may arrive together
+  const auto until = std::chrono::steady_clock::now() + 8s;
+  while (!client.Servers().empty() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
+  EXPECT_TRUE(client.Servers().empty());
+}
+
+TEST_F(ServiceTest, AThrowingOrSlowCallbackHarmsOnlyItsCaller) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "2", "--preload", "builtin:demo"});
+  const auto scene = Builtin("demo");
+  Client client(daemon->client_options());
+  CallOptions throwing;
+  throwing.on_path = [](size_t, const CheckResult&) { throw std::runtime_error("the caller's bug"); };
+  const auto r = client.Check(SegmentRequest(Segments(scene, 5, 22), {}, scene->id()), throwing);
+  EXPECT_EQ(r.error, ErrorCode::kOk) << r.message;
+  EXPECT_EQ(r.paths.size(), 5u);
+  // A slow callback on one call does not hold back another call of the same client.
+  CallOptions slow;
+  slow.on_path = [](size_t, const CheckResult&) { std::this_thread::sleep_for(100ms); };
+  auto slow_call = client.CheckAsync(SegmentRequest(Segments(scene, 20, 23), {}, scene->id()), slow);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto quick = client.Check(SegmentRequest(Segments(scene, 2, 24), {}, scene->id()));
+  EXPECT_EQ(quick.error, ErrorCode::kOk);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
+  EXPECT_EQ(slow_call.result.get().paths.size(), 20u);
+}
+
 TEST(ClientTest, NoServerIsAClearError) {
   ClientOptions o;
   o.dds.domain = test::PrivateDomain();
