@@ -639,6 +639,26 @@ TEST_F(ServiceTest, ReadsItsOptionsFromAConfigFile) {
   std::filesystem::remove(cfg);
 }
 
+TEST_F(ServiceTest, ScenesOverTheByteLimitsAreRefused) {
+  daemon = std::make_unique<test::Daemon>(
+      std::vector<std::string>{"--threads", "1", "--max-scene-mb", "1", "--max-upload-mb", "0.001"});
+  Client client(daemon->client_options());
+  try {
+    client.UploadScene("builtin:fig1a");  // a compiled blob of several MB
+    ADD_FAILURE() << "a scene over --max-scene-mb was stored";
+  } catch (const ClientError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kTooLarge) << e.what();
+    EXPECT_NE(std::string(e.what()).find("limit per scene"), std::string::npos) << e.what();
+  }
+  try {
+    client.UploadScene(test::DataPath("scenes/two_arms.yaml"));  // its files exceed 1 kB
+    ADD_FAILURE() << "an upload over --max-upload-mb was taken";
+  } catch (const ClientError& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kTooLarge) << e.what();
+  }
+  EXPECT_EQ(client.UploadScene("builtin:demo").name, "demo");  // and it keeps serving
+}
+
 TEST_F(ServiceTest, AStoppedServerIsNoLongerOffered) {
   daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1"});
   Client client(daemon->client_options());
