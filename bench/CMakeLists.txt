@@ -17,3 +17,8 @@ adcc_bench(adcc_bench_table6 table6_free.cc)
 adcc_bench(adcc_bench_table11 table11_refined.cc)
 adcc_bench(adcc_bench_tables8_10 tables8_10_bad_cases.cc)
 adcc_bench(adcc_bench_threads threads_cache.cc)
+
+# Load testing of adccd (bench/load/README.md): the generator runs on adcc::Client and reads
+# the result topic raw (adcc::wire) to count finals below the client's de-duplication.
+adcc_bench(adcc_load_generator load/load_generator.cc)
+target_link_libraries(adcc_load_generator PRIVATE adcc_client adcc_wire nlohmann_json::nlohmann_json)
