@@ -1,0 +1,358 @@
+#!/usr/bin/env python3
+"""Load test of adccd: a sweep of offered request rates, N generator processes x M threads.
+
+    bench/load/run_load.py                      # default profile, ~3 minutes on 2 cores
+    bench/load/run_load.py --processes 4 --threads 4 --duration 60 --fractions 0.25,0.5,1,2,4
+
+For each offered rate it starts a fresh adccd on loopback (private DDS domain and shm prefix,
+so every step starts with an empty partial-queue cache), runs the generator processes
+(build/bench/adcc_load_generator) against it with a common start time, stops the daemon, and
+merges the per-request samples. The offered rates are fractions of the in-process capacity of
+the same request mix (CheckerPool with as many threads as the daemon's workers, measured in
+the same run on the same pool), unless --rates gives them in requests/s.
+
+Writes bench/results/load_<scene>_<N>x<M>.{md,csv,png}. The daemon is always stopped and the
+shm segments removed, also on errors. Exits 1 when any request was lost, duplicated or wrong.
+"""
+import argparse
+import csv
+import glob
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+KINDS = ["probe", "path", "batch"]
+
+
+def cpu_name():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return "unknown CPU"
+
+
+def percentile(values, p):
+    if not values:
+        return float("nan")
+    v = sorted(values)
+    r = p / 100.0 * (len(v) - 1)
+    lo, hi = int(r), min(int(r) + 1, len(v) - 1)
+    return v[lo] + (v[hi] - v[lo]) * (r - lo)
+
+
+class Daemon:
+    """adccd on loopback; stop() is idempotent (SIGTERM, then SIGKILL)."""
+
+    def __init__(self, args, log_path):
+        self.log = open(log_path, "ab")
+        self.proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=self.log)
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        self.log.close()
+        return self.proc.returncode
+
+
+def remove_segments(cli, prefix):
+    removed = 0
+    try:
+        out = subprocess.run([cli, "scenes", "list", "--prefix", prefix, "--json"], capture_output=True, text=True,
+                             timeout=30)
+        for s in json.loads(out.stdout or "{}").get("segments", []):
+            subprocess.run([cli, "scenes", "remove", "--prefix", prefix, s["scene_id"]], capture_output=True,
+                           timeout=30)
+            removed += 1
+    except (OSError, ValueError, subprocess.SubprocessError):
+        pass
+    for path in glob.glob(f"/dev/shm/{prefix}.*"):  # invalid segments too (the CLI lists only what it can read)
+        try:
+            os.remove(path)
+            removed += 1
+        except OSError:
+            pass
+    return removed
+
+
+def ensure_matplotlib():
+    """Re-runs this script under the system Python when this one lacks matplotlib (install-deps.sh
+    installs python3-matplotlib for /usr/bin/python3; a pyenv or venv python3 may come first in PATH)."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        system = "/usr/bin/python3"
+        if os.path.realpath(sys.executable) != os.path.realpath(system) and os.access(system, os.X_OK):
+            os.execv(system, [system] + sys.argv)
+        sys.exit("run_load.py: matplotlib is missing (apt-get install python3-matplotlib)")
+
+
+def main():
+    ensure_matplotlib()
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"), help="build directory")
+    ap.add_argument("--scene", default="builtin:fig11c")
+    ap.add_argument("--processes", type=int, default=2, help="generator processes (N)")
+    ap.add_argument("--threads", type=int, default=2, help="threads (= clients) per process (M)")
+    ap.add_argument("--server-threads", type=int, default=2, help="adccd --threads")
+    ap.add_argument("--fractions", default="0.25,0.5,1,2,4",
+                    help="offered rates as fractions of the in-process capacity of the mix")
+    ap.add_argument("--rates", default="", help="offered rates in requests/s (overrides --fractions)")
+    ap.add_argument("--duration", type=float, default=12, help="seconds of sending per rate")
+    ap.add_argument("--requests", type=int, default=0, help="cap on requests per rate (all processes), 0 = none")
+    ap.add_argument("--mix", default="0.6,0.35,0.05", help="weights of probe (1 segment), path (6 waypoints), "
+                                                            "batch (--batch segments)")
+    ap.add_argument("--batch", type=int, default=1000)
+    ap.add_argument("--pool-segments", type=int, default=6000)
+    ap.add_argument("--pool-paths", type=int, default=1500)
+    ap.add_argument("--max-queued-paths", type=int, default=5000, help="adccd admission limit (busy past it)")
+    ap.add_argument("--deadline", type=float, default=30, help="per-request deadline, seconds")
+    ap.add_argument("--drain", type=float, default=40, help="seconds to wait for answers after the last send")
+    ap.add_argument("--cache", type=int, default=1, help="use the partial-queue cache (1) or not (0)")
+    ap.add_argument("--domain", type=int, default=61, help="private DDS domain id")
+    ap.add_argument("--shm-prefix", default="adccload")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--results", default=os.path.join(ROOT, "bench", "results"))
+    ap.add_argument("--name", default="", help="output base name (default load_<scene>_<N>x<M>)")
+    ap.add_argument("--keep-temp", action="store_true", help="keep the per-request samples and logs")
+    a = ap.parse_args()
+
+    gen = os.path.join(a.build, "bench", "adcc_load_generator")
+    adccd = os.path.join(a.build, "server", "adccd")
+    cli = os.path.join(a.build, "cli", "adcc")
+    for exe in (gen, adccd, cli):
+        if not os.access(exe, os.X_OK):
+            sys.exit(f"run_load.py: {exe} missing; build first (scripts/build.sh)")
+    scene_name = a.scene.split(":", 1)[-1]
+    name = a.name or f"load_{scene_name}_{a.processes}x{a.threads}"
+    tmp = tempfile.mkdtemp(prefix="adccload-")
+    pool = os.path.join(tmp, "pool.bin")
+    common = ["--scene", a.scene, "--pool", pool, "--pool-segments", str(a.pool_segments), "--pool-paths",
+              str(a.pool_paths), "--seed", str(a.seed), "--cache", str(a.cache), "--mix", a.mix, "--batch",
+              str(a.batch)]
+    daemon = None
+    procs = []
+    steps = []
+    t_run = time.time()
+    try:
+        # 1. The reference pool and the in-process capacity of the mix (same run, same pool).
+        print("preparing the reference pool (in-process verdicts) ...", file=sys.stderr)
+        prep = json.loads(subprocess.run([gen, "--prepare-only", "1"] + common, check=True, capture_output=True,
+                                         text=True).stdout.strip().splitlines()[-1])["pool"]
+        w = [float(x) for x in a.mix.split(",")]
+        w = [x / sum(w) for x in w]
+        cost = w[0] / prep["ref_segments_per_s"] + w[1] / prep["ref_paths_per_s"] + \
+            w[2] * a.batch / prep["ref_segments_per_s"]  # seconds of the reference pool per request
+        capacity = (1.0 / cost) * a.server_threads / prep["ref_threads"]
+        paths_per_request = w[0] + w[1] + w[2] * a.batch
+        rates = [float(r) for r in a.rates.split(",")] if a.rates else \
+            [round(f * capacity, 2) for f in (float(x) for x in a.fractions.split(","))]
+        print(f"in-process capacity of the mix: {capacity:.1f} requests/s; rates {rates}", file=sys.stderr)
+
+        # 2. One fresh daemon per offered rate.
+        for i, rate in enumerate(rates):
+            # The partial-queue cache lives in the daemon's memory: a fresh daemon starts empty
+            # (the compiled scene itself is re-attached from shared memory).
+            log = os.path.join(tmp, f"adccd_{i}.log")
+            daemon = Daemon([adccd, "--domain", str(a.domain), "--threads", str(a.server_threads), "--preload",
+                             a.scene, "--shm-prefix", a.shm_prefix, "--max-queued-paths", str(a.max_queued_paths),
+                             "--log-level", "warn"], log)
+            start_at = time.time() + 4.0  # time to start, connect and find the scene
+            procs = []
+            for p in range(a.processes):
+                cmd = [gen, "--domain", str(a.domain), "--rate", str(rate), "--processes", str(a.processes),
+                       "--process-index", str(p), "--threads", str(a.threads), "--duration", str(a.duration),
+                       "--requests", str(a.requests), "--deadline", str(a.deadline), "--drain", str(a.drain),
+                       "--start-at", f"{start_at:.3f}", "--samples", os.path.join(tmp, f"samples_{i}_{p}.csv")]
+                procs.append(subprocess.Popen(cmd + common, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                              text=True))
+            outs = []
+            for p in procs:
+                so, se = p.communicate(timeout=a.duration + a.drain + 90)
+                if p.returncode != 0:
+                    raise RuntimeError(f"generator failed (rc {p.returncode}): {se.strip()[-2000:]}")
+                outs.append(json.loads(so.strip().splitlines()[-1]))
+            procs = []
+            rc = daemon.stop()
+            daemon = None
+            steps.append(merge(i, rate, capacity, outs, tmp, a, rc, log))
+            s = steps[-1]
+            print(f"  offered {rate:7.2f} req/s: achieved {s['achieved_rps']:.2f} req/s, {s['paths_per_s']:.0f} "
+                  f"paths/s, busy {s['busy']}, lost {s['lost']}, dup {s['duplicated']}, wrong {s['wrong']}, "
+                  f"probe p99 {s['probe_p99_ms']:.0f} ms", file=sys.stderr)
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        if daemon is not None:
+            daemon.stop()
+        removed = remove_segments(cli, a.shm_prefix)
+        if not a.keep_temp:
+            shutil.rmtree(tmp, ignore_errors=True)
+        else:
+            print(f"samples and logs kept in {tmp}", file=sys.stderr)
+    write_results(steps, prep, capacity, paths_per_request, a, name, time.time() - t_run, removed)
+    bad = sum(s["lost"] + s["duplicated"] + s["wrong"] for s in steps)
+    return 1 if bad else 0
+
+
+def merge(i, rate, capacity, outs, tmp, a, daemon_rc, log):
+    """One offered rate: counts summed over the processes, latencies from every request."""
+    s = {"step": i, "offered_rps": rate, "offered_fraction": rate / capacity, "daemon_rc": daemon_rc}
+    for k in ("sent", "answered", "ok", "busy", "lost", "duplicated", "wrong", "prefix_mismatch", "paths_ok",
+              "segments_ok", "client_cache_hits"):
+        s[k] = sum(o[k] for o in outs)
+    errors = {}
+    for o in outs:
+        for k, v in list(o["errors"].items()) + [("undecided:" + k, v) for k, v in o["undecided_paths"].items()]:
+            errors[k] = errors.get(k, 0) + v
+    s["errors"] = sum(v for k, v in errors.items() if not k.startswith("undecided:"))
+    s["error_detail"] = ";".join(f"{k}={v}" for k, v in sorted(errors.items()))
+    s["start_late_s"] = max(o["start_late_s"] for o in outs)
+    s["send_lag_p99_ms"] = max(o["send_lag"]["p99_ms"] for o in outs)
+    s["send_lag_max_ms"] = max(o["send_lag"]["max_ms"] for o in outs)
+    # The server's view after the last process finished (status published every second).
+    last = max(outs, key=lambda o: sum(x["paths_done"] for x in o["servers"]))
+    s["cache_hit_rate"] = max((x["cache_hit_rate"] for x in last["servers"]), default=float("nan"))
+    lat = {k: [] for k in KINDS}
+    end = 0.0
+    for p in range(len(outs)):
+        with open(os.path.join(tmp, f"samples_{i}_{p}.csv")) as f:
+            for r in csv.DictReader(f):
+                if r["status"] == "ok":
+                    lat[r["kind"]].append(float(r["latency_ms"]))
+                    end = max(end, float(r["intended_s"]) + float(r["latency_ms"]) / 1e3)
+    s["span_s"] = end
+    s["achieved_rps"] = s["ok"] / end if end > 0 else 0.0
+    s["paths_per_s"] = s["paths_ok"] / end if end > 0 else 0.0
+    s["segments_per_s"] = s["segments_ok"] / end if end > 0 else 0.0
+    # Segments not served from the partial-queue cache (resumed queues count as hits): the
+    # work comparable with the in-process baseline, which runs without the cache.
+    s["miss_segments_per_s"] = max(0, s["segments_ok"] - s["client_cache_hits"]) / end if end > 0 else 0.0
+    for k in KINDS:
+        s[f"{k}_n"] = len(lat[k])
+        for p in (50, 90, 99):
+            s[f"{k}_p{p}_ms"] = percentile(lat[k], p)
+        s[f"{k}_max_ms"] = max(lat[k]) if lat[k] else float("nan")
+    with open(log, errors="replace") as f:
+        s["daemon_warnings"] = sum(1 for line in f if '"level":"warn"' in line or '"level":"error"' in line)
+    return s
+
+
+def fmt(x, digits=1):
+    return "-" if x != x else f"{x:.{digits}f}"
+
+
+def write_results(steps, prep, capacity, paths_per_request, a, name, seconds, removed):
+    os.makedirs(a.results, exist_ok=True)
+    base = os.path.join(a.results, name)
+    cols = list(steps[0].keys()) if steps else []
+    with open(base + ".csv", "w", newline="") as f:
+        wr = csv.DictWriter(f, fieldnames=cols)
+        wr.writeheader()
+        for s in steps:
+            wr.writerow(s)
+    cmd = "bench/load/run_load.py" + "".join(
+        f" --{k.replace('_', '-')} {v}" for k, v in (("processes", a.processes), ("threads", a.threads),
+                                                     ("duration", a.duration)))
+    bad = sum(s["lost"] + s["duplicated"] + s["wrong"] for s in steps)
+    md = [f"# Load test of adccd: {a.scene}, {a.processes} processes x {a.threads} threads", "",
+          f"Machine: {cpu_name()} ({os.cpu_count()} hardware threads), shared by the daemon "
+          f"({a.server_threads} workers) and the generators. Command: `{cmd}` ({seconds:.0f} s).", "",
+          f"Open loop: each of the {a.processes * a.threads} clients sends at fixed intended times; latency is "
+          f"from the intended send time to the final answer. Mix (probe 1 segment / path {prep['waypoints']} "
+          f"waypoints / batch {a.batch} segments): {a.mix}, {paths_per_request:.1f} paths per request on average. "
+          f"Pool: {prep['segments']} segments ({prep['segments_colliding']} colliding), {prep['paths']} paths "
+          f"({prep['paths_colliding']} colliding), reference verdicts in-process; partial-queue cache "
+          f"{'on' if a.cache else 'off'}; admission limit {a.max_queued_paths} queued paths; deadline "
+          f"{a.deadline:g} s; a fresh daemon per rate.", "",
+          f"Baseline, same run: in-process CheckerPool with {prep['ref_threads']} threads on the pool: "
+          f"{prep['ref_segments_per_s']:.0f} segments/s, {prep['ref_paths_per_s']:.0f} paths/s -> "
+          f"**{capacity:.1f} requests/s** of this mix (= offered fraction 1.0).", "",
+          f"**Lost / duplicated / wrong: {'0 / 0 / 0' if bad == 0 else 'NONZERO, see the table'}** "
+          f"over {sum(s['sent'] for s in steps)} requests "
+          f"({sum(s['paths_ok'] for s in steps)} paths checked against the reference).", "",
+          "## Throughput, answers and errors", "",
+          "| offered req/s | fraction | sent | ok | busy | errors | lost | dup | wrong | achieved req/s "
+          "| paths/s | segments/s | of which cache misses | miss segments / in-process | cache hit rate "
+          "| max send lag ms |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for s in steps:
+        md.append(f"| {s['offered_rps']:.1f} | {s['offered_fraction']:.2f} | {s['sent']} | {s['ok']} | {s['busy']} "
+                  f"| {s['errors']} | {s['lost']} | {s['duplicated']} | {s['wrong']} | {s['achieved_rps']:.1f} "
+                  f"| {s['paths_per_s']:.0f} | {s['segments_per_s']:.0f} | {s['miss_segments_per_s']:.0f} "
+                  f"| {s['miss_segments_per_s'] / prep['ref_segments_per_s']:.2f} | {s['cache_hit_rate']:.2f} "
+                  f"| {s['send_lag_max_ms']:.0f} |")
+    md += ["", "## Latency per request kind (ms, from the intended send time; answered requests)", "",
+           "| offered req/s | kind | n | p50 | p90 | p99 | max |", "|---|---|---|---|---|---|---|"]
+    for s in steps:
+        for k in KINDS:
+            md.append(f"| {s['offered_rps']:.1f} | {k} | {s[k + '_n']} | {fmt(s[k + '_p50_ms'])} "
+                      f"| {fmt(s[k + '_p90_ms'])} | {fmt(s[k + '_p99_ms'])} | {fmt(s[k + '_max_ms'])} |")
+    details = [f"- offered {s['offered_rps']:.1f}: {s['error_detail']}" for s in steps if s["error_detail"]]
+    md += ["", "Path-level undecided results and request-level errors (by code):", ""] + (details or ["- none"])
+    md += ["", f"![latency vs offered rate]({name}.png)", "",
+           "How to read it: bench/load/README.md. Segments removed at the end: " + str(removed) + "."]
+    with open(base + ".md", "w") as f:
+        f.write("\n".join(md) + "\n")
+    plot(steps, capacity, base + ".png", a)
+    print(f"wrote {base}.md, {base}.csv, {base}.png", file=sys.stderr)
+
+
+def plot(steps, capacity, out, a):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    if not steps:
+        return
+    x = [s["offered_rps"] for s in steps]
+    fig, axes = plt.subplots(1, 4, figsize=(16, 3.8))
+    for ax, k in zip(axes[:3], KINDS):
+        for p, style in (("p50", "-o"), ("p90", "-s"), ("p99", "-^"), ("max", ":x")):
+            ax.plot(x, [s[f"{k}_{p}_ms"] for s in steps], style, label=p, ms=4)
+        ax.set_yscale("log")
+        ax.set_xscale("log", base=2)
+        ax.set_title(f"{k} latency (ms)", fontsize=10)
+        ax.set_xlabel("offered requests/s")
+        ax.axvline(capacity, color="#999999", lw=1, ls="--")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    ax = axes[3]
+    ax.plot(x, [s["achieved_rps"] for s in steps], "-o", label="answered ok")
+    ax.plot(x, [s["busy"] / max(s["span_s"], 1e-9) for s in steps], "-s", label="busy")
+    ax.plot(x, x, ":", color="#999999", label="offered")
+    ax.axvline(capacity, color="#999999", lw=1, ls="--")
+    ax.set_xscale("log", base=2)
+    ax.set_title("requests/s (dashed: in-process capacity)", fontsize=10)
+    ax.set_xlabel("offered requests/s")
+    hit = ax.twinx()
+    hit.plot(x, [s["cache_hit_rate"] for s in steps], "--", color="#aa3377", label="cache hit rate (right)")
+    hit.set_ylim(0, 1)
+    lines = ax.get_legend_handles_labels(), hit.get_legend_handles_labels()
+    ax.legend(lines[0][0] + lines[1][0], lines[0][1] + lines[1][1], fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.suptitle(f"adccd under open-loop load: {a.scene}, {a.processes} x {a.threads} clients, mix {a.mix}",
+                 fontsize=11)
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
