@@ -23,3 +23,9 @@ add_test(NAME CmakeConsumer.InstalledPackageBuildsAndRuns
   COMMAND ${CMAKE_COMMAND} -DADCC_BINARY_DIR=${PROJECT_BINARY_DIR} -DADCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer/run.cmake)
 set_tests_properties(CmakeConsumer.InstalledPackageBuildsAndRuns PROPERTIES TIMEOUT 600)
+
+# The load generator's smoke test (tests/service/load_generator_test.cc) runs the binary.
+if(ADCC_BUILD_BENCH)
+  target_compile_definitions(adcc_tests PRIVATE ADCC_LOAD_GENERATOR_PATH="$<TARGET_FILE:adcc_load_generator>")
+  add_dependencies(adcc_tests adcc_load_generator)
+endif()
