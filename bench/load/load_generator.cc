@@ -60,7 +60,7 @@ struct Pool {
   std::vector<std::vector<Config>> paths;
   std::vector<int32_t> path_verdict;
   std::vector<double> path_prefix;
-  size_t dropped_undecided = 0;  ///< candidates whose reference was undecided (not in the pool)
+  size_t dropped_undecided = 0;                  ///< candidates whose reference was undecided (not in the pool)
   double ref_seg_per_s = 0, ref_path_per_s = 0;  ///< in-process throughput of the reference run
   int ref_threads = 0;
 };
@@ -318,7 +318,7 @@ struct Settings {
 /// One request's record, as the driver merges them.
 struct Sample {
   int kind = 0;
-  double intended_s = 0;  ///< from the common start
+  double intended_s = 0;   ///< from the common start
   double latency_ms = -1;  ///< intended send time -> final answer seen; -1 lost
   double send_lag_ms = 0;  ///< intended -> CheckAsync returned
   size_t paths = 0;
@@ -332,7 +332,7 @@ struct Tally {
   uint64_t prefix_mismatch = 0;  ///< same verdict, different certified-free prefix
   uint64_t stream_duplicated = 0, stream_missing = 0;
   uint64_t paths_ok = 0, decided_paths = 0, segments_ok = 0, cache_hits = 0;
-  std::map<std::string, uint64_t> errors;          ///< request-level, by code
+  std::map<std::string, uint64_t> errors;           ///< request-level, by code
   std::map<std::string, uint64_t> undecided_paths;  ///< path-level, by code
   uint64_t wire_finals = 0, wire_duplicated = 0, wire_missing = 0, wire_unknown = 0;
   std::vector<Sample> samples;
@@ -350,8 +350,7 @@ struct InFlight {
   std::shared_ptr<std::vector<std::atomic<int>>> streamed;
 };
 
-void Finish(InFlight& f, BatchResult r, Clock::time_point done, Clock::time_point start, const Pool& pool,
-            const SceneId&, Tally& t) {
+void Finish(InFlight& f, BatchResult r, Clock::time_point done, Clock::time_point start, const Pool& pool, Tally& t) {
   Sample s;
   s.kind = f.kind;
   s.intended_s = std::chrono::duration<double>(f.intended - start).count();
@@ -417,17 +416,19 @@ void RunThread(const Settings& cfg, int thread, Client& client, const SceneId& s
                const CheckOptions& options, Clock::time_point start, Tally& t) {
   const int total_threads = cfg.processes * cfg.threads;
   const int g = cfg.process_index * cfg.threads + thread;  // this thread's place among all
-  const double interval = total_threads / cfg.rate;         // seconds between this thread's requests
+  const double interval = total_threads / cfg.rate;        // seconds between this thread's requests
   uint64_t quota = std::numeric_limits<uint64_t>::max();
   if (cfg.requests > 0) quota = cfg.requests / total_threads + (uint64_t(g) < cfg.requests % total_threads ? 1 : 0);
-  const auto end_of_sends = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg.duration_s));
+  const auto end_of_sends =
+      start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg.duration_s));
   std::mt19937_64 rng(cfg.seed * 1'000'003 + g);
   std::discrete_distribution<int> pick_kind(cfg.weights, cfg.weights + kKinds);
   std::uniform_int_distribution<uint32_t> pick_seg(0, pool.segments.size() - 1), pick_path(0, pool.paths.size() - 1);
   std::vector<InFlight> flying;
   uint64_t k = 0;
   auto intended = [&](uint64_t i) {
-    return start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>((g / cfg.rate) + i * interval));
+    return start +
+           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>((g / cfg.rate) + i * interval));
   };
   auto more = [&] { return k < quota && intended(k) < end_of_sends; };
   Clock::time_point hard_end = Clock::time_point::max();
@@ -475,7 +476,7 @@ void RunThread(const Settings& cfg, int thread, Client& client, const SceneId& s
     for (size_t i = 0; i < flying.size();) {
       if (flying[i].result.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
         const auto done = Clock::now();
-        Finish(flying[i], flying[i].result.get(), done, start, pool, scene, t);
+        Finish(flying[i], flying[i].result.get(), done, start, pool, t);
         flying[i] = std::move(flying.back());
         flying.pop_back();
       } else {
@@ -574,7 +575,8 @@ int Main(int argc, char** argv) {
   cfg.duration_s = std::stod(a["duration"]);
   cfg.requests = std::stoull(a["requests"]);
   const auto mix = ParseList(a["mix"]);
-  if (mix.size() != kKinds) throw std::invalid_argument("--mix: expected 3 weights (probe,path,batch), got " + a["mix"]);
+  if (mix.size() != kKinds)
+    throw std::invalid_argument("--mix: expected 3 weights (probe,path,batch), got " + a["mix"]);
   std::copy(mix.begin(), mix.end(), cfg.weights);
   cfg.batch = std::stoul(a["batch"]);
   cfg.deadline_s = std::stod(a["deadline"]);
@@ -642,8 +644,7 @@ int Main(int argc, char** argv) {
 
   // A common start for all processes (--start-at, wall clock), else now.
   const double start_at = std::stod(a["start-at"]);
-  const double wall_now =
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const double wall_now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   const double wait_s = start_at > 0 ? start_at - wall_now : 0.0;
   const Clock::time_point start =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(0.0, wait_s)));

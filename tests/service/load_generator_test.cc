@@ -21,8 +21,8 @@ namespace {
 #ifdef ADCC_LOAD_GENERATOR_PATH
 /// Runs the generator and returns its last stdout line parsed, or null when it failed.
 nlohmann::json RunGenerator(const std::vector<std::string>& args, int* status) {
-  const std::string out = (std::filesystem::temp_directory_path() / ("adcc-load-" + std::to_string(getpid()) + ".json"))
-                              .string();
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("adcc-load-" + std::to_string(getpid()) + ".json")).string();
   std::vector<std::string> all = {ADCC_LOAD_GENERATOR_PATH};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -55,11 +55,13 @@ TEST(LoadGenerator, SmokeNothingLostDuplicatedOrWrong) {
   test::Daemon daemon(
       {"--threads", "2", "--preload", "builtin:demo", "--max-queued-paths", "1500", "--log-level", "warn"});
   int status = -1;
+  // clang-format off
   const nlohmann::json r = RunGenerator({"--domain", std::to_string(daemon.domain()), "--scene", "builtin:demo",
-                                         "--rate", "40", "--threads", "2", "--duration", "3", "--mix", "0.5,0.3,0.2",
-                                         "--batch", "1000", "--pool-segments", "3000", "--pool-paths", "200",
-                                         "--stream", "1", "--drain", "10", "--connect-timeout", "15"},
-                                        &status);
+                                         "--rate", "40", "--threads", "2", "--duration", "3",
+                                         "--mix", "0.5,0.3,0.2", "--batch", "1000",
+                                         "--pool-segments", "3000", "--pool-paths", "200",
+                                         "--stream", "1", "--drain", "10", "--connect-timeout", "15"}, &status);
+  // clang-format on
   daemon.Stop();
   daemon.RemoveSegments();
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "generator status " << status << "\n" << daemon.log();
