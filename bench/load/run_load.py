@@ -101,6 +101,12 @@ def ensure_matplotlib():
         sys.exit("run_load.py: matplotlib is missing (apt-get install python3-matplotlib)")
 
 
+def others_running():
+    """Other benchmarks or daemons on this host (they share the cores with this measurement)."""
+    out = subprocess.run(["pgrep", "-fa", "adcc_bench|adccd|adcc_load_generator"], capture_output=True, text=True)
+    return [line for line in out.stdout.splitlines() if str(os.getpid()) not in line.split()[:1]]
+
+
 def main():
     ensure_matplotlib()
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -129,7 +135,16 @@ def main():
     ap.add_argument("--results", default=os.path.join(ROOT, "bench", "results"))
     ap.add_argument("--name", default="", help="output base name (default load_<scene>_<N>x<M>)")
     ap.add_argument("--keep-temp", action="store_true", help="keep the per-request samples and logs")
+    ap.add_argument("--wait-idle", type=float, default=0,
+                    help="wait up to this many seconds for other adcc benchmarks/daemons to finish")
     a = ap.parse_args()
+    waited = time.time()
+    while others_running() and time.time() - waited < a.wait_idle:
+        time.sleep(5)
+    a.others = others_running()
+    a.loadavg = os.getloadavg()[0]
+    for line in a.others:
+        print(f"run_load.py: WARNING: another adcc process is running (shares the cores): {line}", file=sys.stderr)
 
     gen = os.path.join(a.build, "bench", "adcc_load_generator")
     adccd = os.path.join(a.build, "server", "adccd")
@@ -267,13 +282,14 @@ def write_results(steps, prep, capacity, paths_per_request, a, name, seconds, re
         wr.writeheader()
         for s in steps:
             wr.writerow(s)
-    cmd = "bench/load/run_load.py" + "".join(
-        f" --{k.replace('_', '-')} {v}" for k, v in (("processes", a.processes), ("threads", a.threads),
-                                                     ("duration", a.duration)))
+    cmd = " ".join(["bench/load/run_load.py"] + sys.argv[1:])
     bad = sum(s["lost"] + s["duplicated"] + s["wrong"] for s in steps)
     md = [f"# Load test of adccd: {a.scene}, {a.processes} processes x {a.threads} threads", "",
           f"Machine: {cpu_name()} ({os.cpu_count()} hardware threads), shared by the daemon "
-          f"({a.server_threads} workers) and the generators. Command: `{cmd}` ({seconds:.0f} s).", "",
+          f"({a.server_threads} workers) and the generators. Command: `{cmd}` ({seconds:.0f} s). "
+          f"Load average at start {a.loadavg:.2f}; " +
+          (f"**{len(a.others)} other adcc processes were running** (figures disturbed)." if a.others
+           else "no other adcc benchmark or daemon running.") , "",
           f"Open loop: each of the {a.processes * a.threads} clients sends at fixed intended times; latency is "
           f"from the intended send time to the final answer. Mix (probe 1 segment / path {prep['waypoints']} "
           f"waypoints / batch {a.batch} segments): {a.mix}, {paths_per_request:.1f} paths per request on average. "
