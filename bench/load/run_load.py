@@ -101,10 +101,11 @@ def ensure_matplotlib():
         sys.exit("run_load.py: matplotlib is missing (apt-get install python3-matplotlib)")
 
 
-def others_running():
-    """Other benchmarks or daemons on this host (they share the cores with this measurement)."""
+def others_running(mine=()):
+    """Other benchmarks or daemons on this host (they share the cores with this measurement);
+    `mine`: pids of this script's own daemon and generators."""
     out = subprocess.run(["pgrep", "-fa", "adcc_bench|adccd|adcc_load_generator"], capture_output=True, text=True)
-    return [line for line in out.stdout.splitlines() if str(os.getpid()) not in line.split()[:1]]
+    return [line for line in out.stdout.splitlines() if int(line.split()[0]) not in mine]
 
 
 def main():
@@ -115,10 +116,10 @@ def main():
     ap.add_argument("--processes", type=int, default=2, help="generator processes (N)")
     ap.add_argument("--threads", type=int, default=2, help="threads (= clients) per process (M)")
     ap.add_argument("--server-threads", type=int, default=2, help="adccd --threads")
-    ap.add_argument("--fractions", default="0.25,0.5,1,2,4",
+    ap.add_argument("--fractions", default="0.25,0.5,0.75,1,1.5,3",
                     help="offered rates as fractions of the in-process capacity of the mix")
     ap.add_argument("--rates", default="", help="offered rates in requests/s (overrides --fractions)")
-    ap.add_argument("--duration", type=float, default=12, help="seconds of sending per rate")
+    ap.add_argument("--duration", type=float, default=18, help="seconds of sending per rate")
     ap.add_argument("--requests", type=int, default=0, help="cap on requests per rate (all processes), 0 = none")
     ap.add_argument("--mix", default="0.6,0.35,0.05", help="weights of probe (1 segment), path (6 waypoints), "
                                                             "batch (--batch segments)")
@@ -128,7 +129,10 @@ def main():
     ap.add_argument("--max-queued-paths", type=int, default=5000, help="adccd admission limit (busy past it)")
     ap.add_argument("--deadline", type=float, default=30, help="per-request deadline, seconds")
     ap.add_argument("--drain", type=float, default=40, help="seconds to wait for answers after the last send")
-    ap.add_argument("--cache", type=int, default=1, help="use the partial-queue cache (1) or not (0)")
+    ap.add_argument("--cache", type=int, default=0,
+                    help="1: requests use the partial-queue cache (the service's default); 0 (default here): every "
+                         "request is checked in full, so the work per request does not fall as the finite pool "
+                         "repeats at high rates and the saturation point is the checker's")
     ap.add_argument("--domain", type=int, default=61, help="private DDS domain id")
     ap.add_argument("--shm-prefix", default="adccload")
     ap.add_argument("--seed", type=int, default=1)
@@ -143,6 +147,8 @@ def main():
         time.sleep(5)
     a.others = others_running()
     a.loadavg = os.getloadavg()[0]
+    if a.others:
+        print("run_load.py: figures measured now are disturbed; use --wait-idle S to wait", file=sys.stderr)
     for line in a.others:
         print(f"run_load.py: WARNING: another adcc process is running (shares the cores): {line}", file=sys.stderr)
 
@@ -153,7 +159,7 @@ def main():
         if not os.access(exe, os.X_OK):
             sys.exit(f"run_load.py: {exe} missing; build first (scripts/build.sh)")
     scene_name = a.scene.split(":", 1)[-1]
-    name = a.name or f"load_{scene_name}_{a.processes}x{a.threads}"
+    name = a.name or f"load_{scene_name}_{a.processes}x{a.threads}" + ("_cache" if a.cache else "")
     tmp = tempfile.mkdtemp(prefix="adccload-")
     pool = os.path.join(tmp, "pool.bin")
     common = ["--scene", a.scene, "--pool", pool, "--pool-segments", str(a.pool_segments), "--pool-paths",
@@ -195,6 +201,9 @@ def main():
                        "--start-at", f"{start_at:.3f}", "--samples", os.path.join(tmp, f"samples_{i}_{p}.csv")]
                 procs.append(subprocess.Popen(cmd + common, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                               text=True))
+            # Mid-step: is anything else using the cores?
+            time.sleep(max(0.0, start_at + a.duration / 2 - time.time()))
+            others = len(others_running({daemon.proc.pid} | {p.pid for p in procs}))
             outs = []
             for p in procs:
                 so, se = p.communicate(timeout=a.duration + a.drain + 90)
@@ -205,6 +214,7 @@ def main():
             rc = daemon.stop()
             daemon = None
             steps.append(merge(i, rate, capacity, outs, tmp, a, rc, log))
+            steps[-1]["other_adcc_processes"] = others
             s = steps[-1]
             print(f"  offered {rate:7.2f} req/s: achieved {s['achieved_rps']:.2f} req/s, {s['paths_per_s']:.0f} "
                   f"paths/s, busy {s['busy']}, lost {s['lost']}, dup {s['duplicated']}, wrong {s['wrong']}, "
@@ -289,7 +299,9 @@ def write_results(steps, prep, capacity, paths_per_request, a, name, seconds, re
           f"({a.server_threads} workers) and the generators. Command: `{cmd}` ({seconds:.0f} s). "
           f"Load average at start {a.loadavg:.2f}; " +
           (f"**{len(a.others)} other adcc processes were running** (figures disturbed)." if a.others
-           else "no other adcc benchmark or daemon running.") , "",
+           else "no other adcc benchmark or daemon running.") +
+          (" Other adcc processes were seen during some steps (column `others` below)."
+           if any(s.get("other_adcc_processes") for s in steps) else ""), "",
           f"Open loop: each of the {a.processes * a.threads} clients sends at fixed intended times; latency is "
           f"from the intended send time to the final answer. Mix (probe 1 segment / path {prep['waypoints']} "
           f"waypoints / batch {a.batch} segments): {a.mix}, {paths_per_request:.1f} paths per request on average. "
@@ -306,14 +318,14 @@ def write_results(steps, prep, capacity, paths_per_request, a, name, seconds, re
           "## Throughput, answers and errors", "",
           "| offered req/s | fraction | sent | ok | busy | errors | lost | dup | wrong | achieved req/s "
           "| paths/s | segments/s | of which cache misses | miss segments / in-process | cache hit rate "
-          "| max send lag ms |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "| max send lag ms | others |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for s in steps:
         md.append(f"| {s['offered_rps']:.1f} | {s['offered_fraction']:.2f} | {s['sent']} | {s['ok']} | {s['busy']} "
                   f"| {s['errors']} | {s['lost']} | {s['duplicated']} | {s['wrong']} | {s['achieved_rps']:.1f} "
                   f"| {s['paths_per_s']:.0f} | {s['segments_per_s']:.0f} | {s['miss_segments_per_s']:.0f} "
                   f"| {s['miss_segments_per_s'] / prep['ref_segments_per_s']:.2f} | {s['cache_hit_rate']:.2f} "
-                  f"| {s['send_lag_max_ms']:.0f} |")
+                  f"| {s['send_lag_max_ms']:.0f} | {s.get('other_adcc_processes', 0)} |")
     md += ["", "## Latency per request kind (ms, from the intended send time; answered requests)", "",
            "| offered req/s | kind | n | p50 | p90 | p99 | max |", "|---|---|---|---|---|---|---|"]
     for s in steps:
