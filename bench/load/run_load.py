@@ -19,6 +19,7 @@ import csv
 import glob
 import json
 import os
+import resource
 import shutil
 import signal
 import subprocess
@@ -101,11 +102,30 @@ def ensure_matplotlib():
         sys.exit("run_load.py: matplotlib is missing (apt-get install python3-matplotlib)")
 
 
+def busy_cpu_seconds():
+    """CPU seconds all cores have spent busy since boot (/proc/stat)."""
+    with open("/proc/stat") as f:
+        v = [int(x) for x in f.readline().split()[1:]]
+    return (sum(v[:8]) - v[3] - v[4]) / os.sysconf("SC_CLK_TCK")  # minus idle and iowait
+
+
+def children_cpu_seconds():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def others_running(mine=()):
     """Other benchmarks or daemons on this host (they share the cores with this measurement);
     `mine`: pids of this script's own daemon and generators."""
     out = subprocess.run(["pgrep", "-fa", "adcc_bench|adccd|adcc_load_generator"], capture_output=True, text=True)
     return [line for line in out.stdout.splitlines() if int(line.split()[0]) not in mine]
+
+
+def busy_now():
+    """Something else is using the machine: another adcc process, or > 0.3 cores busy over 2 s."""
+    c0 = busy_cpu_seconds()
+    time.sleep(2)
+    return bool(others_running()) or (busy_cpu_seconds() - c0) / 2 > 0.3
 
 
 def main():
@@ -140,11 +160,12 @@ def main():
     ap.add_argument("--name", default="", help="output base name (default load_<scene>_<N>x<M>)")
     ap.add_argument("--keep-temp", action="store_true", help="keep the per-request samples and logs")
     ap.add_argument("--wait-idle", type=float, default=0,
-                    help="wait up to this many seconds for other adcc benchmarks/daemons to finish")
+                    help="wait up to this many seconds for the machine to be idle (no other adcc benchmark or "
+                         "daemon, under 0.3 cores busy)")
     a = ap.parse_args()
     waited = time.time()
-    while others_running() and time.time() - waited < a.wait_idle:
-        time.sleep(5)
+    while busy_now() and time.time() - waited < a.wait_idle:
+        time.sleep(3)
     a.others = others_running()
     a.loadavg = os.getloadavg()[0]
     if a.others:
@@ -189,6 +210,7 @@ def main():
             # The partial-queue cache lives in the daemon's memory: a fresh daemon starts empty
             # (the compiled scene itself is re-attached from shared memory).
             log = os.path.join(tmp, f"adccd_{i}.log")
+            cpu0, mine0, wall0 = busy_cpu_seconds(), children_cpu_seconds(), time.time()
             daemon = Daemon([adccd, "--domain", str(a.domain), "--threads", str(a.server_threads), "--preload",
                              a.scene, "--shm-prefix", a.shm_prefix, "--max-queued-paths", str(a.max_queued_paths),
                              "--log-level", "warn"], log)
@@ -215,6 +237,9 @@ def main():
             daemon = None
             steps.append(merge(i, rate, capacity, outs, tmp, a, rc, log))
             steps[-1]["other_adcc_processes"] = others
+            # CPU that neither the daemon nor the generators used, in cores, over the step.
+            other = (busy_cpu_seconds() - cpu0) - (children_cpu_seconds() - mine0)
+            steps[-1]["other_cpu_cores"] = max(0.0, other) / (time.time() - wall0)
             s = steps[-1]
             print(f"  offered {rate:7.2f} req/s: achieved {s['achieved_rps']:.2f} req/s, {s['paths_per_s']:.0f} "
                   f"paths/s, busy {s['busy']}, lost {s['lost']}, dup {s['duplicated']}, wrong {s['wrong']}, "
@@ -300,8 +325,8 @@ def write_results(steps, prep, capacity, paths_per_request, a, name, seconds, re
           f"Load average at start {a.loadavg:.2f}; " +
           (f"**{len(a.others)} other adcc processes were running** (figures disturbed)." if a.others
            else "no other adcc benchmark or daemon running.") +
-          (" Other adcc processes were seen during some steps (column `others` below)."
-           if any(s.get("other_adcc_processes") for s in steps) else ""), "",
+          " Column `other CPU`: cores busy with processes other than this run's daemon and generators "
+          "during the step (other engineers' builds and benchmarks; 0 = an undisturbed step).", "",
           f"Open loop: each of the {a.processes * a.threads} clients sends at fixed intended times; latency is "
           f"from the intended send time to the final answer. Mix (probe 1 segment / path {prep['waypoints']} "
           f"waypoints / batch {a.batch} segments): {a.mix}, {paths_per_request:.1f} paths per request on average. "
@@ -318,14 +343,14 @@ def write_results(steps, prep, capacity, paths_per_request, a, name, seconds, re
           "## Throughput, answers and errors", "",
           "| offered req/s | fraction | sent | ok | busy | errors | lost | dup | wrong | achieved req/s "
           "| paths/s | segments/s | of which cache misses | miss segments / in-process | cache hit rate "
-          "| max send lag ms | others |",
+          "| max send lag ms | other CPU |",
           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for s in steps:
         md.append(f"| {s['offered_rps']:.1f} | {s['offered_fraction']:.2f} | {s['sent']} | {s['ok']} | {s['busy']} "
                   f"| {s['errors']} | {s['lost']} | {s['duplicated']} | {s['wrong']} | {s['achieved_rps']:.1f} "
                   f"| {s['paths_per_s']:.0f} | {s['segments_per_s']:.0f} | {s['miss_segments_per_s']:.0f} "
                   f"| {s['miss_segments_per_s'] / prep['ref_segments_per_s']:.2f} | {s['cache_hit_rate']:.2f} "
-                  f"| {s['send_lag_max_ms']:.0f} | {s.get('other_adcc_processes', 0)} |")
+                  f"| {s['send_lag_max_ms']:.0f} | {s['other_cpu_cores']:.2f} |")
     md += ["", "## Latency per request kind (ms, from the intended send time; answered requests)", "",
            "| offered req/s | kind | n | p50 | p90 | p99 | max |", "|---|---|---|---|---|---|---|"]
     for s in steps:
