@@ -121,6 +121,21 @@ def others_running(mine=()):
     return [line for line in out.stdout.splitlines() if int(line.split()[0]) not in mine]
 
 
+DISTURBED = 0.3  # cores used by other processes past which a step counts as disturbed
+
+
+def other_cores(cpu0, mine0, wall0):
+    """Cores busy since (cpu0, mine0, wall0) with processes other than this script's children."""
+    other = (busy_cpu_seconds() - cpu0) - (children_cpu_seconds() - mine0)
+    return max(0.0, other) / max(time.time() - wall0, 1e-3)
+
+
+def wait_idle(seconds):
+    waited = time.time()
+    while time.time() - waited < seconds and busy_now():
+        time.sleep(3)
+
+
 def busy_now():
     """Something else is using the machine: another adcc process, or > 0.3 cores busy over 2 s."""
     c0 = busy_cpu_seconds()
@@ -162,10 +177,11 @@ def main():
     ap.add_argument("--wait-idle", type=float, default=0,
                     help="wait up to this many seconds for the machine to be idle (no other adcc benchmark or "
                          "daemon, under 0.3 cores busy)")
+    ap.add_argument("--retry-disturbed", type=int, default=0,
+                    help=f"re-measure a step (or the baseline) up to this many times when other processes used "
+                         f"more than {DISTURBED} cores during it, after waiting (--wait-idle) for an idle machine")
     a = ap.parse_args()
-    waited = time.time()
-    while busy_now() and time.time() - waited < a.wait_idle:
-        time.sleep(3)
+    wait_idle(a.wait_idle)
     a.others = others_running()
     a.loadavg = os.getloadavg()[0]
     if a.others:
@@ -188,13 +204,23 @@ def main():
               str(a.batch)]
     daemon = None
     procs = []
-    steps = []
+    steps, discarded = [], []
     t_run = time.time()
     try:
         # 1. The reference pool and the in-process capacity of the mix (same run, same pool).
-        print("preparing the reference pool (in-process verdicts) ...", file=sys.stderr)
-        prep = json.loads(subprocess.run([gen, "--prepare-only", "1"] + common, check=True, capture_output=True,
-                                         text=True).stdout.strip().splitlines()[-1])["pool"]
+        for attempt in range(a.retry_disturbed + 1):
+            print("preparing the reference pool (in-process verdicts) ...", file=sys.stderr)
+            if os.path.exists(pool):
+                os.remove(pool)  # re-measure the baseline, not just re-read it
+            cpu0, mine0, wall0 = busy_cpu_seconds(), children_cpu_seconds(), time.time()
+            prep = json.loads(subprocess.run([gen, "--prepare-only", "1"] + common, check=True,
+                                             capture_output=True, text=True).stdout.strip().splitlines()[-1])["pool"]
+            prep["other_cpu_cores"] = other_cores(cpu0, mine0, wall0)
+            if prep["other_cpu_cores"] <= DISTURBED or attempt == a.retry_disturbed:
+                break
+            print(f"  baseline disturbed ({prep['other_cpu_cores']:.2f} other cores): waiting, measuring again",
+                  file=sys.stderr)
+            wait_idle(a.wait_idle)
         w = [float(x) for x in a.mix.split(",")]
         w = [x / sum(w) for x in w]
         cost = w[0] / prep["ref_segments_per_s"] + w[1] / prep["ref_paths_per_s"] + \
@@ -205,8 +231,9 @@ def main():
             [round(f * capacity, 2) for f in (float(x) for x in a.fractions.split(","))]
         print(f"in-process capacity of the mix: {capacity:.1f} requests/s; rates {rates}", file=sys.stderr)
 
-        # 2. One fresh daemon per offered rate.
-        for i, rate in enumerate(rates):
+        # 2. One fresh daemon per offered rate (re-run when other processes took the cores).
+        def run_step(i, rate):
+            nonlocal daemon, procs
             # The partial-queue cache lives in the daemon's memory: a fresh daemon starts empty
             # (the compiled scene itself is re-attached from shared memory).
             log = os.path.join(tmp, f"adccd_{i}.log")
@@ -223,7 +250,7 @@ def main():
                        "--start-at", f"{start_at:.3f}", "--samples", os.path.join(tmp, f"samples_{i}_{p}.csv")]
                 procs.append(subprocess.Popen(cmd + common, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                               text=True))
-            # Mid-step: is anything else using the cores?
+            # Mid-step: is another adcc process running?
             time.sleep(max(0.0, start_at + a.duration / 2 - time.time()))
             others = len(others_running({daemon.proc.pid} | {p.pid for p in procs}))
             outs = []
@@ -235,15 +262,24 @@ def main():
             procs = []
             rc = daemon.stop()
             daemon = None
-            steps.append(merge(i, rate, capacity, outs, tmp, a, rc, log))
-            steps[-1]["other_adcc_processes"] = others
-            # CPU that neither the daemon nor the generators used, in cores, over the step.
-            other = (busy_cpu_seconds() - cpu0) - (children_cpu_seconds() - mine0)
-            steps[-1]["other_cpu_cores"] = max(0.0, other) / (time.time() - wall0)
-            s = steps[-1]
-            print(f"  offered {rate:7.2f} req/s: achieved {s['achieved_rps']:.2f} req/s, {s['paths_per_s']:.0f} "
-                  f"paths/s, busy {s['busy']}, lost {s['lost']}, dup {s['duplicated']}, wrong {s['wrong']}, "
-                  f"probe p99 {s['probe_p99_ms']:.0f} ms", file=sys.stderr)
+            s = merge(i, rate, capacity, outs, tmp, a, rc, log)
+            s["other_adcc_processes"] = others
+            s["other_cpu_cores"] = other_cores(cpu0, mine0, wall0)
+            return s
+
+        for i, rate in enumerate(rates):
+            for attempt in range(a.retry_disturbed + 1):
+                s = run_step(i, rate)
+                s["attempt"] = attempt
+                print(f"  offered {rate:7.2f} req/s: achieved {s['achieved_rps']:.2f} req/s, {s['paths_per_s']:.0f} "
+                      f"paths/s, busy {s['busy']}, lost {s['lost']}, dup {s['duplicated']}, wrong {s['wrong']}, "
+                      f"probe p99 {s['probe_p99_ms']:.0f} ms, other CPU {s['other_cpu_cores']:.2f} cores",
+                      file=sys.stderr)
+                if s["other_cpu_cores"] <= DISTURBED or attempt == a.retry_disturbed:
+                    break
+                discarded.append(s)  # its correctness counts still count
+                wait_idle(a.wait_idle)
+            steps.append(s)
     finally:
         for p in procs:
             if p.poll() is None:
@@ -256,8 +292,8 @@ def main():
             shutil.rmtree(tmp, ignore_errors=True)
         else:
             print(f"samples and logs kept in {tmp}", file=sys.stderr)
-    write_results(steps, prep, capacity, paths_per_request, a, name, time.time() - t_run, removed)
-    bad = sum(s["lost"] + s["duplicated"] + s["wrong"] for s in steps)
+    write_results(steps, discarded, prep, capacity, paths_per_request, a, name, time.time() - t_run, removed)
+    bad = sum(s["lost"] + s["duplicated"] + s["wrong"] for s in steps + discarded)
     return 1 if bad else 0
 
 
@@ -308,7 +344,7 @@ def fmt(x, digits=1):
     return "-" if x != x else f"{x:.{digits}f}"
 
 
-def write_results(steps, prep, capacity, paths_per_request, a, name, seconds, removed):
+def write_results(steps, discarded, prep, capacity, paths_per_request, a, name, seconds, removed):
     os.makedirs(a.results, exist_ok=True)
     base = os.path.join(a.results, name)
     cols = list(steps[0].keys()) if steps else []
@@ -318,7 +354,7 @@ def write_results(steps, prep, capacity, paths_per_request, a, name, seconds, re
         for s in steps:
             wr.writerow(s)
     cmd = " ".join(["bench/load/run_load.py"] + sys.argv[1:])
-    bad = sum(s["lost"] + s["duplicated"] + s["wrong"] for s in steps)
+    bad = sum(s["lost"] + s["duplicated"] + s["wrong"] for s in steps + discarded)
     md = [f"# Load test of adccd: {a.scene}, {a.processes} processes x {a.threads} threads", "",
           f"Machine: {cpu_name()} ({os.cpu_count()} hardware threads), shared by the daemon "
           f"({a.server_threads} workers) and the generators. Command: `{cmd}` ({seconds:.0f} s). "
@@ -335,11 +371,13 @@ def write_results(steps, prep, capacity, paths_per_request, a, name, seconds, re
           f"{'on' if a.cache else 'off'}; admission limit {a.max_queued_paths} queued paths; deadline "
           f"{a.deadline:g} s; a fresh daemon per rate.", "",
           f"Baseline, same run: in-process CheckerPool with {prep['ref_threads']} threads on the pool: "
-          f"{prep['ref_segments_per_s']:.0f} segments/s, {prep['ref_paths_per_s']:.0f} paths/s -> "
+          f"{prep['ref_segments_per_s']:.0f} segments/s, {prep['ref_paths_per_s']:.0f} paths/s "
+          f"(other processes: {prep['other_cpu_cores']:.2f} cores) -> "
           f"**{capacity:.1f} requests/s** of this mix (= offered fraction 1.0).", "",
           f"**Lost / duplicated / wrong: {'0 / 0 / 0' if bad == 0 else 'NONZERO, see the table'}** "
-          f"over {sum(s['sent'] for s in steps)} requests "
-          f"({sum(s['paths_ok'] for s in steps)} paths checked against the reference).", "",
+          f"over {sum(s['sent'] for s in steps + discarded)} requests "
+          f"({sum(s['paths_ok'] for s in steps + discarded)} paths checked against the reference"
+          + (f", {len(discarded)} disturbed steps re-measured included" if discarded else "") + ").", "",
           "## Throughput, answers and errors", "",
           "| offered req/s | fraction | sent | ok | busy | errors | lost | dup | wrong | achieved req/s "
           "| paths/s | segments/s | of which cache misses | miss segments / in-process | cache hit rate "
