@@ -143,8 +143,16 @@ def busy_now():
     return bool(others_running()) or (busy_cpu_seconds() - c0) / 2 > 0.3
 
 
+def stop_on_signal(signum, frame):
+    # SIGTERM (and SIGINT, which a background job may inherit as ignored) unwind through the
+    # finally blocks, so the daemon is stopped and the segments removed.
+    raise SystemExit(128 + signum)
+
+
 def main():
     ensure_matplotlib()
+    signal.signal(signal.SIGTERM, stop_on_signal)
+    signal.signal(signal.SIGINT, stop_on_signal)
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.path.join(ROOT, "build"), help="build directory")
     ap.add_argument("--scene", default="builtin:fig11c")
@@ -180,7 +188,11 @@ def main():
     ap.add_argument("--retry-disturbed", type=int, default=0,
                     help=f"re-measure a step (or the baseline) up to this many times when other processes used "
                          f"more than {DISTURBED} cores during it, after waiting (--wait-idle) for an idle machine")
+    ap.add_argument("--replot", default="", help="only redraw the PNG of this results CSV (same flags as the run)")
     a = ap.parse_args()
+    if a.replot:
+        replot(a.replot, a)
+        return 0
     wait_idle(a.wait_idle)
     a.others = others_running()
     a.loadavg = os.getloadavg()[0]
@@ -227,6 +239,8 @@ def main():
             w[2] * a.batch / prep["ref_segments_per_s"]  # seconds of the reference pool per request
         capacity = (1.0 / cost) * a.server_threads / prep["ref_threads"]
         paths_per_request = w[0] + w[1] + w[2] * a.batch
+        a.ref_segments_per_s = prep["ref_segments_per_s"]
+        a.segments_per_request = w[0] + w[1] * (prep["waypoints"] - 1) + w[2] * a.batch
         rates = [float(r) for r in a.rates.split(",")] if a.rates else \
             [round(f * capacity, 2) for f in (float(x) for x in a.fractions.split(","))]
         print(f"in-process capacity of the mix: {capacity:.1f} requests/s; rates {rates}", file=sys.stderr)
@@ -299,7 +313,8 @@ def main():
 
 def merge(i, rate, capacity, outs, tmp, a, daemon_rc, log):
     """One offered rate: counts summed over the processes, latencies from every request."""
-    s = {"step": i, "offered_rps": rate, "offered_fraction": rate / capacity, "daemon_rc": daemon_rc}
+    s = {"step": i, "offered_rps": rate, "offered_fraction": rate / capacity, "daemon_rc": daemon_rc,
+         "ref_segments_per_s": a.ref_segments_per_s, "segments_per_request": a.segments_per_request}
     for k in ("sent", "answered", "ok", "busy", "lost", "duplicated", "wrong", "prefix_mismatch", "paths_ok",
               "segments_ok", "client_cache_hits"):
         s[k] = sum(o[k] for o in outs)
@@ -317,13 +332,18 @@ def merge(i, rate, capacity, outs, tmp, a, daemon_rc, log):
     s["cache_hit_rate"] = max((x["cache_hit_rate"] for x in last["servers"]), default=float("nan"))
     lat = {k: [] for k in KINDS}
     end = 0.0
+    offered_segments = 0
     for p in range(len(outs)):
         with open(os.path.join(tmp, f"samples_{i}_{p}.csv")) as f:
             for r in csv.DictReader(f):
+                per_path = outs[p]["pool"]["waypoints"] - 1 if r["kind"] == "path" else 1
+                offered_segments += int(r["paths"]) * per_path
                 if r["status"] == "ok":
                     lat[r["kind"]].append(float(r["latency_ms"]))
                     end = max(end, float(r["intended_s"]) + float(r["latency_ms"]) / 1e3)
     s["span_s"] = end
+    # What was actually drawn (the mix is random: batches are few at low rates).
+    s["offered_segments_per_s"] = offered_segments / a.duration
     s["achieved_rps"] = s["ok"] / end if end > 0 else 0.0
     s["paths_per_s"] = s["paths_ok"] / end if end > 0 else 0.0
     s["segments_per_s"] = s["segments_ok"] / end if end > 0 else 0.0
@@ -401,11 +421,11 @@ def write_results(steps, discarded, prep, capacity, paths_per_request, a, name, 
            "How to read it: bench/load/README.md. Segments removed at the end: " + str(removed) + "."]
     with open(base + ".md", "w") as f:
         f.write("\n".join(md) + "\n")
-    plot(steps, capacity, base + ".png", a)
+    plot(steps, capacity, base + ".png", plot_title(a))
     print(f"wrote {base}.md, {base}.csv, {base}.png", file=sys.stderr)
 
 
-def plot(steps, capacity, out, a):
+def plot(steps, capacity, out, title):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -414,35 +434,60 @@ def plot(steps, capacity, out, a):
     if not steps:
         return
     x = [s["offered_rps"] for s in steps]
-    fig, axes = plt.subplots(1, 4, figsize=(16, 3.8))
+    fig, axes = plt.subplots(1, 5, figsize=(20, 3.8))
     for ax, k in zip(axes[:3], KINDS):
         for p, style in (("p50", "-o"), ("p90", "-s"), ("p99", "-^"), ("max", ":x")):
             ax.plot(x, [s[f"{k}_{p}_ms"] for s in steps], style, label=p, ms=4)
         ax.set_yscale("log")
-        ax.set_xscale("log", base=2)
         ax.set_title(f"{k} latency (ms)", fontsize=10)
-        ax.set_xlabel("offered requests/s")
-        ax.axvline(capacity, color="#999999", lw=1, ls="--")
-        ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
+    # Saturation: segments checked per second against what was offered and the in-process rate.
     ax = axes[3]
+    ax.plot(x, [s["segments_per_s"] for s in steps], "-o", label="answered")
+    ax.plot(x, [s["miss_segments_per_s"] for s in steps], "-.", label="answered, cache misses")
+    ax.plot(x, [s["offered_segments_per_s"] for s in steps], ":", color="#999999", label="offered (drawn)")
+    ax.axhline(steps[0]["ref_segments_per_s"], color="#cc6677", lw=1, ls="--", label="in-process")
+    ax.set_ylim(0, 1.6 * max(max(s["segments_per_s"] for s in steps), steps[0]["ref_segments_per_s"]))
+    ax.set_title("segments/s", fontsize=10)
+    ax.legend(fontsize=8)
+    ax = axes[4]
     ax.plot(x, [s["achieved_rps"] for s in steps], "-o", label="answered ok")
     ax.plot(x, [s["busy"] / max(s["span_s"], 1e-9) for s in steps], "-s", label="busy")
     ax.plot(x, x, ":", color="#999999", label="offered")
-    ax.axvline(capacity, color="#999999", lw=1, ls="--")
-    ax.set_xscale("log", base=2)
-    ax.set_title("requests/s (dashed: in-process capacity)", fontsize=10)
-    ax.set_xlabel("offered requests/s")
+    ax.set_title("requests/s; cache hit rate (right)", fontsize=10)
     hit = ax.twinx()
-    hit.plot(x, [s["cache_hit_rate"] for s in steps], "--", color="#aa3377", label="cache hit rate (right)")
+    hit.plot(x, [s["cache_hit_rate"] for s in steps], "--", color="#aa3377", label="cache hit rate")
     hit.set_ylim(0, 1)
     lines = ax.get_legend_handles_labels(), hit.get_legend_handles_labels()
     ax.legend(lines[0][0] + lines[1][0], lines[0][1] + lines[1][1], fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.suptitle(f"adccd under open-loop load: {a.scene}, {a.processes} x {a.threads} clients, mix {a.mix}",
-                 fontsize=11)
+    for ax in axes:
+        ax.set_xscale("log", base=2)
+        ax.set_xlabel("offered requests/s")
+        ax.axvline(capacity, color="#999999", lw=1, ls="--")
+        ax.grid(alpha=0.3)
+    fig.suptitle(title + " (vertical dashes: in-process capacity of the mix)", fontsize=11)
     fig.tight_layout()
     fig.savefig(out, dpi=100)
+
+
+def plot_title(a):
+    return f"adccd under open-loop load: {a.scene}, {a.processes} x {a.threads} clients, mix {a.mix}, " \
+        f"cache {'on' if a.cache else 'off'}"
+
+
+def replot(csv_path, a):
+    """Redraws the PNG from a results CSV (no measurement)."""
+    def number(v):
+        try:
+            return float(v)
+        except ValueError:
+            return v
+
+    with open(csv_path) as f:
+        steps = [{k: number(v) for k, v in r.items()} for r in csv.DictReader(f)]
+    capacity = steps[0]["offered_rps"] / steps[0]["offered_fraction"]
+    plot(steps, capacity, csv_path[:-4] + ".png", plot_title(a))
+    print(f"wrote {csv_path[:-4]}.png", file=sys.stderr)
 
 
 if __name__ == "__main__":
