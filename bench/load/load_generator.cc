@@ -560,12 +560,13 @@ int Main(int argc, char** argv) {
                         {"start-at", "0"},
                         {"samples", ""},
                         {"connect-timeout", "20"},
-                        {"prepare-only", "0"}},
+                        {"prepare-only", "0"},
+                        {"flip-reference", "0"}},
                        "[--domain N] [--scene builtin:NAME] [--rate R (all processes)] [--processes N --process-index "
                        "I] [--threads M] [--duration S] [--requests N (all processes)] [--mix probe,path,batch] "
                        "[--batch 1000] [--pool FILE] [--pool-segments N] [--pool-paths N] [--seed S] [--cache 0|1] "
                        "[--stream 0|1] [--deadline S] [--drain S] [--start-at EPOCH_S] [--samples FILE.csv] "
-                       "[--prepare-only 1]");
+                       "[--prepare-only 1] [--flip-reference N (self-check: N wrong references)]");
   Settings cfg;
   cfg.scene_arg = a["scene"];
   cfg.rate = std::stod(a["rate"]);
@@ -605,6 +606,12 @@ int Main(int argc, char** argv) {
     pool = BuildPool(scene, std::stoul(a["pool-segments"]), std::stoul(a["pool-paths"]), waypoints, cfg.seed, options);
     if (!a["pool"].empty()) SavePool(pool, key, a["pool"]);
   }
+  // A check of the checks: flip the reference verdict of the first N pool segments, so that
+  // every draw of one must be reported wrong.
+  const size_t flip = std::min<size_t>(std::stoul(a["flip-reference"]), pool.segments.size());
+  for (size_t i = 0; i < flip; ++i)
+    pool.seg_verdict[i] = static_cast<int32_t>(
+        pool.seg_verdict[i] == static_cast<int32_t>(Verdict::kFree) ? Verdict::kColliding : Verdict::kFree);
   size_t seg_colliding = 0, path_colliding = 0;
   for (int32_t v : pool.seg_verdict) seg_colliding += v == static_cast<int32_t>(Verdict::kColliding);
   for (int32_t v : pool.path_verdict) path_colliding += v == static_cast<int32_t>(Verdict::kColliding);

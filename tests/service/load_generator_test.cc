@@ -1,6 +1,7 @@
 // A bounded smoke of the load generator (bench/load/): a daemon on loopback with a private
 // domain and a small admission limit, the generator at a rate past it for a few seconds, and
-// every request answered exactly once with the reference verdicts.
+// every request answered exactly once with the reference verdicts; and the verdict check
+// catching deliberately wrong references.
 #include <gtest/gtest.h>
 
 #include <spawn.h>
@@ -45,26 +46,35 @@ nlohmann::json RunGenerator(const std::vector<std::string>& args, int* status) {
 }
 #endif
 
-TEST(LoadGenerator, SmokeNothingLostDuplicatedOrWrong) {
-#ifndef ADCC_LOAD_GENERATOR_PATH
-  GTEST_SKIP() << "benchmarks not built (ADCC_BUILD_BENCH=OFF)";
-#else
-  // 1,500 queued paths: a 1,000-segment batch behind another is answered busy (the offered
-  // 8 batches/s exceed what two workers check), so the run covers accepted, rejected and
-  // streamed answers.
+#ifdef ADCC_LOAD_GENERATOR_PATH
+/// A daemon with 1,500 queued paths at most, and the generator against it for 3 s: a
+/// 1,000-segment batch behind another is answered busy (the offered 8 batches/s exceed what two
+/// workers check), so a run covers accepted, rejected and streamed answers.
+nlohmann::json RunAgainstDaemon(const std::vector<std::string>& extra) {
   test::Daemon daemon(
       {"--threads", "2", "--preload", "builtin:demo", "--max-queued-paths", "1500", "--log-level", "warn"});
   int status = -1;
   // clang-format off
-  const nlohmann::json r = RunGenerator({"--domain", std::to_string(daemon.domain()), "--scene", "builtin:demo",
-                                         "--rate", "40", "--threads", "2", "--duration", "3",
-                                         "--mix", "0.5,0.3,0.2", "--batch", "1000",
-                                         "--pool-segments", "3000", "--pool-paths", "200",
-                                         "--stream", "1", "--drain", "10", "--connect-timeout", "15"}, &status);
+  std::vector<std::string> args = {"--domain", std::to_string(daemon.domain()), "--scene", "builtin:demo",
+                                   "--rate", "40", "--threads", "2", "--duration", "3",
+                                   "--mix", "0.5,0.3,0.2", "--batch", "1000",
+                                   "--pool-segments", "3000", "--pool-paths", "200",
+                                   "--stream", "1", "--drain", "10", "--connect-timeout", "15"};
   // clang-format on
+  args.insert(args.end(), extra.begin(), extra.end());
+  const nlohmann::json r = RunGenerator(args, &status);
   daemon.Stop();
   daemon.RemoveSegments();
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "generator status " << status << "\n" << daemon.log();
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "generator status " << status << "\n" << daemon.log();
+  return r;
+}
+#endif
+
+TEST(LoadGenerator, SmokeNothingLostDuplicatedOrWrong) {
+#ifndef ADCC_LOAD_GENERATOR_PATH
+  GTEST_SKIP() << "benchmarks not built (ADCC_BUILD_BENCH=OFF)";
+#else
+  const nlohmann::json r = RunAgainstDaemon({});
   ASSERT_TRUE(r.is_object()) << "no JSON line from the generator";
   SCOPED_TRACE(r.dump());
   EXPECT_EQ(r["lost"], 0);
@@ -77,6 +87,20 @@ TEST(LoadGenerator, SmokeNothingLostDuplicatedOrWrong) {
   EXPECT_EQ(r["detail"]["wire_finals"], r["sent"]) << "exactly one final message per request on the wire";
   EXPECT_GT(r["ok"].get<int>(), 0);
   EXPECT_GT(r["decided_paths"].get<int>(), 0);
+#endif
+}
+
+// The verdict check is live: with a tenth of the reference flipped, wrong answers are counted.
+TEST(LoadGenerator, FlippedReferenceVerdictsAreCountedWrong) {
+#ifndef ADCC_LOAD_GENERATOR_PATH
+  GTEST_SKIP() << "benchmarks not built (ADCC_BUILD_BENCH=OFF)";
+#else
+  const nlohmann::json r = RunAgainstDaemon({"--flip-reference", "300"});
+  ASSERT_TRUE(r.is_object()) << "no JSON line from the generator";
+  SCOPED_TRACE(r.dump());
+  EXPECT_GT(r["wrong"].get<int>(), 0);
+  EXPECT_EQ(r["lost"], 0);
+  EXPECT_EQ(r["duplicated"], 0);
 #endif
 }
 
