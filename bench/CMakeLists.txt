@@ -17,3 +17,13 @@ adcc_bench(adcc_bench_table6 table6_free.cc)
 adcc_bench(adcc_bench_table11 table11_refined.cc)
 adcc_bench(adcc_bench_tables8_10 tables8_10_bad_cases.cc)
 adcc_bench(adcc_bench_threads threads_cache.cc)
+
+# Drivers of the service: they also link adcc::client, and start the adccd built here.
+function(adcc_bench_service name source)
+  adcc_bench(${name} ${source})
+  target_link_libraries(${name} PRIVATE adcc_client)
+  target_compile_definitions(${name} PRIVATE ADCC_BENCH_ADCCD="$<TARGET_FILE:adccd>")
+  add_dependencies(${name} adccd)
+endfunction()
+
+adcc_bench_service(adcc_bench_service service_bench.cc)

@@ -1,0 +1,532 @@
+// The service against the in-process pool, as ratios measured in one run: adccd is started
+// here (fork/exec of the adccd built beside this driver) on a private DDS domain and shm
+// prefix, and every daemon figure has an in-process baseline measured in the same run.
+//
+//   DDS overhead  a batch of --segments random segments through adccd --threads 2 vs the same
+//                 batch on an in-process CheckerPool with 2 threads (no cache in either), and
+//                 the one-segment round trip (p50/p99 over --probes sequential requests) beside
+//                 the in-process compute time of the same segments
+//   fairness      one client streams 2 x --segments batches back to back while a second client
+//                 (its own adcc::Client, own DDS participant) sends the one-segment probes
+//   throughput    the 2 x --segments batch against adccd --threads 1, then --threads 2
+//   cache         the lazy planner's overlapping paths (bench/threads_cache.cc) without the
+//                 cache, on a fresh daemon cache, and re-submitted (use_cache = true)
+//
+//   build/bench/adcc_bench_service [--scene fig11c] [--segments 1000] [--probes 500]
+//                                  [--paths 300] [--reps 5] [--domain 93] [--shm-prefix adccbench]
+// writes bench/results/service.{md,csv}, service_probes.csv and service.png (plot_service.py).
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "adcc/client/client.h"
+#include "checker_bench.h"
+
+namespace {
+
+using namespace adcc;
+using Clock = std::chrono::steady_clock;
+
+// The daemon's pid for the signal handler: a Ctrl-C of this driver takes the daemon along.
+std::atomic<pid_t> g_daemon_pid{0};
+
+void OnStopSignal(int sig) {
+  const pid_t pid = g_daemon_pid.load();
+  if (pid > 0) kill(pid, SIGTERM);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+/// adccd as a child process: started by the constructor, SIGTERM (then SIGKILL after 10 s) by
+/// Stop() or the destructor, so that it dies also when a phase throws. PR_SET_PDEATHSIG
+/// covers this driver being killed outright.
+class Daemon {
+ public:
+  Daemon(const std::vector<std::string>& args, std::string log_path) : log_(std::move(log_path)) {
+    std::vector<std::string> all = {ADCC_BENCH_ADCCD};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const pid_t parent = getpid();
+    // Only async-signal-safe calls between fork and exec (this process has threads).
+    pid_ = fork();
+    if (pid_ < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (getppid() != parent) _exit(127);
+      const int fd = open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) {
+        dup2(fd, STDOUT_FILENO);
+        dup2(fd, STDERR_FILENO);
+        close(fd);
+      }
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    g_daemon_pid.store(pid_);
+  }
+  ~Daemon() { Stop(); }
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+
+  /// True while the child runs; records its exit status otherwise.
+  bool alive() {
+    if (pid_ <= 0) return false;
+    if (waitpid(pid_, &status_, WNOHANG) == pid_) {
+      pid_ = 0;
+      g_daemon_pid.store(0);
+    }
+    return pid_ > 0;
+  }
+
+  void Stop() {
+    if (!alive()) return;
+    kill(pid_, SIGTERM);
+    const auto until = Clock::now() + std::chrono::seconds(10);
+    while (alive() && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (alive()) {
+      std::fprintf(stderr, "adccd (pid %d) ignored SIGTERM for 10 s: SIGKILL\n", pid_);
+      kill(pid_, SIGKILL);
+      waitpid(pid_, &status_, 0);
+      pid_ = 0;
+      g_daemon_pid.store(0);
+    }
+  }
+
+  /// The last lines the daemon wrote, for error messages.
+  std::string LogTail() const {
+    std::ifstream f(log_);
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(f, l);) lines.push_back(l);
+    std::string out;
+    for (size_t i = lines.size() > 10 ? lines.size() - 10 : 0; i < lines.size(); ++i) out += "    " + lines[i] + "\n";
+    return out;
+  }
+  const std::string& log_path() const { return log_; }
+
+ private:
+  std::string log_;
+  pid_t pid_ = 0;
+  int status_ = 0;
+};
+
+/// Unlinks every /dev/shm segment of `prefix` (the daemons' compiled scenes).
+size_t RemoveSegments(const std::string& prefix) {
+  size_t n = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix + ".", 0) == 0 && shm_unlink(("/" + name).c_str()) == 0) ++n;
+  }
+  return n;
+}
+
+struct Settings {
+  std::string scene;
+  uint32_t domain = 93;
+  std::string prefix;
+  std::string cache_mb;
+};
+
+/// Starts adccd with `threads` workers and connects a client to it (and uploads the scene).
+struct Service {
+  Daemon daemon;
+  std::unique_ptr<Client> client;
+  RemoteScene scene;
+
+  Service(const Settings& s, int threads)
+      : daemon({"--domain", std::to_string(s.domain), "--threads", std::to_string(threads), "--shm-prefix", s.prefix,
+                "--cache-mb", s.cache_mb, "--log-level", "warn"},
+               "/tmp/adcc_bench_service." + std::to_string(getpid()) + ".adccd.log") {
+      client = Connect(s, "bench-main");
+      scene = client->UploadScene("builtin:" + s.scene);
+  }
+
+  std::unique_ptr<Client> Connect(const Settings& s, const std::string& name) {
+    ClientOptions o;
+    o.dds.domain = s.domain;
+    o.client_id = name + "-" + std::to_string(getpid());
+    o.connect_timeout = std::chrono::milliseconds(20'000);
+    try {
+      return std::make_unique<Client>(o);
+    } catch (const ClientError& e) {
+      throw std::runtime_error(std::string(e.what()) + (daemon.alive() ? " (adccd still runs)" : " (adccd exited)") +
+                               "; its log " + daemon.log_path() + " ends with:\n" + daemon.LogTail());
+    }
+  }
+};
+
+BatchResult CheckOrThrow(Client& client, const CheckRequest& request, CallOptions options = {}) {
+  BatchResult r = client.Check(request, std::move(options));
+  if (r.error != ErrorCode::kOk)
+    throw std::runtime_error(std::string("adccd answered ") + ErrorCodeName(r.error) + ": " + r.message);
+  return r;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+/// Nearest-rank percentile, p in (0, 1].
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t k = static_cast<size_t>(std::ceil(p * double(v.size())));
+  return v[std::clamp<size_t>(k, 1, v.size()) - 1];
+}
+
+double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+size_t CountDifferent(const std::vector<CheckResult>& a, const std::vector<CheckResult>& b) {
+  size_t n = a.size() != b.size() ? std::max(a.size(), b.size()) : 0;
+  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) n += a[i].verdict != b[i].verdict;
+  return n;
+}
+
+/// One-segment requests sent one after the other; returns each round trip in ms.
+std::vector<double> Probe(Client& client, const SceneId& scene, const bench::Segments& probes, const CheckOptions& o,
+                          const char* what, std::vector<double>* server_ms = nullptr) {
+  std::vector<double> ms;
+  for (size_t i = 0; i < probes.size(); ++i) {
+    const CheckRequest r = SegmentRequest({probes[i]}, o, scene);
+    const auto t0 = Clock::now();
+    const BatchResult b = CheckOrThrow(client, r);
+    ms.push_back(1e3 * SecondsSince(t0));
+    if (server_ms != nullptr) server_ms->push_back(1e-6 * double(b.stats.time_ns));
+    bench::Progress(what, i + 1, probes.size());
+  }
+  return ms;
+}
+
+std::string Fmt(const char* format, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, a);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  auto args = bench::Args(argc, argv,
+                          {{"scene", "fig11c"},
+                           {"segments", "1000"},
+                           {"probes", "500"},
+                           {"paths", "300"},
+                           {"reps", "5"},
+                           {"domain", "93"},
+                           {"shm-prefix", "adccbench"},
+                           {"cache-mb", "512"}},
+                          "[--scene fig11c] [--segments 1000] [--probes 500] [--paths 300] [--reps 5] [--domain 93] "
+                          "[--shm-prefix adccbench] [--cache-mb 512]");
+  const Settings settings{args["scene"], static_cast<uint32_t>(std::stoul(args["domain"])), args["shm-prefix"],
+                          args["cache-mb"]};
+  const size_t n = std::stoul(args["segments"]), nprobes = std::stoul(args["probes"]);
+  const size_t npaths = std::stoul(args["paths"]);
+  const int reps = std::max(1, std::stoi(args["reps"]));
+  std::signal(SIGINT, OnStopSignal);
+  std::signal(SIGTERM, OnStopSignal);
+  RemoveSegments(settings.prefix);  // a previous run's scenes would be attached, not compiled
+
+  std::ostringstream md, csv;
+  std::vector<std::pair<std::string, double>> probe_rows;  // condition, ms
+  int rc = 0;
+  try {
+    // -- workload, sampled here and sent identically to both sides ---------------------------
+    const auto local = bench::Builtin(settings.scene);
+    DynamicChecker checker(local);
+    std::fprintf(stderr, "sampling %zu + %zu segments of %s\n", 2 * n, nprobes, settings.scene.c_str());
+    const bench::Segments large = bench::Sample(checker, 2 * n, SegmentKind::kAny, 2025);
+    const bench::Segments batch(large.begin(), large.begin() + static_cast<std::ptrdiff_t>(n));
+    const bench::Segments probes = bench::Sample(checker, nprobes, SegmentKind::kAny, 77);
+    const bench::Segments chain = bench::Sample(checker, npaths + 6, SegmentKind::kAny, 4242);
+    CheckOptions nocache;
+    nocache.use_cache = false;
+
+    // In-process baselines: the probes' compute time on one thread (the best of 3 passes, the
+    // first one also warms up), and a 2-thread CheckerPool for batches.
+    std::vector<double> compute_ms(probes.size(), 1e30), pool_ms;
+    {
+      CheckerWorkspace ws;
+      for (int pass = 0; pass < 3; ++pass)
+        for (size_t i = 0; i < probes.size(); ++i) {
+          const auto t0 = Clock::now();
+          checker.CheckSegment(probes[i].first, probes[i].second, nocache, ws);
+          compute_ms[i] = std::min(compute_ms[i], 1e3 * SecondsSince(t0));
+        }
+    }
+    CheckerPool pool({.threads = 2, .cache = nullptr});
+    for (const auto& seg : probes) {
+      const auto t0 = Clock::now();
+      pool.Check(local, SegmentRequest({seg}, nocache));
+      pool_ms.push_back(1e3 * SecondsSince(t0));
+    }
+
+    // -- throughput, 1 worker ------------------------------------------------------------------
+    std::vector<double> t_large1, t_large2;
+    {
+      std::fprintf(stderr, "adccd --threads 1: %zu-segment batch x %d\n", large.size(), reps);
+      Service svc(settings, 1);
+      const CheckRequest r = SegmentRequest(large, nocache, svc.scene.id);
+      CheckOrThrow(*svc.client, r);  // warm-up
+      for (int k = 0; k < reps; ++k) {
+        const auto t0 = Clock::now();
+        CheckOrThrow(*svc.client, r);
+        t_large1.push_back(SecondsSince(t0));
+        bench::Progress("threads 1", k + 1, reps);
+      }
+    }
+
+    // -- adccd --threads 2: cache, throughput, overhead, latency, fairness ------------------------
+    Service svc(settings, 2);
+    const SceneId& sid = svc.scene.id;
+    if (sid != local->id())
+      std::fprintf(stderr, "WARNING: the daemon's scene id %s differs from the local one %s\n", sid.hex().c_str(),
+                   local->id().hex().c_str());
+    std::fprintf(stderr, "adccd --threads 2: server %s\n", svc.client->Servers().at(0).id.c_str());
+
+    // Cache first, while the daemon's cache is fresh (every later request has use_cache off).
+    CheckRequest lazy{sid, {}, {}};
+    for (size_t s = 0; s + 6 <= chain.size() && s < npaths; ++s) {
+      std::vector<Config> path;
+      for (size_t k = s; k < s + 6; ++k) path.push_back(chain[k].first);
+      lazy.paths.push_back(std::move(path));
+    }
+    CheckRequest lazy_nocache = lazy;
+    lazy_nocache.options.use_cache = false;
+    struct CacheRow {
+      const char* what;
+      double seconds;
+      BatchResult r;
+    };
+    std::vector<CacheRow> cache_rows;
+    const std::pair<const char*, const CheckRequest*> cache_runs[] = {
+        {"no cache", &lazy_nocache}, {"fresh daemon cache (1st submission)", &lazy}, {"re-submitted (2nd submission)", &lazy}};
+    for (const auto& [what, req] : cache_runs) {
+      const auto t0 = Clock::now();
+      BatchResult r = CheckOrThrow(*svc.client, *req);
+      cache_rows.push_back({what, SecondsSince(t0), std::move(r)});
+      std::fprintf(stderr, "  cache: %s: %.3f s\n", what, cache_rows.back().seconds);
+    }
+
+    {
+      std::fprintf(stderr, "adccd --threads 2: %zu-segment batch x %d\n", large.size(), reps);
+      const CheckRequest r = SegmentRequest(large, nocache, sid);
+      CheckOrThrow(*svc.client, r);
+      for (int k = 0; k < reps; ++k) {
+        const auto t0 = Clock::now();
+        CheckOrThrow(*svc.client, r);
+        t_large2.push_back(SecondsSince(t0));
+        bench::Progress("threads 2", k + 1, reps);
+      }
+    }
+
+    // DDS overhead: the same batch through the daemon and in-process, alternating.
+    std::vector<double> t_daemon, t_inproc;
+    size_t verdicts_differ = 0;
+    {
+      std::fprintf(stderr, "overhead: %zu-segment batch x %d, daemon and in-process alternating\n", n, reps);
+      const CheckRequest remote = SegmentRequest(batch, nocache, sid), inproc = SegmentRequest(batch, nocache);
+      const BatchResult warm = CheckOrThrow(*svc.client, remote);
+      const std::vector<CheckResult> warm_local = pool.Check(local, inproc);
+      verdicts_differ = CountDifferent(warm.paths, warm_local);
+      for (int k = 0; k < reps; ++k) {
+        auto t0 = Clock::now();
+        CheckOrThrow(*svc.client, remote);
+        t_daemon.push_back(SecondsSince(t0));
+        t0 = Clock::now();
+        pool.Check(local, inproc);
+        t_inproc.push_back(SecondsSince(t0));
+        bench::Progress("overhead", k + 1, reps);
+      }
+    }
+
+    // Probes without load (also the one-segment round trip of the overhead table), from a
+    // second client with its own participant, as under load.
+    std::unique_ptr<Client> prober = svc.Connect(settings, "bench-probe");
+    std::vector<double> server_ms;
+    Probe(*prober, sid, {probes.begin(), probes.begin() + std::min<std::ptrdiff_t>(20, probes.size())}, nocache,
+          "probe warm-up");
+    const std::vector<double> idle_ms = Probe(*prober, sid, probes, nocache, "probes, no load", &server_ms);
+
+    // Probes under load: the main client keeps two streamed large batches in flight.
+    std::atomic<bool> stop_load{false};
+    std::atomic<uint64_t> load_paths{0};
+    std::atomic<uint64_t> load_batches{0};
+    std::string load_error;
+    std::thread loader([&] {
+      try {
+        const CheckRequest r = SegmentRequest(large, nocache, sid);
+        CallOptions co;
+        co.on_path = [&](size_t, const CheckResult&) { load_paths.fetch_add(1, std::memory_order_relaxed); };
+        std::deque<Client::Pending> in_flight;
+        while (!stop_load.load()) {
+          while (in_flight.size() < 2) in_flight.push_back(svc.client->CheckAsync(r, co));
+          in_flight.front().result.wait();
+          const BatchResult b = in_flight.front().result.get();
+          if (b.error != ErrorCode::kOk) throw std::runtime_error(std::string("load: ") + ErrorCodeName(b.error) + ": " + b.message);
+          in_flight.pop_front();
+          ++load_batches;
+        }
+        for (auto& p : in_flight) svc.client->Cancel(p.request_id);
+        for (auto& p : in_flight) p.result.wait();
+      } catch (const std::exception& e) {
+        load_error = e.what();
+      }
+    });
+    // Let the first batch reach the workers before probing.
+    const auto t_load0 = Clock::now();
+    while (load_paths.load() < 20 && SecondsSince(t_load0) < 30) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const uint64_t paths_at_start = load_paths.load();
+    const auto t_probe0 = Clock::now();
+    std::vector<double> loaded_ms, loaded_server_ms;
+    try {
+      loaded_ms = Probe(*prober, sid, probes, nocache, "probes under load", &loaded_server_ms);
+    } catch (...) {
+      stop_load.store(true);
+      loader.join();
+      throw;
+    }
+    const double probe_window = SecondsSince(t_probe0);
+    const double load_rate = double(load_paths.load() - paths_at_start) / probe_window;
+    stop_load.store(true);
+    loader.join();
+    if (!load_error.empty()) throw std::runtime_error(load_error);
+    prober.reset();
+    const double full_rate = double(large.size()) / Median(t_large2);
+
+    // -- report ----------------------------------------------------------------------------------
+    const double inproc = Median(t_inproc), daemon = Median(t_daemon);
+    const double c50 = Percentile(compute_ms, 0.5), c99 = Percentile(compute_ms, 0.99);
+    const double i50 = Percentile(idle_ms, 0.5), i99 = Percentile(idle_ms, 0.99);
+    const double l50 = Percentile(loaded_ms, 0.5), l99 = Percentile(loaded_ms, 0.99);
+    const double p50 = Percentile(pool_ms, 0.5), p99 = Percentile(pool_ms, 0.99);
+    const double rate1 = double(large.size()) / Median(t_large1), rate2 = full_rate;
+    std::vector<double> per_rep;
+    for (int k = 0; k < reps; ++k) per_rep.push_back(t_daemon[k] / t_inproc[k]);
+
+    std::string command = "build/bench/adcc_bench_service";
+    for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+    auto ms = [](double v) { return Fmt(v < 10 ? "%.3f" : "%.1f", v); };
+    md << "# adcc over DDS: adccd against the in-process pool\n\n"
+       << "Machine: " << bench::CpuName() << " (" << std::thread::hardware_concurrency()
+       << " hardware threads), shared and noisy: figures are medians of " << reps
+       << " repeats, and every ratio is to a baseline measured in the same run. Scene: builtin:" << settings.scene
+       << " (" << local->dof() << " dof); random segments (adaptive, epsilon " << nocache.epsilon
+       << "); adccd on loopback, DDS domain " << settings.domain << ". Command: `" << command << "`.\n\n"
+       << "## DDS overhead (cache off on both sides)\n\n"
+       << "| measurement | in-process baseline | through adccd | ratio | target |\n|---|---|---|---|---|\n"
+       << "| " << n << "-segment batch, 2 workers | CheckerPool, 2 threads: " << Fmt("%.3f", inproc) << " s | "
+       << Fmt("%.3f", daemon) << " s | **" << Fmt("%.3f", daemon / inproc) << "** (per repeat: "
+       << Fmt("%.3f", *std::min_element(per_rep.begin(), per_rep.end())) << "-"
+       << Fmt("%.3f", *std::max_element(per_rep.begin(), per_rep.end())) << ") | <= 1.10 |\n"
+       << "| 1-segment round trip, p50 | compute on one thread: " << ms(c50) << " ms | " << ms(i50) << " ms | "
+       << Fmt("%.2f", i50 / c50) << " | |\n"
+       << "| 1-segment round trip, p99 | compute on one thread: " << ms(c99) << " ms | " << ms(i99) << " ms | "
+       << Fmt("%.2f", i99 / c99) << " | |\n"
+       << "| 1-segment job, p50 / p99 | CheckerPool::Check: " << ms(p50) << " / " << ms(p99) << " ms | " << ms(i50)
+       << " / " << ms(i99) << " ms | " << Fmt("%.2f", i50 / p50) << " / " << Fmt("%.2f", i99 / p99) << " | |\n\n"
+       << "Round trips: " << nprobes << " sequential one-segment requests from a second client; the daemon's own "
+       << "compute time for them (stats.time_ns) has p50 " << ms(Percentile(server_ms, 0.5)) << " ms, so the DDS "
+       << "round trip adds about " << ms(i50 - Percentile(server_ms, 0.5)) << " ms at p50. Verdicts of the batch "
+       << "that differ between adccd and in-process: " << verdicts_differ << ".\n\n"
+       << "## Fairness: one-segment probes while another client streams " << large.size()
+       << "-segment batches\n\n"
+       << "The loading client keeps two batches in flight (results streamed per path, `on_path`); the probing "
+       << "client is a second adcc::Client (own DDS participant) in another thread. The daemon's pool as is "
+       << "(round-robin over client lanes, one path at a time).\n\n"
+       << "| probe latency | without load | under load | ratio | under load / compute |\n|---|---|---|---|---|\n"
+       << "| p50 | " << ms(i50) << " ms | " << ms(l50) << " ms | **" << Fmt("%.2f", l50 / i50) << "** | "
+       << Fmt("%.2f", l50 / c50) << " |\n"
+       << "| p99 | " << ms(i99) << " ms | " << ms(l99) << " ms | **" << Fmt("%.2f", l99 / i99) << "** | "
+       << Fmt("%.2f", l99 / c99) << " |\n\n"
+       << "In-process compute of the probe segments: p50 " << ms(c50) << " ms, p99 " << ms(c99)
+       << " ms; daemon compute under load p50 " << ms(Percentile(loaded_server_ms, 0.5)) << " ms. The load ran at "
+       << Fmt("%.0f", load_rate) << " seg/s during the probes (" << Fmt("%.0f", rate2)
+       << " seg/s alone); probe CDF: `service.png`.\n\n"
+       << "## Throughput: 2 workers vs 1 (" << large.size() << "-segment batch, two daemon runs)\n\n"
+       << "| adccd --threads 1 | adccd --threads 2 | speed-up | target |\n|---|---|---|---|\n"
+       << "| " << Fmt("%.0f", rate1) << " seg/s | " << Fmt("%.0f", rate2) << " seg/s | **"
+       << Fmt("%.2f", rate2 / rate1) << "** | >= 1.8 |\n\n"
+       << "## Partial-queue cache through the daemon (lazy planner: " << lazy.paths.size()
+       << " paths of 6 waypoints over sliding windows of a waypoint chain)\n\n"
+       << "| submission | BV tests | vs no cache | time (s) | vs no cache | cache hits | verdicts free/colliding |\n"
+       << "|---|---|---|---|---|---|---|\n";
+    csv << "measurement,baseline,value,ratio\n";
+    const CacheRow& none = cache_rows[0];
+    for (const CacheRow& c : cache_rows) {
+      size_t free = 0, colliding = 0;
+      for (const CheckResult& p : c.r.paths) {
+        free += p.verdict == Verdict::kFree;
+        colliding += p.verdict == Verdict::kColliding;
+      }
+      md << "| " << c.what << " | " << c.r.stats.bv_tests << " | "
+         << Fmt("%.3f", double(c.r.stats.bv_tests) / std::max<uint64_t>(1, none.r.stats.bv_tests)) << " | "
+         << Fmt("%.3f", c.seconds) << " | " << Fmt("%.3f", c.seconds / none.seconds) << " | " << c.r.stats.cache_hits
+         << " | " << free << "/" << colliding << " |\n";
+    }
+    const CacheRow &first = cache_rows[1], &second = cache_rows[2];
+    md << "\nSecond submission vs first: BV tests " << Fmt("%.4f", double(second.r.stats.bv_tests) /
+                                                                 std::max<uint64_t>(1, first.r.stats.bv_tests))
+       << "x, time " << Fmt("%.3f", second.seconds / first.seconds) << "x. Verdicts that differ from the uncached "
+       << "run: " << CountDifferent(first.r.paths, none.r.paths) + CountDifferent(second.r.paths, none.r.paths)
+       << ".\n";
+
+    auto row = [&](const std::string& m, double base, double value) {
+      csv << m << "," << base << "," << value << "," << (base != 0 ? value / base : 0) << "\n";
+    };
+    row("batch_seconds_daemon_vs_inprocess", inproc, daemon);
+    row("rtt_ms_p50_vs_compute", c50, i50);
+    row("rtt_ms_p99_vs_compute", c99, i99);
+    row("rtt_ms_p50_vs_pool_job", p50, i50);
+    row("rtt_ms_p99_vs_pool_job", p99, i99);
+    row("probe_ms_p50_load_vs_idle", i50, l50);
+    row("probe_ms_p99_load_vs_idle", i99, l99);
+    row("probe_ms_p50_load_vs_compute", c50, l50);
+    row("probe_ms_p99_load_vs_compute", c99, l99);
+    row("throughput_seg_per_s_2_vs_1", rate1, rate2);
+    row("cache_bv_first_vs_nocache", double(none.r.stats.bv_tests), double(first.r.stats.bv_tests));
+    row("cache_bv_second_vs_first", double(first.r.stats.bv_tests), double(second.r.stats.bv_tests));
+    row("cache_seconds_second_vs_first", first.seconds, second.seconds);
+    row("cache_hits_first_second", double(first.r.stats.cache_hits), double(second.r.stats.cache_hits));
+    for (double v : compute_ms) probe_rows.emplace_back("in-process compute", v);
+    for (double v : idle_ms) probe_rows.emplace_back("adccd, no load", v);
+    for (double v : loaded_ms) probe_rows.emplace_back("adccd, under load", v);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nadcc_bench_service: %s\n", e.what());
+    rc = 1;
+  }
+  const size_t removed = RemoveSegments(settings.prefix);
+  std::fprintf(stderr, "removed %zu shm segment(s) of prefix '%s'\n", removed, settings.prefix.c_str());
+  if (rc != 0) return rc;
+
+  const std::string dir = bench::ResultsDir();
+  bench::Write("service.md", md.str());
+  bench::Write("service.csv", csv.str());
+  std::ostringstream raw;
+  raw << "condition,latency_ms\n";
+  for (const auto& [c, v] : probe_rows) raw << c << "," << v << "\n";
+  bench::Write("service_probes.csv", raw.str());
+  const std::string plot = std::string("/usr/bin/python3 ") + ADCC_BENCH_SOURCE_DIR + "/plot_service.py " + dir +
+                           "/service_probes.csv " + dir + "/service.png";
+  if (std::system(plot.c_str()) != 0) std::fprintf(stderr, "plot skipped (needs python3-matplotlib)\n");
+  std::printf("%s", md.str().c_str());
+  return 0;
+}
