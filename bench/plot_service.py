@@ -17,8 +17,8 @@ with open(src) as f:
         rows[r["condition"]].append(float(r["latency_ms"]))
 styles = {
     "in-process compute": dict(color="#999999", ls=":"),
-    "adccd, no load": dict(color="#4477aa"),
-    "adccd, under load": dict(color="#cc6677"),
+    "adccd without load": dict(color="#4477aa"),
+    "adccd under load": dict(color="#cc6677"),
 }
 fig, ax = plt.subplots(figsize=(5.5, 3.4))
 for name, values in rows.items():

@@ -216,6 +216,22 @@ std::vector<double> Probe(Client& client, const SceneId& scene, const bench::Seg
   return ms;
 }
 
+/// "min-max" of the values.
+std::string Range(const std::vector<double>& v) {
+  if (v.empty()) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f-%.2f", *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end()));
+  return buf;
+}
+
+/// The 1-minute load average (/proc/loadavg): how busy the shared machine was.
+std::string LoadAverage() {
+  std::ifstream f("/proc/loadavg");
+  std::string one;
+  f >> one;
+  return one.empty() ? "?" : one;
+}
+
 std::string Fmt(const char* format, double a) {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, a);
@@ -244,6 +260,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
   RemoveSegments(settings.prefix);  // a previous run's scenes would be attached, not compiled
+  const std::string load_before = LoadAverage();
 
   std::ostringstream md, csv;
   std::vector<std::pair<std::string, double>> probe_rows;  // condition, ms
@@ -279,18 +296,40 @@ int main(int argc, char** argv) {
       pool_ms.push_back(1e3 * SecondsSince(t0));
     }
 
-    // -- throughput, 1 worker ------------------------------------------------------------------
-    std::vector<double> t_large1, t_large2;
-    {
-      std::fprintf(stderr, "adccd --threads 1: %zu-segment batch x %d\n", large.size(), reps);
-      Service svc(settings, 1);
-      const CheckRequest r = SegmentRequest(large, nocache, svc.scene.id);
-      CheckOrThrow(*svc.client, r);  // warm-up
-      for (int k = 0; k < reps; ++k) {
+    // -- throughput: adccd --threads 1, then --threads 2, each its own daemon run, --reps pairs
+    // of runs (1, 2, 1, 2, ...): the machine is shared, so each pair gives one ratio and the
+    // median of those is reported. A short warm-up batch precedes each timed one. ------------
+    std::vector<double> t_large[3], t_pool[3], pair_ratio, pool_ratio;
+    std::vector<double> seg_ms;  // the daemon's compute time of each segment of the large batch
+    const bench::Segments warm_up(large.begin(), large.begin() + static_cast<std::ptrdiff_t>(large.size() / 10 + 1));
+    std::fprintf(stderr, "throughput: %d x (adccd --threads 1, adccd --threads 2), %zu-segment batch\n", reps,
+                 large.size());
+    for (int k = 0; k < reps; ++k) {
+      for (int threads : {1, 2}) {
+        Service svc(settings, threads);
+        CheckOrThrow(*svc.client, SegmentRequest(warm_up, nocache, svc.scene.id));
         const auto t0 = Clock::now();
-        CheckOrThrow(*svc.client, r);
-        t_large1.push_back(SecondsSince(t0));
-        bench::Progress("threads 1", k + 1, reps);
+        const BatchResult r = CheckOrThrow(*svc.client, SegmentRequest(large, nocache, svc.scene.id));
+        t_large[threads].push_back(SecondsSince(t0));
+        if (seg_ms.empty())
+          for (const CheckResult& p : r.paths) seg_ms.push_back(1e-6 * double(p.stats.time_ns));
+      }
+      pair_ratio.push_back(t_large[1].back() / t_large[2].back());
+      bench::Progress("daemon runs", k + 1, reps);
+    }
+    {
+      // The machine's own speed-up in this run: the same batch on in-process pools, alternating.
+      CheckerPool pool1({.threads = 1, .cache = nullptr});
+      const CheckRequest r = SegmentRequest(large, nocache);
+      for (int k = 0; k < reps; ++k) {
+        auto t0 = Clock::now();
+        pool1.Check(local, r);
+        t_pool[1].push_back(SecondsSince(t0));
+        t0 = Clock::now();
+        pool.Check(local, r);
+        t_pool[2].push_back(SecondsSince(t0));
+        pool_ratio.push_back(t_pool[1].back() / t_pool[2].back());
+        bench::Progress("in-process 1 vs 2", k + 1, reps);
       }
     }
 
@@ -324,18 +363,6 @@ int main(int argc, char** argv) {
       BatchResult r = CheckOrThrow(*svc.client, *req);
       cache_rows.push_back({what, SecondsSince(t0), std::move(r)});
       std::fprintf(stderr, "  cache: %s: %.3f s\n", what, cache_rows.back().seconds);
-    }
-
-    {
-      std::fprintf(stderr, "adccd --threads 2: %zu-segment batch x %d\n", large.size(), reps);
-      const CheckRequest r = SegmentRequest(large, nocache, sid);
-      CheckOrThrow(*svc.client, r);
-      for (int k = 0; k < reps; ++k) {
-        const auto t0 = Clock::now();
-        CheckOrThrow(*svc.client, r);
-        t_large2.push_back(SecondsSince(t0));
-        bench::Progress("threads 2", k + 1, reps);
-      }
     }
 
     // DDS overhead: the same batch through the daemon and in-process, alternating.
@@ -410,7 +437,6 @@ int main(int argc, char** argv) {
     loader.join();
     if (!load_error.empty()) throw std::runtime_error(load_error);
     prober.reset();
-    const double full_rate = double(large.size()) / Median(t_large2);
 
     // -- report ----------------------------------------------------------------------------------
     const double inproc = Median(t_inproc), daemon = Median(t_daemon);
@@ -418,8 +444,16 @@ int main(int argc, char** argv) {
     const double i50 = Percentile(idle_ms, 0.5), i99 = Percentile(idle_ms, 0.99);
     const double l50 = Percentile(loaded_ms, 0.5), l99 = Percentile(loaded_ms, 0.99);
     const double p50 = Percentile(pool_ms, 0.5), p99 = Percentile(pool_ms, 0.99);
-    const double rate1 = double(large.size()) / Median(t_large1), rate2 = full_rate;
-    std::vector<double> per_rep;
+    const double rate1 = double(large.size()) / Median(t_large[1]), rate2 = double(large.size()) / Median(t_large[2]);
+    const double pool_rate1 = double(large.size()) / Median(t_pool[1]);
+    const double pool_rate2 = double(large.size()) / Median(t_pool[2]);
+    double seg_sum = 0, seg_max = 0;
+    for (double v : seg_ms) {
+      seg_sum += v;
+      seg_max = std::max(seg_max, v);
+    }
+    const double ideal = seg_sum / std::max(seg_sum / 2, seg_max);  // the longest path runs on one worker
+    std::vector<double> per_rep;  // paired repeats: the noise of the shared machine hits both alike
     for (int k = 0; k < reps; ++k) per_rep.push_back(t_daemon[k] / t_inproc[k]);
 
     std::string command = "build/bench/adcc_bench_service";
@@ -427,16 +461,17 @@ int main(int argc, char** argv) {
     auto ms = [](double v) { return Fmt(v < 10 ? "%.3f" : "%.1f", v); };
     md << "# adcc over DDS: adccd against the in-process pool\n\n"
        << "Machine: " << bench::CpuName() << " (" << std::thread::hardware_concurrency()
-       << " hardware threads), shared and noisy: figures are medians of " << reps
-       << " repeats, and every ratio is to a baseline measured in the same run. Scene: builtin:" << settings.scene
+       << " hardware threads), shared with other builds (load average " << load_before << " at the start, "
+       << LoadAverage() << " at the end): times are medians of " << reps << " repeats, and ratios are medians "
+       << "of paired repeats (daemon and baseline measured back to back) in the same run. Scene: builtin:"
+       << settings.scene
        << " (" << local->dof() << " dof); random segments (adaptive, epsilon " << nocache.epsilon
        << "); adccd on loopback, DDS domain " << settings.domain << ". Command: `" << command << "`.\n\n"
        << "## DDS overhead (cache off on both sides)\n\n"
        << "| measurement | in-process baseline | through adccd | ratio | target |\n|---|---|---|---|---|\n"
        << "| " << n << "-segment batch, 2 workers | CheckerPool, 2 threads: " << Fmt("%.3f", inproc) << " s | "
-       << Fmt("%.3f", daemon) << " s | **" << Fmt("%.3f", daemon / inproc) << "** (per repeat: "
-       << Fmt("%.3f", *std::min_element(per_rep.begin(), per_rep.end())) << "-"
-       << Fmt("%.3f", *std::max_element(per_rep.begin(), per_rep.end())) << ") | <= 1.10 |\n"
+       << Fmt("%.3f", daemon) << " s | **" << Fmt("%.3f", Median(per_rep)) << "** (repeats " << Range(per_rep)
+       << ") | <= 1.10 |\n"
        << "| 1-segment round trip, p50 | compute on one thread: " << ms(c50) << " ms | " << ms(i50) << " ms | "
        << Fmt("%.2f", i50 / c50) << " | |\n"
        << "| 1-segment round trip, p99 | compute on one thread: " << ms(c99) << " ms | " << ms(i99) << " ms | "
@@ -461,10 +496,18 @@ int main(int argc, char** argv) {
        << " ms; daemon compute under load p50 " << ms(Percentile(loaded_server_ms, 0.5)) << " ms. The load ran at "
        << Fmt("%.0f", load_rate) << " seg/s during the probes (" << Fmt("%.0f", rate2)
        << " seg/s alone); probe CDF: `service.png`.\n\n"
-       << "## Throughput: 2 workers vs 1 (" << large.size() << "-segment batch, two daemon runs)\n\n"
-       << "| adccd --threads 1 | adccd --threads 2 | speed-up | target |\n|---|---|---|---|\n"
-       << "| " << Fmt("%.0f", rate1) << " seg/s | " << Fmt("%.0f", rate2) << " seg/s | **"
-       << Fmt("%.2f", rate2 / rate1) << "** | >= 1.8 |\n\n"
+       << "## Throughput: 2 workers vs 1 (" << large.size() << "-segment batch)\n\n"
+       << "Each batch on its own daemon run, " << reps << " pairs of runs one after the other (--threads 1, "
+       << "then 2, then 1 again, ...), each run a short warm-up batch then the timed one; the in-process pools on "
+       << "the same batch, alternating, are the machine's own speed-up in this run.\n\n"
+       << "| | 1 worker | 2 workers | speed-up | target |\n|---|---|---|---|---|\n"
+       << "| adccd --threads N | " << Fmt("%.0f", rate1) << " seg/s | " << Fmt("%.0f", rate2) << " seg/s | **"
+       << Fmt("%.2f", Median(pair_ratio)) << "** (pairs " << Range(pair_ratio) << ") | >= 1.8 |\n"
+       << "| in-process CheckerPool | " << Fmt("%.0f", pool_rate1) << " seg/s | " << Fmt("%.0f", pool_rate2)
+       << " seg/s | " << Fmt("%.2f", Median(pool_ratio)) << " (pairs " << Range(pool_ratio) << ") | |\n\n"
+       << "The batch's segments take " << Fmt("%.3f", seg_sum / std::max<size_t>(1, seg_ms.size()))
+       << " ms each on average, the longest " << ms(seg_max) << " ms (daemon compute time): with one path per "
+       << "worker at a time, 2 workers can at best reach " << Fmt("%.2f", ideal) << "x.\n\n"
        << "## Partial-queue cache through the daemon (lazy planner: " << lazy.paths.size()
        << " paths of 6 waypoints over sliding windows of a waypoint chain)\n\n"
        << "| submission | BV tests | vs no cache | time (s) | vs no cache | cache hits | verdicts free/colliding |\n"
@@ -493,6 +536,7 @@ int main(int argc, char** argv) {
       csv << m << "," << base << "," << value << "," << (base != 0 ? value / base : 0) << "\n";
     };
     row("batch_seconds_daemon_vs_inprocess", inproc, daemon);
+    csv << "batch_seconds_daemon_vs_inprocess_paired_median,,," << Median(per_rep) << "\n";
     row("rtt_ms_p50_vs_compute", c50, i50);
     row("rtt_ms_p99_vs_compute", c99, i99);
     row("rtt_ms_p50_vs_pool_job", p50, i50);
@@ -502,13 +546,16 @@ int main(int argc, char** argv) {
     row("probe_ms_p50_load_vs_compute", c50, l50);
     row("probe_ms_p99_load_vs_compute", c99, l99);
     row("throughput_seg_per_s_2_vs_1", rate1, rate2);
+    csv << "throughput_2_vs_1_paired_median,,," << Median(pair_ratio) << "\n";
+    row("inprocess_seg_per_s_2_vs_1", pool_rate1, pool_rate2);
+    csv << "inprocess_2_vs_1_paired_median,,," << Median(pool_ratio) << "\n";
     row("cache_bv_first_vs_nocache", double(none.r.stats.bv_tests), double(first.r.stats.bv_tests));
     row("cache_bv_second_vs_first", double(first.r.stats.bv_tests), double(second.r.stats.bv_tests));
     row("cache_seconds_second_vs_first", first.seconds, second.seconds);
     row("cache_hits_first_second", double(first.r.stats.cache_hits), double(second.r.stats.cache_hits));
     for (double v : compute_ms) probe_rows.emplace_back("in-process compute", v);
-    for (double v : idle_ms) probe_rows.emplace_back("adccd, no load", v);
-    for (double v : loaded_ms) probe_rows.emplace_back("adccd, under load", v);
+    for (double v : idle_ms) probe_rows.emplace_back("adccd without load", v);
+    for (double v : loaded_ms) probe_rows.emplace_back("adccd under load", v);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "\nadcc_bench_service: %s\n", e.what());
     rc = 1;
