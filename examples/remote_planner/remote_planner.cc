@@ -218,9 +218,8 @@ int main(int argc, char** argv) {
   } catch (const adcc::ClientError& e) {
     if (e.code() == adcc::ErrorCode::kUnavailable) {
       std::fprintf(stderr,
-                   "remote_planner: no adccd server answered on DDS domain %u within %.0f s.\n"
-                   "  Start one first:  build/server/adccd --domain %u --preload builtin:demo\n  (%s)\n",
-                   domain, connect_s, domain, e.what());
+                   "remote_planner: %s\n  Start one first:  build/server/adccd --domain %u --preload builtin:demo\n",
+                   e.what(), domain);
       return 2;
     }
     std::fprintf(stderr, "remote_planner: %s (%s)\n", e.what(), adcc::ErrorCodeName(e.code()));
