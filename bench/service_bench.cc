@@ -41,6 +41,8 @@ namespace {
 using namespace adcc;
 using Clock = std::chrono::steady_clock;
 
+constexpr double kQuiet = 0.25;  // cores used by other processes below which a repeat counts as quiet
+
 // The daemon's pid for the signal handler: a Ctrl-C of this driver takes the daemon along.
 std::atomic<pid_t> g_daemon_pid{0};
 
@@ -118,6 +120,7 @@ class Daemon {
     return out;
   }
   const std::string& log_path() const { return log_; }
+  pid_t pid() const { return pid_; }
 
  private:
   std::string log_;
@@ -134,6 +137,48 @@ size_t RemoveSegments(const std::string& prefix) {
     if (name.rfind(prefix + ".", 0) == 0 && shm_unlink(("/" + name).c_str()) == 0) ++n;
   }
   return n;
+}
+
+/// CPU time in clock ticks: the whole machine's busy time (/proc/stat) and that of this
+/// process and of the daemon (/proc/<pid>/stat utime + stime, every thread).
+struct CpuTicks {
+  uint64_t machine_busy = 0, ours = 0;
+};
+
+uint64_t ProcessTicks(const std::string& stat_path) {
+  std::ifstream f(stat_path);
+  std::string line;
+  std::getline(f, line);
+  const size_t close = line.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return 0;
+  std::istringstream in(line.substr(close + 2));
+  std::string field;
+  uint64_t utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && in >> field; ++i) {  // fields 14 and 15 (1-based) are utime and stime
+    if (i == 14) utime = std::stoull(field);
+    if (i == 15) stime = std::stoull(field);
+  }
+  return utime + stime;
+}
+
+CpuTicks SampleCpu(pid_t daemon) {
+  CpuTicks t;
+  std::ifstream f("/proc/stat");
+  std::string cpu;
+  f >> cpu;
+  uint64_t v[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // user nice system idle iowait irq softirq steal
+  for (uint64_t& x : v) f >> x;
+  t.machine_busy = v[0] + v[1] + v[2] + v[5] + v[6] + v[7];
+  t.ours = ProcessTicks("/proc/self/stat") + (daemon > 0 ? ProcessTicks("/proc/" + std::to_string(daemon) + "/stat") : 0);
+  return t;
+}
+
+/// Cores that *other* processes (the other engineers' builds) kept busy between two samples:
+/// the interference a measurement suffered, 0 on a quiet machine, up to the core count.
+double OtherCores(const CpuTicks& a, const CpuTicks& b, double seconds) {
+  const double tick = 1.0 / double(sysconf(_SC_CLK_TCK));
+  const double others = double(b.machine_busy - a.machine_busy) - double(b.ours - a.ours);
+  return std::max(0.0, others * tick / std::max(seconds, 1e-3));
 }
 
 struct Settings {
@@ -216,6 +261,17 @@ std::vector<double> Probe(Client& client, const SceneId& scene, const bench::Seg
   return ms;
 }
 
+/// The median of the ratios whose repeat had less than `limit` cores of interference ("-" if none).
+std::string QuietMedian(const std::vector<double>& ratios, const std::vector<double>& others, double limit) {
+  std::vector<double> quiet;
+  for (size_t i = 0; i < ratios.size() && i < others.size(); ++i)
+    if (others[i] < limit) quiet.push_back(ratios[i]);
+  char buf[96];
+  if (quiet.empty()) return "none of " + std::to_string(ratios.size());
+  std::snprintf(buf, sizeof buf, "%.2f (%zu of %zu)", Median(quiet), quiet.size(), ratios.size());
+  return buf;
+}
+
 /// "min-max" of the values.
 std::string Range(const std::vector<double>& v) {
   if (v.empty()) return "-";
@@ -247,16 +303,19 @@ int main(int argc, char** argv) {
                            {"probes", "500"},
                            {"paths", "300"},
                            {"reps", "5"},
+                           {"max-pairs", "10"},
                            {"domain", "93"},
                            {"shm-prefix", "adccbench"},
                            {"cache-mb", "512"}},
-                          "[--scene fig11c] [--segments 1000] [--probes 500] [--paths 300] [--reps 5] [--domain 93] "
+                          "[--scene fig11c] [--segments 1000] [--probes 500] [--paths 300] [--reps 5] [--max-pairs 10] "
+                          "[--domain 93] "
                           "[--shm-prefix adccbench] [--cache-mb 512]");
   const Settings settings{args["scene"], static_cast<uint32_t>(std::stoul(args["domain"])), args["shm-prefix"],
                           args["cache-mb"]};
   const size_t n = std::stoul(args["segments"]), nprobes = std::stoul(args["probes"]);
   const size_t npaths = std::stoul(args["paths"]);
   const int reps = std::max(1, std::stoi(args["reps"]));
+  const int max_pairs = std::max(reps, std::stoi(args["max-pairs"]));
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
   RemoveSegments(settings.prefix);  // a previous run's scenes would be attached, not compiled
@@ -297,40 +356,53 @@ int main(int argc, char** argv) {
     }
 
     // -- throughput: adccd --threads 1, then --threads 2, each its own daemon run, --reps pairs
-    // of runs (1, 2, 1, 2, ...): the machine is shared, so each pair gives one ratio and the
-    // median of those is reported. A short warm-up batch precedes each timed one. ------------
-    std::vector<double> t_large[3], t_pool[3], pair_ratio, pool_ratio;
+    // of runs (1, 2, 1, 2, ...), each followed by the same batch on in-process pools of 1 and 2
+    // threads (the machine's own speed-up at that moment). The machine is shared: each pair
+    // gives one ratio, the median of those is reported, and so is the CPU that other
+    // processes used meanwhile. A short warm-up batch precedes each timed daemon batch. -------
+    std::vector<double> t_large[3], t_pool[3], pair_ratio, pool_ratio, pair_others, pool_others;
     std::vector<double> seg_ms;  // the daemon's compute time of each segment of the large batch
     const bench::Segments warm_up(large.begin(), large.begin() + static_cast<std::ptrdiff_t>(large.size() / 10 + 1));
-    std::fprintf(stderr, "throughput: %d x (adccd --threads 1, adccd --threads 2), %zu-segment batch\n", reps,
-                 large.size());
-    for (int k = 0; k < reps; ++k) {
+    std::fprintf(stderr, "throughput: %d x (adccd --threads 1, adccd --threads 2, in-process 1 and 2), %zu segments\n",
+                 reps, large.size());
+    CheckerPool pool1({.threads = 1, .cache = nullptr});
+    // Pairs that other processes disturbed (>= kQuiet cores) are repeated, up to --max-pairs in
+    // all; every pair is reported and the headline median takes them all.
+    int quiet_pairs = 0;
+    for (int k = 0; k < max_pairs && (k < reps || quiet_pairs < reps); ++k) {
+      double others = 0;
       for (int threads : {1, 2}) {
         Service svc(settings, threads);
         CheckOrThrow(*svc.client, SegmentRequest(warm_up, nocache, svc.scene.id));
+        const CpuTicks c0 = SampleCpu(svc.daemon.pid());
         const auto t0 = Clock::now();
         const BatchResult r = CheckOrThrow(*svc.client, SegmentRequest(large, nocache, svc.scene.id));
         t_large[threads].push_back(SecondsSince(t0));
+        const double o = OtherCores(c0, SampleCpu(svc.daemon.pid()), t_large[threads].back());
+        others = std::max(others, o);
+        // Busy workers: the paths' compute time over the wall time (2: both busy all along).
+        std::fprintf(stderr, "  pair %d, adccd --threads %d: %.3f s, workers busy %.2f, other processes %.2f cores\n",
+                     k + 1, threads, t_large[threads].back(), 1e-9 * double(r.stats.time_ns) / t_large[threads].back(), o);
         if (seg_ms.empty())
           for (const CheckResult& p : r.paths) seg_ms.push_back(1e-6 * double(p.stats.time_ns));
       }
       pair_ratio.push_back(t_large[1].back() / t_large[2].back());
-      bench::Progress("daemon runs", k + 1, reps);
-    }
-    {
-      // The machine's own speed-up in this run: the same batch on in-process pools, alternating.
-      CheckerPool pool1({.threads = 1, .cache = nullptr});
+      pair_others.push_back(others);
+      quiet_pairs += others < kQuiet;
+      others = 0;
       const CheckRequest r = SegmentRequest(large, nocache);
-      for (int k = 0; k < reps; ++k) {
-        auto t0 = Clock::now();
-        pool1.Check(local, r);
-        t_pool[1].push_back(SecondsSince(t0));
-        t0 = Clock::now();
-        pool.Check(local, r);
-        t_pool[2].push_back(SecondsSince(t0));
-        pool_ratio.push_back(t_pool[1].back() / t_pool[2].back());
-        bench::Progress("in-process 1 vs 2", k + 1, reps);
+      for (CheckerPool* p : {&pool1, &pool}) {
+        const CpuTicks c0 = SampleCpu(0);
+        const auto t0 = Clock::now();
+        p->Check(local, r);
+        t_pool[p->threads()].push_back(SecondsSince(t0));
+        const double o = OtherCores(c0, SampleCpu(0), t_pool[p->threads()].back());
+        others = std::max(others, o);
+        std::fprintf(stderr, "  pair %d, in-process %d thread(s): %.3f s, other processes %.2f cores\n", k + 1,
+                     p->threads(), t_pool[p->threads()].back(), o);
       }
+      pool_ratio.push_back(t_pool[1].back() / t_pool[2].back());
+      pool_others.push_back(others);
     }
 
     // -- adccd --threads 2: cache, throughput, overhead, latency, fairness ------------------------
@@ -366,7 +438,7 @@ int main(int argc, char** argv) {
     }
 
     // DDS overhead: the same batch through the daemon and in-process, alternating.
-    std::vector<double> t_daemon, t_inproc;
+    std::vector<double> t_daemon, t_inproc, overhead_others;
     size_t verdicts_differ = 0;
     {
       std::fprintf(stderr, "overhead: %zu-segment batch x %d, daemon and in-process alternating\n", n, reps);
@@ -375,13 +447,19 @@ int main(int argc, char** argv) {
       const std::vector<CheckResult> warm_local = pool.Check(local, inproc);
       verdicts_differ = CountDifferent(warm.paths, warm_local);
       for (int k = 0; k < reps; ++k) {
+        CpuTicks c0 = SampleCpu(svc.daemon.pid());
         auto t0 = Clock::now();
         CheckOrThrow(*svc.client, remote);
         t_daemon.push_back(SecondsSince(t0));
+        double o = OtherCores(c0, SampleCpu(svc.daemon.pid()), t_daemon.back());
+        c0 = SampleCpu(svc.daemon.pid());
         t0 = Clock::now();
         pool.Check(local, inproc);
         t_inproc.push_back(SecondsSince(t0));
-        bench::Progress("overhead", k + 1, reps);
+        o = std::max(o, OtherCores(c0, SampleCpu(svc.daemon.pid()), t_inproc.back()));
+        overhead_others.push_back(o);
+        std::fprintf(stderr, "  repeat %d: adccd %.3f s, in-process %.3f s, other processes %.2f cores\n", k + 1,
+                     t_daemon.back(), t_inproc.back(), o);
       }
     }
 
@@ -391,7 +469,10 @@ int main(int argc, char** argv) {
     std::vector<double> server_ms;
     Probe(*prober, sid, {probes.begin(), probes.begin() + std::min<std::ptrdiff_t>(20, probes.size())}, nocache,
           "probe warm-up");
+    CpuTicks c_idle = SampleCpu(svc.daemon.pid());
+    const auto t_idle0 = Clock::now();
     const std::vector<double> idle_ms = Probe(*prober, sid, probes, nocache, "probes, no load", &server_ms);
+    const double idle_others = OtherCores(c_idle, SampleCpu(svc.daemon.pid()), SecondsSince(t_idle0));
 
     // Probes under load: the main client keeps two streamed large batches in flight.
     std::atomic<bool> stop_load{false};
@@ -422,6 +503,7 @@ int main(int argc, char** argv) {
     const auto t_load0 = Clock::now();
     while (load_paths.load() < 20 && SecondsSince(t_load0) < 30) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     const uint64_t paths_at_start = load_paths.load();
+    const CpuTicks c_loaded = SampleCpu(svc.daemon.pid());
     const auto t_probe0 = Clock::now();
     std::vector<double> loaded_ms, loaded_server_ms;
     try {
@@ -432,6 +514,7 @@ int main(int argc, char** argv) {
       throw;
     }
     const double probe_window = SecondsSince(t_probe0);
+    const double loaded_others = OtherCores(c_loaded, SampleCpu(svc.daemon.pid()), probe_window);
     const double load_rate = double(load_paths.load() - paths_at_start) / probe_window;
     stop_load.store(true);
     loader.join();
@@ -471,7 +554,7 @@ int main(int argc, char** argv) {
        << "| measurement | in-process baseline | through adccd | ratio | target |\n|---|---|---|---|---|\n"
        << "| " << n << "-segment batch, 2 workers | CheckerPool, 2 threads: " << Fmt("%.3f", inproc) << " s | "
        << Fmt("%.3f", daemon) << " s | **" << Fmt("%.3f", Median(per_rep)) << "** (repeats " << Range(per_rep)
-       << ") | <= 1.10 |\n"
+       << "; quiet repeats " << QuietMedian(per_rep, overhead_others, kQuiet) << ") | <= 1.10 |\n"
        << "| 1-segment round trip, p50 | compute on one thread: " << ms(c50) << " ms | " << ms(i50) << " ms | "
        << Fmt("%.2f", i50 / c50) << " | |\n"
        << "| 1-segment round trip, p99 | compute on one thread: " << ms(c99) << " ms | " << ms(i99) << " ms | "
@@ -481,7 +564,10 @@ int main(int argc, char** argv) {
        << "Round trips: " << nprobes << " sequential one-segment requests from a second client; the daemon's own "
        << "compute time for them (stats.time_ns) has p50 " << ms(Percentile(server_ms, 0.5)) << " ms, so the DDS "
        << "round trip adds about " << ms(i50 - Percentile(server_ms, 0.5)) << " ms at p50. Verdicts of the batch "
-       << "that differ between adccd and in-process: " << verdicts_differ << ".\n\n"
+       << "that differ between adccd and in-process: " << verdicts_differ << ". Other processes kept "
+       << Fmt("%.2f", Median(overhead_others)) << " cores busy (median over the repeats, max "
+       << Fmt("%.2f", *std::max_element(overhead_others.begin(), overhead_others.end()))
+       << "); a quiet repeat is one with less than " << kQuiet << ".\n\n"
        << "## Fairness: one-segment probes while another client streams " << large.size()
        << "-segment batches\n\n"
        << "The loading client keeps two batches in flight (results streamed per path, `on_path`); the probing "
@@ -495,16 +581,23 @@ int main(int argc, char** argv) {
        << "In-process compute of the probe segments: p50 " << ms(c50) << " ms, p99 " << ms(c99)
        << " ms; daemon compute under load p50 " << ms(Percentile(loaded_server_ms, 0.5)) << " ms. The load ran at "
        << Fmt("%.0f", load_rate) << " seg/s during the probes (" << Fmt("%.0f", rate2)
-       << " seg/s alone); probe CDF: `service.png`.\n\n"
+       << " seg/s alone); other processes kept " << Fmt("%.2f", idle_others) << " cores busy during the probes "
+       << "without load, " << Fmt("%.2f", loaded_others) << " under load. Probe CDF: `service.png`.\n\n"
        << "## Throughput: 2 workers vs 1 (" << large.size() << "-segment batch)\n\n"
-       << "Each batch on its own daemon run, " << reps << " pairs of runs one after the other (--threads 1, "
-       << "then 2, then 1 again, ...), each run a short warm-up batch then the timed one; the in-process pools on "
-       << "the same batch, alternating, are the machine's own speed-up in this run.\n\n"
-       << "| | 1 worker | 2 workers | speed-up | target |\n|---|---|---|---|---|\n"
+       << "Each batch on its own daemon run, " << pair_ratio.size() << " pairs of runs one after the other (--threads 1, "
+       << "then 2, then 1 again, ...), each run a short warm-up batch then the timed one; after each pair the "
+       << "same batch on in-process pools of 1 and 2 threads, the machine's own speed-up at that moment. "
+       << "Speed-up: the median over the pairs; quiet pairs: those in which other processes kept less than "
+       << kQuiet << " cores busy in both runs; after the first " << reps << " pairs, disturbed pairs were repeated "
+       << "until " << reps << " were quiet or " << max_pairs << " pairs had run.\n\n"
+       << "| | 1 worker | 2 workers | speed-up | pairs | quiet pairs | other processes (cores) | target |\n"
+       << "|---|---|---|---|---|---|---|---|\n"
        << "| adccd --threads N | " << Fmt("%.0f", rate1) << " seg/s | " << Fmt("%.0f", rate2) << " seg/s | **"
-       << Fmt("%.2f", Median(pair_ratio)) << "** (pairs " << Range(pair_ratio) << ") | >= 1.8 |\n"
+       << Fmt("%.2f", Median(pair_ratio)) << "** | " << Range(pair_ratio) << " | "
+       << QuietMedian(pair_ratio, pair_others, kQuiet) << " | " << Range(pair_others) << " | >= 1.8 |\n"
        << "| in-process CheckerPool | " << Fmt("%.0f", pool_rate1) << " seg/s | " << Fmt("%.0f", pool_rate2)
-       << " seg/s | " << Fmt("%.2f", Median(pool_ratio)) << " (pairs " << Range(pool_ratio) << ") | |\n\n"
+       << " seg/s | " << Fmt("%.2f", Median(pool_ratio)) << " | " << Range(pool_ratio) << " | "
+       << QuietMedian(pool_ratio, pool_others, kQuiet) << " | " << Range(pool_others) << " | |\n\n"
        << "The batch's segments take " << Fmt("%.3f", seg_sum / std::max<size_t>(1, seg_ms.size()))
        << " ms each on average, the longest " << ms(seg_max) << " ms (daemon compute time): with one path per "
        << "worker at a time, 2 workers can at best reach " << Fmt("%.2f", ideal) << "x.\n\n"
@@ -512,7 +605,7 @@ int main(int argc, char** argv) {
        << " paths of 6 waypoints over sliding windows of a waypoint chain)\n\n"
        << "| submission | BV tests | vs no cache | time (s) | vs no cache | cache hits | verdicts free/colliding |\n"
        << "|---|---|---|---|---|---|---|\n";
-    csv << "measurement,baseline,value,ratio\n";
+    csv << "measurement,baseline,value,ratio,other_cores\n";
     const CacheRow& none = cache_rows[0];
     for (const CacheRow& c : cache_rows) {
       size_t free = 0, colliding = 0;
@@ -532,23 +625,33 @@ int main(int argc, char** argv) {
        << "run: " << CountDifferent(first.r.paths, none.r.paths) + CountDifferent(second.r.paths, none.r.paths)
        << ".\n";
 
-    auto row = [&](const std::string& m, double base, double value) {
-      csv << m << "," << base << "," << value << "," << (base != 0 ? value / base : 0) << "\n";
+    // other_cores: CPU that other processes used meanwhile (-1: not measured).
+    auto row = [&](const std::string& m, double base, double value, double other = -1) {
+      csv << m << "," << base << "," << value << "," << (base != 0 ? value / base : 0) << ",";
+      if (other >= 0) csv << other;
+      csv << "\n";
     };
     row("batch_seconds_daemon_vs_inprocess", inproc, daemon);
-    csv << "batch_seconds_daemon_vs_inprocess_paired_median,,," << Median(per_rep) << "\n";
+    csv << "batch_seconds_daemon_vs_inprocess_paired_median,,," << Median(per_rep) << "," << Median(overhead_others)
+        << "\n";
+    for (int k = 0; k < reps; ++k)
+      row("batch_seconds_repeat_" + std::to_string(k + 1), t_inproc[k], t_daemon[k], overhead_others[k]);
     row("rtt_ms_p50_vs_compute", c50, i50);
     row("rtt_ms_p99_vs_compute", c99, i99);
     row("rtt_ms_p50_vs_pool_job", p50, i50);
     row("rtt_ms_p99_vs_pool_job", p99, i99);
-    row("probe_ms_p50_load_vs_idle", i50, l50);
-    row("probe_ms_p99_load_vs_idle", i99, l99);
+    row("probe_ms_p50_load_vs_idle", i50, l50, loaded_others);
+    row("probe_ms_p99_load_vs_idle", i99, l99, loaded_others);
     row("probe_ms_p50_load_vs_compute", c50, l50);
     row("probe_ms_p99_load_vs_compute", c99, l99);
     row("throughput_seg_per_s_2_vs_1", rate1, rate2);
-    csv << "throughput_2_vs_1_paired_median,,," << Median(pair_ratio) << "\n";
+    csv << "throughput_2_vs_1_paired_median,,," << Median(pair_ratio) << "," << Median(pair_others) << "\n";
+    for (size_t k = 0; k < pair_ratio.size(); ++k)  // seconds: the ratio is the speed-up
+      row("throughput_pair_" + std::to_string(k + 1) + "_seconds_2_over_1", t_large[2][k], t_large[1][k], pair_others[k]);
     row("inprocess_seg_per_s_2_vs_1", pool_rate1, pool_rate2);
-    csv << "inprocess_2_vs_1_paired_median,,," << Median(pool_ratio) << "\n";
+    csv << "inprocess_2_vs_1_paired_median,,," << Median(pool_ratio) << "," << Median(pool_others) << "\n";
+    for (size_t k = 0; k < pool_ratio.size(); ++k)
+      row("inprocess_pair_" + std::to_string(k + 1) + "_seconds_2_over_1", t_pool[2][k], t_pool[1][k], pool_others[k]);
     row("cache_bv_first_vs_nocache", double(none.r.stats.bv_tests), double(first.r.stats.bv_tests));
     row("cache_bv_second_vs_first", double(first.r.stats.bv_tests), double(second.r.stats.bv_tests));
     row("cache_seconds_second_vs_first", first.seconds, second.seconds);
