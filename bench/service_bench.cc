@@ -8,12 +8,18 @@
 //                 the in-process compute time of the same segments
 //   fairness      one client streams 2 x --segments batches back to back while a second client
 //                 (its own adcc::Client, own DDS participant) sends the one-segment probes
-//   throughput    the 2 x --segments batch against adccd --threads 1, then --threads 2
+//   throughput    the 2 x --segments batch against adccd --threads 1, then --threads 2, in
+//                 --reps pairs of daemon runs (more, up to --max-pairs, while other processes
+//                 disturb them), beside in-process pools of 1 and 2 threads
 //   cache         the lazy planner's overlapping paths (bench/threads_cache.cc) without the
 //                 cache, on a fresh daemon cache, and re-submitted (use_cache = true)
 //
-//   build/bench/adcc_bench_service [--scene fig11c] [--segments 1000] [--probes 500]
-//                                  [--paths 300] [--reps 5] [--domain 93] [--shm-prefix adccbench]
+//   build/bench/adcc_bench_service [--scene fig11c] [--segments 1000] [--probes 500] [--paths 300]
+//                                  [--reps 5] [--max-pairs 10] [--domain 93] [--shm-prefix adccbench]
+//                                  [--cache-mb 512]
+//
+// The machine is shared: every timed batch also records the CPU that other processes used
+// meanwhile (/proc/stat minus this process and the daemon), and the report shows it.
 // writes bench/results/service.{md,csv}, service_probes.csv and service.png (plot_service.py).
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -261,7 +267,8 @@ std::vector<double> Probe(Client& client, const SceneId& scene, const bench::Seg
   return ms;
 }
 
-/// The median of the ratios whose repeat had less than `limit` cores of interference ("-" if none).
+/// The median of the ratios whose repeat had less than `limit` cores of interference, with
+/// how many those were.
 std::string QuietMedian(const std::vector<double>& ratios, const std::vector<double>& others, double limit) {
   std::vector<double> quiet;
   for (size_t i = 0; i < ratios.size() && i < others.size(); ++i)
