@@ -194,6 +194,8 @@ struct Settings {
   std::string cache_mb;
 };
 
+int daemon_runs = 0;  // numbers the daemons' log files
+
 /// Starts adccd with `threads` workers and connects a client to it (and uploads the scene).
 struct Service {
   Daemon daemon;
@@ -202,8 +204,9 @@ struct Service {
 
   Service(const Settings& s, int threads)
       : daemon({"--domain", std::to_string(s.domain), "--threads", std::to_string(threads), "--shm-prefix", s.prefix,
-                "--cache-mb", s.cache_mb, "--log-level", "warn"},
-               "/tmp/adcc_bench_service." + std::to_string(getpid()) + ".adccd.log") {
+                "--cache-mb", s.cache_mb, "--log-level", "info"},
+               "/tmp/adcc_bench_service." + std::to_string(getpid()) + "." + std::to_string(++daemon_runs) +
+                   ".adccd.log") {
       client = Connect(s, "bench-main");
       scene = client->UploadScene("builtin:" + s.scene);
   }
@@ -222,10 +225,26 @@ struct Service {
   }
 };
 
+// Paths the daemon answered undecided or invalid (e.g. cancelled because it took a live client
+// for gone): they did not do the work being timed, so the report counts them.
+std::atomic<uint64_t> g_bad_paths{0};
+
 BatchResult CheckOrThrow(Client& client, const CheckRequest& request, CallOptions options = {}) {
   BatchResult r = client.Check(request, std::move(options));
   if (r.error != ErrorCode::kOk)
     throw std::runtime_error(std::string("adccd answered ") + ErrorCodeName(r.error) + ": " + r.message);
+  size_t bad = 0;
+  const CheckResult* first = nullptr;
+  for (const CheckResult& p : r.paths)
+    if (p.verdict == Verdict::kUndecided || p.verdict == Verdict::kInvalid) {
+      if (bad++ == 0) first = &p;
+    }
+  if (bad > 0) {
+    g_bad_paths += bad;
+    std::fprintf(stderr, "\n  WARNING: request %llu: %zu of %zu paths undecided/invalid (first: %s, %s)\n",
+                 static_cast<unsigned long long>(r.request_id), bad, r.paths.size(), ErrorCodeName(first->error),
+                 first->message.c_str());
+  }
   return r;
 }
 
@@ -556,7 +575,9 @@ int main(int argc, char** argv) {
        << "of paired repeats (daemon and baseline measured back to back) in the same run. Scene: builtin:"
        << settings.scene
        << " (" << local->dof() << " dof); random segments (adaptive, epsilon " << nocache.epsilon
-       << "); adccd on loopback, DDS domain " << settings.domain << ". Command: `" << command << "`.\n\n"
+       << "); adccd on loopback, DDS domain " << settings.domain << ". Command: `" << command << "`. Paths the "
+       << "daemon answered undecided or invalid in timed requests (e.g. cancelled): " << g_bad_paths.load()
+       << ".\n\n"
        << "## DDS overhead (cache off on both sides)\n\n"
        << "| measurement | in-process baseline | through adccd | ratio | target |\n|---|---|---|---|---|\n"
        << "| " << n << "-segment batch, 2 workers | CheckerPool, 2 threads: " << Fmt("%.3f", inproc) << " s | "
