@@ -59,12 +59,20 @@ void OnStopSignal(int sig) {
   std::raise(sig);
 }
 
+constexpr std::chrono::milliseconds kRestartGap{3000};
+Clock::time_point g_last_stop;  // when the last daemon exited
+
 /// adccd as a child process: started by the constructor, SIGTERM (then SIGKILL after 10 s) by
 /// Stop() or the destructor, so that it dies also when a phase throws. PR_SET_PDEATHSIG
 /// covers this driver being killed outright.
 class Daemon {
  public:
   Daemon(const std::vector<std::string>& args, std::string log_path) : log_(std::move(log_path)) {
+    // Workaround: a daemon started within a lease or so of the previous one's exit on the same
+    // domain took ~1.8 s to accept its first large request (seen in its log: accepted 1.8 s
+    // after the client sent it). Keep restarts apart by more than the 2 s lease.
+    const auto since = Clock::now() - g_last_stop;
+    if (since < kRestartGap) std::this_thread::sleep_for(kRestartGap - since);
     std::vector<std::string> all = {ADCC_BENCH_ADCCD};
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;
@@ -114,6 +122,7 @@ class Daemon {
       pid_ = 0;
       g_daemon_pid.store(0);
     }
+    g_last_stop = Clock::now();
   }
 
   /// The last lines the daemon wrote, for error messages.
@@ -382,8 +391,8 @@ int main(int argc, char** argv) {
     }
 
     // -- throughput: adccd --threads 1, then --threads 2, each its own daemon run, --reps pairs
-    // of runs (1, 2, 1, 2, ...), each followed by the same batch on in-process pools of 1 and 2
-    // threads (the machine's own speed-up at that moment). The machine is shared: each pair
+    // of runs (1, 2, 1, 2, ...), each daemon run followed by the same batch on an in-process
+    // pool of as many threads (the machine's own speed-up at that moment). The machine is shared: each pair
     // gives one ratio, the median of those is reported, and so is the CPU that other
     // processes used meanwhile. A short warm-up batch precedes each timed daemon batch. -------
     std::vector<double> t_large[3], t_pool[3], pair_ratio, pool_ratio, pair_others, pool_others;
@@ -395,40 +404,42 @@ int main(int argc, char** argv) {
     // Pairs that other processes disturbed (>= kQuiet cores) are repeated, up to --max-pairs in
     // all; every pair is reported and the headline median takes them all.
     int quiet_pairs = 0;
+    const CheckRequest large_inproc = SegmentRequest(large, nocache);
     for (int k = 0; k < max_pairs && (k < reps || quiet_pairs < reps); ++k) {
-      double others = 0;
+      double others = 0, pool_other = 0;
       for (int threads : {1, 2}) {
-        Service svc(settings, threads);
-        CheckOrThrow(*svc.client, SegmentRequest(warm_up, nocache, svc.scene.id));
-        const CpuTicks c0 = SampleCpu(svc.daemon.pid());
+        {
+          Service svc(settings, threads);
+          CheckOrThrow(*svc.client, SegmentRequest(warm_up, nocache, svc.scene.id));
+          const CpuTicks c0 = SampleCpu(svc.daemon.pid());
+          const auto t0 = Clock::now();
+          const BatchResult r = CheckOrThrow(*svc.client, SegmentRequest(large, nocache, svc.scene.id));
+          t_large[threads].push_back(SecondsSince(t0));
+          const double o = OtherCores(c0, SampleCpu(svc.daemon.pid()), t_large[threads].back());
+          others = std::max(others, o);
+          // Busy workers: the paths' compute time over the wall time (2: both busy all along).
+          std::fprintf(stderr, "  pair %d, adccd --threads %d: %.3f s, workers busy %.2f, other processes %.2f cores\n",
+                       k + 1, threads, t_large[threads].back(), 1e-9 * double(r.stats.time_ns) / t_large[threads].back(),
+                       o);
+          if (seg_ms.empty())
+            for (const CheckResult& p : r.paths) seg_ms.push_back(1e-6 * double(p.stats.time_ns));
+        }
+        // The in-process pool of as many threads, while the next daemon waits out kRestartGap.
+        CheckerPool& p = threads == 1 ? pool1 : pool;
+        const CpuTicks c0 = SampleCpu(0);
         const auto t0 = Clock::now();
-        const BatchResult r = CheckOrThrow(*svc.client, SegmentRequest(large, nocache, svc.scene.id));
-        t_large[threads].push_back(SecondsSince(t0));
-        const double o = OtherCores(c0, SampleCpu(svc.daemon.pid()), t_large[threads].back());
-        others = std::max(others, o);
-        // Busy workers: the paths' compute time over the wall time (2: both busy all along).
-        std::fprintf(stderr, "  pair %d, adccd --threads %d: %.3f s, workers busy %.2f, other processes %.2f cores\n",
-                     k + 1, threads, t_large[threads].back(), 1e-9 * double(r.stats.time_ns) / t_large[threads].back(), o);
-        if (seg_ms.empty())
-          for (const CheckResult& p : r.paths) seg_ms.push_back(1e-6 * double(p.stats.time_ns));
+        p.Check(local, large_inproc);
+        t_pool[threads].push_back(SecondsSince(t0));
+        const double o = OtherCores(c0, SampleCpu(0), t_pool[threads].back());
+        pool_other = std::max(pool_other, o);
+        std::fprintf(stderr, "  pair %d, in-process %d thread(s): %.3f s, other processes %.2f cores\n", k + 1,
+                     threads, t_pool[threads].back(), o);
       }
       pair_ratio.push_back(t_large[1].back() / t_large[2].back());
       pair_others.push_back(others);
       quiet_pairs += others < kQuiet;
-      others = 0;
-      const CheckRequest r = SegmentRequest(large, nocache);
-      for (CheckerPool* p : {&pool1, &pool}) {
-        const CpuTicks c0 = SampleCpu(0);
-        const auto t0 = Clock::now();
-        p->Check(local, r);
-        t_pool[p->threads()].push_back(SecondsSince(t0));
-        const double o = OtherCores(c0, SampleCpu(0), t_pool[p->threads()].back());
-        others = std::max(others, o);
-        std::fprintf(stderr, "  pair %d, in-process %d thread(s): %.3f s, other processes %.2f cores\n", k + 1,
-                     p->threads(), t_pool[p->threads()].back(), o);
-      }
       pool_ratio.push_back(t_pool[1].back() / t_pool[2].back());
-      pool_others.push_back(others);
+      pool_others.push_back(pool_other);
     }
 
     // -- adccd --threads 2: cache, throughput, overhead, latency, fairness ------------------------
@@ -613,8 +624,9 @@ int main(int argc, char** argv) {
        << "without load, " << Fmt("%.2f", loaded_others) << " under load. Probe CDF: `service.png`.\n\n"
        << "## Throughput: 2 workers vs 1 (" << large.size() << "-segment batch)\n\n"
        << "Each batch on its own daemon run, " << pair_ratio.size() << " pairs of runs one after the other (--threads 1, "
-       << "then 2, then 1 again, ...), each run a short warm-up batch then the timed one; after each pair the "
-       << "same batch on in-process pools of 1 and 2 threads, the machine's own speed-up at that moment. "
+       << "then 2, then 1 again, ...), each run a short warm-up batch then the timed one, and each followed by the "
+       << "same batch on an in-process pool of as many threads (the machine's own speed-up at that moment). "
+       << "Daemon restarts are kept " << kRestartGap.count() / 1000.0 << " s apart (see the note below). "
        << "Speed-up: the median over the pairs; quiet pairs: those in which other processes kept less than "
        << kQuiet << " cores busy in both runs; after the first " << reps << " pairs, disturbed pairs were repeated "
        << "until " << reps << " were quiet or " << max_pairs << " pairs had run.\n\n"
