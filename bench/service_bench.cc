@@ -641,6 +641,9 @@ int main(int argc, char** argv) {
        << "The batch's segments take " << Fmt("%.3f", seg_sum / std::max<size_t>(1, seg_ms.size()))
        << " ms each on average, the longest " << ms(seg_max) << " ms (daemon compute time): with one path per "
        << "worker at a time, 2 workers can at best reach " << Fmt("%.2f", ideal) << "x.\n\n"
+       << "Note: without the gap between daemon restarts, a daemon started right after the previous one exited "
+       << "(same domain, same host) accepted its first large request about 1.8 s after the client had sent it "
+       << "(its log: request_done minus ms), which made --threads 2 look slower than --threads 1 (0.6x).\n\n"
        << "## Partial-queue cache through the daemon (lazy planner: " << lazy.paths.size()
        << " paths of 6 waypoints over sliding windows of a waypoint chain)\n\n"
        << "| submission | BV tests | vs no cache | time (s) | vs no cache | cache hits | verdicts free/colliding |\n"
