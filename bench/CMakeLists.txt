@@ -22,3 +22,13 @@ adcc_bench(adcc_bench_threads threads_cache.cc)
 # the result topic raw (adcc::wire) to count finals below the client's de-duplication.
 adcc_bench(adcc_load_generator load/load_generator.cc)
 target_link_libraries(adcc_load_generator PRIVATE adcc_client adcc_wire nlohmann_json::nlohmann_json)
+
+# Drivers of the service: they also link adcc::client, and start the adccd built here.
+function(adcc_bench_service name source)
+  adcc_bench(${name} ${source})
+  target_link_libraries(${name} PRIVATE adcc_client)
+  target_compile_definitions(${name} PRIVATE ADCC_BENCH_ADCCD="$<TARGET_FILE:adccd>")
+  add_dependencies(${name} adccd)
+endfunction()
+
+adcc_bench_service(adcc_bench_service service_bench.cc)
