@@ -294,6 +294,8 @@ void AddServiceOptions(CLI::App* cmd, ServiceArgs& a) {
   cmd->add_option("--interface", a.dds.interface, "network interface (address or name) DDS uses")->capture_default_str();
   cmd->add_option("--peer", a.dds.peers, "unicast discovery peer (repeatable; default: the interface)");
   cmd->add_flag("--multicast", a.dds.multicast, "allow multicast discovery (LAN)");
+  cmd->add_option("--lease", a.dds.lease_s, "DDS lease in seconds: how soon a dead peer is noticed")
+      ->capture_default_str();
   cmd->add_option("--connect-timeout", a.connect_timeout, "seconds to wait for a server")->capture_default_str();
 }
 

@@ -40,7 +40,8 @@ class Daemon {
     log_path_ = (std::filesystem::temp_directory_path() /
                  ("adccd-" + std::to_string(getpid()) + "-" + std::to_string(counter()++) + ".log"))
                     .string();
-    args.insert(args.begin(), {ADCCD_PATH, "--domain", std::to_string(domain_), "--shm-prefix", prefix_});
+    // A short lease keeps the failover tests quick (production default: 5 s).
+    args.insert(args.begin(), {ADCCD_PATH, "--domain", std::to_string(domain_), "--shm-prefix", prefix_, "--lease", "2"});
     Start(args);
   }
   ~Daemon() { Stop(); }
@@ -99,6 +100,7 @@ class Daemon {
   ClientOptions client_options() const {
     ClientOptions o;
     o.dds.domain = domain_;
+    o.dds.lease_s = 2;
     o.connect_timeout = std::chrono::milliseconds(15'000);
     return o;
   }

@@ -133,7 +133,7 @@ TEST_F(ServiceTest, RestartedDaemonReattachesScenesWithoutCompiling) {
   daemon->Stop(SIGKILL);  // a crash: nothing is cleaned up
   // Restart without --preload: the scene must come from shared memory.
   daemon->Start(
-      {ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--threads", "1"});
+      {ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--lease", "2", "--threads", "1"});
   Client client(daemon->client_options());
   ASSERT_TRUE(daemon->WaitForLog("\"event\":\"scene_attached\"", 10s)) << daemon->log();
   const std::string log = daemon->log();
@@ -280,9 +280,7 @@ TEST_F(ServiceTest, OtherProtocolVersionGetsAnErrorNamingBoth) {
   daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:demo"});
   Client client(daemon->client_options());  // waits for the daemon
   // A raw DDS peer speaking version 99.
-  wire::DomainSettings dds;
-  dds.domain = daemon->domain();
-  wire::Entity pp = wire::CreateParticipant(dds);
+  wire::Entity pp = wire::CreateParticipant(daemon->client_options().dds);  // the same process-wide domain
   wire::Entity t_req = wire::CreateTopic(pp, &adcc_wire_CheckRequest_desc, wire::topics::kCheckRequest);
   wire::Entity t_res = wire::CreateTopic(pp, &adcc_wire_CheckResult_desc, wire::topics::kCheckResult);
   const wire::Qos q = wire::MakeQos(wire::QosKind::kCommand);
@@ -448,7 +446,7 @@ TEST_F(ServiceTest, OneSegmentIsNotQueuedBehindAnotherClientsBatch) {
 
 TEST_F(ServiceTest, KilledClientsWorkIsDroppedOthersAreServed) {
   daemon = std::make_unique<test::Daemon>(
-      std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c", "--lease", "1"});
+      std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c"});
   // The victim is another process: `adcc submit` of a long batch, killed mid-request.
   const std::string segfile = std::filesystem::temp_directory_path() / ("victim-" + std::to_string(getpid()) + ".txt");
   {
@@ -461,7 +459,7 @@ TEST_F(ServiceTest, KilledClientsWorkIsDroppedOthersAreServed) {
     }
   }
   const std::string cmd = std::string(ADCC_CLI_PATH) + " submit --scene builtin:fig11c --epsilon 0 --segments " +
-                          segfile + " --domain " + std::to_string(daemon->domain()) + " > /dev/null 2>&1 & echo $!";
+                          segfile + " --domain " + std::to_string(daemon->domain()) + " --lease 1 > /dev/null 2>&1 & echo $!";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   int victim = 0;
@@ -470,7 +468,7 @@ TEST_F(ServiceTest, KilledClientsWorkIsDroppedOthersAreServed) {
   ASSERT_TRUE(daemon->WaitForLog("\"event\":\"upload_known\"", 10s)) << daemon->log();
   std::this_thread::sleep_for(500ms);
   kill(victim, SIGKILL);
-  // Its requests are cancelled once its lease runs out (1 s here).
+  // Its requests are cancelled once its lease (1 s, its own --lease) runs out.
   EXPECT_TRUE(daemon->WaitForLog("client_requests_cancelled", 8s)) << daemon->log();
   Client other(daemon->client_options());
   const auto scene = Builtin("fig11c");
@@ -504,7 +502,7 @@ TEST_F(ServiceTest, KilledAndRestartedDaemonLosesNoVerdict) {
   std::this_thread::sleep_for(300ms);
   daemon->Stop(SIGKILL);  // mid-request: no final message was sent
   daemon->Start(
-      {ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--threads", "2"});
+      {ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--lease", "2", "--threads", "2"});
   // The client notices the lost server (its lease), re-sends the request with the same id to
   // the restarted one, which re-attached the scene from shared memory.
   ASSERT_EQ(pending.result.wait_for(60s), std::future_status::ready);

@@ -15,7 +15,10 @@ struct DomainSettings {
   std::vector<std::string> peers;       ///< unicast discovery peers; empty: `interface` itself
   bool multicast = false;               ///< multicast discovery (a LAN without peer lists)
   int max_participants = 32;            ///< participants per host (ParticipantIndex auto)
-  double lease_s = 2.0;                 ///< how soon a killed peer is noticed
+  /// How soon a killed peer is noticed. Shorter fails over faster, but a process starved of
+  /// CPU for longer than this (a loaded 2-core machine) is taken for dead and its requests
+  /// are cancelled; 5 s is a middle ground (Cyclone's own default is 10 s).
+  double lease_s = 5.0;
   /// Largest sample this process accepts off the wire (Cyclone's Internal/MaxSampleSize), so
   /// that a peer cannot make it allocate without bound; 0 = Cyclone's default (2 GiB).
   uint64_t max_sample_bytes = 0;
