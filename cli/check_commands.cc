@@ -256,7 +256,7 @@ int Submit(const CheckArgs& a) {
   std::vector<size_t> where;
   CallOptions call;
   call.deadline = std::chrono::duration<double>(a.deadline);
-  call.server_id = scene.server_id;
+  call.server_id = a.server;  // "" = spread over the live servers holding the scene (and fail over)
   const BatchResult r = client.Check(CheckRequest{scene.id, ValidPaths(items, where), OptionsOf(a)}, call);
   if (r.error != ErrorCode::kOk) {
     const std::string msg = std::string("server ") + (r.server_id.empty() ? "?" : r.server_id) + ": " +

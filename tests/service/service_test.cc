@@ -7,6 +7,9 @@
 #include <sys/mman.h>
 #include <sys/stat.h>
 
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <atomic>
 #include <limits>
 #include <random>
@@ -512,6 +515,62 @@ TEST_F(ServiceTest, KilledAndRestartedDaemonLosesNoVerdict) {
   CheckerPool pool({.threads = 2});
   ExpectSameResults(r.paths, pool.Check(scene, heavy));
   EXPECT_NE(daemon->log().find("scene_attached"), std::string::npos);
+}
+
+TEST_F(ServiceTest, SubmitRidesOverADaemonKilledAndRestarted) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c"});
+  const auto scene = Builtin("fig11c");
+  const std::string dir = std::filesystem::temp_directory_path() / ("submit-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto segs = Segments(scene, 1200, 25);
+  {
+    std::ofstream f(dir + "/segments.txt");
+    f.precision(17);
+    for (const auto& [a, b] : segs) {
+      for (int i = 0; i < a.size(); ++i) f << a[i] << ' ';
+      for (int i = 0; i < b.size(); ++i) f << b[i] << ' ';
+      f << '\n';
+    }
+  }
+  const std::vector<std::string> args = {ADCC_CLI_PATH, "submit", "--scene", "builtin:fig11c", "--epsilon", "0",
+                                         "--segments", dir + "/segments.txt", "--domain",
+                                         std::to_string(daemon->domain()), "--lease", "2", "--json"};
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, (dir + "/out.jsonl").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, (dir + "/err.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t submit = -1;
+  ASSERT_EQ(posix_spawn(&submit, ADCC_CLI_PATH, &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  ASSERT_TRUE(daemon->WaitForLog("upload_known", 15s)) << daemon->log();
+  std::this_thread::sleep_for(400ms);
+  daemon->Stop(SIGKILL);
+  daemon->Start({ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--lease",
+                 "2", "--threads", "2"});
+  int status = 0;
+  for (int i = 0; i < 1200 && waitpid(submit, &status, WNOHANG) == 0; ++i) std::this_thread::sleep_for(50ms);
+  if (waitpid(submit, &status, WNOHANG) == 0) {
+    kill(submit, SIGKILL);
+    waitpid(submit, &status, 0);
+    FAIL() << "adcc submit did not finish";
+  }
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << std::ifstream(dir + "/err.txt").rdbuf();
+  std::ifstream out(dir + "/out.jsonl");
+  std::string line;
+  size_t lines = 0, decided = 0;
+  while (std::getline(out, line)) {
+    ++lines;
+    decided += line.find("\"verdict\":\"free\"") != std::string::npos ||
+                       line.find("\"verdict\":\"colliding\"") != std::string::npos
+                   ? 1
+                   : 0;
+  }
+  EXPECT_EQ(lines, segs.size()) << "every result printed";
+  EXPECT_EQ(decided, segs.size()) << "and every one decided: no verdict lost to the crash";
+  std::filesystem::remove_all(dir);
 }
 
 TEST_F(ServiceTest, UploadsASceneFileWithEveryFileItReads) {
