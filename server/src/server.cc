@@ -93,6 +93,10 @@ struct Server::Impl {
   std::mutex mutex;  // guards the maps below
   std::unordered_map<SceneId, std::shared_ptr<const SceneEntry>, SceneIdHash> scenes;
   std::map<std::pair<std::string, uint64_t>, std::shared_ptr<std::atomic<bool>>> in_flight;
+  struct Job;
+  std::map<std::pair<std::string, uint64_t>, std::shared_ptr<const Job>> finished;  ///< recently answered
+  std::deque<std::pair<std::string, uint64_t>> finished_order;                      ///< oldest first
+  size_t finished_paths = 0;
   std::unordered_map<SceneId, SceneId, SceneIdHash> bundle_to_scene;
   std::atomic<uint64_t> requests_done{0}, paths_done{0};
   std::atomic<uint64_t> queued_values{0};  ///< configuration values of accepted, unfinished requests
@@ -343,6 +347,13 @@ struct Server::Impl {
         log.Info("request_duplicate", {{"client", client}, {"request", request}});
         return;  // a re-send of a request in flight: its one final message is still coming
       }
+      auto done = finished.find(key);
+      if (done != finished.end()) {
+        // Answered already: the same final again, not the work again.
+        log.Info("request_duplicate", {{"client", client}, {"request", request}, {"answered", true}});
+        results->Post(FinalMessage(*done->second), true);
+        return;
+      }
     }
     const auto entry = FindScene(h.scene);
     if (entry == nullptr)
@@ -398,7 +409,7 @@ struct Server::Impl {
           [this, job, key](std::vector<CheckResult> done) {
             try {
               for (size_t k = 0; k < done.size(); ++k) job->results[job->index[k]] = std::move(done[k]);
-              FinishJob(*job, key);
+              FinishJob(job, key);
             } catch (const std::exception& e) {  // e.g. out of memory building the final
               {
                 std::lock_guard<std::mutex> lock(mutex);
@@ -436,21 +447,48 @@ struct Server::Impl {
 
   // Runs on a worker (the job's last path). The final message goes to the result writer; the
   // request stays in flight (a re-send is a duplicate) until the final is written.
-  void FinishJob(const Job& job, const std::pair<std::string, uint64_t>& key) {
-    queued_values -= job.values;
+  std::unique_ptr<wire::ResultMessage> FinalMessage(const Job& job) const {
     auto msg = std::make_unique<wire::ResultMessage>(job.client, job.request, id, true);
     CheckStats total;
-    size_t counts[4] = {0, 0, 0, 0};
     for (uint32_t i = 0; i < job.results.size(); ++i) {
       msg->AddPath(i, job.results[i], &job.entry->object_names);
       total += job.results[i].stats;
-      ++counts[static_cast<int>(job.results[i].verdict)];
     }
     msg->SetTotals(static_cast<uint32_t>(job.results.size()), total);
-    results->Post(std::move(msg), true, [this, key] {
+    return msg;
+  }
+
+  /// Remembers answered requests (bounded: kFinishedPaths paths in all), so that a re-sent id
+  /// is answered with the same final message instead of being checked again.
+  void RememberFinishedLocked(const std::pair<std::string, uint64_t>& key, std::shared_ptr<const Job> job) {
+    static constexpr size_t kFinishedPaths = 200'000;
+    finished_paths += job->results.size();
+    finished[key] = std::move(job);
+    finished_order.push_back(key);
+    while (finished_paths > kFinishedPaths && !finished_order.empty()) {
+      auto it = finished.find(finished_order.front());
+      if (it != finished.end()) {
+        finished_paths -= it->second->results.size();
+        finished.erase(it);
+      }
+      finished_order.pop_front();
+    }
+  }
+
+  void FinishJob(const std::shared_ptr<Job>& job_ptr, const std::pair<std::string, uint64_t>& key) {
+    const Job& job = *job_ptr;
+    queued_values -= job.values;
+    CheckStats total;
+    size_t counts[4] = {0, 0, 0, 0};
+    for (const CheckResult& r : job.results) {
+      total += r.stats;
+      ++counts[static_cast<int>(r.verdict)];
+    }
+    results->Post(FinalMessage(job), true, [this, key, job_ptr] {
       {
         std::lock_guard<std::mutex> lock(mutex);
         in_flight.erase(key);
+        RememberFinishedLocked(key, job_ptr);
       }
       return !HasInFlight(key.first);
     });

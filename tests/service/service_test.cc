@@ -135,8 +135,8 @@ TEST_F(ServiceTest, RestartedDaemonReattachesScenesWithoutCompiling) {
   ASSERT_TRUE(daemon->WaitForLog("scene_preloaded", 5s));
   daemon->Stop(SIGKILL);  // a crash: nothing is cleaned up
   // Restart without --preload: the scene must come from shared memory.
-  daemon->Start(
-      {ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--lease", "2", "--threads", "1"});
+  daemon->Start({ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--lease",
+                 "2", "--threads", "1"});
   Client client(daemon->client_options());
   ASSERT_TRUE(daemon->WaitForLog("\"event\":\"scene_attached\"", 10s)) << daemon->log();
   const std::string log = daemon->log();
@@ -279,7 +279,7 @@ TEST_F(ServiceTest, BadInputGetsItsErrorAndTheDaemonKeepsServing) {
   good();
 }
 
-TEST_F(ServiceTest, OtherProtocolVersionGetsAnErrorNamingBoth) {
+TEST_F(ServiceTest, RawPeerGetsVersionErrorsAndOneAnswerPerRequestId) {
   daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:demo"});
   Client client(daemon->client_options());  // waits for the daemon
   // A raw DDS peer speaking version 99.
@@ -317,6 +317,40 @@ TEST_F(ServiceTest, OtherProtocolVersionGetsAnErrorNamingBoth) {
   }
   EXPECT_TRUE(answered);
   EXPECT_EQ(client.Check(SegmentRequest(Segments(scene, 2, 13), {}, scene->id())).error, ErrorCode::kOk);
+
+  // A re-sent request id is answered with the same final message, not checked again.
+  wire::RequestMessage ok("raw-peer", 43, "", SegmentRequest(Segments(scene, 4, 26), {}, scene->id()), 0, false);
+  std::vector<std::vector<int32_t>> finals;  // verdicts of each final for request 43
+  auto collect = [&](size_t want) {
+    const auto stop = std::chrono::steady_clock::now() + 10s;
+    while (finals.size() < want && std::chrono::steady_clock::now() < stop) {
+      void* buf[4] = {nullptr};
+      dds_sample_info_t info[4];
+      const int n = dds_take(rd.get(), buf, info, 4, 4);
+      for (int i = 0; i < n; ++i) {
+        const auto* r = static_cast<const adcc_wire_CheckResult*>(buf[i]);
+        if (!info[i].valid_data || r->request_id != 43 || !r->final) continue;
+        std::vector<int32_t> v;
+        for (uint32_t k = 0; k < r->paths._length; ++k) v.push_back(r->paths._buffer[k].verdict);
+        finals.push_back(v);
+      }
+      if (n > 0) dds_return_loan(rd.get(), buf, n);
+      std::this_thread::sleep_for(5ms);
+    }
+  };
+  ASSERT_GE(dds_write(w.get(), ok.get()), 0);
+  collect(1);
+  ASSERT_GE(dds_write(w.get(), ok.get()), 0);
+  collect(2);
+  ASSERT_EQ(finals.size(), 2u);
+  EXPECT_EQ(finals[0], finals[1]);
+  EXPECT_EQ(finals[0].size(), 4u);
+  ASSERT_TRUE(daemon->WaitForLog("\"answered\":true", 2s)) << daemon->log();
+  const std::string log = daemon->log();
+  size_t done_43 = 0;
+  for (size_t at = log.find("\"request_done\""); at != std::string::npos; at = log.find("\"request_done\"", at + 1))
+    done_43 += log.compare(log.find("\"request\":", at) + 10, 3, "43,") == 0 ? 1 : 0;
+  EXPECT_EQ(done_43, 1u) << "checked once";
 }
 
 TEST_F(ServiceTest, ConcurrentClientsGetOnlyTheirOwnResults) {
@@ -448,8 +482,7 @@ TEST_F(ServiceTest, OneSegmentIsNotQueuedBehindAnotherClientsBatch) {
 }
 
 TEST_F(ServiceTest, KilledClientsWorkIsDroppedOthersAreServed) {
-  daemon = std::make_unique<test::Daemon>(
-      std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c"});
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c"});
   // The victim is another process: `adcc submit` of a long batch, killed mid-request.
   const std::string segfile = std::filesystem::temp_directory_path() / ("victim-" + std::to_string(getpid()) + ".txt");
   {
@@ -462,7 +495,8 @@ TEST_F(ServiceTest, KilledClientsWorkIsDroppedOthersAreServed) {
     }
   }
   const std::string cmd = std::string(ADCC_CLI_PATH) + " submit --scene builtin:fig11c --epsilon 0 --segments " +
-                          segfile + " --domain " + std::to_string(daemon->domain()) + " --lease 1 > /dev/null 2>&1 & echo $!";
+                          segfile + " --domain " + std::to_string(daemon->domain()) +
+                          " --lease 1 > /dev/null 2>&1 & echo $!";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   int victim = 0;
@@ -504,8 +538,8 @@ TEST_F(ServiceTest, KilledAndRestartedDaemonLosesNoVerdict) {
   auto pending = client.CheckAsync(heavy);
   std::this_thread::sleep_for(300ms);
   daemon->Stop(SIGKILL);  // mid-request: no final message was sent
-  daemon->Start(
-      {ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--lease", "2", "--threads", "2"});
+  daemon->Start({ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--lease",
+                 "2", "--threads", "2"});
   // The client notices the lost server (its lease), re-sends the request with the same id to
   // the restarted one, which re-attached the scene from shared memory.
   ASSERT_EQ(pending.result.wait_for(60s), std::future_status::ready);
@@ -532,9 +566,13 @@ TEST_F(ServiceTest, SubmitRidesOverADaemonKilledAndRestarted) {
       f << '\n';
     }
   }
-  const std::vector<std::string> args = {ADCC_CLI_PATH, "submit", "--scene", "builtin:fig11c", "--epsilon", "0",
-                                         "--segments", dir + "/segments.txt", "--domain",
-                                         std::to_string(daemon->domain()), "--lease", "2", "--json"};
+  const std::vector<std::string> args = {ADCC_CLI_PATH, "submit",
+                                         "--scene",     "builtin:fig11c",
+                                         "--epsilon",   "0",
+                                         "--segments",  dir + "/segments.txt",
+                                         "--domain",    std::to_string(daemon->domain()),
+                                         "--lease",     "2",
+                                         "--json"};
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
