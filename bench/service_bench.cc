@@ -11,12 +11,17 @@
 //   throughput    the 2 x --segments batch against adccd --threads 1, then --threads 2, in
 //                 --reps pairs of daemon runs (more, up to --max-pairs, while other processes
 //                 disturb them), beside in-process pools of 1 and 2 threads
+//   scale-out     the 2 x --segments batch on 2 adccd processes x 1 worker (same domain, same
+//                 shm prefix) against 1 adccd x 1 worker, in pairs as the throughput phase; then
+//                 --kill-reps times the batch while one of the 2 daemons is SIGKILLed at ~30 %:
+//                 paths not decided (must be 0) and the time against the undisturbed run.
+//                 --scale-out 0 skips the phase.
 //   cache         the lazy planner's overlapping paths (bench/threads_cache.cc) without the
 //                 cache, on a fresh daemon cache, and re-submitted (use_cache = true)
 //
 //   build/bench/adcc_bench_service [--scene fig11c] [--segments 1000] [--probes 500] [--paths 300]
 //                                  [--reps 5] [--max-pairs 10] [--domain 93] [--shm-prefix adccbench]
-//                                  [--cache-mb 512]
+//                                  [--cache-mb 512] [--scale-out 1] [--kill-reps 3]
 //
 // The machine is shared: every timed batch also records the CPU that other processes used
 // meanwhile (/proc/stat minus this process and the daemon), and the report shows it.
@@ -49,14 +54,29 @@ using Clock = std::chrono::steady_clock;
 
 constexpr double kQuiet = 0.25;  // cores used by other processes below which a repeat counts as quiet
 
-// The daemon's pid for the signal handler: a Ctrl-C of this driver takes the daemon along.
-std::atomic<pid_t> g_daemon_pid{0};
+// The daemons' pids for the signal handler: a Ctrl-C of this driver takes the daemons along
+// (the scale-out phase runs two at once).
+constexpr int kMaxDaemons = 4;
+std::atomic<pid_t> g_daemon_pids[kMaxDaemons];
 
 void OnStopSignal(int sig) {
-  const pid_t pid = g_daemon_pid.load();
-  if (pid > 0) kill(pid, SIGTERM);
+  for (auto& slot : g_daemon_pids)
+    if (const pid_t pid = slot.load(); pid > 0) kill(pid, SIGTERM);
   std::signal(sig, SIG_DFL);
   std::raise(sig);
+}
+
+void RegisterDaemon(pid_t pid) {
+  for (auto& slot : g_daemon_pids) {
+    pid_t none = 0;
+    if (slot.compare_exchange_strong(none, pid)) return;
+  }
+}
+void UnregisterDaemon(pid_t pid) {
+  for (auto& slot : g_daemon_pids) {
+    pid_t expected = pid;
+    if (slot.compare_exchange_strong(expected, 0)) return;
+  }
 }
 
 constexpr std::chrono::milliseconds kRestartGap{3000};
@@ -94,7 +114,7 @@ class Daemon {
       execv(argv[0], argv.data());
       _exit(127);
     }
-    g_daemon_pid.store(pid_);
+    RegisterDaemon(pid_);
   }
   ~Daemon() { Stop(); }
   Daemon(const Daemon&) = delete;
@@ -104,14 +124,18 @@ class Daemon {
   bool alive() {
     if (pid_ <= 0) return false;
     if (waitpid(pid_, &status_, WNOHANG) == pid_) {
+      UnregisterDaemon(pid_);
       pid_ = 0;
-      g_daemon_pid.store(0);
     }
     return pid_ > 0;
   }
 
   void Stop() {
-    if (!alive()) return;
+    if (pid_ <= 0) return;
+    if (!alive()) {  // exited by itself, or Kill()ed: reaped just now
+      g_last_stop = Clock::now();
+      return;
+    }
     kill(pid_, SIGTERM);
     const auto until = Clock::now() + std::chrono::seconds(10);
     while (alive() && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -119,10 +143,16 @@ class Daemon {
       std::fprintf(stderr, "adccd (pid %d) ignored SIGTERM for 10 s: SIGKILL\n", pid_);
       kill(pid_, SIGKILL);
       waitpid(pid_, &status_, 0);
+      UnregisterDaemon(pid_);
       pid_ = 0;
-      g_daemon_pid.store(0);
     }
     g_last_stop = Clock::now();
+  }
+
+  /// A crash: SIGKILL, nothing cleaned up. The child stays a zombie (its CPU time still
+  /// readable in /proc) until Stop() or the destructor reaps it.
+  void Kill() {
+    if (pid_ > 0) kill(pid_, SIGKILL);
   }
 
   /// The last lines the daemon wrote, for error messages.
@@ -176,7 +206,7 @@ uint64_t ProcessTicks(const std::string& stat_path) {
   return utime + stime;
 }
 
-CpuTicks SampleCpu(pid_t daemon) {
+CpuTicks SampleCpu(const std::vector<pid_t>& daemons) {
   CpuTicks t;
   std::ifstream f("/proc/stat");
   std::string cpu;
@@ -184,9 +214,12 @@ CpuTicks SampleCpu(pid_t daemon) {
   uint64_t v[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // user nice system idle iowait irq softirq steal
   for (uint64_t& x : v) f >> x;
   t.machine_busy = v[0] + v[1] + v[2] + v[5] + v[6] + v[7];
-  t.ours = ProcessTicks("/proc/self/stat") + (daemon > 0 ? ProcessTicks("/proc/" + std::to_string(daemon) + "/stat") : 0);
+  t.ours = ProcessTicks("/proc/self/stat");
+  for (pid_t daemon : daemons)
+    if (daemon > 0) t.ours += ProcessTicks("/proc/" + std::to_string(daemon) + "/stat");
   return t;
 }
+CpuTicks SampleCpu(pid_t daemon) { return SampleCpu(std::vector<pid_t>{daemon}); }
 
 /// Cores that *other* processes (the other engineers' builds) kept busy between two samples:
 /// the interference a measurement suffered, 0 on a quiet machine, up to the core count.
@@ -203,6 +236,13 @@ struct Settings {
   std::string cache_mb;
 };
 
+// Every daemon (--lease) and every client of this process use a 2 s DDS lease: the restart gap
+// below must exceed the lease of the daemon that exited last (adccd defaults to 5 s), a
+// process creates a DDS domain once with one configuration (wire::CreateParticipant), and the
+// scale-out phase wants a dead daemon noticed quickly.
+constexpr double kClientLease = 2.0;
+const char* const kDaemonLease = "2";
+
 int daemon_runs = 0;  // numbers the daemons' log files
 
 /// Starts adccd with `threads` workers and connects a client to it (and uploads the scene).
@@ -213,7 +253,7 @@ struct Service {
 
   Service(const Settings& s, int threads)
       : daemon({"--domain", std::to_string(s.domain), "--threads", std::to_string(threads), "--shm-prefix", s.prefix,
-                "--cache-mb", s.cache_mb, "--log-level", "info"},
+                "--cache-mb", s.cache_mb, "--lease", kDaemonLease, "--log-level", "info"},
                "/tmp/adcc_bench_service." + std::to_string(getpid()) + "." + std::to_string(++daemon_runs) +
                    ".adccd.log") {
       client = Connect(s, "bench-main");
@@ -223,6 +263,7 @@ struct Service {
   std::unique_ptr<Client> Connect(const Settings& s, const std::string& name) {
     ClientOptions o;
     o.dds.domain = s.domain;
+    o.dds.lease_s = kClientLease;
     o.client_id = name + "-" + std::to_string(getpid());
     o.connect_timeout = std::chrono::milliseconds(20'000);
     try {
@@ -233,6 +274,75 @@ struct Service {
     }
   }
 };
+
+/// The scale-out fleet: `count` adccd processes with one worker each, on one DDS domain and one
+/// shm prefix (they share the compiled scene's segment), with distinct server ids and a 2 s
+/// lease, and one client (lease 2 s too) that sees them all and has uploaded the scene to each.
+struct Fleet {
+  std::vector<std::unique_ptr<Daemon>> daemons;
+  std::vector<std::string> ids;
+  std::unique_ptr<Client> client;
+  RemoteScene scene;
+
+  Fleet(const Settings& s, int count) {
+    for (int i = 0; i < count; ++i) {
+      ids.push_back("bench-scale-" + std::string(1, char('a' + i)));
+      daemons.push_back(std::make_unique<Daemon>(
+          std::vector<std::string>{"--domain", std::to_string(s.domain), "--threads", "1", "--shm-prefix", s.prefix,
+                                   "--cache-mb", s.cache_mb, "--server-id", ids.back(), "--lease", kDaemonLease,
+                                   "--log-level", "info"},
+          "/tmp/adcc_bench_service." + std::to_string(getpid()) + "." + std::to_string(++daemon_runs) + "." +
+              ids.back() + ".adccd.log"));
+    }
+    ClientOptions o;
+    o.dds.domain = s.domain;
+    o.dds.lease_s = kClientLease;
+    o.client_id = "bench-scale-" + std::to_string(getpid());
+    o.connect_timeout = std::chrono::milliseconds(20'000);
+    try {
+      client = std::make_unique<Client>(o);
+    } catch (const ClientError& e) {
+      throw std::runtime_error(std::string(e.what()) + Logs());
+    }
+    const auto until = Clock::now() + std::chrono::seconds(20);
+    while (client->Servers().size() < size_t(count)) {
+      if (Clock::now() > until)
+        throw std::runtime_error("only " + std::to_string(client->Servers().size()) + " of " + std::to_string(count) +
+                                 " adccd servers appeared within 20 s" + Logs());
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    scene = client->UploadScene("builtin:" + s.scene);  // to every live server
+  }
+
+  std::vector<pid_t> pids() const {
+    std::vector<pid_t> v;
+    for (const auto& d : daemons) v.push_back(d->pid());
+    return v;
+  }
+
+  std::string Logs() const {
+    std::string out;
+    for (const auto& d : daemons)
+      out += std::string("; ") + (d->alive() ? "adccd still runs" : "adccd exited") + ", its log " +
+             d->log_path() + " ends with:\n" + d->LogTail();
+    return out;
+  }
+};
+
+/// Whether the comma-separated `server_ids` names every id of `want`.
+bool NamesAll(const std::string& server_ids, const std::vector<std::string>& want) {
+  const std::vector<std::string> got = bench::Split(server_ids);
+  for (const std::string& w : want)
+    if (std::find(got.begin(), got.end(), w) == got.end()) return false;
+  return true;
+}
+
+/// Paths not decided: undecided or invalid verdicts (the verdicts a lost server would leave).
+size_t CountUndecided(const BatchResult& r) {
+  size_t n = 0;
+  for (const CheckResult& p : r.paths) n += p.verdict == Verdict::kUndecided || p.verdict == Verdict::kInvalid;
+  return n;
+}
 
 // Paths the daemon answered undecided or invalid (e.g. cancelled because it took a live client
 // for gone): they did not do the work being timed, so the report counts them.
@@ -341,16 +451,20 @@ int main(int argc, char** argv) {
                            {"max-pairs", "10"},
                            {"domain", "93"},
                            {"shm-prefix", "adccbench"},
-                           {"cache-mb", "512"}},
+                           {"cache-mb", "512"},
+                           {"scale-out", "1"},
+                           {"kill-reps", "3"}},
                           "[--scene fig11c] [--segments 1000] [--probes 500] [--paths 300] [--reps 5] [--max-pairs 10] "
                           "[--domain 93] "
-                          "[--shm-prefix adccbench] [--cache-mb 512]");
+                          "[--shm-prefix adccbench] [--cache-mb 512] [--scale-out 1] [--kill-reps 3]");
   const Settings settings{args["scene"], static_cast<uint32_t>(std::stoul(args["domain"])), args["shm-prefix"],
                           args["cache-mb"]};
   const size_t n = std::stoul(args["segments"]), nprobes = std::stoul(args["probes"]);
   const size_t npaths = std::stoul(args["paths"]);
   const int reps = std::max(1, std::stoi(args["reps"]));
   const int max_pairs = std::max(reps, std::stoi(args["max-pairs"]));
+  const bool scale_out = std::stoi(args["scale-out"]) != 0;  // --scale-out 0 skips the phase
+  const int kill_reps = std::max(1, std::stoi(args["kill-reps"]));
   std::signal(SIGINT, OnStopSignal);
   std::signal(SIGTERM, OnStopSignal);
   RemoveSegments(settings.prefix);  // a previous run's scenes would be attached, not compiled
@@ -440,6 +554,106 @@ int main(int argc, char** argv) {
       quiet_pairs += others < kQuiet;
       pool_ratio.push_back(t_pool[1].back() / t_pool[2].back());
       pool_others.push_back(pool_other);
+    }
+
+    // -- scale-out: 2 daemons x 1 worker against 1 daemon x 1 worker on the large batch, in
+    // pairs of fleet runs (1, 2, 1, 2, ...) as above, each run followed by an in-process pool of
+    // as many threads (also the verdicts to compare with); then, on fresh 2-daemon fleets, an
+    // undisturbed batch and one during which a daemon is SIGKILLed at ~30 % of that time. ------
+    std::vector<double> t_fleet[3], t_fleet_pool[3], fleet_ratio, fleet_pool_ratio, fleet_others, fleet_pool_others;
+    std::vector<double> t_undisturbed, t_killed, t_killed_at, t_noticed, kill_others;
+    std::vector<size_t> kill_undecided, kill_differ;
+    std::vector<std::string> kill_victim, kill_servers, kill_errors;
+    size_t fleet_differ = 0, fleet_not_both = 0, fleet_bad = 0;
+    std::string fleet_servers;  // server_id of the first 2-daemon batch
+    if (scale_out) {
+      std::fprintf(stderr, "scale-out: %d x (1 adccd x 1 worker, 2 adccd x 1 worker, in-process 1 and 2), %zu segments\n",
+                   reps, large.size());
+      std::vector<CheckResult> reference;  // in-process verdicts of the large batch
+      int quiet = 0;
+      for (int k = 0; k < max_pairs && (k < reps || quiet < reps); ++k) {
+        double others = 0, pool_other = 0;
+        for (int count : {1, 2}) {
+          {
+            Fleet fleet(settings, count);
+            CheckOrThrow(*fleet.client, SegmentRequest(warm_up, nocache, fleet.scene.id));
+            const CpuTicks c0 = SampleCpu(fleet.pids());
+            const auto t0 = Clock::now();
+            const BatchResult r = CheckOrThrow(*fleet.client, SegmentRequest(large, nocache, fleet.scene.id));
+            t_fleet[count].push_back(SecondsSince(t0));
+            const double o = OtherCores(c0, SampleCpu(fleet.pids()), t_fleet[count].back());
+            others = std::max(others, o);
+            fleet_bad += CountUndecided(r);
+            if (count == 2) {
+              if (fleet_servers.empty()) fleet_servers = r.server_id;
+              if (!NamesAll(r.server_id, fleet.ids)) {
+                ++fleet_not_both;
+                std::fprintf(stderr, "\n  WARNING: the 2-daemon batch was answered by '%s' only\n", r.server_id.c_str());
+              }
+            }
+            if (reference.empty()) reference = pool.Check(local, large_inproc);  // once, untimed
+            fleet_differ += CountDifferent(r.paths, reference);
+            std::fprintf(stderr, "  pair %d, %d adccd x 1 worker: %.3f s (servers %s), workers busy %.2f, other processes %.2f cores\n",
+                         k + 1, count, t_fleet[count].back(), r.server_id.c_str(),
+                         1e-9 * double(r.stats.time_ns) / t_fleet[count].back(), o);
+          }
+          CheckerPool& p = count == 1 ? pool1 : pool;
+          const CpuTicks c0 = SampleCpu(0);
+          const auto t0 = Clock::now();
+          p.Check(local, large_inproc);
+          t_fleet_pool[count].push_back(SecondsSince(t0));
+          const double o = OtherCores(c0, SampleCpu(0), t_fleet_pool[count].back());
+          pool_other = std::max(pool_other, o);
+          std::fprintf(stderr, "  pair %d, in-process %d thread(s): %.3f s, other processes %.2f cores\n", k + 1, count,
+                       t_fleet_pool[count].back(), o);
+        }
+        fleet_ratio.push_back(t_fleet[1].back() / t_fleet[2].back());
+        fleet_others.push_back(others);
+        quiet += others < kQuiet;
+        fleet_pool_ratio.push_back(t_fleet_pool[1].back() / t_fleet_pool[2].back());
+        fleet_pool_others.push_back(pool_other);
+      }
+
+      std::fprintf(stderr, "scale-out: %d x (2 adccd x 1 worker, undisturbed then one SIGKILLed mid-batch)\n", kill_reps);
+      for (int k = 0; k < kill_reps; ++k) {
+        Fleet fleet(settings, 2);
+        const CheckRequest req = SegmentRequest(large, nocache, fleet.scene.id);
+        CheckOrThrow(*fleet.client, SegmentRequest(warm_up, nocache, fleet.scene.id));
+        auto t0 = Clock::now();
+        const BatchResult calm = CheckOrThrow(*fleet.client, req);
+        t_undisturbed.push_back(SecondsSince(t0));
+        fleet_differ += CountDifferent(calm.paths, reference);
+        if (!NamesAll(calm.server_id, fleet.ids)) ++fleet_not_both;
+        // The victim alternates: the first daemon (which compiled the shared segment), then the second.
+        const size_t victim = size_t(k) % 2;
+        const CpuTicks c0 = SampleCpu(fleet.pids());
+        t0 = Clock::now();
+        Client::Pending pending = fleet.client->CheckAsync(req);
+        std::this_thread::sleep_for(std::chrono::duration<double>(0.3 * t_undisturbed.back()));
+        const double killed_at = SecondsSince(t0);
+        fleet.daemons[victim]->Kill();
+        double noticed = -1;
+        while (pending.result.wait_for(std::chrono::milliseconds(5)) != std::future_status::ready) {
+          if (noticed < 0 && fleet.client->Servers().size() < 2) noticed = SecondsSince(t0) - killed_at;
+          if (SecondsSince(t0) > 120) throw std::runtime_error("the batch with a killed daemon took over 120 s");
+        }
+        const BatchResult r = pending.result.get();
+        t_killed.push_back(SecondsSince(t0));
+        const double o = OtherCores(c0, SampleCpu(fleet.pids()), t_killed.back());  // the victim is a zombie: readable
+        kill_others.push_back(o);
+        t_noticed.push_back(noticed);
+        t_killed_at.push_back(killed_at);
+        kill_undecided.push_back(CountUndecided(r) + (r.paths.size() != large.size() ? large.size() : 0));
+        kill_differ.push_back(CountDifferent(r.paths, reference));
+        kill_victim.push_back(fleet.ids[victim]);
+        kill_servers.push_back(r.server_id);
+        kill_errors.push_back(ErrorCodeName(r.error));
+        std::fprintf(stderr,
+                     "  kill %d: undisturbed %.3f s; %s killed at %.3f s, gone for the client %.3f s later, batch done "
+                     "at %.3f s by %s (%s): %zu paths not decided, %zu verdicts differ, other processes %.2f cores\n",
+                     k + 1, t_undisturbed.back(), fleet.ids[victim].c_str(), killed_at, noticed, t_killed.back(),
+                     r.server_id.c_str(), ErrorCodeName(r.error), kill_undecided.back(), kill_differ.back(), o);
+      }
     }
 
     // -- adccd --threads 2: cache, throughput, overhead, latency, fairness ------------------------
@@ -576,6 +790,72 @@ int main(int argc, char** argv) {
     std::vector<double> per_rep;  // paired repeats: the noise of the shared machine hits both alike
     for (int k = 0; k < reps; ++k) per_rep.push_back(t_daemon[k] / t_inproc[k]);
 
+    // The scale-out section (empty with --scale-out 0).
+    std::ostringstream scale_md;
+    if (scale_out) {
+      const double frate1 = double(large.size()) / Median(t_fleet[1]), frate2 = double(large.size()) / Median(t_fleet[2]);
+      const double fpool1 = double(large.size()) / Median(t_fleet_pool[1]);
+      const double fpool2 = double(large.size()) / Median(t_fleet_pool[2]);
+      std::vector<double> kill_ratio;
+      size_t lost = 0;
+      for (size_t k = 0; k < t_killed.size(); ++k) {
+        kill_ratio.push_back(t_killed[k] / t_undisturbed[k]);
+        lost += kill_undecided[k];
+      }
+      // The client splits a batch once, one share per server (equal capacities: alternate paths),
+      // and nothing moves between shares afterwards: the larger share's compute bounds the speed-up.
+      double share_sum[2] = {0, 0};
+      for (size_t i = 0; i < seg_ms.size(); ++i) share_sum[i % 2] += seg_ms[i];
+      const double split_ideal = seg_sum / std::max(share_sum[0], share_sum[1]);
+      scale_md << "## Scale-out: 2 daemons x 1 worker vs 1 daemon x 1 worker (" << large.size()
+               << "-segment batch, cache off)\n\n"
+               << "Two adccd processes on the same DDS domain and `--shm-prefix` (one shared-memory segment for the "
+               << "compiled scene), distinct `--server-id`, each `--threads 1 --lease 2`; one client "
+               << "(`ClientOptions::dds.lease_s = 2`) waits until `Servers()` lists both, uploads the scene (to "
+               << "every live server), and its `Check` spreads the batch over both in proportion to their free "
+               << "capacity, one share each. " << fleet_ratio.size() << " pairs of fleet runs one after the other "
+               << "(1 daemon, then 2, then 1 again, ...), each a fresh fleet, a short warm-up batch, then the timed "
+               << "one, and each followed by an in-process pool of as many threads; pairs repeated as in the "
+               << "throughput section. The 1-daemon baseline is the same daemon command line (lease 2 s, one worker).\n\n"
+               << "| | 1 daemon x 1 worker | 2 daemons x 1 worker | speed-up | pairs | quiet pairs | other processes (cores) | target |\n"
+               << "|---|---|---|---|---|---|---|---|\n"
+               << "| adccd fleet | " << Fmt("%.0f", frate1) << " seg/s | " << Fmt("%.0f", frate2) << " seg/s | **"
+               << Fmt("%.2f", Median(fleet_ratio)) << "** | " << Range(fleet_ratio) << " | "
+               << QuietMedian(fleet_ratio, fleet_others, kQuiet) << " | " << Range(fleet_others) << " | >= 1.8 |\n"
+               << "| in-process CheckerPool, 1 vs 2 threads | " << Fmt("%.0f", fpool1) << " seg/s | "
+               << Fmt("%.0f", fpool2) << " seg/s | " << Fmt("%.2f", Median(fleet_pool_ratio)) << " | "
+               << Range(fleet_pool_ratio) << " | " << QuietMedian(fleet_pool_ratio, fleet_pool_others, kQuiet) << " | "
+               << Range(fleet_pool_others) << " | |\n\n"
+               << "`BatchResult::server_id` of the 2-daemon batches: `" << fleet_servers << "`; 2-daemon batches not "
+               << "answered by both servers: " << fleet_not_both << ". Verdicts that differ from the in-process ones "
+               << "(all fleet batches): " << fleet_differ << "; paths undecided or invalid: " << fleet_bad << ". "
+               << "The client splits the batch once (equal free capacity: alternate paths to each server) and "
+               << "nothing moves between the shares afterwards, so the larger share bounds the speed-up: with the "
+               << "daemon compute times of the throughput section, the two halves take "
+               << Fmt("%.3f", 1e-3 * share_sum[0]) << " s and " << Fmt("%.3f", 1e-3 * share_sum[1])
+               << " s, a bound of " << Fmt("%.2f", split_ideal) << "x (the client's receive thread and two DDS "
+               << "participants share the 2 cores with the two workers).\n\n"
+               << "### A daemon SIGKILLed mid-batch\n\n"
+               << kill_reps << " fresh 2-daemon fleets: a warm-up batch, the batch undisturbed, then the batch with "
+               << "`CheckAsync` and a SIGKILL of one daemon at 30 % of the undisturbed time (the victim alternates "
+               << "between the first and the second daemon). The client notices the loss when the victim's lease "
+               << "(2 s) runs out and re-sends its whole share, same request id, to the survivor.\n\n"
+               << "| run | killed | killed at (s) | gone for the client after (s) | undisturbed (s) | with the kill (s) | "
+               << "vs undisturbed | answered by | paths not decided | verdicts differ | other processes (cores) |\n"
+               << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      for (size_t k = 0; k < t_killed.size(); ++k)
+        scale_md << "| " << k + 1 << " | " << kill_victim[k] << " | " << Fmt("%.3f", t_killed_at[k]) << " | "
+                 << Fmt("%.2f", t_noticed[k]) << " | " << Fmt("%.3f", t_undisturbed[k]) << " | "
+                 << Fmt("%.3f", t_killed[k]) << " | " << Fmt("%.2f", kill_ratio[k]) << "x | " << kill_servers[k]
+                 << " (" << kill_errors[k] << ") | **" << kill_undecided[k] << "** | " << kill_differ[k] << " | "
+                 << Fmt("%.2f", kill_others[k]) << " |\n";
+      scale_md << "\nLost verdicts (paths not decided) over the " << t_killed.size() << " runs: **" << lost
+               << "** (target 0); time with the kill: median " << Fmt("%.3f", Median(t_killed)) << " s, "
+               << Fmt("%.2f", Median(kill_ratio)) << "x the undisturbed 2-daemon run (median "
+               << Fmt("%.3f", Median(t_undisturbed)) << " s). Times from `CheckAsync`; gone for the client: "
+               << "until `Servers()` stopped listing the victim.\n\n";
+    }
+
     std::string command = "build/bench/adcc_bench_service";
     for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
     auto ms = [](double v) { return Fmt(v < 10 ? "%.3f" : "%.1f", v); };
@@ -643,7 +923,10 @@ int main(int argc, char** argv) {
        << "worker at a time, 2 workers can at best reach " << Fmt("%.2f", ideal) << "x.\n\n"
        << "Note: without the gap between daemon restarts, a daemon started right after the previous one exited "
        << "(same domain, same host) accepted its first large request about 1.8 s after the client had sent it "
-       << "(its log: request_done minus ms), which made --threads 2 look slower than --threads 1 (0.6x).\n\n"
+       << "(its log: request_done minus ms), which made --threads 2 look slower than --threads 1 (0.6x). The gap must "
+       << "exceed the lease of the daemon that exited: every daemon here runs with --lease " << kDaemonLease
+       << " (adccd's default is 5 s) and every client with a " << kClientLease << " s lease.\n\n"
+       << scale_md.str()
        << "## Partial-queue cache through the daemon (lazy planner: " << lazy.paths.size()
        << " paths of 6 waypoints over sliding windows of a waypoint chain)\n\n"
        << "| submission | BV tests | vs no cache | time (s) | vs no cache | cache hits | verdicts free/colliding |\n"
@@ -695,6 +978,30 @@ int main(int argc, char** argv) {
     csv << "inprocess_2_vs_1_paired_median,,," << Median(pool_ratio) << "," << Median(pool_others) << "\n";
     for (size_t k = 0; k < pool_ratio.size(); ++k)
       row("inprocess_pair_" + std::to_string(k + 1) + "_seconds_2_over_1", t_pool[2][k], t_pool[1][k], pool_others[k]);
+    if (scale_out) {
+      row("scale_out_seg_per_s_2x1_vs_1x1", double(large.size()) / Median(t_fleet[1]),
+          double(large.size()) / Median(t_fleet[2]));
+      csv << "scale_out_2x1_vs_1x1_paired_median,,," << Median(fleet_ratio) << "," << Median(fleet_others) << "\n";
+      for (size_t k = 0; k < fleet_ratio.size(); ++k)  // seconds: the ratio is the speed-up
+        row("scale_out_pair_" + std::to_string(k + 1) + "_seconds_2x1_over_1x1", t_fleet[2][k], t_fleet[1][k],
+            fleet_others[k]);
+      csv << "scale_out_inprocess_2_vs_1_paired_median,,," << Median(fleet_pool_ratio) << ","
+          << Median(fleet_pool_others) << "\n";
+      csv << "scale_out_verdicts_differ_vs_inprocess,,," << fleet_differ << ",\n";
+      size_t lost = 0;
+      std::vector<double> kill_ratio;
+      for (size_t k = 0; k < t_killed.size(); ++k) {
+        lost += kill_undecided[k];
+        kill_ratio.push_back(t_killed[k] / t_undisturbed[k]);
+        row("scale_out_kill_" + std::to_string(k + 1) + "_seconds_vs_undisturbed", t_undisturbed[k], t_killed[k],
+            kill_others[k]);
+        csv << "scale_out_kill_" << k + 1 << "_paths_not_decided,," << large.size() << "," << kill_undecided[k]
+            << ",\n";
+      }
+      csv << "scale_out_kill_seconds_vs_undisturbed_median," << Median(t_undisturbed) << "," << Median(t_killed) << ","
+          << Median(kill_ratio) << "," << Median(kill_others) << "\n";
+      csv << "scale_out_kill_paths_not_decided_total,," << large.size() * t_killed.size() << "," << lost << ",\n";
+    }
     row("cache_bv_first_vs_nocache", double(none.r.stats.bv_tests), double(first.r.stats.bv_tests));
     row("cache_bv_second_vs_first", double(first.r.stats.bv_tests), double(second.r.stats.bv_tests));
     row("cache_seconds_second_vs_first", first.seconds, second.seconds);
