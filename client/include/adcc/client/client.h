@@ -42,6 +42,8 @@ class ClientError : public std::runtime_error {
 };
 
 struct ClientOptions {
+  /// Every Client (and raw participant) of one process on one domain must use the same
+  /// settings: a process configures each DDS domain once (DdsError otherwise).
   wire::DomainSettings dds;
   std::string client_id;  ///< "" = "<host>-<pid>-<random>"
   /// How long the constructor waits for a server to appear.
@@ -80,16 +82,19 @@ struct BatchResult {
 struct UploadOptions {
   std::string srdf;       ///< SRDF for a bare URDF scene argument
   LoadOptions load;       ///< how the files are found here (models_dir, package paths)
-  std::string server_id;  ///< "" = the least loaded live server
+  std::string server_id;  ///< "" = every live server (so that batches can spread over them)
 };
 
 struct CallOptions {
   /// Past it the server answers with what is decided (the rest undecided, their queues
-  /// cached). 0 = the server's limit.
+  /// cached). 0 = ClientOptions::default_timeout.
   std::chrono::duration<double> deadline{0};
-  /// Each path's result as soon as it is decided (streamed), on the client's receive thread.
+  /// Each path's result as soon as it is decided (streamed), in order on the client's callback
+  /// thread (not the receive thread: a slow callback delays only this client's callbacks).
+  /// After a lost server's share is re-sent, a path may be reported twice.
   std::function<void(size_t path, const CheckResult& result)> on_path;
-  /// A specific server; "" = the least loaded live one.
+  /// A specific server; "" = spread the batch over the live servers that hold its scene, in
+  /// proportion to their free capacity (and fail over between them).
   std::string server_id;
 };
 
