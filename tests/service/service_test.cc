@@ -61,6 +61,16 @@ void ExpectSameResults(const std::vector<CheckResult>& remote, const std::vector
   }
 }
 
+/// Paths whose remote answer differs from the in-process one (thread-safe: no gtest asserts),
+/// or 1 when the request failed as a whole.
+int Mismatches(const BatchResult& remote, const std::vector<CheckResult>& local) {
+  if (remote.error != ErrorCode::kOk || remote.paths.size() != local.size()) return 1;
+  int n = 0;
+  for (size_t i = 0; i < local.size(); ++i)
+    n += remote.paths[i].verdict != local[i].verdict || remote.paths[i].stats.bv_tests != local[i].stats.bv_tests;
+  return n;
+}
+
 struct ServiceTest : ::testing::Test {
   void TearDown() override {
     if (daemon) {
@@ -368,15 +378,7 @@ TEST_F(ServiceTest, ConcurrentClientsGetOnlyTheirOwnResults) {
         o.use_cache = false;
         // Distinct sizes per client and request, so a foreign result could not pass.
         const CheckRequest req = SegmentRequest(Segments(scene, 5 + 3 * c + k, 100 * c + k), o, scene->id());
-        const auto r = client.Check(req);
-        const auto local = pool.Check(scene, req);
-        if (r.error != ErrorCode::kOk || r.paths.size() != local.size()) {
-          ++failures;
-          continue;
-        }
-        for (size_t i = 0; i < local.size(); ++i)
-          if (r.paths[i].verdict != local[i].verdict || r.paths[i].stats.bv_tests != local[i].stats.bv_tests)
-            ++failures;
+        failures += Mismatches(client.Check(req), pool.Check(scene, req));
       }
     });
   for (auto& t : threads) t.join();
@@ -399,15 +401,7 @@ TEST_F(ServiceTest, OneClientServesManyThreads) {
             SegmentRequest(Segments(scene, 1 + (t * 7 + k) % 9, 1000 + 10 * t + k), o, scene->id());
         CallOptions call;
         if (k % 2 == 0) call.on_path = [&](size_t, const CheckResult&) { ++streamed; };
-        const auto r = client.Check(req, call);
-        const auto local = pool.Check(scene, req);
-        if (r.error != ErrorCode::kOk || r.paths.size() != local.size()) {
-          ++failures;
-          continue;
-        }
-        for (size_t i = 0; i < local.size(); ++i)
-          if (r.paths[i].verdict != local[i].verdict || r.paths[i].stats.bv_tests != local[i].stats.bv_tests)
-            ++failures;
+        failures += Mismatches(client.Check(req, call), pool.Check(scene, req));
       }
     });
   for (auto& t : threads) t.join();
