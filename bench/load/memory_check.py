@@ -25,6 +25,7 @@ import tempfile
 import threading
 import time
 
+sys.dont_write_bytecode = True  # no __pycache__ next to run_load.py
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import run_load as rl  # noqa: E402
 
