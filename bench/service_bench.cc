@@ -256,8 +256,8 @@ struct Service {
                 "--cache-mb", s.cache_mb, "--lease", kDaemonLease, "--log-level", "info"},
                "/tmp/adcc_bench_service." + std::to_string(getpid()) + "." + std::to_string(++daemon_runs) +
                    ".adccd.log") {
-      client = Connect(s, "bench-main");
-      scene = client->UploadScene("builtin:" + s.scene);
+    client = Connect(s, "bench-main");
+    scene = client->UploadScene("builtin:" + s.scene);
   }
 
   std::unique_ptr<Client> Connect(const Settings& s, const std::string& name) {
@@ -323,8 +323,8 @@ struct Fleet {
   std::string Logs() const {
     std::string out;
     for (const auto& d : daemons)
-      out += std::string("; ") + (d->alive() ? "adccd still runs" : "adccd exited") + ", its log " +
-             d->log_path() + " ends with:\n" + d->LogTail();
+      out += std::string("; ") + (d->alive() ? "adccd still runs" : "adccd exited") + ", its log " + d->log_path() +
+             " ends with:\n" + d->LogTail();
     return out;
   }
 };
@@ -384,6 +384,21 @@ double Percentile(std::vector<double> v, double p) {
 
 double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// One timed in-process run of `request`, the baseline measured beside a daemon run: its
+// seconds; `other_max` keeps the most cores other processes used during such runs.
+double TimedPoolRun(CheckerPool& pool, const std::shared_ptr<const CompiledScene>& scene, const CheckRequest& request,
+                    int pair, int threads, double& other_max) {
+  const CpuTicks c0 = SampleCpu(0);
+  const auto t0 = Clock::now();
+  pool.Check(scene, request);
+  const double seconds = SecondsSince(t0);
+  const double o = OtherCores(c0, SampleCpu(0), seconds);
+  other_max = std::max(other_max, o);
+  std::fprintf(stderr, "  pair %d, in-process %d thread(s): %.3f s, other processes %.2f cores\n", pair + 1, threads,
+               seconds, o);
+  return seconds;
+}
+
 size_t CountDifferent(const std::vector<CheckResult>& a, const std::vector<CheckResult>& b) {
   size_t n = a.size() != b.size() ? std::max(a.size(), b.size()) : 0;
   for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) n += a[i].verdict != b[i].verdict;
@@ -421,7 +436,8 @@ std::string QuietMedian(const std::vector<double>& ratios, const std::vector<dou
 std::string Range(const std::vector<double>& v) {
   if (v.empty()) return "-";
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f-%.2f", *std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end()));
+  std::snprintf(buf, sizeof buf, "%.2f-%.2f", *std::min_element(v.begin(), v.end()),
+                *std::max_element(v.begin(), v.end()));
   return buf;
 }
 
@@ -533,21 +549,14 @@ int main(int argc, char** argv) {
           others = std::max(others, o);
           // Busy workers: the paths' compute time over the wall time (2: both busy all along).
           std::fprintf(stderr, "  pair %d, adccd --threads %d: %.3f s, workers busy %.2f, other processes %.2f cores\n",
-                       k + 1, threads, t_large[threads].back(), 1e-9 * double(r.stats.time_ns) / t_large[threads].back(),
-                       o);
+                       k + 1, threads, t_large[threads].back(),
+                       1e-9 * double(r.stats.time_ns) / t_large[threads].back(), o);
           if (seg_ms.empty())
             for (const CheckResult& p : r.paths) seg_ms.push_back(1e-6 * double(p.stats.time_ns));
         }
         // The in-process pool of as many threads, while the next daemon waits out kRestartGap.
-        CheckerPool& p = threads == 1 ? pool1 : pool;
-        const CpuTicks c0 = SampleCpu(0);
-        const auto t0 = Clock::now();
-        p.Check(local, large_inproc);
-        t_pool[threads].push_back(SecondsSince(t0));
-        const double o = OtherCores(c0, SampleCpu(0), t_pool[threads].back());
-        pool_other = std::max(pool_other, o);
-        std::fprintf(stderr, "  pair %d, in-process %d thread(s): %.3f s, other processes %.2f cores\n", k + 1,
-                     threads, t_pool[threads].back(), o);
+        t_pool[threads].push_back(
+            TimedPoolRun(threads == 1 ? pool1 : pool, local, large_inproc, k, threads, pool_other));
       }
       pair_ratio.push_back(t_large[1].back() / t_large[2].back());
       pair_others.push_back(others);
@@ -567,8 +576,9 @@ int main(int argc, char** argv) {
     size_t fleet_differ = 0, fleet_not_both = 0, fleet_bad = 0;
     std::string fleet_servers;  // server_id of the first 2-daemon batch
     if (scale_out) {
-      std::fprintf(stderr, "scale-out: %d x (1 adccd x 1 worker, 2 adccd x 1 worker, in-process 1 and 2), %zu segments\n",
-                   reps, large.size());
+      std::fprintf(stderr,
+                   "scale-out: %d x (1 adccd x 1 worker, 2 adccd x 1 worker, in-process 1 and 2), %zu segments\n", reps,
+                   large.size());
       std::vector<CheckResult> reference;  // in-process verdicts of the large batch
       int quiet = 0;
       for (int k = 0; k < max_pairs && (k < reps || quiet < reps); ++k) {
@@ -588,24 +598,20 @@ int main(int argc, char** argv) {
               if (fleet_servers.empty()) fleet_servers = r.server_id;
               if (!NamesAll(r.server_id, fleet.ids)) {
                 ++fleet_not_both;
-                std::fprintf(stderr, "\n  WARNING: the 2-daemon batch was answered by '%s' only\n", r.server_id.c_str());
+                std::fprintf(stderr, "\n  WARNING: the 2-daemon batch was answered by '%s' only\n",
+                             r.server_id.c_str());
               }
             }
             if (reference.empty()) reference = pool.Check(local, large_inproc);  // once, untimed
             fleet_differ += CountDifferent(r.paths, reference);
-            std::fprintf(stderr, "  pair %d, %d adccd x 1 worker: %.3f s (servers %s), workers busy %.2f, other processes %.2f cores\n",
-                         k + 1, count, t_fleet[count].back(), r.server_id.c_str(),
-                         1e-9 * double(r.stats.time_ns) / t_fleet[count].back(), o);
+            std::fprintf(
+                stderr,
+                "  pair %d, %d adccd x 1 worker: %.3f s (servers %s), workers busy %.2f, other processes %.2f cores\n",
+                k + 1, count, t_fleet[count].back(), r.server_id.c_str(),
+                1e-9 * double(r.stats.time_ns) / t_fleet[count].back(), o);
           }
-          CheckerPool& p = count == 1 ? pool1 : pool;
-          const CpuTicks c0 = SampleCpu(0);
-          const auto t0 = Clock::now();
-          p.Check(local, large_inproc);
-          t_fleet_pool[count].push_back(SecondsSince(t0));
-          const double o = OtherCores(c0, SampleCpu(0), t_fleet_pool[count].back());
-          pool_other = std::max(pool_other, o);
-          std::fprintf(stderr, "  pair %d, in-process %d thread(s): %.3f s, other processes %.2f cores\n", k + 1, count,
-                       t_fleet_pool[count].back(), o);
+          t_fleet_pool[count].push_back(
+              TimedPoolRun(count == 1 ? pool1 : pool, local, large_inproc, k, count, pool_other));
         }
         fleet_ratio.push_back(t_fleet[1].back() / t_fleet[2].back());
         fleet_others.push_back(others);
@@ -614,7 +620,8 @@ int main(int argc, char** argv) {
         fleet_pool_others.push_back(pool_other);
       }
 
-      std::fprintf(stderr, "scale-out: %d x (2 adccd x 1 worker, undisturbed then one SIGKILLed mid-batch)\n", kill_reps);
+      std::fprintf(stderr, "scale-out: %d x (2 adccd x 1 worker, undisturbed then one SIGKILLed mid-batch)\n",
+                   kill_reps);
       for (int k = 0; k < kill_reps; ++k) {
         Fleet fleet(settings, 2);
         const CheckRequest req = SegmentRequest(large, nocache, fleet.scene.id);
@@ -679,8 +686,9 @@ int main(int argc, char** argv) {
       BatchResult r;
     };
     std::vector<CacheRow> cache_rows;
-    const std::pair<const char*, const CheckRequest*> cache_runs[] = {
-        {"no cache", &lazy_nocache}, {"fresh daemon cache (1st submission)", &lazy}, {"re-submitted (2nd submission)", &lazy}};
+    const std::pair<const char*, const CheckRequest*> cache_runs[] = {{"no cache", &lazy_nocache},
+                                                                      {"fresh daemon cache (1st submission)", &lazy},
+                                                                      {"re-submitted (2nd submission)", &lazy}};
     for (const auto& [what, req] : cache_runs) {
       const auto t0 = Clock::now();
       BatchResult r = CheckOrThrow(*svc.client, *req);
@@ -740,7 +748,8 @@ int main(int argc, char** argv) {
           while (in_flight.size() < 2) in_flight.push_back(svc.client->CheckAsync(r, co));
           in_flight.front().result.wait();
           const BatchResult b = in_flight.front().result.get();
-          if (b.error != ErrorCode::kOk) throw std::runtime_error(std::string("load: ") + ErrorCodeName(b.error) + ": " + b.message);
+          if (b.error != ErrorCode::kOk)
+            throw std::runtime_error(std::string("load: ") + ErrorCodeName(b.error) + ": " + b.message);
           in_flight.pop_front();
           ++load_batches;
         }
@@ -752,7 +761,8 @@ int main(int argc, char** argv) {
     });
     // Let the first batch reach the workers before probing.
     const auto t_load0 = Clock::now();
-    while (load_paths.load() < 20 && SecondsSince(t_load0) < 30) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    while (load_paths.load() < 20 && SecondsSince(t_load0) < 30)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     const uint64_t paths_at_start = load_paths.load();
     const CpuTicks c_loaded = SampleCpu(svc.daemon.pid());
     const auto t_probe0 = Clock::now();
@@ -793,7 +803,8 @@ int main(int argc, char** argv) {
     // The scale-out section (empty with --scale-out 0).
     std::ostringstream scale_md;
     if (scale_out) {
-      const double frate1 = double(large.size()) / Median(t_fleet[1]), frate2 = double(large.size()) / Median(t_fleet[2]);
+      const double frate1 = double(large.size()) / Median(t_fleet[1]),
+                   frate2 = double(large.size()) / Median(t_fleet[2]);
       const double fpool1 = double(large.size()) / Median(t_fleet_pool[1]);
       const double fpool2 = double(large.size()) / Median(t_fleet_pool[2]);
       std::vector<double> kill_ratio;
@@ -807,47 +818,48 @@ int main(int argc, char** argv) {
       double share_sum[2] = {0, 0};
       for (size_t i = 0; i < seg_ms.size(); ++i) share_sum[i % 2] += seg_ms[i];
       const double split_ideal = seg_sum / std::max(share_sum[0], share_sum[1]);
-      scale_md << "## Scale-out: 2 daemons x 1 worker vs 1 daemon x 1 worker (" << large.size()
-               << "-segment batch, cache off)\n\n"
-               << "Two adccd processes on the same DDS domain and `--shm-prefix` (one shared-memory segment for the "
-               << "compiled scene), distinct `--server-id`, each `--threads 1 --lease 2`; one client "
-               << "(`ClientOptions::dds.lease_s = 2`) waits until `Servers()` lists both, uploads the scene (to "
-               << "every live server), and its `Check` spreads the batch over both in proportion to their free "
-               << "capacity, one share each. " << fleet_ratio.size() << " pairs of fleet runs one after the other "
-               << "(1 daemon, then 2, then 1 again, ...), each a fresh fleet, a short warm-up batch, then the timed "
-               << "one, and each followed by an in-process pool of as many threads; pairs repeated as in the "
-               << "throughput section. The 1-daemon baseline is the same daemon command line (lease 2 s, one worker).\n\n"
-               << "| | 1 daemon x 1 worker | 2 daemons x 1 worker | speed-up | pairs | quiet pairs | other processes (cores) | target |\n"
-               << "|---|---|---|---|---|---|---|---|\n"
-               << "| adccd fleet | " << Fmt("%.0f", frate1) << " seg/s | " << Fmt("%.0f", frate2) << " seg/s | **"
-               << Fmt("%.2f", Median(fleet_ratio)) << "** | " << Range(fleet_ratio) << " | "
-               << QuietMedian(fleet_ratio, fleet_others, kQuiet) << " | " << Range(fleet_others) << " | >= 1.8 |\n"
-               << "| in-process CheckerPool, 1 vs 2 threads | " << Fmt("%.0f", fpool1) << " seg/s | "
-               << Fmt("%.0f", fpool2) << " seg/s | " << Fmt("%.2f", Median(fleet_pool_ratio)) << " | "
-               << Range(fleet_pool_ratio) << " | " << QuietMedian(fleet_pool_ratio, fleet_pool_others, kQuiet) << " | "
-               << Range(fleet_pool_others) << " | |\n\n"
-               << "`BatchResult::server_id` of the 2-daemon batches: `" << fleet_servers << "`; 2-daemon batches not "
-               << "answered by both servers: " << fleet_not_both << ". Verdicts that differ from the in-process ones "
-               << "(all fleet batches): " << fleet_differ << "; paths undecided or invalid: " << fleet_bad << ". "
-               << "The client splits the batch once (equal free capacity: alternate paths to each server) and "
-               << "nothing moves between the shares afterwards, so the larger share bounds the speed-up: with the "
-               << "daemon compute times of the throughput section, the two halves take "
-               << Fmt("%.3f", 1e-3 * share_sum[0]) << " s and " << Fmt("%.3f", 1e-3 * share_sum[1])
-               << " s, a bound of " << Fmt("%.2f", split_ideal) << "x (the client's receive thread and two DDS "
-               << "participants share the 2 cores with the two workers).\n\n"
-               << "### A daemon SIGKILLed mid-batch\n\n"
-               << kill_reps << " fresh 2-daemon fleets: a warm-up batch, the batch undisturbed, then the batch with "
-               << "`CheckAsync` and a SIGKILL of one daemon at 30 % of the undisturbed time (the victim alternates "
-               << "between the first and the second daemon). The client notices the loss when the victim's lease "
-               << "(2 s) runs out and re-sends its whole share, same request id, to the survivor.\n\n"
-               << "| run | killed | killed at (s) | gone for the client after (s) | undisturbed (s) | with the kill (s) | "
-               << "vs undisturbed | answered by | paths not decided | verdicts differ | other processes (cores) |\n"
-               << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      scale_md
+          << "## Scale-out: 2 daemons x 1 worker vs 1 daemon x 1 worker (" << large.size()
+          << "-segment batch, cache off)\n\n"
+          << "Two adccd processes on the same DDS domain and `--shm-prefix` (one shared-memory segment for the "
+          << "compiled scene), distinct `--server-id`, each `--threads 1 --lease 2`; one client "
+          << "(`ClientOptions::dds.lease_s = 2`) waits until `Servers()` lists both, uploads the scene (to "
+          << "every live server), and its `Check` spreads the batch over both in proportion to their free "
+          << "capacity, one share each. " << fleet_ratio.size() << " pairs of fleet runs one after the other "
+          << "(1 daemon, then 2, then 1 again, ...), each a fresh fleet, a short warm-up batch, then the timed "
+          << "one, and each followed by an in-process pool of as many threads; pairs repeated as in the "
+          << "throughput section. The 1-daemon baseline is the same daemon command line (lease 2 s, one worker).\n\n"
+          << "| | 1 daemon x 1 worker | 2 daemons x 1 worker | speed-up | pairs | quiet pairs | other processes "
+             "(cores) | target |\n"
+          << "|---|---|---|---|---|---|---|---|\n"
+          << "| adccd fleet | " << Fmt("%.0f", frate1) << " seg/s | " << Fmt("%.0f", frate2) << " seg/s | **"
+          << Fmt("%.2f", Median(fleet_ratio)) << "** | " << Range(fleet_ratio) << " | "
+          << QuietMedian(fleet_ratio, fleet_others, kQuiet) << " | " << Range(fleet_others) << " | >= 1.8 |\n"
+          << "| in-process CheckerPool, 1 vs 2 threads | " << Fmt("%.0f", fpool1) << " seg/s | " << Fmt("%.0f", fpool2)
+          << " seg/s | " << Fmt("%.2f", Median(fleet_pool_ratio)) << " | " << Range(fleet_pool_ratio) << " | "
+          << QuietMedian(fleet_pool_ratio, fleet_pool_others, kQuiet) << " | " << Range(fleet_pool_others) << " | |\n\n"
+          << "`BatchResult::server_id` of the 2-daemon batches: `" << fleet_servers << "`; 2-daemon batches not "
+          << "answered by both servers: " << fleet_not_both << ". Verdicts that differ from the in-process ones "
+          << "(all fleet batches): " << fleet_differ << "; paths undecided or invalid: " << fleet_bad << ". "
+          << "The client splits the batch once (equal free capacity: alternate paths to each server) and "
+          << "nothing moves between the shares afterwards, so the larger share bounds the speed-up: with the "
+          << "daemon compute times of the throughput section, the two halves take " << Fmt("%.3f", 1e-3 * share_sum[0])
+          << " s and " << Fmt("%.3f", 1e-3 * share_sum[1]) << " s, a bound of " << Fmt("%.2f", split_ideal)
+          << "x (the client's receive thread and two DDS "
+          << "participants share the 2 cores with the two workers).\n\n"
+          << "### A daemon SIGKILLed mid-batch\n\n"
+          << kill_reps << " fresh 2-daemon fleets: a warm-up batch, the batch undisturbed, then the batch with "
+          << "`CheckAsync` and a SIGKILL of one daemon at 30 % of the undisturbed time (the victim alternates "
+          << "between the first and the second daemon). The client notices the loss when the victim's lease "
+          << "(2 s) runs out and re-sends its whole share, same request id, to the survivor.\n\n"
+          << "| run | killed | killed at (s) | gone for the client after (s) | undisturbed (s) | with the kill (s) | "
+          << "vs undisturbed | answered by | paths not decided | verdicts differ | other processes (cores) |\n"
+          << "|---|---|---|---|---|---|---|---|---|---|---|\n";
       for (size_t k = 0; k < t_killed.size(); ++k)
         scale_md << "| " << k + 1 << " | " << kill_victim[k] << " | " << Fmt("%.3f", t_killed_at[k]) << " | "
                  << Fmt("%.2f", t_noticed[k]) << " | " << Fmt("%.3f", t_undisturbed[k]) << " | "
-                 << Fmt("%.3f", t_killed[k]) << " | " << Fmt("%.2f", kill_ratio[k]) << "x | " << kill_servers[k]
-                 << " (" << kill_errors[k] << ") | **" << kill_undecided[k] << "** | " << kill_differ[k] << " | "
+                 << Fmt("%.3f", t_killed[k]) << " | " << Fmt("%.2f", kill_ratio[k]) << "x | " << kill_servers[k] << " ("
+                 << kill_errors[k] << ") | **" << kill_undecided[k] << "** | " << kill_differ[k] << " | "
                  << Fmt("%.2f", kill_others[k]) << " |\n";
       scale_md << "\nLost verdicts (paths not decided) over the " << t_killed.size() << " runs: **" << lost
                << "** (target 0); time with the kill: median " << Fmt("%.3f", Median(t_killed)) << " s, "
@@ -864,11 +876,9 @@ int main(int argc, char** argv) {
        << " hardware threads), shared with other builds (load average " << load_before << " at the start, "
        << LoadAverage() << " at the end): times are medians of " << reps << " repeats, and ratios are medians "
        << "of paired repeats (daemon and baseline measured back to back) in the same run. Scene: builtin:"
-       << settings.scene
-       << " (" << local->dof() << " dof); random segments (adaptive, epsilon " << nocache.epsilon
+       << settings.scene << " (" << local->dof() << " dof); random segments (adaptive, epsilon " << nocache.epsilon
        << "); adccd on loopback, DDS domain " << settings.domain << ". Command: `" << command << "`. Paths the "
-       << "daemon answered undecided or invalid in timed requests (e.g. cancelled): " << g_bad_paths.load()
-       << ".\n\n"
+       << "daemon answered undecided or invalid in timed requests (e.g. cancelled): " << g_bad_paths.load() << ".\n\n"
        << "## DDS overhead (cache off on both sides)\n\n"
        << "| measurement | in-process baseline | through adccd | ratio | target |\n|---|---|---|---|---|\n"
        << "| " << n << "-segment batch, 2 workers | CheckerPool, 2 threads: " << Fmt("%.3f", inproc) << " s | "
@@ -887,8 +897,7 @@ int main(int argc, char** argv) {
        << Fmt("%.2f", Median(overhead_others)) << " cores busy (median over the repeats, max "
        << Fmt("%.2f", *std::max_element(overhead_others.begin(), overhead_others.end()))
        << "); a quiet repeat is one with less than " << kQuiet << ".\n\n"
-       << "## Fairness: one-segment probes while another client streams " << large.size()
-       << "-segment batches\n\n"
+       << "## Fairness: one-segment probes while another client streams " << large.size() << "-segment batches\n\n"
        << "The loading client keeps two batches in flight (results streamed per path, `on_path`); the probing "
        << "client is a second adcc::Client (own DDS participant) in another thread. The daemon's pool as is "
        << "(round-robin over client lanes, one path at a time).\n\n"
@@ -903,12 +912,13 @@ int main(int argc, char** argv) {
        << " seg/s alone); other processes kept " << Fmt("%.2f", idle_others) << " cores busy during the probes "
        << "without load, " << Fmt("%.2f", loaded_others) << " under load. Probe CDF: `service.png`.\n\n"
        << "## Throughput: 2 workers vs 1 (" << large.size() << "-segment batch)\n\n"
-       << "Each batch on its own daemon run, " << pair_ratio.size() << " pairs of runs one after the other (--threads 1, "
+       << "Each batch on its own daemon run, " << pair_ratio.size()
+       << " pairs of runs one after the other (--threads 1, "
        << "then 2, then 1 again, ...), each run a short warm-up batch then the timed one, and each followed by the "
        << "same batch on an in-process pool of as many threads (the machine's own speed-up at that moment). "
        << "Daemon restarts are kept " << kRestartGap.count() / 1000.0 << " s apart (see the note below). "
-       << "Speed-up: the median over the pairs; quiet pairs: those in which other processes kept less than "
-       << kQuiet << " cores busy in both runs; after the first " << reps << " pairs, disturbed pairs were repeated "
+       << "Speed-up: the median over the pairs; quiet pairs: those in which other processes kept less than " << kQuiet
+       << " cores busy in both runs; after the first " << reps << " pairs, disturbed pairs were repeated "
        << "until " << reps << " were quiet or " << max_pairs << " pairs had run.\n\n"
        << "| | 1 worker | 2 workers | speed-up | pairs | quiet pairs | other processes (cores) | target |\n"
        << "|---|---|---|---|---|---|---|---|\n"
@@ -926,8 +936,7 @@ int main(int argc, char** argv) {
        << "(its log: request_done minus ms), which made --threads 2 look slower than --threads 1 (0.6x). The gap must "
        << "exceed the lease of the daemon that exited: every daemon here runs with --lease " << kDaemonLease
        << " (adccd's default is 5 s) and every client with a " << kClientLease << " s lease.\n\n"
-       << scale_md.str()
-       << "## Partial-queue cache through the daemon (lazy planner: " << lazy.paths.size()
+       << scale_md.str() << "## Partial-queue cache through the daemon (lazy planner: " << lazy.paths.size()
        << " paths of 6 waypoints over sliding windows of a waypoint chain)\n\n"
        << "| submission | BV tests | vs no cache | time (s) | vs no cache | cache hits | verdicts free/colliding |\n"
        << "|---|---|---|---|---|---|---|\n";
@@ -945,9 +954,9 @@ int main(int argc, char** argv) {
          << " | " << free << "/" << colliding << " |\n";
     }
     const CacheRow &first = cache_rows[1], &second = cache_rows[2];
-    md << "\nSecond submission vs first: BV tests " << Fmt("%.4f", double(second.r.stats.bv_tests) /
-                                                                 std::max<uint64_t>(1, first.r.stats.bv_tests))
-       << "x, time " << Fmt("%.3f", second.seconds / first.seconds) << "x. Verdicts that differ from the uncached "
+    md << "\nSecond submission vs first: BV tests "
+       << Fmt("%.4f", double(second.r.stats.bv_tests) / std::max<uint64_t>(1, first.r.stats.bv_tests)) << "x, time "
+       << Fmt("%.3f", second.seconds / first.seconds) << "x. Verdicts that differ from the uncached "
        << "run: " << CountDifferent(first.r.paths, none.r.paths) + CountDifferent(second.r.paths, none.r.paths)
        << ".\n";
 
@@ -973,7 +982,8 @@ int main(int argc, char** argv) {
     row("throughput_seg_per_s_2_vs_1", rate1, rate2);
     csv << "throughput_2_vs_1_paired_median,,," << Median(pair_ratio) << "," << Median(pair_others) << "\n";
     for (size_t k = 0; k < pair_ratio.size(); ++k)  // seconds: the ratio is the speed-up
-      row("throughput_pair_" + std::to_string(k + 1) + "_seconds_2_over_1", t_large[2][k], t_large[1][k], pair_others[k]);
+      row("throughput_pair_" + std::to_string(k + 1) + "_seconds_2_over_1", t_large[2][k], t_large[1][k],
+          pair_others[k]);
     row("inprocess_seg_per_s_2_vs_1", pool_rate1, pool_rate2);
     csv << "inprocess_2_vs_1_paired_median,,," << Median(pool_ratio) << "," << Median(pool_others) << "\n";
     for (size_t k = 0; k < pool_ratio.size(); ++k)

@@ -170,18 +170,8 @@ def main():
 
         sampler = Sampler(cli, a.domain, daemon.proc.pid, t0, phase)
         sampler.start()
-        for p in range(a.processes):
-            cmd = [gen, "--domain", str(a.domain), "--rate", str(rate), "--processes", str(a.processes),
-                   "--process-index", str(p), "--threads", str(a.threads), "--duration", str(a.duration),
-                   "--deadline", str(a.deadline), "--drain", str(a.drain), "--start-at", f"{start_at:.3f}",
-                   "--samples", os.path.join(tmp, f"samples_0_{p}.csv")]
-            procs.append(subprocess.Popen(cmd + common, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True))
-        outs = []
-        for p in procs:
-            so, se = p.communicate(timeout=a.duration + a.drain + 120)
-            if p.returncode != 0:
-                raise RuntimeError(f"generator failed (rc {p.returncode}): {se.strip()[-2000:]}")
-            outs.append(json.loads(so.strip().splitlines()[-1]))
+        procs.extend(rl.spawn_generators(gen, a, rate, start_at, os.path.join(tmp, "samples_0"), common))
+        outs = rl.collect_generators(procs, a.duration + a.drain + 120)
         procs = []
         state["done"] = time.time()
         time.sleep(a.idle)

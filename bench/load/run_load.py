@@ -256,23 +256,12 @@ def main():
                              a.scene, "--shm-prefix", a.shm_prefix, "--max-queued-paths", str(a.max_queued_paths),
                              "--log-level", "warn"], log)
             start_at = time.time() + 4.0  # time to start, connect and find the scene
-            procs = []
-            for p in range(a.processes):
-                cmd = [gen, "--domain", str(a.domain), "--rate", str(rate), "--processes", str(a.processes),
-                       "--process-index", str(p), "--threads", str(a.threads), "--duration", str(a.duration),
-                       "--requests", str(a.requests), "--deadline", str(a.deadline), "--drain", str(a.drain),
-                       "--start-at", f"{start_at:.3f}", "--samples", os.path.join(tmp, f"samples_{i}_{p}.csv")]
-                procs.append(subprocess.Popen(cmd + common, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                              text=True))
+            procs = spawn_generators(gen, a, rate, start_at, os.path.join(tmp, f"samples_{i}"), common,
+                                     ["--requests", str(a.requests)])
             # Mid-step: is another adcc process running?
             time.sleep(max(0.0, start_at + a.duration / 2 - time.time()))
             others = len(others_running({daemon.proc.pid} | {p.pid for p in procs}))
-            outs = []
-            for p in procs:
-                so, se = p.communicate(timeout=a.duration + a.drain + 90)
-                if p.returncode != 0:
-                    raise RuntimeError(f"generator failed (rc {p.returncode}): {se.strip()[-2000:]}")
-                outs.append(json.loads(so.strip().splitlines()[-1]))
+            outs = collect_generators(procs, a.duration + a.drain + 90)
             procs = []
             rc = daemon.stop()
             daemon = None
@@ -309,6 +298,29 @@ def main():
     write_results(steps, discarded, prep, capacity, paths_per_request, a, name, time.time() - t_run, removed)
     bad = sum(s["lost"] + s["duplicated"] + s["wrong"] for s in steps + discarded)
     return 1 if bad else 0
+
+
+def spawn_generators(gen, a, rate, start_at, samples_prefix, common, extra=()):
+    """Starts a.processes load generators (one JSON summary line each on stdout)."""
+    procs = []
+    for p in range(a.processes):
+        cmd = [gen, "--domain", str(a.domain), "--rate", str(rate), "--processes", str(a.processes),
+               "--process-index", str(p), "--threads", str(a.threads), "--duration", str(a.duration),
+               "--deadline", str(a.deadline), "--drain", str(a.drain), "--start-at", f"{start_at:.3f}",
+               "--samples", f"{samples_prefix}_{p}.csv", *extra]
+        procs.append(subprocess.Popen(cmd + common, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True))
+    return procs
+
+
+def collect_generators(procs, timeout):
+    """Waits for the generators; their summaries, or RuntimeError naming the one that failed."""
+    outs = []
+    for p in procs:
+        so, se = p.communicate(timeout=timeout)
+        if p.returncode != 0:
+            raise RuntimeError(f"generator failed (rc {p.returncode}): {se.strip()[-2000:]}")
+        outs.append(json.loads(so.strip().splitlines()[-1]))
+    return outs
 
 
 def merge(i, rate, capacity, outs, tmp, a, daemon_rc, log):

@@ -1,7 +1,9 @@
 // adccd: the adcc batch checking daemon. See `adccd --help` and docs/service.md.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <thread>
 
@@ -16,6 +18,21 @@ void BlockStopSignals(sigset_t& set) {
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+// A size option given in MiB (fractions allowed) and stored in bytes. Anything but a finite
+// number >= 0 is refused by CLI11 with the option's name, never thrown past main.
+void AddMebibytes(CLI::App& app, const std::string& name, size_t& bytes, const std::string& description) {
+  app.add_option(
+      name,
+      [&bytes](const std::vector<std::string>& v) {
+        char* end = nullptr;
+        const double mib = std::strtod(v.at(0).c_str(), &end);
+        if (end == v.at(0).c_str() || *end != '\0' || !(mib >= 0) || !std::isfinite(mib) || mib > 1e9) return false;
+        bytes = static_cast<size_t>(mib * (1 << 20));
+        return true;
+      },
+      description);
 }
 
 }  // namespace
@@ -33,36 +50,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--server-id", cfg.server_id, "server id on the wire (default <host>-<pid>)");
   app.add_option("--threads", cfg.threads, "worker threads (0 = one per core)")->capture_default_str();
-  app.add_option(
-      "--cache-mb",
-      [&](const std::vector<std::string>& v) {
-        cfg.cache_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
-        return true;
-      },
-      "partial-queue cache budget in MiB (default 512)");
+  AddMebibytes(app, "--cache-mb", cfg.cache_bytes, "partial-queue cache budget in MiB (default 512)");
   app.add_option("--shm-prefix", cfg.store.prefix, "scene segments are /dev/shm/<prefix>.<scene id>")
       ->capture_default_str();
-  app.add_option(
-      "--max-scene-mb",
-      [&](const std::vector<std::string>& v) {
-        cfg.store.max_scene_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
-        return true;
-      },
-      "largest compiled scene in MiB (default 1024)");
-  app.add_option(
-      "--max-scenes-mb",
-      [&](const std::vector<std::string>& v) {
-        cfg.store.max_total_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
-        return true;
-      },
-      "all scenes held, in MiB (default 8192)");
-  app.add_option(
-      "--max-upload-mb",
-      [&](const std::vector<std::string>& v) {
-        cfg.max_upload_bytes = static_cast<size_t>(std::stod(v.at(0)) * (1 << 20));
-        return true;
-      },
-      "largest scene upload in MiB (default 256)");
+  AddMebibytes(app, "--max-scene-mb", cfg.store.max_scene_bytes, "largest compiled scene in MiB (default 1024)");
+  AddMebibytes(app, "--max-scenes-mb", cfg.store.max_total_bytes, "all scenes held, in MiB (default 8192)");
+  AddMebibytes(app, "--max-upload-mb", cfg.max_upload_bytes, "largest scene upload in MiB (default 256)");
   app.add_option("--max-paths", cfg.max_paths_per_request, "paths per request")->capture_default_str();
   app.add_option("--max-waypoints", cfg.max_waypoints_per_path, "waypoints per path")->capture_default_str();
   app.add_option("--max-queued-paths", cfg.max_queued_paths, "admission limit; past it requests get 'busy'")

@@ -364,7 +364,8 @@ struct Server::Impl {
     DecodedRequest& d = std::get<DecodedRequest>(decoded);
     const CheckerPoolStats ps = pool->stats();
     uint64_t values = 0;
-    for (const auto& path : d.request.paths) values += path.size() * h_dof(*entry);
+    const uint64_t dof = entry->stored.scene->dof();
+    for (const auto& path : d.request.paths) values += path.size() * dof;
     if (ps.queued_paths + d.request.paths.size() > cfg.max_queued_paths ||
         queued_values.load() + values > cfg.max_queued_values) {
       // Retry hint: the time the queue ahead needs at the rate paths have been finishing.
@@ -431,8 +432,6 @@ struct Server::Impl {
                       n);
     }
   }
-
-  static uint64_t h_dof(const SceneEntry& e) { return e.stored.scene->dof(); }
 
   struct Job {
     std::string client;
