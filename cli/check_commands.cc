@@ -19,7 +19,7 @@ namespace {
 
 struct CheckArgs {
   SceneArgs scene;
-  std::string segments_file, paths_file, method = "adaptive";
+  std::string segments_file, paths_file, method = "refined";
   size_t random = 0;
   uint64_t seed = 1;
   bool colliding = false, free = false;
@@ -150,9 +150,9 @@ std::vector<std::string> ObjectNames(const CompiledScene& scene) {
 
 CheckOptions OptionsOf(const CheckArgs& a) {
   CheckOptions o;
-  o.method = a.method == "fixed"     ? CheckMethod::kFixed
-             : a.method == "refined" ? CheckMethod::kRefined
-                                     : CheckMethod::kAdaptive;
+  o.method = a.method == "fixed"      ? CheckMethod::kFixed
+             : a.method == "adaptive" ? CheckMethod::kAdaptive
+                                      : CheckMethod::kRefined;
   o.epsilon = a.epsilon;
   o.delta = a.delta;
   o.clearance = a.clearance;
@@ -278,7 +278,7 @@ void AddBatchOptions(CLI::App* cmd, CheckArgs& a) {
   cmd->add_option("--seed", a.seed, "seed for --random");
   cmd->add_flag("--colliding", a.colliding, "with --random: only colliding segments");
   cmd->add_flag("--free", a.free, "with --random: only collision-free segments");
-  cmd->add_option("--method", a.method, "adaptive (default), refined, fixed")
+  cmd->add_option("--method", a.method, "refined (default), adaptive, fixed")
       ->check(CLI::IsMember({"adaptive", "refined", "fixed"}));
   cmd->add_option("--epsilon", a.epsilon, "clearance threshold epsilon (workspace units, default 1e-3)");
   cmd->add_option("--delta", a.delta, "fixed-resolution step in c-space (default 0.01)");
@@ -291,7 +291,8 @@ void AddBatchOptions(CLI::App* cmd, CheckArgs& a) {
 
 void AddServiceOptions(CLI::App* cmd, ServiceArgs& a) {
   cmd->add_option("--domain", a.dds.domain, "DDS domain id of the daemons")->capture_default_str();
-  cmd->add_option("--interface", a.dds.interface, "network interface (address or name) DDS uses")->capture_default_str();
+  cmd->add_option("--interface", a.dds.interface, "network interface (address or name) DDS uses")
+      ->capture_default_str();
   cmd->add_option("--peer", a.dds.peers, "unicast discovery peer (repeatable; default: the interface)");
   cmd->add_flag("--multicast", a.dds.multicast, "allow multicast discovery (LAN)");
   cmd->add_option("--lease", a.dds.lease_s, "DDS lease in seconds: how soon a dead peer is noticed")

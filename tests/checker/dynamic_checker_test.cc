@@ -81,8 +81,8 @@ void RunOracle(const std::shared_ptr<const CompiledScene>& scene, int segments, 
       ++tally.free;
       int samples = 0;
       const double hit = DenseOracle(*scene, q_a, q_b, cap, &samples);
-      ASSERT_LT(hit, 0) << "MISSED COLLISION: segment " << i << " called free collides at t=" << hit << " ("
-                        << samples << " oracle samples)";
+      ASSERT_LT(hit, 0) << "MISSED COLLISION: segment " << i << " called free collides at t=" << hit << " (" << samples
+                        << " oracle samples)";
     } else if (r.verdict == Verdict::kColliding) {
       ++tally.colliding;
       // The witness really collides, or is closer than epsilon (independent FCL check).
@@ -316,7 +316,9 @@ TEST(DynamicChecker, InvalidInputIsReportedNotThrown) {
 }
 
 // The cache returns what an uncached query would, with less work.
-TEST(DynamicChecker, CacheGivesIdenticalAnswersWithLessWork) {
+class CacheByMethod : public ::testing::TestWithParam<CheckMethod> {};
+
+TEST_P(CacheByMethod, GivesIdenticalAnswersWithLessWork) {
   const auto scene = Compile(MakeBuiltinScene("fig11a"));
   auto cache = std::make_shared<QueueCache>();
   DynamicChecker cached(scene, cache), plain(scene);
@@ -329,6 +331,7 @@ TEST(DynamicChecker, CacheGivesIdenticalAnswersWithLessWork) {
   std::vector<Config> way;
   for (const auto& s : segs) way.push_back(s.first);
   CheckOptions o;
+  o.method = GetParam();
   o.epsilon = 0.0;
   uint64_t work_cached = 0, work_plain = 0;
   for (size_t start = 0; start + 4 <= way.size(); ++start) {
@@ -353,6 +356,57 @@ TEST(DynamicChecker, CacheGivesIdenticalAnswersWithLessWork) {
   EXPECT_LT(work_cached, work_plain);
   EXPECT_GT(cache->stats().hits, 0u);
 }
+
+// q_b -> q_a resumes what q_a -> q_b left (SegmentState::Reverse): open queues left by a
+// tight budget, and finished answers. Every answer equals the uncached one's verdict, and
+// free prefixes and witnesses hold by the oracle.
+TEST_P(CacheByMethod, ReversedSegmentsShareTheirEntry) {
+  const auto scene = Compile(MakeBuiltinScene("fig12c"));
+  auto cache = std::make_shared<QueueCache>();
+  DynamicChecker cached(scene, cache), plain(scene);
+  CheckerWorkspace ws;
+  SegmentSamplerOptions so;
+  so.seed = 71;
+  so.reach = 0.4;
+  const auto segs = SampleSegments(plain, 30, so);
+  CheckOptions o;
+  o.method = GetParam();
+  o.epsilon = 0.0;
+  CheckOptions tight = o;
+  tight.max_bv_tests = 3000;  // leaves most queues open
+  int undecided_first = 0, free_again = 0;
+  for (size_t i = 0; i < segs.size(); ++i) {
+    SCOPED_TRACE(i);
+    const auto& [q_a, q_b] = segs[i];
+    undecided_first += cached.CheckSegment(q_a, q_b, tight, ws).verdict == Verdict::kUndecided;
+    const CheckResult back = cached.CheckSegment(q_b, q_a, o, ws);
+    const CheckResult ref = plain.CheckSegment(q_b, q_a, o, ws);
+    ASSERT_EQ(back.verdict, ref.verdict);
+    EXPECT_EQ(back.stats.cache_hits, 1u);
+    if (back.verdict == Verdict::kColliding) {
+      ASSERT_LE(back.free_prefix, back.witness->t);
+      const Config q_w = q_b + back.witness->t * (q_a - q_b);
+      EXPECT_LE((q_w - back.witness->q).norm(), 1e-12);
+      if (back.free_prefix > 0) {
+        const Config q_p = q_b + back.free_prefix * (q_a - q_b);
+        ASSERT_LT(DenseOracle(*scene, q_b, q_p, 3000, nullptr), 0) << "prefix not free";
+      }
+    }
+    if (back.verdict == Verdict::kFree) {
+      // Finished now: the forward direction is answered from the cache without any work.
+      const CheckResult fwd = cached.CheckSegment(q_a, q_b, o, ws);
+      EXPECT_EQ(fwd.verdict, Verdict::kFree);
+      EXPECT_EQ(fwd.stats.bv_tests, 0u);
+      ++free_again;
+    }
+  }
+  EXPECT_GT(undecided_first, 0);
+  EXPECT_GT(free_again, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(DynamicChecker, CacheByMethod,
+                         ::testing::Values(CheckMethod::kAdaptive, CheckMethod::kRefined),
+                         [](const auto& info) { return std::string(CheckMethodName(info.param)); });
 
 TEST(DynamicChecker, CacheRespectsItsByteBudget) {
   const auto scene = Compile(MakeBuiltinScene("fig11c"));

@@ -13,12 +13,28 @@ uint64_t Bits(double v) {
 
 }  // namespace
 
-QueueCacheKey QueueCache::MakeKey(const SceneId& scene, const Config& q_a, const Config& q_b, const CheckOptions& o) {
+QueueCacheKey QueueCache::MakeKey(const SceneId& scene, const Config& q_a, const Config& q_b, const CheckOptions& o,
+                                  bool* reversed) {
+  // One entry per undirected segment: the endpoints in lexicographic order of their bits, so
+  // q_b -> q_a finds what q_a -> q_b left (SegmentState::Reverse turns it around).
+  bool flip = false;
+  if (reversed != nullptr && q_a.size() == q_b.size()) {
+    for (Eigen::Index i = 0; i < q_a.size(); ++i) {
+      const uint64_t a = Bits(q_a[i]), b = Bits(q_b[i]);
+      if (a != b) {
+        flip = b < a;
+        break;
+      }
+    }
+    *reversed = flip;
+  }
+  const Config& first = flip ? q_b : q_a;
+  const Config& second = flip ? q_a : q_b;
   QueueCacheKey k;
   k.scene = scene;
   k.bits.reserve(static_cast<size_t>(q_a.size() + q_b.size()) + 3);
-  for (Eigen::Index i = 0; i < q_a.size(); ++i) k.bits.push_back(Bits(q_a[i]));
-  for (Eigen::Index i = 0; i < q_b.size(); ++i) k.bits.push_back(Bits(q_b[i]));
+  for (Eigen::Index i = 0; i < first.size(); ++i) k.bits.push_back(Bits(first[i]));
+  for (Eigen::Index i = 0; i < second.size(); ++i) k.bits.push_back(Bits(second[i]));
   k.bits.push_back(Bits(o.epsilon));
   k.bits.push_back(Bits(o.clearance));
   k.bits.push_back(static_cast<uint64_t>(o.method));

@@ -32,7 +32,10 @@ const char* VerdictName(Verdict v);
 
 /// Options of one query (request-level; every segment of a batch shares them).
 struct CheckOptions {
-  CheckMethod method = CheckMethod::kAdaptive;
+  /// Refined by default: it does less work than adaptive on every robot cell and builtin
+  /// scene measured but fig1a (bench/results/table11.md, peer_ompl.md) and stays cheap at
+  /// grazing contacts.
+  CheckMethod method = CheckMethod::kRefined;
   /// Clearance threshold epsilon (II-F), workspace units: pairs closer than this count as
   /// colliding. Bounds the work near grazing contacts; 0 demands exactness.
   double epsilon = 1e-3;

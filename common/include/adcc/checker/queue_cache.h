@@ -1,5 +1,6 @@
 // The partial-queue cache (II-D): segment states kept between queries, keyed by the compiled
-// scene's SHA-256 id (one cache may serve many scenes and clients), the exact bits of the segment's endpoints, epsilon, clearance and method. Finished
+// scene's SHA-256 id (one cache may serve many scenes and clients), the exact bits of the
+// segment's endpoints (either direction), epsilon, clearance and method. Finished
 // segments keep their answer; unfinished ones their queue, so a later query resumes them.
 // Bounded by a byte budget, least recently used first out. Safe to share between threads.
 #pragma once
@@ -17,7 +18,7 @@
 namespace adcc {
 
 struct QueueCacheKey {
-  SceneId scene;           ///< the compiled scene's id
+  SceneId scene;               ///< the compiled scene's id
   std::vector<uint64_t> bits;  ///< q_a, q_b, epsilon, clearance, method, as raw bits
   bool operator==(const QueueCacheKey& o) const { return scene == o.scene && bits == o.bits; }
 };
@@ -31,7 +32,11 @@ class QueueCache {
  public:
   explicit QueueCache(size_t byte_budget = size_t{256} << 20) : budget_(byte_budget) {}
 
-  static QueueCacheKey MakeKey(const SceneId& scene, const Config& q_a, const Config& q_b, const CheckOptions& options);
+  /// The key of segment q_a -> q_b. With `reversed` given, the key is the segment's undirected
+  /// one (endpoints in a canonical order) and *reversed tells whether q_a -> q_b runs the other
+  /// way: a state stored under it is then SegmentState::Reverse()d before and after use.
+  static QueueCacheKey MakeKey(const SceneId& scene, const Config& q_a, const Config& q_b, const CheckOptions& options,
+                               bool* reversed = nullptr);
 
   /// A finished segment: a copy of its state (queue empty). An unfinished one is *removed*
   /// and handed over, so that only one query at a time works on it. nullptr on a miss.
