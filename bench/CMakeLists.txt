@@ -18,6 +18,18 @@ adcc_bench(adcc_bench_table11 table11_refined.cc)
 adcc_bench(adcc_bench_tables8_10 tables8_10_bad_cases.cc)
 adcc_bench(adcc_bench_threads threads_cache.cc)
 
+# Cells of the peer benchmarks (bench/cells/README.md): a seeded generator and its file export.
+add_library(adcc_bench_cells_lib STATIC cells/cells.cc)
+target_link_libraries(adcc_bench_cells_lib PUBLIC adcc_core PRIVATE adcc_build_options)
+target_include_directories(adcc_bench_cells_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+adcc_bench(adcc_bench_cells cells/export_cells.cc)
+target_link_libraries(adcc_bench_cells PRIVATE adcc_bench_cells_lib)
+if(ADCC_BUILD_TESTS)
+  add_test(NAME BenchCells.ExportReadsBackTheSameCells
+           COMMAND adcc_bench_cells --out ${CMAKE_CURRENT_BINARY_DIR}/cells_check --segments 5 --check 1)
+  set_tests_properties(BenchCells.ExportReadsBackTheSameCells PROPERTIES LABELS "bench;slow")
+endif()
+
 # Load testing of adccd (bench/load/README.md): the generator runs on adcc::Client and reads
 # the result topic raw (adcc::wire) to count finals below the client's de-duplication.
 adcc_bench(adcc_load_generator load/load_generator.cc)
