@@ -44,3 +44,19 @@ function(adcc_bench_service name source)
 endfunction()
 
 adcc_bench_service(adcc_bench_service service_bench.cc)
+
+# Peer benchmarks against OMPL + FCL (issue 9): only when OMPL is installed
+# (ADCC_BENCH_PEERS=1 scripts/install-deps.sh). The core library never depends on it.
+find_package(ompl QUIET)
+if(OMPL_FOUND)
+  adcc_bench(adcc_bench_peer_ompl peer_ompl.cc)
+  target_include_directories(adcc_bench_peer_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(adcc_bench_peer_ompl PRIVATE adcc_bench_cells_lib ${OMPL_LIBRARIES} fcl)
+  if(ADCC_BUILD_TESTS)
+    add_test(NAME BenchPeerOmpl.QuickRun COMMAND adcc_bench_peer_ompl --quick 1)
+    set_tests_properties(BenchPeerOmpl.QuickRun PROPERTIES LABELS "bench;slow"
+                         ENVIRONMENT "ADCC_BENCH_RESULTS=${CMAKE_CURRENT_BINARY_DIR}/results")
+  endif()
+else()
+  message(STATUS "OMPL not found: adcc_bench_peer_ompl not built (ADCC_BENCH_PEERS=1 scripts/install-deps.sh)")
+endif()

@@ -11,6 +11,15 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
 )
+# Optional, benchmark peers only (bench/peer_ompl.cc): ADCC_BENCH_PEERS=1 scripts/install-deps.sh.
+# OMPL 1.5 links Boost libraries whose -dev packages it does not pull in (DEPENDENCIES.md).
+# The core library never depends on them.
+if [ "${ADCC_BENCH_PEERS:-0}" = "1" ]; then
+  PACKAGES+=(
+    libompl-dev
+    libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
+  )
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
