@@ -1,0 +1,196 @@
+// Peer benchmark, planner level (issue 9): OMPL's RRTConnect on seeded random start/goal queries
+// in thin-obstacle cells (bench/cells/README.md), with (a) DiscreteMotionValidator over FCL at
+// fractions 0.01 and 0.001 and (b) adcc as the motion validator (bench/ompl/
+// adcc_motion_validator.h). Every returned path is then checked with adcc's refined checker at
+// epsilon 0: paths not certified free are counted.
+//
+//   build/bench/adcc_bench_peer_planner [--queries 15] [--cells ur10_thin,franka_fer_thin] [--time 2]
+//
+// Writes bench/results/peer_planner.{md,csv}.
+#include <fcl/narrowphase/collision.h>
+
+#include <algorithm>
+#include <numeric>
+#include <ompl/base/DiscreteMotionValidator.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+#include <sstream>
+
+#include "adcc/kinematics/forward_kinematics.h"
+#include "adcc/proximity/static_check.h"
+#include "adcc/scene/scene_compiler.h"
+#include "bench_util.h"
+#include "cells/cells.h"
+#include "checker_bench.h"
+#include "ompl/adcc_motion_validator.h"
+
+namespace {
+
+using namespace adcc;
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+class FclChecker {  // as in peer_ompl.cc: plain overlap over the candidate pairs
+ public:
+  explicit FclChecker(const CompiledScene& s) : s_(s) {
+    for (size_t o = 0; o < s.objects().size(); ++o) {
+      const auto& rec = s.objects()[o];
+      auto m = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      std::vector<fcl::Vector3d> v;
+      std::vector<fcl::Triangle> t;
+      for (const auto& p : s.vertices(rec)) v.emplace_back(p.p[0], p.p[1], p.p[2]);
+      for (const auto& tr : s.triangles(rec)) t.emplace_back(tr.v[0], tr.v[1], tr.v[2]);
+      m->beginModel();
+      m->addSubModel(v, t);
+      m->endModel();
+      objects_.push_back(std::make_unique<fcl::CollisionObjectd>(m));
+    }
+  }
+  bool Collides(const double* q) {
+    ForwardKinematics(s_, q, X_WF_);
+    for (size_t o = 0; o < objects_.size(); ++o) {
+      const Pose& X = X_WF_[s_.objects()[o].frame];
+      objects_[o]->setTransform(X.linear(), X.translation());
+      objects_[o]->computeAABB();
+    }
+    const fcl::CollisionRequestd req;
+    for (const auto& p : s_.pairs()) {
+      fcl::CollisionResultd res;
+      if (fcl::collide(objects_[p.a].get(), objects_[p.b].get(), req, res) > 0) return true;
+    }
+    return false;
+  }
+
+ private:
+  const CompiledScene& s_;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects_;
+  std::vector<Pose> X_WF_;
+};
+
+struct Stats {
+  std::string validator;
+  size_t solved = 0, queries = 0, not_certified = 0, colliding = 0;
+  std::vector<double> times;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  auto args = bench::Args(argc, argv, {{"queries", "15"}, {"cells", "ur10_thin,franka_fer_thin"}, {"time", "2"},
+                                       {"seed", "1"}},
+                          "[--queries N] [--cells a,b] [--time SECONDS] [--seed S]");
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  const uint64_t seed = std::stoull(args["seed"]);
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
+  const size_t nq = std::stoul(args["queries"]);
+  const double limit = std::stod(args["time"]);
+  const std::string models = bench::ModelsDir();
+  if (models.empty()) {
+    std::fprintf(stderr, "shared models not found: the planner benchmark needs them; nothing to do\n");
+    return 0;
+  }
+  std::ostringstream md, csv;
+  md << "# Peer benchmark, planner level: RRTConnect with OMPL + FCL vs adcc as motion validator\n\nMachine: "
+     << bench::CpuName() << " (shared). Command: `build/bench/adcc_bench_peer_planner --queries " << nq << " --time "
+     << limit << "`. " << nq << " seeded start/goal pairs (free by a static check) per cell, RRTConnect with its "
+     << "default range, " << limit << " s per query, raw paths (no simplification). Paths are then checked with "
+     << "adcc's refined checker at epsilon 0 (time budget 10 s per path).\n\n"
+     << "| cell | validator | solved | median ms | mean ms | paths not certified free (colliding) |\n"
+     << "|---|---|---|---|---|---|\n";
+  csv << "cell,validator,queries,solved,median_ms,mean_ms,not_certified,colliding\n";
+  for (const std::string& name : bench::Split(args["cells"])) {
+    const bench::cells::Cell cell = bench::cells::MakeCell(name, models, seed);
+    auto scene = std::make_shared<const CompiledScene>(CompileScene(cell.scene));
+    auto checker = std::make_shared<const DynamicChecker>(scene);
+    FclChecker fcl(*scene);
+    // Queries: both ends free, from the cell's segment generator's endpoints (reach 1: uniform).
+    bench::cells::SegmentOptions so;
+    so.seed = seed + 1000;
+    so.reach = 1.0;
+    const auto queries = bench::cells::MakeSegments(*scene, nq, so);
+    const size_t n = scene->dof();
+    auto space = std::make_shared<ob::RealVectorStateSpace>(n);
+    ob::RealVectorBounds bounds(n);
+    for (size_t i = 0; i < n; ++i) {
+      bounds.setLow(i, scene->dofs()[i].lower);
+      bounds.setHigh(i, scene->dofs()[i].upper);
+    }
+    space->setBounds(bounds);
+    struct V {
+      std::string name;
+      double fraction;  // 0: adcc
+      CheckOptions o;
+    };
+    std::vector<V> vs = {{"OMPL+FCL f=0.01", 0.01, {}}, {"OMPL+FCL f=0.001", 0.001, {}}, {"adcc default", 0, {}},
+                         {"adcc refined e=0", 0, {}}};
+    vs[3].o.method = CheckMethod::kRefined;
+    vs[3].o.epsilon = 0;
+    for (auto& v : vs) {
+      v.o.use_cache = false;
+      v.o.max_seconds = 2;
+    }
+    CheckOptions verify;
+    verify.method = CheckMethod::kRefined;
+    verify.epsilon = 0;
+    verify.use_cache = false;
+    verify.max_seconds = 10;
+    CheckerWorkspace ws;
+    for (const V& v : vs) {
+      og::SimpleSetup ss(space);
+      ss.setStateValidityChecker([&fcl](const ob::State* st) {
+        return !fcl.Collides(st->as<ob::RealVectorStateSpace::StateType>()->values);
+      });
+      auto si = ss.getSpaceInformation();
+      if (v.fraction > 0) {
+        si->setStateValidityCheckingResolution(v.fraction);
+      } else {
+        si->setMotionValidator(std::make_shared<ompl_bridge::AdccMotionValidator>(si, checker, v.o));
+      }
+      auto planner = std::make_shared<og::RRTConnect>(si);
+      ss.setPlanner(planner);
+      ss.setup();
+      Stats st{v.name};
+      for (size_t k = 0; k < queries.size(); ++k) {
+        ob::ScopedState<> start(space), goal(space);
+        for (size_t i = 0; i < n; ++i) {
+          start[i] = queries[k].first[i];
+          goal[i] = queries[k].second[i];
+        }
+        ss.clear();
+        ss.setStartAndGoalStates(start, goal);
+        const double t0 = bench::Seconds();
+        const ob::PlannerStatus status = ss.solve(limit);
+        const double ms = 1e3 * (bench::Seconds() - t0);
+        ++st.queries;
+        if (status == ob::PlannerStatus::EXACT_SOLUTION) {
+          ++st.solved;
+          st.times.push_back(ms);
+          std::vector<Config> wps;
+          for (const ob::State* s : ss.getSolutionPath().getStates())
+            wps.push_back(Eigen::Map<const Config>(s->as<ob::RealVectorStateSpace::StateType>()->values, n));
+          const CheckResult r = checker->CheckPath(wps, verify, ws);
+          st.not_certified += r.verdict != Verdict::kFree;
+          st.colliding += r.verdict == Verdict::kColliding;
+        }
+        bench::Progress(name + " " + v.name, k + 1, queries.size());
+      }
+      std::vector<double> t = st.times;
+      std::sort(t.begin(), t.end());
+      const double median = t.empty() ? 0 : t[t.size() / 2];
+      const double mean = t.empty() ? 0 : std::accumulate(t.begin(), t.end(), 0.0) / t.size();
+      char line[256];
+      std::snprintf(line, sizeof line, "| %s | %s | %zu/%zu | %.1f | %.1f | %zu (%zu) |\n", name.c_str(), v.name.c_str(),
+                    st.solved, st.queries, median, mean, st.not_certified, st.colliding);
+      md << line;
+      std::fprintf(stderr, "%s", line);
+      csv << name << "," << v.name << "," << st.queries << "," << st.solved << "," << median << "," << mean << ","
+          << st.not_certified << "," << st.colliding << "\n";
+    }
+  }
+  bench::Write("peer_planner.md", md.str());
+  bench::Write("peer_planner.csv", csv.str());
+  return 0;
+}
