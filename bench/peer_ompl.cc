@@ -129,8 +129,8 @@ std::string Fmt(const char* f, double v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  auto args = bench::Args(argc, argv, {{"segments", "150"}, {"cells", ""}, {"quick", "0"}, {"seed", "1"}},
-                          "[--segments N] [--cells a,b,...] [--quick 1] [--seed S]");
+  auto args = bench::Args(argc, argv, {{"segments", "150"}, {"cells", ""}, {"quick", "0"}, {"seed", "1"}, {"reach", "1"}},
+                          "[--segments N] [--cells a,b,...] [--quick 1] [--seed S] [--reach R]");
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const bool quick = args["quick"] == "1";
   const size_t n = quick ? 4 : std::stoul(args["segments"]);
@@ -147,7 +147,9 @@ int main(int argc, char** argv) {
   md << "# Peer benchmark, segment level: adcc vs OMPL DiscreteMotionValidator + FCL\n\n"
      << "Machine: " << bench::CpuName() << " (2 cores shared with other jobs; every figure of a cell is "
      << "measured in the same run, ratios are what count). Command: `build/bench/adcc_bench_peer_ompl --segments " << n
-     << "`. " << n << " seeded segments per cell with free endpoints (bench/cells/README.md), single thread, "
+     << " --reach " << args["reach"] << "`. " << n << " seeded segments per cell with free endpoints (bench/cells/README.md; "
+     << "q_b = q_a + f (q_c - q_a), f uniform in (0, " << args["reach"] << "]: at reach 1 they average 0.2 of the extent, "
+     << "RRTConnect's default range), single thread, "
      << "no cache.\n\n"
      << "- OMPL 1.5 `DiscreteMotionValidator` at longest-valid-segment fraction f of the space extent, state "
         "validity by `fcl::collide` (FCL 0.7, `BVHModel<OBBRSS>` of the same triangles) over the compiled scene's "
@@ -167,6 +169,7 @@ int main(int argc, char** argv) {
     auto scene = std::make_shared<const CompiledScene>(CompileScene(cell.scene));
     bench::cells::SegmentOptions so;
     so.seed = seed;
+    so.reach = std::stod(args["reach"]);
     const auto segs = bench::cells::MakeSegments(*scene, n, so);
     FclChecker fcl(*scene);
     DynamicChecker checker(scene);

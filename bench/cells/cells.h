@@ -39,7 +39,7 @@ Cell MakeCell(const std::string& name, const std::string& models_dir, uint64_t s
 
 struct SegmentOptions {
   uint64_t seed = 1;
-  double reach = 0.3;          ///< q_b = q_a + f (q_c - q_a), f uniform in (0, reach]
+  double reach = 1.0;  ///< q_b = q_a + f (q_c - q_a), f uniform in (0, reach]; 1: mean 0.2 of the extent
   size_t max_attempts = 0;     ///< 0: 2000 per segment
 };
 

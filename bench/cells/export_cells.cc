@@ -16,7 +16,7 @@
 
 int main(int argc, char** argv) {
   using namespace adcc;
-  auto args = bench::Args(argc, argv, {{"out", ""}, {"segments", "300"}, {"seed", "1"}, {"cells", ""}, {"check", "0"}},
+  auto args = bench::Args(argc, argv, {{"out", ""}, {"segments", "300"}, {"seed", "1"}, {"cells", ""}, {"check", "0"}, {"reach", "1"}},
                           "--out DIR [--segments N] [--seed S] [--cells a,b,...] [--check 0|1]");
   if (args["out"].empty()) {
     std::fprintf(stderr, "usage: %s --out DIR [--segments N] [--seed S] [--cells a,b,...] [--check 0|1]\n", argv[0]);
@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
       const CompiledScene compiled = CompileScene(cell.scene);
       bench::cells::SegmentOptions so;
       so.seed = seed;
+      so.reach = std::stod(args["reach"]);
       const auto segs = bench::cells::MakeSegments(compiled, std::stoul(args["segments"]), so);
       const std::string path = bench::cells::ExportCell(cell, compiled, segs, args["out"]);
       std::printf("%-22s %3zu dof %6zu pairs %4zu segments -> %s\n", name.c_str(), compiled.dof(), compiled.pairs().size(),
