@@ -143,7 +143,7 @@ std::vector<AdccResult> RunAdcc(const std::string& adcc, const fs::path& scene, 
     }
   }
   std::string cmd = "'" + adcc + "' check --scene '" + scene.string() + "' --segments '" + tmp.string() + "' --json";
-  if (!method.empty()) cmd += " --method " + method;
+  if (!method.empty()) cmd += " " + method;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) Fail(cmd, "cannot start");
   std::vector<AdccResult> out;
@@ -474,8 +474,11 @@ int main(int argc, char** argv) {
     }
 
     // adcc on the same segments, the default checker and refined.
-    for (const std::string method : {"", "refined"}) {
-      Verdicts v{method.empty() ? "adcc default" : "adcc " + method, std::vector<char>(n), std::vector<hc::Configuration_t>(n)};
+    // default: what a user gets without --method (epsilon 1e-3); refined e=0: the same semantics as
+    // hpp's tolerance 0 (plain overlap). A 1 s budget per segment, as the OMPL peer benchmark.
+    for (const auto& [label, method] : std::vector<std::pair<std::string, std::string>>{
+             {"adcc default", "--max-seconds 1"}, {"adcc refined e=0", "--method refined --epsilon 0 --max-seconds 1"}}) {
+      Verdicts v{label, std::vector<char>(n), std::vector<hc::Configuration_t>(n)};
       const auto r = RunAdcc(args["adcc"], dir / "scene.yaml", method, c.segs, fs::temp_directory_path() / ("peer_hpp_" + c.name + ".txt"));
       for (size_t k = 0; k < n; ++k) {
         if (r[k].verdict != "free" && r[k].verdict != "colliding")
@@ -525,7 +528,9 @@ int main(int argc, char** argv) {
      << samples
      << "+1 evenly spaced configurations per segment, plus any checker's witness configuration it confirms. "
         "*missed*: said free, truly colliding. *unconfirmed*: said colliding where no sample or witness collides "
-        "(adcc counts pairs closer than epsilon = 1e-3 as colliding; hpp's tolerance is 0).\n\n"
+        "(adcc's default counts pairs closer than epsilon = 1e-3 as colliding; refined e=0 and Dichotomy test plain overlap). "
+        "adcc times are the per-segment `time_ns` of `adcc check --json` (checking only; the scene is compiled once per run), "
+        "hpp's the wall time of `PathValidation::validate` per segment; single thread.\n\n"
         "| cell | checker | segments | colliding | said colliding | missed | unconfirmed | ms / segment | x Dichotomy |\n"
         "|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Row& r : rows) {
