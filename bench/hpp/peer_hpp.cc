@@ -189,6 +189,12 @@ struct Cell {
   std::vector<std::pair<hp::JointPtr_t, hp::CollisionObjectPtr_t>> removed;
   std::vector<std::string> dof_names;
   std::vector<std::pair<hp::size_type, int>> dof_rank;  // rank in hpp config, config size (1 or 2)
+  struct Mimic {
+    hp::size_type rank;
+    size_t leader;  // index in dof_names
+    double multiplier, offset;
+  };
+  std::vector<Mimic> mimics;  // URDF mimic joints, independent in Pinocchio's model: set from the leader
   hc::Configuration_t neutral;
   size_t robot_pairs = 0, obstacle_pairs = 0, extra_pairs = 0, triangles = 0;
   std::vector<std::vector<double>> segs;  // adcc order: q_a then q_b
@@ -205,6 +211,7 @@ hc::Configuration_t ToHpp(const Cell& c, const double* q) {
       out[rank + 1] = std::sin(q[i]);
     }
   }
+  for (const auto& m : c.mimics) out[m.rank] = m.multiplier * q[m.leader] + m.offset;
   return out;
 }
 
@@ -326,8 +333,32 @@ Cell LoadCell(const fs::path& dir) {
     const auto id = model.getJointId(name);
     c.dof_rank.push_back({model.idx_qs[id], model.nqs[id]});
   }
-  if (static_cast<size_t>(model.nv) != dof)
-    Fail(c.name, "hpp's model has " + std::to_string(model.nv) + " dof, segments.csv " + std::to_string(dof));
+  // URDF mimic joints (adcc excludes them from the dof list).
+  for (size_t i = 0; i < robots.size(); ++i) {
+    const fs::path urdf = fs::absolute(dir / robots[i]["urdf"].as<std::string>());
+    const std::string prefix = named ? robots[i]["name"].as<std::string>() + "/" : "";
+    const std::string text = ReadText(urdf);
+    for (size_t at = 0; (at = text.find("<joint", at)) != std::string::npos; ++at) {
+      const size_t end = text.find("</joint>", at), m = text.find("<mimic", at);
+      if (m == std::string::npos || m > end) continue;
+      auto attr = [&](size_t from, const std::string& key) -> std::string {
+        const size_t k = text.find(key + "=\"", from), close = text.find('>', from);
+        if (k == std::string::npos || k > close) return "";
+        const size_t v = k + key.size() + 2;
+        return text.substr(v, text.find('"', v) - v);
+      };
+      const std::string name = prefix + attr(at, "name"), leader = prefix + attr(m, "joint");
+      const auto it = std::find(c.dof_names.begin(), c.dof_names.end(), leader);
+      if (!model.existJointName(name) || it == c.dof_names.end()) Fail(urdf.string(), "mimic joint '" + name + "': leader '" + leader + "' is no dof");
+      const std::string mul = attr(m, "multiplier"), off = attr(m, "offset");
+      const auto id = model.getJointId(name);
+      c.mimics.push_back({model.idx_qs[id], static_cast<size_t>(it - c.dof_names.begin()),
+                          mul.empty() ? 1.0 : Number(mul, urdf.string()), off.empty() ? 0.0 : Number(off, urdf.string())});
+    }
+  }
+  if (static_cast<size_t>(model.nv) != dof + c.mimics.size())
+    Fail(c.name, "hpp's model has " + std::to_string(model.nv) + " dof, segments.csv " + std::to_string(dof) + " + " +
+                     std::to_string(c.mimics.size()) + " mimic");
   for (size_t k = 1; k < seg_rows.size(); ++k) {
     const std::string where = (dir / "segments.csv").string() + ": line " + std::to_string(k + 1);
     if (seg_rows[k].size() != 2 * dof + 1) Fail(where, "expected " + std::to_string(2 * dof + 1) + " columns");
