@@ -14,6 +14,7 @@ option(ADCC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ADCC_BUILD_BENCH "Build the benchmarks" ON)
 option(ADCC_BUILD_EXAMPLES "Build the example programs" ON)
 option(ADCC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(ADCC_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 set(ADCC_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with the shared robot models (models/); optional")
 
@@ -25,6 +26,16 @@ target_compile_options(adcc_build_options INTERFACE -Wall -Wextra -Wno-unused-pa
   $<$<COMPILE_LANGUAGE:CXX>:-Wno-missing-field-initializers>)
 if(ADCC_SANITIZE)
   target_compile_options(adcc_build_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(adcc_build_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(ADCC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ADCC_FUZZ=ON needs clang (CC=clang CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # Coverage instrumentation for the whole project (libFuzzer steers by it) and sanitizers
+  # that stop at the first error, so undefined behaviour counts as a crash.
+  target_compile_options(adcc_build_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(adcc_build_options INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -50,6 +61,9 @@ add_subdirectory(cli)
 if(ADCC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ADCC_BUILD_TESTS OR ADCC_FUZZ)
+  add_subdirectory(tests/fuzz)  # replay drivers in CTest; libFuzzer targets with ADCC_FUZZ
 endif()
 if(ADCC_BUILD_BENCH)
   add_subdirectory(bench)

@@ -11,6 +11,11 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
 )
+# Optional: ADCC_FUZZ_TOOLS=1 adds clang and its libFuzzer/sanitizer runtime for scripts/fuzz.sh
+# (the product and the CTest replay of the fuzz corpora build with g++ alone).
+if [ "${ADCC_FUZZ_TOOLS:-0}" = "1" ]; then
+  PACKAGES+=(clang-14 libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,0 +1,61 @@
+// Fuzz target: a scene upload (SceneUpload on the wire = a SceneBundle, scene_bundle.h) as a
+// stranger could send it. The input is a mutation-friendly text container:
+//   header lines "entry X", "srdf X", "source X", "models_dir X", "package X", "fallback X",
+//   then files, each "@@file PATH\n" followed by its bytes up to the next "\n@@file " or the end.
+// LoadSceneBundle must load and compile it or throw a typed error whose text is valid UTF-8;
+// the daemon does the same with every upload (server.cc LoadUpload).
+#include <cstddef>
+#include <cstdint>
+
+#include "adcc/scene/scene_bundle.h"
+#include "adcc/scene/scene_compiler.h"
+#include "fuzz_support.h"
+
+namespace {
+
+adcc::SceneBundle Parse(const std::string& in) {
+  adcc::SceneBundle b;
+  static const std::string kFile = "@@file ";
+  size_t at = 0;
+  while (at < in.size() && in.compare(at, kFile.size(), kFile) != 0) {
+    size_t end = in.find('\n', at);
+    if (end == std::string::npos) end = in.size();
+    const std::string line = in.substr(at, end - at);
+    at = end + 1;
+    const size_t space = line.find(' ');
+    const std::string key = line.substr(0, space), value = space == std::string::npos ? "" : line.substr(space + 1);
+    if (key == "entry") b.entry = value;
+    if (key == "srdf") b.srdf = value;
+    if (key == "source") b.source = value;
+    if (key == "models_dir") b.models_dir = value;
+    if (key == "package") b.package_paths.push_back(value);
+    if (key == "fallback") b.fallback_package_paths.push_back(value);
+  }
+  while (at < in.size()) {
+    at += kFile.size();
+    size_t end = in.find('\n', at);
+    if (end == std::string::npos) end = in.size();
+    adcc::BundleFile f;
+    f.path = in.substr(at, end - at);
+    const size_t body = std::min(in.size(), end + 1);
+    size_t next = in.find("\n" + kFile, body);
+    f.bytes = in.substr(body, (next == std::string::npos ? in.size() : next) - body);
+    b.files.push_back(std::move(f));
+    at = next == std::string::npos ? in.size() : next + 1;
+  }
+  return b;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace adcc;
+  const SceneBundle bundle = Parse(std::string(reinterpret_cast<const char*>(data), size));
+  try {
+    const SceneDescription d = LoadSceneBundle(bundle);
+    fuzz::CheckCompiled(CompileScene(d));
+  } catch (const InputError& e) {
+    fuzz::CheckError(e);
+  }
+  return 0;
+}

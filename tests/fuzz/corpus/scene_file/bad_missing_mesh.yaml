@@ -1,0 +1,3 @@
+obstacles:
+  - name: rock
+    mesh: {file: ../meshes/rock.stl}

@@ -1,0 +1,2 @@
+robots:
+  - urdf: ../urdf/no_such_robot.urdf

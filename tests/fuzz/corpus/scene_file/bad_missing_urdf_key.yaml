@@ -1,0 +1,2 @@
+robots:
+  - base: {xyz: [0, 0, 0]}

@@ -1,0 +1,2 @@
+robot:
+  - urdf: ../urdf/arm3r.urdf

@@ -1,0 +1,3 @@
+robots:
+  - urdf: ../urdf/arm3r.urdf
+  - urdf: ../urdf/arm3r.urdf

@@ -1,0 +1,92 @@
+// Shared by the fuzz targets (tests/fuzz/*_fuzz.cc): the invariant check that aborts, the test
+// data held in memory (so a target never touches the disk per input), and the checks every
+// loaded scene must pass. Each target is one LLVMFuzzerTestOneInput, linked either with
+// libFuzzer (ADCC_FUZZ=ON, clang) or with replay_main.cc (the CTest replay driver).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+#include "adcc/core/errors.h"
+#include "adcc/core/utf8.h"
+#include "adcc/scene/compiled_scene.h"
+#include "adcc/scene/file_source.h"
+
+/// An invariant of the target: print it and abort, so both drivers count it as a crash.
+#define FUZZ_CHECK(cond, what)                                                                    \
+  do {                                                                                            \
+    if (!(cond)) {                                                                                \
+      std::fprintf(stderr, "fuzz invariant failed at %s:%d: %s (%s)\n", __FILE__, __LINE__, #cond, \
+                   std::string(what).c_str());                                                    \
+      std::abort();                                                                               \
+    }                                                                                             \
+  } while (0)
+
+namespace adcc::fuzz {
+
+/// tests/data, read once, under "data/" in a memory source: the URDFs, SRDFs, meshes and
+/// packages a fuzzed scene file or URDF may reference ("../urdf/arm3r.urdf", package://...).
+/// The fuzzed input is added beside them by the target (in a copy).
+inline const MemoryFileSource& TestData() {
+  static const MemoryFileSource files = [] {
+    MemoryFileSource m;
+    namespace fs = std::filesystem;
+    for (const auto& e : fs::recursive_directory_iterator(ADCC_TEST_DATA_DIR)) {
+      if (!e.is_regular_file()) continue;
+      std::ifstream in(e.path(), std::ios::binary);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      m.Add("data/" + fs::relative(e.path(), ADCC_TEST_DATA_DIR).generic_string(), ss.str());
+    }
+    FUZZ_CHECK(m.size() > 10, "test data at " ADCC_TEST_DATA_DIR);
+    return m;
+  }();
+  return files;
+}
+
+/// A typed error escaped: its text reaches JSON replies and the wire, so it must be valid
+/// UTF-8 and say something.
+inline void CheckError(const InputError& e) {
+  const std::string_view what = e.what();
+  FUZZ_CHECK(!what.empty(), "empty error message");
+  FUZZ_CHECK(IsValidUtf8(what), what);
+  FUZZ_CHECK(IsValidUtf8(e.source()) && IsValidUtf8(e.element()), what);
+}
+
+/// A scene that compiled: every name is valid UTF-8 and what `adcc scene info --json` prints
+/// from it (name, source, joints, objects, limits) serialises and parses back as JSON.
+inline void CheckCompiled(const CompiledScene& scene) {
+  FUZZ_CHECK(scene.valid(), "compiled scene not valid");
+  nlohmann::json joints = nlohmann::json::array(), objects = nlohmann::json::array();
+  for (size_t i = 0; i < scene.dof(); ++i) {
+    FUZZ_CHECK(IsValidUtf8(scene.dof_name(i)), scene.dof_name(i));
+    joints.push_back({{"name", scene.dof_name(i)}, {"lower", scene.dofs()[i].lower}, {"upper", scene.dofs()[i].upper}});
+  }
+  for (size_t i = 0; i < scene.objects().size(); ++i) {
+    FUZZ_CHECK(IsValidUtf8(scene.object_name(i)), scene.object_name(i));
+    objects.push_back({{"name", scene.object_name(i)}, {"triangles", scene.objects()[i].triangle_count}});
+  }
+  const nlohmann::json doc = {{"name", scene.name()},
+                              {"source", scene.source()},
+                              {"dof", scene.dof()},
+                              {"joints", joints},
+                              {"objects", objects},
+                              {"reference_length", scene.reference_length()}};
+  std::string text;
+  try {
+    text = doc.dump();
+  } catch (const nlohmann::json::exception& e) {
+    FUZZ_CHECK(false, std::string("scene info JSON does not serialise: ") + e.what());
+  }
+  FUZZ_CHECK(nlohmann::json::accept(text), text);
+}
+
+}  // namespace adcc::fuzz
