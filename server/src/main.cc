@@ -56,6 +56,8 @@ int main(int argc, char** argv) {
   AddMebibytes(app, "--max-scene-mb", cfg.store.max_scene_bytes, "largest compiled scene in MiB (default 1024)");
   AddMebibytes(app, "--max-scenes-mb", cfg.store.max_total_bytes, "all scenes held, in MiB (default 8192)");
   AddMebibytes(app, "--max-upload-mb", cfg.max_upload_bytes, "largest scene upload in MiB (default 256)");
+  AddMebibytes(app, "--max-sample-mb", cfg.dds.max_sample_bytes,
+               "largest DDS sample accepted, in MiB (default: the largest upload or request + 16)");
   app.add_option("--max-paths", cfg.max_paths_per_request, "paths per request")->capture_default_str();
   app.add_option("--max-waypoints", cfg.max_waypoints_per_path, "waypoints per path")->capture_default_str();
   app.add_option("--max-queued-paths", cfg.max_queued_paths, "admission limit; past it requests get 'busy'")

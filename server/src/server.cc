@@ -140,12 +140,15 @@ struct Server::Impl {
     results.reset();  // ... and writes it, before the DDS writers go
   }
 
+  uint64_t max_sample_bytes = 0;  // Cyclone's MaxSampleSize of this participant
+
   void CreateEntities() {
     // Nothing larger than the largest upload or request may even be deserialised.
     wire::DomainSettings dds = cfg.dds;
     if (dds.max_sample_bytes == 0)
       dds.max_sample_bytes =
           std::max<uint64_t>(cfg.max_upload_bytes, cfg.max_values_per_request * sizeof(double)) + (uint64_t{16} << 20);
+    max_sample_bytes = dds.max_sample_bytes;  // advertised: clients refuse larger samples up front
     participant = wire::CreateParticipant(dds);
     topics = wire::CreateTopics(participant);
     using wire::QosKind;
@@ -607,6 +610,7 @@ struct Server::Impl {
     st.cache_hit_rate = cs.hits + cs.misses > 0 ? double(cs.hits) / double(cs.hits + cs.misses) : 0.0;
     st.scene_bytes = store.total_bytes();
     st.uptime_s = std::chrono::duration<double>(Clock::now() - started).count();
+    st.max_sample_bytes = max_sample_bytes;
     std::vector<std::array<char, 65>> ids;
     {
       std::lock_guard<std::mutex> lock(mutex);

@@ -34,6 +34,24 @@ bool IsMyResult(const void* sample, void* arg) {
   return wire::FromBounded(static_cast<const adcc_wire_CheckResult*>(sample)->client_id) ==
          *static_cast<const std::string*>(arg);
 }
+// Upper bounds of the serialised (CDR) size of request and upload samples, to refuse up front
+// what a participant's MaxSampleSize would drop silently on the way (the caller would wait
+// until its deadline). Each sequence element or string costs at most its payload + 8 bytes
+// (length + alignment); the fixed fields, headers and bounded strings fit in kFixedSampleBytes.
+constexpr uint64_t kFixedSampleBytes = 1024;
+uint64_t PathSampleBytes(const std::vector<Config>& path) {
+  uint64_t values = 0;
+  for (const Config& q : path) values += static_cast<uint64_t>(q.size());
+  return 8 + 8 * values;
+}
+uint64_t UploadSampleBytes(const SceneBundle& b) {
+  uint64_t bytes = kFixedSampleBytes + 2 * 4104 + b.source.size() + b.models_dir.size() + 16;
+  for (const auto& p : b.package_paths) bytes += p.size() + 8;
+  for (const auto& p : b.fallback_package_paths) bytes += p.size() + 8;
+  for (const auto& f : b.files) bytes += 4104 + f.bytes.size() + 8;
+  return bytes;
+}
+
 bool IsMyReply(const void* sample, void* arg) {
   return wire::FromBounded(static_cast<const adcc_wire_SceneReply*>(sample)->client_id) ==
          *static_cast<const std::string*>(arg);
@@ -58,6 +76,7 @@ ServerInfo FromWire(const adcc_wire_ServerStatus& s) {
   i.scene_bytes = s.scene_bytes;
   i.cache_hit_rate = s.cache_hit_rate;
   i.uptime_s = s.uptime_s;
+  i.max_sample_bytes = s.max_sample_bytes;
   for (uint32_t k = 0; k < s.scenes._length; ++k)
     if (auto id = SceneId::FromHex(wire::FromBounded(s.scenes._buffer[k]))) i.scenes.push_back(*id);
   return i;
@@ -140,13 +159,28 @@ struct Client::Impl {
     std::string server;                ///< "" while no live server has it
     std::vector<std::string> refused;  ///< servers that answered busy / unknown scene
     Clock::time_point give_up;
-    bool sent = false;
+    uint64_t sample_bytes = kFixedSampleBytes;  ///< bound of its serialised size
+    bool sent = false;  ///< set when its write is queued (see Write), cleared when it fails or the server is lost
+  };
+  /// A DDS write decided under `mutex` (queued on `outbox`) and made by Flush after `mutex` is
+  /// released, so a blocking dds_write never stalls the receive thread or other callers while
+  /// they hold the state. Whoever holds `write_mutex` drains `outbox` in FIFO order, so writes
+  /// leave in the order they were decided (a cancel never overtakes its request, a re-send
+  /// keeps its request id). Lock order: write_mutex, then mutex (briefly); nobody waits for
+  /// write_mutex while holding mutex.
+  struct Write {
+    bool cancel = false;
+    uint64_t rid = 0;
+    std::shared_ptr<Call> call;  ///< requests: Call::request and options are immutable once sent
+    std::string server;
   };
   struct UploadCall {
     std::promise<RemoteScene> promise;
   };
 
   mutable std::mutex mutex;
+  std::mutex write_mutex;    // see Write
+  std::deque<Write> outbox;  // under mutex
   mutable std::condition_variable changed;
   std::map<uint64_t, std::shared_ptr<Call>> calls;     // by wire request id
   std::map<uint64_t, std::shared_ptr<Batch>> batches;  // by the id Pending gives the caller
@@ -250,14 +284,67 @@ struct Client::Impl {
     return best;
   }
 
-  void SendLocked(uint64_t rid, Call& call) {
-    // Without a deadline of its own, the server stops when this client would give up anyway.
-    const double deadline = call.options.deadline.count() != 0  // a negative one is the server's to refuse
-                                ? call.options.deadline.count()
-                                : std::chrono::duration<double>(opt.default_timeout).count();
-    wire::RequestMessage m(id, rid, call.server, call.request, deadline, static_cast<bool>(call.options.on_path));
-    const dds_return_t rc = dds_write(w_request.get(), m.get());
-    call.sent = rc >= 0;
+  /// The largest sample `server` and this participant both accept (0 = no limit known).
+  uint64_t SampleLimitLocked(const std::string& server) const {
+    uint64_t limit = opt.dds.max_sample_bytes;  // Cyclone drops larger samples in either direction
+    auto it = servers.find(server);
+    if (it != servers.end() && it->second.max_sample_bytes > 0)
+      limit = limit == 0 ? it->second.max_sample_bytes : std::min(limit, it->second.max_sample_bytes);
+    return limit;
+  }
+
+  std::string TooLargeMessage(const std::string& what, uint64_t bytes, const std::string& server) const {
+    return what + " would be a DDS sample of up to " + std::to_string(bytes) + " bytes; " +
+           (server.empty() ? std::string("this client") : "server " + server) + " accepts samples up to " +
+           std::to_string(SampleLimitLocked(server)) + " bytes (Cyclone MaxSampleSize; adccd --max-sample-mb)";
+  }
+
+  /// Queues the share's write to call->server (made by Flush). False, queueing nothing, when
+  /// the share is larger than that server accepts.
+  bool SendLocked(uint64_t rid, const std::shared_ptr<Call>& call) {
+    const uint64_t limit = SampleLimitLocked(call->server);
+    if (limit > 0 && call->sample_bytes > limit) return false;
+    call->sent = true;  // now, so that nothing re-sends it meanwhile; Flush undoes it if the write fails
+    outbox.push_back({false, rid, call, call->server});
+    return true;
+  }
+
+  void CancelLocked(uint64_t rid, const std::string& server) { outbox.push_back({true, rid, nullptr, server}); }
+
+  /// Releases `state` (a lock of `mutex`), then makes the queued writes (see Write).
+  void Flush(std::unique_lock<std::mutex>& state) {
+    const bool idle = outbox.empty();
+    state.unlock();
+    if (idle) return;
+    std::lock_guard<std::mutex> w(write_mutex);
+    for (;;) {
+      Write x;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (outbox.empty()) return;
+        x = std::move(outbox.front());
+        outbox.pop_front();
+      }
+      if (x.cancel) {
+        adcc_wire_Cancel c{};
+        wire::CopyBounded(c.client_id, id);
+        c.request_id = x.rid;
+        c.protocol_version = wire::kProtocolVersion;
+        wire::CopyBounded(c.server_id, x.server);
+        dds_write(w_cancel.get(), &c);
+        continue;
+      }
+      const Call& call = *x.call;
+      // Without a deadline of its own, the server stops when this client would give up anyway.
+      const double deadline = call.options.deadline.count() != 0  // a negative one is the server's to refuse
+                                  ? call.options.deadline.count()
+                                  : std::chrono::duration<double>(opt.default_timeout).count();
+      wire::RequestMessage m(id, x.rid, x.server, call.request, deadline, static_cast<bool>(call.options.on_path));
+      if (dds_write(w_request.get(), m.get()) < 0) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (x.call->server == x.server) x.call->sent = false;  // Housekeeping tries again
+      }
+    }
   }
 
   // Spreads a batch over the live servers that hold its scene, in proportion to their free
@@ -270,19 +357,11 @@ struct Client::Impl {
     const auto budget = options.deadline.count() > 0 ? std::chrono::duration_cast<Clock::duration>(options.deadline)
                                                      : std::chrono::duration_cast<Clock::duration>(opt.default_timeout);
     const auto give_up = Clock::now() + budget + opt.grace;
-    std::lock_guard<std::mutex> lock(mutex);
+    std::unique_lock<std::mutex> lock(mutex);
     std::vector<std::pair<std::string, double>> targets;
     if (options.server_id.empty() && request.paths.size() > 1) targets = CandidatesLocked(request.scene, {});
     if (targets.size() < 2) targets = {{PickServerLocked(options.server_id, request.scene), 1.0}};
-    std::vector<std::shared_ptr<Call>> shares(targets.size());
-    for (auto& c : shares) {
-      c = std::make_shared<Call>();
-      c->request.scene = request.scene;
-      c->request.options = request.options;
-      c->batch = batch;
-      c->options = options;
-      c->give_up = give_up;
-    }
+    std::vector<std::vector<size_t>> assigned(targets.size());
     std::vector<double> credit(targets.size(), 0.0);
     double total = 0;
     for (const auto& t : targets) total += t.second;
@@ -293,23 +372,63 @@ struct Client::Impl {
         if (credit[k] > credit[best]) best = k;
       }
       credit[best] -= total;
-      shares[best]->request.paths.push_back(request.paths[i]);
-      shares[best]->index.push_back(i);
+      assigned[best].push_back(i);
     }
+    // A target's paths go out in as many shares as its sample limit needs; a path that alone
+    // exceeds it is answered here (kTooLarge), never sent to be dropped on the way.
+    std::vector<std::shared_ptr<Call>> shares;
+    auto new_share = [&](const std::string& server) {
+      auto c = std::make_shared<Call>();
+      c->request.scene = request.scene;
+      c->request.options = request.options;
+      c->batch = batch;
+      c->options = options;
+      c->give_up = give_up;
+      c->server = server;
+      shares.push_back(c);
+      return c.get();
+    };
+    for (size_t k = 0; k < targets.size(); ++k) {
+      const uint64_t limit = SampleLimitLocked(targets[k].first);
+      Call* share = nullptr;
+      for (size_t i : assigned[k]) {
+        const uint64_t bytes = PathSampleBytes(request.paths[i]);
+        if (limit > 0 && kFixedSampleBytes + bytes > limit) {
+          CheckResult& r = batch->result.paths[i];
+          r.verdict = Verdict::kInvalid;
+          r.error = ErrorCode::kTooLarge;
+          r.message = TooLargeMessage("path " + std::to_string(i), kFixedSampleBytes + bytes, targets[k].first) +
+                      "; split the path";
+          r.free_prefix = 0.0;
+          continue;
+        }
+        if (share == nullptr || (limit > 0 && share->sample_bytes + bytes > limit)) share = new_share(targets[k].first);
+        share->request.paths.push_back(request.paths[i]);
+        share->index.push_back(i);
+        share->sample_bytes += bytes;
+      }
+    }
+    if (request.paths.empty()) new_share(targets[0].first);  // the server answers the empty batch
     uint64_t batch_id = 0;
-    for (size_t k = 0; k < shares.size(); ++k) {
-      if (shares[k]->index.empty() && !(k == 0 && request.paths.empty())) continue;
+    for (const auto& share : shares) {
       const uint64_t rid = next_request++;
       if (batch_id == 0) batch_id = rid;  // the caller's id is its first share's wire id
-      shares[k]->server = targets[k].first;
-      if (!shares[k]->server.empty()) SendLocked(rid, *shares[k]);
-      calls.emplace(rid, shares[k]);  // unsent shares go out when a server appears (or time out)
+      if (!share->server.empty()) SendLocked(rid, share);  // fits: split by this server's limit
+      calls.emplace(rid, share);  // unsent shares go out when a server appears (or time out)
       batch->shares.push_back(rid);
       ++batch->shares_left;
     }
+    auto future = batch->promise.get_future();
+    if (shares.empty()) {  // every path refused here: answered at once
+      const uint64_t rid = next_request++;
+      batch->result.request_id = rid;
+      batch->promise.set_value(std::move(batch->result));
+      return Pending{rid, std::move(future)};
+    }
     batch->result.request_id = batch_id;
     batches.emplace(batch_id, batch);
-    return Pending{batch_id, batch->promise.get_future()};
+    Flush(lock);
+    return Pending{batch_id, std::move(future)};
   }
 
   /// Ends a share with a request-level error: its paths are undecided, never free.
@@ -348,7 +467,7 @@ struct Client::Impl {
   void OnResult(const adcc_wire_CheckResult& m) {
     std::shared_ptr<Call> call;
     {
-      std::lock_guard<std::mutex> lock(mutex);
+      std::unique_lock<std::mutex> lock(mutex);
       auto it = calls.find(m.request_id);
       if (it == calls.end()) return;  // a late duplicate, or another life of this id
       call = it->second;
@@ -362,9 +481,13 @@ struct Client::Impl {
           const std::string other =
               call->options.server_id.empty() ? PickServerLocked("", call->request.scene, call->refused) : "";
           if (!other.empty()) {
+            const std::string was = call->server;
             call->server = other;
-            SendLocked(m.request_id, *call);
-            return;
+            if (SendLocked(m.request_id, call)) {
+              Flush(lock);
+              return;
+            }
+            call->server = was;  // too large for the other one: the refusal stands
           }
         }
         calls.erase(it);
@@ -473,23 +596,14 @@ struct Client::Impl {
 
   // Re-sends shares whose server was lost (same request id, to a live server holding the
   // scene), and ends shares nobody answered in time.
-  void SendCancel(uint64_t rid, const std::string& server) {
-    adcc_wire_Cancel c{};
-    wire::CopyBounded(c.client_id, id);
-    c.request_id = rid;
-    c.protocol_version = wire::kProtocolVersion;
-    wire::CopyBounded(c.server_id, server);
-    dds_write(w_cancel.get(), &c);
-  }
-
   void Housekeeping() {
-    std::lock_guard<std::mutex> lock(mutex);
+    std::unique_lock<std::mutex> lock(mutex);
     const auto now = Clock::now();
     for (auto it = calls.begin(); it != calls.end();) {
       Call& c = *it->second;
       if (now > c.give_up) {
         auto call = it->second;
-        if (c.sent) SendCancel(it->first, c.server);  // the server need not go on for nobody
+        if (c.sent) CancelLocked(it->first, c.server);  // the server need not go on for nobody
         it = calls.erase(it);
         if (c.server.empty())
           FailShareLocked(*call, ErrorCode::kUnavailable, "no live server took the request before its deadline");
@@ -499,10 +613,18 @@ struct Client::Impl {
       }
       if (c.server.empty() || !c.sent) {
         c.server = PickServerLocked(c.options.server_id, c.request.scene, c.refused);
-        if (!c.server.empty()) SendLocked(it->first, c);
+        if (!c.server.empty() && !SendLocked(it->first, it->second)) {
+          // Split for another server's (or no known) limit; this one takes less.
+          auto call = it->second;
+          it = calls.erase(it);
+          FailShareLocked(*call, ErrorCode::kTooLarge,
+                          TooLargeMessage("the request", call->sample_bytes, call->server));
+          continue;
+        }
       }
       ++it;
     }
+    Flush(lock);
   }
 
   RemoteScene Upload(const SceneBundle& bundle, const std::string& server_id) {
@@ -514,6 +636,10 @@ struct Client::Impl {
       std::lock_guard<std::mutex> lock(mutex);
       target = PickServerLocked(server_id, SceneId{});
       if (target.empty()) throw ClientError(ErrorCode::kUnavailable, "no live server to upload the scene to");
+      // A larger sample would be dropped on the way and the caller would wait for nothing.
+      const uint64_t bytes = UploadSampleBytes(bundle), limit = SampleLimitLocked(target);
+      if (limit > 0 && bytes > limit)
+        throw ClientError(ErrorCode::kTooLarge, TooLargeMessage("the upload of '" + bundle.entry + "'", bytes, target));
       upload_calls.emplace(uid, up);
     }
     adcc_wire_SceneUpload m{};
@@ -607,7 +733,7 @@ BatchResult Client::Check(const CheckRequest& request, CallOptions options) {
 }
 
 void Client::Cancel(uint64_t request_id) {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
+  std::unique_lock<std::mutex> lock(impl_->mutex);
   auto b = impl_->batches.find(request_id);
   if (b == impl_->batches.end()) return;
   const std::vector<uint64_t> shares = b->second->shares;  // a share may finish the batch below
@@ -615,7 +741,7 @@ void Client::Cancel(uint64_t request_id) {
     auto c = impl_->calls.find(rid);
     if (c == impl_->calls.end()) continue;
     if (c->second->sent) {
-      impl_->SendCancel(rid, c->second->server);  // the server answers what is decided
+      impl_->CancelLocked(rid, c->second->server);  // the server answers what is decided
     } else {
       // Never sent (no live server yet): nothing to stop but here.
       auto call = c->second;
@@ -623,6 +749,7 @@ void Client::Cancel(uint64_t request_id) {
       impl_->FailShareLocked(*call, ErrorCode::kCancelled, "cancelled before any server took it");
     }
   }
+  impl_->Flush(lock);
 }
 
 std::vector<ServerInfo> Client::Servers() const {

@@ -63,6 +63,7 @@ struct ServerInfo {
   uint32_t workers = 0, queued_paths = 0, running_paths = 0, requests_in_flight = 0;
   uint32_t max_queued_paths = 0, max_paths_per_request = 0;
   uint64_t requests_done = 0, paths_done = 0, cache_bytes = 0, cache_budget = 0, scene_bytes = 0;
+  uint64_t max_sample_bytes = 0;  ///< largest request/upload sample it accepts (0 = not said)
   double cache_hit_rate = 0, uptime_s = 0;
   std::vector<SceneId> scenes;
   bool alive = true;
