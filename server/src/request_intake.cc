@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "adcc/core/utf8.h"
+
 #include "adcc/wire/convert.h"
 #include "adcc/wire/dds.h"
 
@@ -17,7 +19,8 @@ std::variant<RequestHeader, RequestError> ParseHeader(const adcc_wire_CheckReque
                                                           " speaks version " + std::to_string(wire::kProtocolVersion)};
   const std::string hex = wire::FromBounded(m.scene_id);
   const auto id = SceneId::FromHex(hex);
-  if (!id) return RequestError{ErrorCode::kInvalidArgument, "scene_id '" + hex + "' is not 64 hex digits"};
+  // The id is quoted from a stranger's bytes: made valid UTF-8 before it reaches a message.
+  if (!id) return RequestError{ErrorCode::kInvalidArgument, "scene_id '" + ValidUtf8(hex) + "' is not 64 hex digits"};
   h.scene = *id;
   return h;
 }

@@ -4,9 +4,9 @@
 # Corpora: corpus/<t>/ (valid inputs from tests/data, past crashers; tests/fuzz/make_corpus.py).
 set(ADCC_FUZZ_TARGETS scene_file urdf bundle request)
 # Mutations per CTest run, each target well under 20 s on one core.
-set(ADCC_FUZZ_REPLAY_MUTATIONS_scene_file 1500)
-set(ADCC_FUZZ_REPLAY_MUTATIONS_urdf 1500)
-set(ADCC_FUZZ_REPLAY_MUTATIONS_bundle 1500)
+set(ADCC_FUZZ_REPLAY_MUTATIONS_scene_file 6000)
+set(ADCC_FUZZ_REPLAY_MUTATIONS_urdf 6000)
+set(ADCC_FUZZ_REPLAY_MUTATIONS_bundle 4000)
 set(ADCC_FUZZ_REPLAY_MUTATIONS_request 3000)
 
 foreach(t IN LISTS ADCC_FUZZ_TARGETS)
