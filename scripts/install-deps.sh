@@ -20,6 +20,11 @@ if [ "${ADCC_BENCH_PEERS:-0}" = "1" ]; then
     libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
   )
 fi
+# Optional: ADCC_FUZZ_TOOLS=1 adds clang and its libFuzzer/sanitizer runtime for scripts/fuzz.sh
+# (the product and the CTest replay of the fuzz corpora build with g++ alone).
+if [ "${ADCC_FUZZ_TOOLS:-0}" = "1" ]; then
+  PACKAGES+=(clang-14 libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
