@@ -11,6 +11,9 @@ function(adcc_bench name source)
 endfunction()
 
 adcc_bench(adcc_bench_table1 table1_distance.cc)
+# Its per-BV-pair microbenchmark times the library's private primitives against FCL's.
+target_include_directories(adcc_bench_table1 PRIVATE ${PROJECT_SOURCE_DIR}/common/src)
+target_link_libraries(adcc_bench_table1 PRIVATE fcl)
 adcc_bench(adcc_bench_fig9 fig9_motion_bounds.cc)
 adcc_bench(adcc_bench_table3 table3_colliding.cc)
 adcc_bench(adcc_bench_table6 table6_free.cc)

@@ -46,6 +46,7 @@ void CheckBounds(const CompiledScene& scene, int samples, uint32_t seed, Tally& 
       if (contact) {
         ++tally.contacts;
         ASSERT_EQ(greedy, 0.0) << where;
+        ASSERT_EQ(GreedyDistance(scene, p.a, p.b, X_AB, 0.0, c, ws, 4), 0.0) << where;
         ASSERT_EQ(exact, 0.0) << where;
         ASSERT_EQ(approx, 0.0) << where;
         continue;
@@ -58,11 +59,17 @@ void CheckBounds(const CompiledScene& scene, int samples, uint32_t seed, Tally& 
       ASSERT_LE(greedy, truth) << where;
       ASSERT_LE(approx, truth) << where;
       ASSERT_GT(greedy, 0.0) << where;
+      // The look-ahead only tightens GREEDY-DIST (issue 9), and stays a lower bound.
+      const double greedy4 = GreedyDistance(scene, p.a, p.b, X_AB, 0.0, c, ws, 4);
+      ASSERT_GE(greedy4, greedy) << where;
+      ASSERT_LE(greedy4, truth) << where;
       ASSERT_GE(approx * 1.2, truth * (1 - 1e-9)) << where;
       // With a clearance threshold: 0 exactly when closer than epsilon, else > epsilon.
       const double eps = 0.5 * truth;
       const double ge = GreedyDistance(scene, p.a, p.b, X_AB, eps, c, ws);
       ASSERT_TRUE(ge == 0.0 || (ge > eps - 1e-9 && ge <= truth)) << where;
+      const double ge4 = GreedyDistance(scene, p.a, p.b, X_AB, eps, c, ws, 4);
+      ASSERT_TRUE(ge4 == 0.0 || (ge4 >= ge && ge4 <= truth)) << where;
       ASSERT_EQ(GreedyDistance(scene, p.a, p.b, X_AB, 2.0 * truth + 1e-9, c, ws), 0.0) << where;
     }
   }

@@ -8,34 +8,69 @@ namespace adcc {
 using internal::PairView;
 
 double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
-                      CheckStats& counters, DistanceWorkspace& ws) noexcept {
+                      CheckStats& counters, DistanceWorkspace& ws, int lookahead) noexcept {
+  using Stop = DistanceWorkspace::Stop;
   const PairView v(scene, a, b, X_AB);
   // A search path stops only at a pair separated by more than epsilon + slack: a BV pair
   // within rounding of touching is descended, so a positive bound never rounds to 0 (which
   // would read as a contact between triangles that may be far apart).
   const double threshold = epsilon + v.slack;
-  double best = std::numeric_limits<double>::infinity();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  auto& stops = ws.stops;
+  stops.clear();
+  double lowest = kInf;  // the smallest bound of a stopped path so far
+  // A pair's bound tightened to the exact RSS distance (from the sphere or axes level) or to
+  // the triangle distance (from the RSS level), never below `floor` (the bound it had, or its
+  // parent's: a parent's bound holds for its children).
+  auto tighten = [&](int32_t i, int32_t j, int32_t level, double floor) -> Stop {
+    const flat::RssNode& n1 = v.na[i];
+    const flat::RssNode& n2 = v.nb[j];
+    if (level < 2) return {std::max(v.BvDistance(n1, n2), floor), i, j, 2};
+    ++counters.tri_tests;
+    return {std::max(v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child)), floor), i, j, 3};
+  };
   auto& stack = ws.stack;
   stack.clear();
   stack.emplace_back(0, 0);
-  // Fig. 4, iteratively: the minimum over the first separated BV pair on every search path
-  // of a collision query; 0 as soon as a path reaches two triangles closer than epsilon.
+  // Fig. 4, iteratively: every search path of a collision query stops at its first separated
+  // BV pair; 0 as soon as a path reaches two triangles closer than epsilon.
   while (!stack.empty()) {
     const auto [i, j] = stack.back();
     stack.pop_back();
     const flat::RssNode& n1 = v.na[i];
     const flat::RssNode& n2 = v.nb[j];
     ++counters.bv_tests;
-    const double d = v.BvDistance(n1, n2);
+    // Cheap rejections (once some path has stopped at `lowest`): a bound above both the
+    // threshold and `lowest` stops the path as the exact distance would (which is larger),
+    // and cannot be the minimum unless later tightening raises the minimum above it.
+    PairView::Relative x;
+    if (lowest < kInf) {
+      const double ds = v.SphereLower(n1, n2);
+      if (ds > threshold && ds >= lowest) {
+        stops.push_back({ds, i, j, 0});
+        continue;
+      }
+      x = v.Relate(n1, n2);
+      const double da = PairView::AxesLower(n1, n2, x);
+      if (da > threshold && da >= lowest) {
+        stops.push_back({da, i, j, 1});
+        continue;
+      }
+    } else {
+      x = v.Relate(n1, n2);
+    }
+    const double d = v.BvDistance(n1, n2, x);
     if (d > threshold) {
-      best = std::min(best, d);
+      stops.push_back({d, i, j, 2});
+      lowest = std::min(lowest, d);
       continue;
     }
     if (flat::IsLeaf(n1.child) && flat::IsLeaf(n2.child)) {
       ++counters.tri_tests;
       const double dt = v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
       if (dt <= threshold) return 0.0;
-      best = std::min(best, dt);
+      stops.push_back({dt, i, j, 3});
+      lowest = std::min(lowest, dt);
       continue;
     }
     if (v.SplitFirst(n1, n2)) {
@@ -46,7 +81,47 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
       stack.emplace_back(i, n2.child);
     }
   }
-  return v.Lower(best);
+  // Tighten the smallest bound only: every other one already exceeds it. The minimum stays a
+  // lower bound on the distance throughout (each stopped pair's bound is one for the triangles
+  // below it, and tightening replaces a bound by a larger valid one).
+  std::make_heap(stops.begin(), stops.end());
+  auto replace_top = [&](const Stop& s) {
+    std::pop_heap(stops.begin(), stops.end());
+    stops.back() = s;
+    std::push_heap(stops.begin(), stops.end());
+  };
+  while (true) {
+    const Stop top = stops.front();
+    if (top.level == 3) break;
+    if (top.level < 2) {
+      replace_top(tighten(top.i, top.j, top.level, top.d));
+      continue;
+    }
+    // Look-ahead (exact RSS level): worth it only where the pair's bound is small next to the
+    // BVs, i.e. where the triangles below may be much farther apart than their RSSs.
+    const flat::RssNode& n1 = v.na[top.i];
+    const flat::RssNode& n2 = v.nb[top.j];
+    if (lookahead-- <= 0 || top.d >= std::max(n1.size, n2.size)) break;
+    if (flat::IsLeaf(n1.child) && flat::IsLeaf(n2.child)) {
+      replace_top(tighten(top.i, top.j, 2, top.d));
+      continue;
+    }
+    // One level down, as the collision query would descend; the children start at the sphere
+    // level and are tightened in turn if they become the minimum.
+    const bool split1 = v.SplitFirst(n1, n2);
+    for (int c = 0; c < 2; ++c) {
+      ++counters.bv_tests;
+      const int32_t ci = split1 ? n1.child + c : top.i, cj = split1 ? top.j : n2.child + c;
+      const Stop child{std::max(v.SphereLower(v.na[ci], v.nb[cj]), top.d), ci, cj, 0};
+      if (c == 0) {
+        replace_top(child);
+      } else {
+        stops.push_back(child);
+        std::push_heap(stops.begin(), stops.end());
+      }
+    }
+  }
+  return v.Lower(stops.front().d);
 }
 
 double GreedyDistanceTree(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,

@@ -25,7 +25,19 @@ struct DistanceWorkspace {
     bool operator<(const HeapEntry& o) const { return d > o.d; }  // min-heap
   };
   std::vector<HeapEntry> heap;
+  /// GREEDY-DIST's stopped pairs: a lower bound and how far it has been tightened (level 0:
+  /// enclosing spheres, 1: separating axes, 2: exact RSS distance, 3: triangle distance).
+  struct Stop {
+    double d;
+    int32_t i, j;
+    int32_t level;
+    bool operator<(const Stop& o) const { return d > o.d; }  // min-heap
+  };
+  std::vector<Stop> stops;
 };
+
+/// GREEDY-DIST's default look-ahead: BV pair descents spent tightening its smallest bound.
+inline constexpr int kGreedyLookahead = 0;
 
 /// The closest triangle pair found by a previous exact query of the same object pair
 /// (the paper's triangle caching): it initialises the upper bound of the next query.
@@ -42,8 +54,14 @@ inline double DistanceSlack(double scale) { return 1e-12 * (1.0 + scale); }
 /// a collision query, stopping each at the first BV pair farther apart than epsilon. Returns
 /// 0 when the objects are closer than epsilon (or overlap), otherwise a lower bound > epsilon
 /// on their distance. X_AB is the pose of b's frame in a's.
+///
+/// A path stops at the first of three ever tighter (and dearer) lower bounds on a BV pair's
+/// distance that exceeds epsilon; then only the smallest stopped bound is tightened, until it
+/// is an exact RSS distance, and `lookahead` more times by descending that pair one level (its
+/// children's bounds, never below the parent's). The answer is never looser than Fig. 4's
+/// minimum over exact RSS distances; lookahead 0 returns exactly that.
 double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
-                      CheckStats& counters, DistanceWorkspace& ws) noexcept;
+                      CheckStats& counters, DistanceWorkspace& ws, int lookahead = kGreedyLookahead) noexcept;
 
 /// Exact distance (0 on overlap) by best-first search over BV pairs, pruning pairs no closer
 /// than the best triangle pair so far; `cache` (optional) seeds and receives that pair.
