@@ -111,8 +111,9 @@ TEST(RssDistance, LowerBoundsNeverExceedFclDistance) {
       // Parallel rectangles apart along their normal, overlapping in projection: the normal is
       // a separating axis at exactly the distance, so the axes bound is tight there.
       const Vec3 T = v.Relate(c.n1, c.n2).T;
-      if (T.x() >= 0 && T.y() >= 0 && T.x() <= c.n1.l[0] && T.y() <= c.n1.l[1])
+      if (T.x() >= 0 && T.y() >= 0 && T.x() <= c.n1.l[0] && T.y() <= c.n1.l[1]) {
         ASSERT_NEAR(axes, truth, 1e-9) << where;
+      }
     }
   }
   ASSERT_GT(separated, 100000);
