@@ -291,17 +291,23 @@ void AddBatchOptions(CLI::App* cmd, CheckArgs& a) {
 
 void AddServiceOptions(CLI::App* cmd, ServiceArgs& a) {
   cmd->add_option("--domain", a.dds.domain, "DDS domain id of the daemons")->capture_default_str();
-  cmd->add_option("--interface", a.dds.interface, "network interface (address or name) DDS uses")->capture_default_str();
+  cmd->add_option("--interface", a.dds.interface, "network interface (address or name) DDS uses")
+      ->capture_default_str();
   cmd->add_option("--peer", a.dds.peers, "unicast discovery peer (repeatable; default: the interface)");
   cmd->add_flag("--multicast", a.dds.multicast, "allow multicast discovery (LAN)");
   cmd->add_option("--lease", a.dds.lease_s, "DDS lease in seconds: how soon a dead peer is noticed")
       ->capture_default_str();
   cmd->add_option("--connect-timeout", a.connect_timeout, "seconds to wait for a server")->capture_default_str();
+  cmd->add_option("--security-dir", a.security_dir,
+                  "DDS Security on, with the files scripts/make-test-pki.sh writes in this directory");
+  cmd->add_option("--identity", a.identity, "with --security-dir: this client's identity (e.g. client_a)");
 }
 
 ClientOptions ClientOptionsOf(const ServiceArgs& a) {
   ClientOptions o;
   o.dds = a.dds;
+  if (!a.security_dir.empty() || !a.identity.empty())
+    o.dds.security = wire::SecurityFromDir(a.security_dir, a.identity);
   o.connect_timeout = std::chrono::milliseconds(static_cast<int64_t>(a.connect_timeout * 1000));
   return o;
 }

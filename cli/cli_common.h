@@ -44,8 +44,10 @@ inline constexpr int kExitInputError = 2;  ///< bad input: file, field, argument
 struct ServiceArgs {
   wire::DomainSettings dds;
   double connect_timeout = 10;  ///< seconds
+  std::string security_dir;     ///< DDS Security on, with the files of scripts/make-test-pki.sh
+  std::string identity;         ///< with security_dir: this client's identity
 };
-/// --domain, --interface, --peer, --multicast, --connect-timeout.
+/// --domain, --interface, --peer, --multicast, --lease, --connect-timeout, --security-dir, --identity.
 void AddServiceOptions(CLI::App* cmd, ServiceArgs& a);
 ClientOptions ClientOptionsOf(const ServiceArgs& a);
 

@@ -29,3 +29,12 @@ if(ADCC_BUILD_BENCH)
   target_compile_definitions(adcc_tests PRIVATE ADCC_LOAD_GENERATOR_PATH="$<TARGET_FILE:adcc_load_generator>")
   add_dependencies(adcc_tests adcc_load_generator)
 endif()
+
+# A raw DDS participant (plain or with a test identity) in a process of its own, for the DDS
+# Security tests (tests/service/security_test.cc).
+add_executable(adcc_dds_probe service/dds_probe.cc)
+target_link_libraries(adcc_dds_probe PRIVATE adcc_wire adcc_build_options CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(adcc_tests PRIVATE
+  ADCC_DDS_PROBE_PATH="$<TARGET_FILE:adcc_dds_probe>"
+  ADCC_MAKE_TEST_PKI="${PROJECT_SOURCE_DIR}/scripts/make-test-pki.sh")
+add_dependencies(adcc_tests adcc_dds_probe)

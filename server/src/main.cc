@@ -67,12 +67,20 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--preload", cfg.preload, "compile this scene at start (builtin:NAME or a file; repeatable)");
   app.add_option("--models-dir", cfg.models_dir, "shared robot models for --preload builtin scenes ('' = procedural)");
+  std::string security_dir, identity = "server";
+  app.add_option("--security-dir", security_dir,
+                 "DDS Security on, with the files scripts/make-test-pki.sh writes in this directory (docs/service.md)");
+  app.add_option("--identity", identity, "with --security-dir: this daemon's identity in it")->capture_default_str();
+  app.add_option("--max-client-partitions", cfg.max_client_partitions,
+                 "with --security-dir: client identities served at once (one partition each)")
+      ->capture_default_str();
   std::string level = "info";
   app.add_option("--log-level", level, "debug, info, warn or error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
     cfg.log_level = adcc::server::ParseLogLevel(level);
+    if (!security_dir.empty()) cfg.dds.security = adcc::wire::SecurityFromDir(security_dir, identity);
     sigset_t stop_signals;
     BlockStopSignals(stop_signals);  // before any thread starts, so all inherit the mask
     adcc::server::Server server(cfg);

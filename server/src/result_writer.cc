@@ -2,8 +2,9 @@
 
 namespace adcc::server {
 
-ResultWriter::ResultWriter(dds_entity_t writer, const EventLog& log, size_t max_backlog)
-    : writer_(writer), log_(log), max_backlog_(max_backlog), thread_([this] { Loop(); }) {}
+ResultWriter::ResultWriter(dds_entity_t writer, const EventLog& log, size_t max_backlog,
+                           const PartitionWriters* partitions)
+    : writer_(writer), partitions_(partitions), log_(log), max_backlog_(max_backlog), thread_([this] { Loop(); }) {}
 
 ResultWriter::~ResultWriter() {
   {
@@ -52,12 +53,25 @@ void ResultWriter::Loop() {
 
 void ResultWriter::WriteOne(Item& item) {
   const adcc_wire_CheckResult* sample = item.message->Finish();
+  dds_entity_t writer = writer_;
+  std::shared_ptr<PartitionWriters::Endpoints> endpoints;  // held: the writer outlives this write
+  if (partitions_ != nullptr) {
+    const std::string client = wire::FromBounded(sample->client_id);
+    endpoints = partitions_->Find(wire::ClientPartition(wire::IdentityOfClient(client)));
+    if (endpoints == nullptr) {
+      log_.Info("result_dropped", {{"client", client}, {"request", sample->request_id}, {"reason", "client gone"}});
+      if (item.written) item.written();
+      return;
+    }
+    endpoints->WaitFirstMatch(false);
+    writer = endpoints->result;
+  }
   // A reliable write blocks up to max_blocking_time (1 s) while a reader has not acknowledged;
   // a final message is retried for up to a minute (by then a stalled reader has lost its lease).
   constexpr int kFinalAttempts = 60;
   dds_return_t rc = DDS_RETCODE_OK;
   for (int attempt = 0; attempt < (item.final ? kFinalAttempts : 1); ++attempt) {
-    rc = dds_write(writer_, sample);
+    rc = dds_write(writer, sample);
     if (rc != DDS_RETCODE_TIMEOUT) break;
   }
   if (rc < 0)
@@ -65,7 +79,7 @@ void ResultWriter::WriteOne(Item& item) {
                                                                    {"client", wire::FromBounded(sample->client_id)},
                                                                    {"request", sample->request_id},
                                                                    {"rc", dds_strretcode(-rc)}});
-  if (item.written && item.written()) dds_unregister_instance(writer_, sample);
+  if (item.written && item.written()) dds_unregister_instance(writer, sample);
 }
 
 }  // namespace adcc::server

@@ -5,6 +5,8 @@
 //   - Final messages are never dropped: a write that times out is retried.
 //   - Streamed (per-path) messages beyond `max_backlog` queued are shed: the final message
 //     still carries every path.
+//   - With DDS Security, each result goes to its client's partition writer (PartitionWriters);
+//     a client whose partition has closed (it is gone) gets nothing.
 #pragma once
 
 #include <condition_variable>
@@ -17,6 +19,7 @@
 #include "adcc/server/event_log.h"
 #include "adcc/wire/convert.h"
 #include "adcc/wire/dds.h"
+#include "partition_writers.h"
 
 namespace adcc::server {
 
@@ -26,7 +29,9 @@ class ResultWriter {
   /// client's instance (the client has nothing else in flight), bounding the writer's memory.
   using Written = std::function<bool()>;
 
-  ResultWriter(dds_entity_t writer, const EventLog& log, size_t max_backlog = 100'000);
+  /// `writer`: the shared result writer; or, with `partitions` set, one per client partition.
+  ResultWriter(dds_entity_t writer, const EventLog& log, size_t max_backlog = 100'000,
+               const PartitionWriters* partitions = nullptr);
   ~ResultWriter();  ///< writes what is queued, then stops
   ResultWriter(const ResultWriter&) = delete;
   ResultWriter& operator=(const ResultWriter&) = delete;
@@ -46,6 +51,7 @@ class ResultWriter {
   void WriteOne(Item& item);
 
   dds_entity_t writer_;
+  const PartitionWriters* partitions_;
   const EventLog& log_;
   size_t max_backlog_;
   mutable std::mutex mutex_;

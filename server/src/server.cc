@@ -9,6 +9,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 #include <unordered_map>
 
@@ -85,10 +86,13 @@ struct Server::Impl {
 
   wire::Entity participant;
   wire::Topics topics;
+  const bool secure;        ///< DDS Security on: per-client partitions (partition_writers.h)
+  wire::Entity subscriber;  ///< with security: the readers, in every client partition
   wire::Entity r_request, r_cancel, r_upload;
   wire::Entity w_result, w_reply, w_scene_status, w_server_status;
   std::unique_ptr<wire::Waitset> waitset;
-  std::unique_ptr<ResultWriter> results;  ///< owns every write of check results
+  std::unique_ptr<PartitionWriters> partitions;  ///< with security: each client partition's writers
+  std::unique_ptr<ResultWriter> results;         ///< owns every write of check results
 
   std::mutex mutex;  // guards the maps below
   std::unordered_map<SceneId, std::shared_ptr<const SceneEntry>, SceneIdHash> scenes;
@@ -113,6 +117,7 @@ struct Server::Impl {
       : cfg(std::move(c)),
         limits{cfg.max_paths_per_request, cfg.max_waypoints_per_path, cfg.max_values_per_request, cfg.max_deadline_s},
         log(cfg.log_level),
+        secure(cfg.dds.security.enabled()),
         id(cfg.server_id.empty() ? DefaultServerId() : cfg.server_id),
         store(cfg.store) {
     if (id.size() > 64) throw InputError("--server-id", "", "at most 64 characters, got " + std::to_string(id.size()));
@@ -149,16 +154,55 @@ struct Server::Impl {
     participant = wire::CreateParticipant(dds);
     topics = wire::CreateTopics(participant);
     using wire::QosKind;
-    r_request = wire::CreateReader(participant, topics.request, QosKind::kCommand);
-    r_cancel = wire::CreateReader(participant, topics.cancel, QosKind::kCommand);
-    r_upload = wire::CreateReader(participant, topics.upload, QosKind::kUpload);
-    w_result = wire::CreateWriter(participant, topics.result, QosKind::kCommand);
-    w_reply = wire::CreateWriter(participant, topics.reply, QosKind::kCommand);
+    // With security, commands are read in every client partition and answered in the
+    // sender's own (partition_writers.h); without, everything is in the default partition.
+    if (secure) subscriber = wire::CreateSubscriber(participant, wire::kClientPartitions);
+    const wire::Entity& sub = secure ? subscriber : participant;
+    r_request = wire::CreateReader(sub, topics.request, QosKind::kCommand);
+    r_cancel = wire::CreateReader(sub, topics.cancel, QosKind::kCommand);
+    r_upload = wire::CreateReader(sub, topics.upload, QosKind::kUpload);
+    if (secure) {
+      partitions = std::make_unique<PartitionWriters>(participant, topics, cfg.max_client_partitions, log);
+    } else {
+      w_result = wire::CreateWriter(participant, topics.result, QosKind::kCommand);
+      w_reply = wire::CreateWriter(participant, topics.reply, QosKind::kCommand);
+    }
     w_scene_status = wire::CreateWriter(participant, topics.scene_status, QosKind::kDurable);
     w_server_status = wire::CreateWriter(participant, topics.server_status, QosKind::kDurable);
-    results = std::make_unique<ResultWriter>(w_result.get(), log);
+    results = std::make_unique<ResultWriter>(w_result.get(), log, 100'000, partitions.get());
     waitset = std::make_unique<wire::Waitset>(
         participant, std::initializer_list<const wire::Entity*>{&r_request, &r_cancel, &r_upload});
+    // A client's partition opens when its request writer is discovered, before its first request.
+    if (secure) waitset->AttachStatus(r_request, DDS_SUBSCRIPTION_MATCHED_STATUS);
+  }
+
+  /// With security: writers for exactly the partitions of the client request writers matched
+  /// now (a client that left or lost its lease is no longer matched).
+  void SyncPartitions(bool force) {
+    dds_subscription_matched_status_t st;
+    if (dds_get_subscription_matched_status(r_request.get(), &st) < 0) return;  // also resets the status
+    if (!force && st.total_count_change == 0 && st.current_count_change == 0) return;
+    std::vector<dds_instance_handle_t> handles(std::max<uint32_t>(st.current_count, 16) + 16);
+    const dds_return_t n = dds_get_matched_publications(r_request.get(), handles.data(), handles.size());
+    if (n < 0) return;
+    std::set<std::string> wanted;
+    for (dds_return_t i = 0; i < std::min<dds_return_t>(n, handles.size()); ++i)
+      if (auto p = wire::PartitionOfPublication(r_request.get(), handles[i])) wanted.insert(*p);
+    partitions->Sync(wanted);
+  }
+
+  /// With security: whether `client` belongs to the identity whose partition the sample came
+  /// from. Access control lets an identity write only in its own partition, so the partition
+  /// authenticates the sender; a client id claiming another identity is not answered.
+  bool FromOwnPartition(dds_entity_t reader, const dds_sample_info_t& info, const std::string& client) {
+    if (!secure) return true;
+    const std::string identity = wire::IdentityOfClient(client);
+    const auto p = wire::PartitionOfPublication(reader, info.publication_handle);
+    if (!identity.empty() && p && *p == wire::ClientPartition(identity)) return true;
+    log.Warn("command_dropped", {{"client", client},
+                                 {"partition", p.value_or("?")},
+                                 {"reason", "the client id is not in the sending identity's namespace"}});
+    return false;
   }
 
   // -- scenes --------------------------------------------------------------------------
@@ -221,7 +265,18 @@ struct Server::Impl {
     } else {
       r.info.state = 2;  // failed
     }
-    const dds_return_t rc = dds_write(w_reply.get(), &r);
+    dds_entity_t writer = w_reply.get();
+    std::shared_ptr<PartitionWriters::Endpoints> endpoints;  // held while writing
+    if (secure) {
+      endpoints = partitions->Find(wire::ClientPartition(wire::IdentityOfClient(u.client_id)));
+      if (endpoints == nullptr) {
+        log.Info("reply_dropped", {{"client", u.client_id}, {"upload", u.upload_id}, {"reason", "client gone"}});
+        return;
+      }
+      endpoints->WaitFirstMatch(true);
+      writer = endpoints->reply;
+    }
+    const dds_return_t rc = dds_write(writer, &r);
     if (rc < 0) log.Error("dds_write_failed", {{"topic", wire::topics::kSceneReply}, {"rc", dds_strretcode(-rc)}});
   }
 
@@ -324,10 +379,11 @@ struct Server::Impl {
     return it != in_flight.end() && it->first.first == client;
   }
 
-  void HandleRequest(const adcc_wire_CheckRequest& m) {
+  void HandleRequest(const adcc_wire_CheckRequest& m, const dds_sample_info_t& info) {
     const std::string target = wire::FromBounded(m.server_id);
     if (!target.empty() && target != id) return;  // addressed to another server
     const std::string client = wire::FromBounded(m.client_id);
+    if (!FromOwnPartition(r_request.get(), info, client)) return;
     const uint64_t request = m.request_id;
     const uint32_t n = m.paths._length;
     if (client.empty()) {
@@ -516,10 +572,11 @@ struct Server::Impl {
     if (n > 0) log.Info("client_requests_cancelled", {{"client", client}, {"requests", n}, {"reason", why}});
   }
 
-  void HandleCancel(const adcc_wire_Cancel& c) {
+  void HandleCancel(const adcc_wire_Cancel& c, const dds_sample_info_t& info) {
     const std::string target = wire::FromBounded(c.server_id);
     if (!target.empty() && target != id) return;
     const std::string client = wire::FromBounded(c.client_id);
+    if (!FromOwnPartition(r_cancel.get(), info, client)) return;
     std::lock_guard<std::mutex> lock(mutex);
     auto it = in_flight.find({client, c.request_id});
     if (it != in_flight.end()) {
@@ -528,12 +585,13 @@ struct Server::Impl {
     }
   }
 
-  void HandleUpload(const adcc_wire_SceneUpload& m) {
+  void HandleUpload(const adcc_wire_SceneUpload& m, const dds_sample_info_t& info) {
     Upload u;
     u.client_id = wire::FromBounded(m.client_id);
     u.upload_id = m.upload_id;
     const std::string target = wire::FromBounded(m.server_id);
     if (u.client_id.empty() || (!target.empty() && target != id)) return;
+    if (!FromOwnPartition(r_upload.get(), info, u.client_id)) return;
     if (m.protocol_version != wire::kProtocolVersion)
       return Reply(u, ErrorCode::kProtocolMismatch,
                    "the client speaks protocol version " + std::to_string(m.protocol_version) + ", server " + id +
@@ -584,6 +642,16 @@ struct Server::Impl {
       }
     };
   }
+  template <typename T, typename Fn>
+  auto GuardedInfo(Fn fn) {
+    return [this, fn](const T& sample, const dds_sample_info_t& info) {
+      try {
+        fn(sample, info);
+      } catch (const std::exception& e) {
+        log.Error("intake_error", {{"error", e.what()}});
+      }
+    };
+  }
 
   void PublishServerStatus() {
     const CheckerPoolStats ps = pool->stats();
@@ -627,10 +695,12 @@ struct Server::Impl {
     log.Info("server_started", {{"server", id},
                                 {"domain", cfg.dds.domain},
                                 {"interface", cfg.dds.interface},
+                                {"security", secure},
                                 {"workers", pool->threads()},
                                 {"scenes", store.All().size()},
                                 {"protocol", wire::kProtocolVersion}});
     auto next_status = Clock::now();
+    if (secure) SyncPartitions(true);
     while (!stop.load()) {
       if (Clock::now() >= next_status) {
         PublishServerStatus();
@@ -642,16 +712,20 @@ struct Server::Impl {
         log.Error("waitset_failed", {{"error", e.what()}});
         break;
       }
+      if (secure) SyncPartitions(false);  // before the requests: a new client's partition opens first
       using Request = adcc_wire_CheckRequest;
+      using Info = dds_sample_info_t;
       wire::TakeAll<Request>(
-          r_request.get(), Guarded<Request>([&](const Request& m) { HandleRequest(m); }),
+          r_request.get(), GuardedInfo<Request>([&](const Request& m, const Info& i) { HandleRequest(m, i); }),
           Guarded<Request>([&](const Request& m) { CancelClient(wire::FromBounded(m.client_id), "client gone"); }));
-      wire::TakeAll<adcc_wire_Cancel>(r_cancel.get(),
-                                      Guarded<adcc_wire_Cancel>([&](const adcc_wire_Cancel& m) { HandleCancel(m); }),
-                                      [](const adcc_wire_Cancel&) {});
-      wire::TakeAll<adcc_wire_SceneUpload>(
-          r_upload.get(), Guarded<adcc_wire_SceneUpload>([&](const adcc_wire_SceneUpload& m) { HandleUpload(m); }),
-          [](const adcc_wire_SceneUpload&) {});
+      using Cancel = adcc_wire_Cancel;
+      using SceneUpload = adcc_wire_SceneUpload;
+      wire::TakeAll<Cancel>(r_cancel.get(),
+                            GuardedInfo<Cancel>([&](const Cancel& m, const Info& i) { HandleCancel(m, i); }),
+                            [](const Cancel&) {});
+      wire::TakeAll<SceneUpload>(
+          r_upload.get(), GuardedInfo<SceneUpload>([&](const SceneUpload& m, const Info& i) { HandleUpload(m, i); }),
+          [](const SceneUpload&) {});
     }
     // Shutdown: everything in flight is cancelled, so its final messages go out now.
     size_t cancelled = 0;

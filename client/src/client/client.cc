@@ -118,6 +118,7 @@ struct Client::Impl {
 
   wire::Entity participant;
   wire::Topics topics;
+  wire::Entity publisher, subscriber;  ///< this identity's partition (with DDS Security only)
   wire::Entity w_request, w_cancel, w_upload;
   wire::Entity r_result, r_reply, r_scene_status, r_server_status;
   std::unique_ptr<wire::Waitset> waitset;
@@ -159,6 +160,15 @@ struct Client::Impl {
   std::thread receiver;
 
   explicit Impl(ClientOptions o) : opt(std::move(o)), id(opt.client_id.empty() ? DefaultClientId() : opt.client_id) {
+    const wire::SecuritySettings& sec = opt.dds.security;
+    if (sec.enabled()) {
+      // The server answers only ids in the sender's identity namespace ("<identity>/..."), so
+      // that one identity cannot pose as another identity's client.
+      if (sec.identity.empty())
+        throw ClientError(ErrorCode::kInvalidArgument, "DDS Security is on but no identity is given");
+      if (wire::IdentityOfClient(id) != sec.identity) id = sec.identity + "/" + id;
+      id = id.substr(0, 64);
+    }
     if (id.size() > 64) throw ClientError(ErrorCode::kInvalidArgument, "client id longer than 64 characters");
     participant = wire::CreateParticipant(opt.dds);
     dds_topic_filter result_filter{}, reply_filter{};
@@ -170,11 +180,19 @@ struct Client::Impl {
     reply_filter.arg = &id;
     topics = wire::CreateTopics(participant, &result_filter, &reply_filter);
     using wire::QosKind;
-    w_request = wire::CreateWriter(participant, topics.request, QosKind::kCommand);
-    w_cancel = wire::CreateWriter(participant, topics.cancel, QosKind::kCommand);
-    w_upload = wire::CreateWriter(participant, topics.upload, QosKind::kUpload);
-    r_result = wire::CreateReader(participant, topics.result, QosKind::kCommand);
-    r_reply = wire::CreateReader(participant, topics.reply, QosKind::kCommand);
+    // With security, the command topics live in this identity's partition (dds.h), which its
+    // permissions grant and no other identity's do.
+    if (sec.enabled()) {
+      publisher = wire::CreatePublisher(participant, wire::ClientPartition(sec.identity));
+      subscriber = wire::CreateSubscriber(participant, wire::ClientPartition(sec.identity));
+    }
+    const wire::Entity& pub = sec.enabled() ? publisher : participant;
+    const wire::Entity& sub = sec.enabled() ? subscriber : participant;
+    w_request = wire::CreateWriter(pub, topics.request, QosKind::kCommand);
+    w_cancel = wire::CreateWriter(pub, topics.cancel, QosKind::kCommand);
+    w_upload = wire::CreateWriter(pub, topics.upload, QosKind::kUpload);
+    r_result = wire::CreateReader(sub, topics.result, QosKind::kCommand);
+    r_reply = wire::CreateReader(sub, topics.reply, QosKind::kCommand);
     r_scene_status = wire::CreateReader(participant, topics.scene_status, QosKind::kDurable);
     r_server_status = wire::CreateReader(participant, topics.server_status, QosKind::kDurable);
     waitset = std::make_unique<wire::Waitset>(participant, std::initializer_list<const wire::Entity*>{

@@ -1,9 +1,11 @@
 #include "adcc/wire/dds.h"
 
 #include "adcc_service.h"
+#include "adcc/core/errors.h"
 
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -48,7 +50,75 @@ bool LooksLikeAddress(const std::string& s) {
          s.find_first_of(".:") != std::string::npos;
 }
 
+std::string FileUri(const std::string& path) { return "file:" + Escape(path); }
+
+// Cyclone 0.10's <Security> element: the three plugins by absolute path (Debian keeps them off
+// the loader's path), the identity and the signed documents as file: URIs.
+std::string SecurityXml(const SecuritySettings& s) {
+  auto library = [&](const char* name, const char* init, const char* fini) {
+    return "<Library path=\"" + Escape(s.plugin_dir + "/libdds_security_" + name + ".so") + "\" initFunction=\"" +
+           init + "\" finalizeFunction=\"" + fini + "\"/>";
+  };
+  std::string x = "<Security><Authentication>";
+  x += library("auth", "init_authentication", "finalize_authentication");
+  x += "<IdentityCA>" + FileUri(s.identity_ca) + "</IdentityCA>";
+  x += "<IdentityCertificate>" + FileUri(s.identity_certificate) + "</IdentityCertificate>";
+  x += "<PrivateKey>" + FileUri(s.private_key) + "</PrivateKey>";
+  x += "</Authentication><AccessControl>";
+  x += library("ac", "init_access_control", "finalize_access_control");
+  x += "<PermissionsCA>" + FileUri(s.permissions_ca) + "</PermissionsCA>";
+  x += "<Governance>" + FileUri(s.governance) + "</Governance>";
+  x += "<Permissions>" + FileUri(s.permissions) + "</Permissions>";
+  x += "</AccessControl><Cryptographic>";
+  x += library("crypto", "init_crypto", "finalize_crypto");
+  x += "</Cryptographic></Security>";
+  return x;
+}
+
+// Cyclone reports a bad security file only as a failed participant: name it here instead.
+void ValidateSecurity(const SecuritySettings& s) {
+  const std::pair<const char*, const std::string*> files[] = {
+      {"identity CA", &s.identity_ca}, {"identity certificate", &s.identity_certificate},
+      {"private key", &s.private_key}, {"permissions CA", &s.permissions_ca},
+      {"governance", &s.governance},   {"permissions", &s.permissions}};
+  for (const auto& [what, path] : files) {
+    if (path->empty()) throw InputError("DDS Security", what, "no file given");
+    if (!std::filesystem::is_regular_file(*path)) throw InputError(*path, what, "no such file");
+  }
+  for (const char* plugin : {"auth", "ac", "crypto"}) {
+    const std::string lib = s.plugin_dir + "/libdds_security_" + plugin + ".so";
+    if (!std::filesystem::is_regular_file(lib))
+      throw InputError(lib, "security plugin", "not found (Debian package libddsc0debian)");
+  }
+}
+
 }  // namespace
+
+SecuritySettings SecurityFromDir(const std::string& dir, const std::string& identity) {
+  if (identity.empty() || identity.size() > 48 ||
+      identity.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+          std::string::npos)
+    throw InputError("--identity", identity, "1-48 letters, digits, '_' or '-' (it names a DDS partition)");
+  std::error_code ec;
+  const std::filesystem::path d = std::filesystem::absolute(dir, ec);
+  if (ec || !std::filesystem::is_directory(d)) throw InputError(dir, "--security-dir", "no such directory");
+  SecuritySettings s;
+  s.identity = identity;
+  s.identity_ca = s.permissions_ca = (d / "ca.pem").string();
+  s.identity_certificate = (d / (identity + "_cert.pem")).string();
+  s.private_key = (d / (identity + "_key.pem")).string();
+  s.governance = (d / "governance.p7s").string();
+  s.permissions = (d / (identity + "_permissions.p7s")).string();
+  ValidateSecurity(s);
+  return s;
+}
+
+std::string ClientPartition(const std::string& identity) { return "adcc.c." + identity; }
+
+std::string IdentityOfClient(const std::string& client_id) {
+  const size_t slash = client_id.find('/');
+  return slash == std::string::npos ? std::string() : client_id.substr(0, slash);
+}
 
 std::string CycloneConfigXml(const DomainSettings& s) {
   std::string xml = "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface ";
@@ -70,6 +140,7 @@ std::string CycloneConfigXml(const DomainSettings& s) {
   xml += "<LeaseDuration>" + std::string(lease) + "</LeaseDuration></Discovery>";
   if (s.max_sample_bytes > 0)
     xml += "<Internal><MaxSampleSize>" + std::to_string(s.max_sample_bytes) + "B</MaxSampleSize></Internal>";
+  if (s.security.enabled()) xml += SecurityXml(s.security);
   xml += s.extra_xml;
   xml += "</Domain></CycloneDDS>";
   return xml;
@@ -79,6 +150,7 @@ Entity CreateParticipant(const DomainSettings& s) {
   // A process creates each domain once; its configuration cannot change afterwards.
   static std::mutex mutex;
   static std::map<uint32_t, std::string> created;
+  if (s.security.enabled()) ValidateSecurity(s.security);
   const std::string xml = CycloneConfigXml(s);
   {
     std::lock_guard<std::mutex> lock(mutex);
@@ -144,14 +216,47 @@ Topics CreateTopics(const Entity& participant, const dds_topic_filter* result_fi
   return t;
 }
 
-Entity CreateReader(const Entity& participant, const Entity& topic, QosKind kind) {
+Entity CreateReader(const Entity& parent, const Entity& topic, QosKind kind) {
   const Qos q = MakeQos(kind);
-  return Entity(Check(dds_create_reader(participant.get(), topic.get(), q.get(), nullptr), "dds_create_reader"));
+  return Entity(Check(dds_create_reader(parent.get(), topic.get(), q.get(), nullptr), "dds_create_reader"));
 }
 
-Entity CreateWriter(const Entity& participant, const Entity& topic, QosKind kind) {
+Entity CreateWriter(const Entity& parent, const Entity& topic, QosKind kind) {
   const Qos q = MakeQos(kind);
-  return Entity(Check(dds_create_writer(participant.get(), topic.get(), q.get(), nullptr), "dds_create_writer"));
+  return Entity(Check(dds_create_writer(parent.get(), topic.get(), q.get(), nullptr), "dds_create_writer"));
+}
+
+namespace {
+Qos PartitionQos(const std::string& partition) {
+  Qos q(dds_create_qos());
+  dds_qset_partition1(q.get(), partition.c_str());
+  return q;
+}
+}  // namespace
+
+Entity CreateSubscriber(const Entity& participant, const std::string& partition) {
+  const Qos q = PartitionQos(partition);
+  return Entity(Check(dds_create_subscriber(participant.get(), q.get(), nullptr), "dds_create_subscriber"));
+}
+
+Entity CreatePublisher(const Entity& participant, const std::string& partition) {
+  const Qos q = PartitionQos(partition);
+  return Entity(Check(dds_create_publisher(participant.get(), q.get(), nullptr), "dds_create_publisher"));
+}
+
+std::optional<std::string> PartitionOfPublication(dds_entity_t reader, dds_instance_handle_t publication) {
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, publication);
+  if (ep == nullptr) return std::nullopt;
+  std::string partition;
+  uint32_t n = 0;
+  char** ps = nullptr;
+  if (ep->qos != nullptr && dds_qget_partition(ep->qos, &n, &ps)) {
+    if (n > 0 && ps[0] != nullptr) partition = ps[0];
+    for (uint32_t i = 0; i < n; ++i) dds_free(ps[i]);
+    dds_free(ps);
+  }
+  dds_builtintopic_free_endpoint(ep);
+  return partition;
 }
 
 Waitset::Waitset(const Entity& participant, std::initializer_list<const Entity*> readers) {
@@ -169,6 +274,11 @@ void Waitset::Wait(dds_duration_t timeout) {
   dds_attach_t triggered[8];
   Check(dds_waitset_wait(waitset_.get(), triggered, 8, timeout), "dds_waitset_wait");
   dds_set_guardcondition(guard_.get(), false);
+}
+
+void Waitset::AttachStatus(const Entity& entity, uint32_t mask) {
+  Check(dds_set_status_mask(entity.get(), mask), "dds_set_status_mask");
+  Check(dds_waitset_attach(waitset_.get(), entity.get(), entity.get()), "dds_waitset_attach");
 }
 
 void Waitset::Wake() { dds_set_guardcondition(guard_.get(), true); }

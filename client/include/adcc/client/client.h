@@ -8,9 +8,10 @@
 //   client.Cancel(pending.request_id);                    // e.g. a collision found elsewhere
 //
 // Thread-safe: many threads may call one Client at once. Results reach only this client
-// (a content filter on its client id). A request that a server cannot take gets an error
-// (ErrorCode), never silence: the client's own timeout (deadline + grace) ends a call whose
-// server vanished. The core library (adcc::core) never sees DDS; this library does.
+// (a content filter on its client id; with DDS Security, also its identity's own partition,
+// which access control keeps other identities out of: docs/service.md). A request that a server cannot take gets an
+// error (ErrorCode), never silence: the client's own timeout (deadline + grace) ends a call whose server vanished. The
+// core library (adcc::core) never sees DDS; this library does.
 #pragma once
 
 #include <chrono>
@@ -44,8 +45,9 @@ class ClientError : public std::runtime_error {
 struct ClientOptions {
   /// Every Client (and raw participant) of one process on one domain must use the same
   /// settings: a process configures each DDS domain once (DdsError otherwise).
-  wire::DomainSettings dds;
-  std::string client_id;  ///< "" = "<host>-<pid>-<random>"
+  wire::DomainSettings dds;  ///< dds.security: the DDS Security profile (SecurityFromDir)
+  /// "" = "<host>-<pid>-<random>"; with security, "<identity>/" is put in front (at most 64).
+  std::string client_id;
   /// How long the constructor waits for a server to appear.
   std::chrono::milliseconds connect_timeout{10'000};
   /// Extra time past a request's deadline (or past `default_timeout` without one) before the

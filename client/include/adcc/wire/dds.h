@@ -8,8 +8,10 @@
 #include <initializer_list>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "adcc/wire/domain.h"
@@ -75,6 +77,16 @@ inline constexpr const char* kSceneStatus = "adcc/scene_status";
 inline constexpr const char* kServerStatus = "adcc/server_status";
 }  // namespace topics
 
+/// Per-client partitions (with DDS Security on; docs/service.md): a client with identity I writes
+/// its requests, cancels and uploads and reads its results and replies in partition
+/// "adcc.c.I"; the server reads all of them (kClientPartitions, a wildcard) and writes each
+/// client's answers in its partition, so that access control can confine each identity to its
+/// own partition. Status topics stay in the default partition.
+inline constexpr const char* kClientPartitions = "adcc.c.*";
+std::string ClientPartition(const std::string& identity);
+/// With security on, client ids are "<identity>/<rest>": the identity part, or "" without '/'.
+std::string IdentityOfClient(const std::string& client_id);
+
 /// The QoS of each topic, chosen in one place (reasons in docs/service.md):
 ///  - kCommand: requests, cancels, uploads, results, scene replies. RELIABLE, KEEP_ALL,
 ///    VOLATILE: every message matters exactly once and none is useful to a late joiner;
@@ -104,8 +116,15 @@ struct Topics {
 };
 Topics CreateTopics(const Entity& participant, const dds_topic_filter* result_filter = nullptr,
                     const dds_topic_filter* reply_filter = nullptr);
-Entity CreateReader(const Entity& participant, const Entity& topic, QosKind kind);
-Entity CreateWriter(const Entity& participant, const Entity& topic, QosKind kind);
+/// `parent` is a participant, or a subscriber / publisher (CreateSubscriber / CreatePublisher).
+Entity CreateReader(const Entity& parent, const Entity& topic, QosKind kind);
+Entity CreateWriter(const Entity& parent, const Entity& topic, QosKind kind);
+/// A subscriber / publisher in one partition (which may be a wildcard, e.g. kClientPartitions).
+Entity CreateSubscriber(const Entity& participant, const std::string& partition);
+Entity CreatePublisher(const Entity& participant, const std::string& partition);
+/// The (first) partition of the remote writer `publication` matched with `reader`, or "" for
+/// the default partition; nullopt when `publication` is not (or no longer) matched.
+std::optional<std::string> PartitionOfPublication(dds_entity_t reader, dds_instance_handle_t publication);
 
 /// A waitset that wakes on samples (in any state) of its readers, or on Wake() from any thread.
 class Waitset {
@@ -113,13 +132,16 @@ class Waitset {
   Waitset(const Entity& participant, std::initializer_list<const Entity*> readers);
   /// Returns after `timeout` or as soon as something is ready; throws DdsError on failure.
   void Wait(dds_duration_t timeout);
+  /// Also wakes when one of the communication statuses in `mask` of `entity` changes.
+  void AttachStatus(const Entity& entity, uint32_t mask);
   void Wake();
 
  private:
   Entity waitset_, guard_;
 };
 
-/// Takes every sample of `reader` (loaned, always returned), calling on_data(sample) for valid
+/// Takes every sample of `reader` (loaned, always returned), calling on_data(sample) (or
+/// on_data(sample, info), when it takes the sample info too) for valid
 /// samples, then on_gone(sample) for every sample whose instance is no longer alive (a
 /// departed client, a dead or stopped server). The two can come together: Cyclone adds an
 /// invalid sample for an unregister or dispose only when the instance's latest sample was
@@ -140,7 +162,12 @@ void TakeAll(dds_entity_t reader, OnData on_data, OnGone on_gone) {
     } loan{reader, buf, n};
     for (int i = 0; i < n; ++i) {
       const T& sample = *static_cast<const T*>(buf[i]);
-      if (info[i].valid_data) on_data(sample);
+      if (info[i].valid_data) {
+        if constexpr (std::is_invocable_v<OnData, const T&, const dds_sample_info_t&>)
+          on_data(sample, info[i]);
+        else
+          on_data(sample);
+      }
       if (info[i].instance_state != DDS_IST_ALIVE) on_gone(sample);
     }
   }

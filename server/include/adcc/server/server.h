@@ -36,6 +36,9 @@ struct ServerConfig {
   size_t max_queued_values = 100'000'000;      ///< ... and on their configuration values (800 MB)
   size_t max_upload_bytes = size_t{256} << 20;
   size_t max_pending_uploads = 8;
+  /// With DDS Security (dds.security): client partitions with open writers at once; a client
+  /// of a further identity cannot connect until one closes.
+  size_t max_client_partitions = 256;
   double max_deadline_s = 3600;        ///< cap on a request's deadline (and the default)
   std::vector<std::string> preload;    ///< scene arguments compiled at start (e.g. builtin:demo)
   std::string models_dir;              ///< shared robot models for builtin scenes ("" = none)
