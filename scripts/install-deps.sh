@@ -10,6 +10,7 @@ PACKAGES=(
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
+  openssl  # scripts/make-test-pki.sh: the DDS Security profile's test PKI (docs/service.md)
 )
 
 missing=()
