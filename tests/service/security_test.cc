@@ -47,7 +47,9 @@ const std::string& PkiDir() {
     const std::string d = (std::filesystem::temp_directory_path() / ("adcc-pki-" + std::to_string(getpid()))).string();
     const std::string cmd = std::string(ADCC_MAKE_TEST_PKI) + " " + d + " > /dev/null";
     if (std::system(cmd.c_str()) != 0) return std::string();
-    std::atexit([] { std::filesystem::remove_all(PkiDir()); });  // keys made for this run only
+    static std::string made;  // constructed before the handler is registered: still alive when it runs
+    made = d;
+    std::atexit([] { std::filesystem::remove_all(made); });  // keys made for this run only
     return d;
   }();
   return dir;
