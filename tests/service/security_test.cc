@@ -69,7 +69,7 @@ class Probe {
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, (out_ + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (posix_spawn(&pid_, ADCC_DDS_PROBE_PATH, &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
     posix_spawn_file_actions_destroy(&fa);
   }
@@ -79,16 +79,25 @@ class Probe {
       waitpid(pid_, nullptr, 0);
     }
     std::filesystem::remove(out_);
+    std::filesystem::remove(out_ + ".err");
   }
   json Finish() {
     if (pid_ <= 0) return json{{"error", "adcc_dds_probe did not start"}};
     int status = 0;
-    waitpid(pid_, &status, 0);
+    while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
     pid_ = -1;
     std::ifstream in(out_);
     std::string line;
     std::getline(in, line);
-    return json::parse(line, nullptr, false);
+    json j = json::parse(line, nullptr, false);
+    if (j.is_discarded()) {  // say why: exit status and the probe's stderr
+      std::ifstream err(out_ + ".err");
+      std::stringstream ss;
+      ss << err.rdbuf();
+      j = json{{"error", "no JSON from adcc_dds_probe, wait status " + std::to_string(status) + ": " + ss.str()}};
+    }
+    return j;
   }
 
  private:
@@ -190,7 +199,6 @@ TEST_F(ServiceSecurityTest, UnauthenticatedParticipantCanNeitherSubmitNorRead) {
   const json out = probe.Finish();
   stop = true;
   checker.join();
-  ASSERT_FALSE(out.is_discarded()) << "the probe printed no JSON";
   ASSERT_FALSE(out.contains("error")) << out.dump();
   EXPECT_GT(answered, 0);
   EXPECT_EQ(bad, 0);
@@ -222,7 +230,6 @@ TEST_F(ServiceSecurityTest, OtherIdentityCannotReadClientAResults) {
   const json out = probe.Finish();
   stop = true;
   checker.join();
-  ASSERT_FALSE(out.is_discarded()) << "the probe printed no JSON";
   ASSERT_FALSE(out.contains("error")) << out.dump();
   EXPECT_GT(answered, 0);
   EXPECT_EQ(bad, 0);
@@ -250,7 +257,6 @@ TEST_F(ServiceSecurityTest, ProbeWithClientAIdentityDoesReadItsResults) {
   const json out = probe.Finish();
   stop = true;
   checker.join();
-  ASSERT_FALSE(out.is_discarded());
   ASSERT_FALSE(out.contains("error")) << out.dump();
   EXPECT_EQ(bad, 0);
   EXPECT_GT(out["results"]["adcc.c.client_a"].get<int>(), 0) << out.dump();
