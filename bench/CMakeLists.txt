@@ -18,6 +18,18 @@ adcc_bench(adcc_bench_table11 table11_refined.cc)
 adcc_bench(adcc_bench_tables8_10 tables8_10_bad_cases.cc)
 adcc_bench(adcc_bench_threads threads_cache.cc)
 
+# Cells of the peer benchmarks (bench/cells/README.md): a seeded generator and its file export.
+add_library(adcc_bench_cells_lib STATIC cells/cells.cc)
+target_link_libraries(adcc_bench_cells_lib PUBLIC adcc_core PRIVATE adcc_build_options)
+target_include_directories(adcc_bench_cells_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+adcc_bench(adcc_bench_cells cells/export_cells.cc)
+target_link_libraries(adcc_bench_cells PRIVATE adcc_bench_cells_lib)
+if(ADCC_BUILD_TESTS)
+  add_test(NAME BenchCells.ExportReadsBackTheSameCells
+           COMMAND adcc_bench_cells --out ${CMAKE_CURRENT_BINARY_DIR}/cells_check --segments 5 --check 1)
+  set_tests_properties(BenchCells.ExportReadsBackTheSameCells PROPERTIES LABELS "bench;slow")
+endif()
+
 # Load testing of adccd (bench/load/README.md): the generator runs on adcc::Client and reads
 # the result topic raw (adcc::wire) to count finals below the client's de-duplication.
 adcc_bench(adcc_load_generator load/load_generator.cc)
@@ -32,3 +44,22 @@ function(adcc_bench_service name source)
 endfunction()
 
 adcc_bench_service(adcc_bench_service service_bench.cc)
+
+# Peer benchmarks against OMPL + FCL (issue 9): only when OMPL is installed
+# (ADCC_BENCH_PEERS=1 scripts/install-deps.sh). The core library never depends on it.
+find_package(ompl QUIET)
+if(OMPL_FOUND)
+  adcc_bench(adcc_bench_peer_ompl peer_ompl.cc)
+  target_include_directories(adcc_bench_peer_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(adcc_bench_peer_ompl PRIVATE adcc_bench_cells_lib ${OMPL_LIBRARIES} fcl)
+  adcc_bench(adcc_bench_peer_planner peer_planner.cc)
+  target_include_directories(adcc_bench_peer_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(adcc_bench_peer_planner PRIVATE adcc_bench_cells_lib ${OMPL_LIBRARIES} fcl)
+  if(ADCC_BUILD_TESTS)
+    add_test(NAME BenchPeerOmpl.QuickRun COMMAND adcc_bench_peer_ompl --quick 1)
+    set_tests_properties(BenchPeerOmpl.QuickRun PROPERTIES LABELS "bench;slow"
+                         ENVIRONMENT "ADCC_BENCH_RESULTS=${CMAKE_CURRENT_BINARY_DIR}/results")
+  endif()
+else()
+  message(STATUS "OMPL not found: adcc_bench_peer_ompl not built (ADCC_BENCH_PEERS=1 scripts/install-deps.sh)")
+endif()
