@@ -4,6 +4,7 @@
 #include "adcc/core/errors.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -146,12 +147,23 @@ std::string CycloneConfigXml(const DomainSettings& s) {
   return xml;
 }
 
+namespace {
+// The domains this process created, with their configuration: a process creates each domain
+// once; its configuration cannot change afterwards (until DeleteAllDds).
+struct Domains {
+  std::mutex mutex;
+  std::map<uint32_t, std::string> created;
+};
+Domains& CreatedDomains() {
+  static Domains d;  // constructed before DeleteAllDds is registered: destroyed after it ran
+  return d;
+}
+}  // namespace
+
 Entity CreateParticipant(const DomainSettings& s) {
-  // A process creates each domain once; its configuration cannot change afterwards.
-  static std::mutex mutex;
-  static std::map<uint32_t, std::string> created;
   if (s.security.enabled()) ValidateSecurity(s.security);
   const std::string xml = CycloneConfigXml(s);
+  auto& [mutex, created] = CreatedDomains();
   {
     std::lock_guard<std::mutex> lock(mutex);
     auto it = created.find(s.domain);
@@ -165,7 +177,24 @@ Entity CreateParticipant(const DomainSettings& s) {
           DDS_RETCODE_PRECONDITION_NOT_MET);
     }
   }
-  return Entity(Check(dds_create_participant(s.domain, nullptr, nullptr), "dds_create_participant"));
+  Entity participant(Check(dds_create_participant(s.domain, nullptr, nullptr), "dds_create_participant"));
+  if (s.security.enabled()) {
+    // Registered now, after OpenSSL registered its own handler (its first use, loading this
+    // participant's identity, does that): handlers run in reverse order, so ours runs first.
+    static std::once_flag registered;
+    std::call_once(registered, [] { std::atexit(DeleteAllDds); });
+  }
+  return participant;
+}
+
+void DeleteAllDds() {
+  // After this the library is uninitialised: a later dds_delete of a stale handle (an Entity
+  // destroyed afterwards) returns PRECONDITION_NOT_MET and does nothing, and the next
+  // CreateParticipant creates its domain afresh.
+  auto& [mutex, created] = CreatedDomains();
+  std::lock_guard<std::mutex> lock(mutex);
+  dds_delete(DDS_CYCLONEDDS_HANDLE);
+  created.clear();
 }
 
 Qos MakeQos(QosKind kind) {

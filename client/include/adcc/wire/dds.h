@@ -66,6 +66,14 @@ std::string CycloneConfigXml(const DomainSettings& s);
 /// settings for the same domain throws DdsError) and a participant in it.
 Entity CreateParticipant(const DomainSettings& s);
 
+/// Deletes every DDS entity and domain of this process, which stops Cyclone's threads (a
+/// domain made by dds_create_domain outlives its last participant). With DDS Security on,
+/// CreateParticipant registers it with std::atexit: otherwise exit() runs OpenSSL's atexit
+/// cleanup while a Cyclone receive thread may still be decrypting a peer's packet with it
+/// (seen as an intermittent SIGSEGV in HMAC at exit). Call it only when no other thread uses
+/// DDS any more; idempotent.
+void DeleteAllDds();
+
 /// Topic names (one per message type of idl/adcc.idl).
 namespace topics {
 inline constexpr const char* kCheckRequest = "adcc/check_request";
