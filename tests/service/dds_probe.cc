@@ -125,6 +125,10 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     out["error"] = e.what();
   }
+  // Stops Cyclone's threads now (also registered at exit: see DeleteAllDds) and flushes, so
+  // that the JSON line is out before exit() runs any handler.
+  adcc::wire::DeleteAllDds();
   std::printf("%s\n", out.dump().c_str());
+  std::fflush(stdout);
   return 0;
 }

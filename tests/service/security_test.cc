@@ -91,11 +91,15 @@ class Probe {
     std::string line;
     std::getline(in, line);
     json j = json::parse(line, nullptr, false);
-    if (j.is_discarded()) {  // say why: exit status and the probe's stderr
+    // A probe that crashed, even after printing (at exit), fails the test: say why, with the
+    // wait status and the probe's stderr.
+    const bool clean = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (j.is_discarded() || !clean) {
       std::ifstream err(out_ + ".err");
       std::stringstream ss;
       ss << err.rdbuf();
-      j = json{{"error", "no JSON from adcc_dds_probe, wait status " + std::to_string(status) + ": " + ss.str()}};
+      j = json{{"error", std::string(j.is_discarded() ? "no JSON" : "JSON " + line) +
+                             " from adcc_dds_probe, wait status " + std::to_string(status) + ": " + ss.str()}};
     }
     return j;
   }
