@@ -40,11 +40,20 @@ class Daemon {
     log_path_ = (std::filesystem::temp_directory_path() /
                  ("adccd-" + std::to_string(getpid()) + "-" + std::to_string(counter()++) + ".log"))
                     .string();
+    // A fresh log: a file left by an earlier test process with the same pid (pids get reused)
+    // would otherwise satisfy WaitForLog("server_started") before this daemon wrote a line.
+    std::error_code ec;
+    std::filesystem::remove(log_path_, ec);
     // A short lease keeps the failover tests quick (production default: 5 s).
-    args.insert(args.begin(), {ADCCD_PATH, "--domain", std::to_string(domain_), "--shm-prefix", prefix_, "--lease", "2"});
+    args.insert(args.begin(),
+                {ADCCD_PATH, "--domain", std::to_string(domain_), "--shm-prefix", prefix_, "--lease", "2"});
     Start(args);
   }
-  ~Daemon() { Stop(); }
+  ~Daemon() {
+    Stop();
+    std::error_code ec;
+    std::filesystem::remove(log_path_, ec);  // failed assertions have printed it already
+  }
 
   void Start(const std::vector<std::string>& args) {
     args_ = args;
