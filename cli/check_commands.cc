@@ -298,11 +298,16 @@ void AddServiceOptions(CLI::App* cmd, ServiceArgs& a) {
   cmd->add_option("--lease", a.dds.lease_s, "DDS lease in seconds: how soon a dead peer is noticed")
       ->capture_default_str();
   cmd->add_option("--connect-timeout", a.connect_timeout, "seconds to wait for a server")->capture_default_str();
+  cmd->add_option("--security-dir", a.security_dir,
+                  "DDS Security on, with the files scripts/make-test-pki.sh writes in this directory");
+  cmd->add_option("--identity", a.identity, "with --security-dir: this client's identity (e.g. client_a)");
 }
 
 ClientOptions ClientOptionsOf(const ServiceArgs& a) {
   ClientOptions o;
   o.dds = a.dds;
+  if (!a.security_dir.empty() || !a.identity.empty())
+    o.dds.security = wire::SecurityFromDir(a.security_dir, a.identity);
   o.connect_timeout = std::chrono::milliseconds(static_cast<int64_t>(a.connect_timeout * 1000));
   return o;
 }

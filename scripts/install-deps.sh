@@ -10,6 +10,7 @@ PACKAGES=(
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
+  openssl  # scripts/make-test-pki.sh: the DDS Security profile's test PKI (docs/service.md)
 )
 # Optional, benchmark peers only (bench/peer_ompl.cc): ADCC_BENCH_PEERS=1 scripts/install-deps.sh.
 # OMPL 1.5 links Boost libraries whose -dev packages it does not pull in (DEPENDENCIES.md).
