@@ -1,6 +1,5 @@
 #include "adcc/kinematics/forward_kinematics.h"
 
-#include "adcc/scene/scene_description.h"
 
 namespace adcc {
 

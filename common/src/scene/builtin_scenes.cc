@@ -16,326 +16,13 @@
 #include "adcc/core/errors.h"
 #include "adcc/core/format.h"
 #include "adcc/geometry/shapes.h"
-#include "adcc/scene/file_source.h"
-#include "adcc/scene/urdf_loader.h"
-#include "internal/load_context.h"
+#include "internal/builtin_meshes.h"
+#include "internal/builtin_robots.h"
 
 namespace adcc {
 namespace {
 
-constexpr double kPi = M_PI;
-
-// IRB 2400 kinematics (ros-industrial abb_irb2400_support), metres.
-constexpr double kIrbJ2X = 0.1, kIrbJ2Z = 0.615, kIrbUpperArm = 0.705;
-constexpr double kIrbJ4X = 0.258, kIrbJ4Z = 0.135, kIrbJ5X = 0.497, kIrbJ6X = 0.085;
-const double kIrbForearm = std::hypot(kIrbJ4X + kIrbJ5X, kIrbJ4Z);
-
-// ---------------------------------------------------------------------------------------------
-// Small pose and mesh helpers.
-
-Pose T(double x, double y, double z) {
-  Pose X = Pose::Identity();
-  X.translation() = Vec3(x, y, z);
-  return X;
-}
-
-Pose R(const Vec3& axis, double angle) {
-  Pose X = Pose::Identity();
-  X.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
-  return X;
-}
-
-// Rotations taking the shapes' z axis onto x or y.
-const Pose& ZToX() {
-  static const Pose X = R(Vec3::UnitY(), kPi / 2);
-  return X;
-}
-const Pose& ZToY() {
-  static const Pose X = R(Vec3::UnitX(), -kPi / 2);
-  return X;
-}
-
-TriangleMesh Placed(const TriangleMesh& m, const Pose& X) {
-  TriangleMesh out;
-  out.Append(m, X);
-  return out;
-}
-
-// A flat rectangle [-w/2, w/2] x [-h/2, h/2] in the plane z = 0, split into nx * ny cells of
-// two triangles each, leaving out the cells `hole(i, j)` names: a finely tessellated floor or
-// box face (Fig. 14), or a perforated panel.
-template <typename Hole>
-TriangleMesh MakeGridSheet(double w, double h, int nx, int ny, Hole hole) {
-  TriangleMesh m;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i)
-      m.vertices.emplace_back(-0.5 * w + w * i / nx, -0.5 * h + h * j / ny, 0.0);
-  auto at = [&](int i, int j) { return static_cast<uint32_t>(j * (nx + 1) + i); };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      if (hole(i, j)) continue;
-      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
-  return m;
-}
-
-TriangleMesh MakeGridPlane(double w, double h, int nx, int ny) {
-  return MakeGridSheet(w, h, nx, ny, [](int, int) { return false; });
-}
-
-TriangleMesh MakeGridBox(const Vec3& size, int nx, int ny) {
-  TriangleMesh m;
-  const Vec3 h = 0.5 * size;
-  // +z / -z, +x / -x, +y / -y: each face is the grid plane rotated so its normal points out.
-  m.Append(MakeGridPlane(size.x(), size.y(), nx, ny), T(0, 0, h.z()));
-  m.Append(MakeGridPlane(size.x(), size.y(), nx, ny), T(0, 0, -h.z()) * R(Vec3::UnitX(), kPi));
-  m.Append(MakeGridPlane(size.z(), size.y(), nx, ny), T(h.x(), 0, 0) * ZToX());
-  m.Append(MakeGridPlane(size.z(), size.y(), nx, ny), T(-h.x(), 0, 0) * ZToX().inverse());
-  m.Append(MakeGridPlane(size.x(), size.z(), nx, ny), T(0, h.y(), 0) * ZToY());
-  m.Append(MakeGridPlane(size.x(), size.z(), nx, ny), T(0, -h.y(), 0) * ZToY().inverse());
-  return m;
-}
-
-// A thin sheet of w x h in the plane z = 0 with a regular grid of hx * hy square-ish holes
-// (a perforated guard panel): the sheet is a (2hx+1) x (2hy+1) grid with every odd/odd cell
-// left out, i.e. 2 * ((2hx+1)(2hy+1) - hx*hy) triangles.
-TriangleMesh MakePerforatedPanel(double w, double h, int hx, int hy) {
-  return MakeGridSheet(w, h, 2 * hx + 1, 2 * hy + 1, [](int i, int j) { return i % 2 == 1 && j % 2 == 1; });
-}
-
-double SignedPow(double v, double e) { return std::copysign(std::pow(std::abs(v), e), v); }
-
-// Superellipsoid |x/a|^n + |y/b|^n + |z/c|^n = 1 (a smooth, boxy car-body panel): nu points
-// around, nv latitude bands, pole fans; 2 * nu * (nv - 1) triangles.
-TriangleMesh MakeSuperellipsoid(const Vec3& abc, double n, int nu, int nv) {
-  const double e = 2.0 / n;
-  TriangleMesh m;
-  m.vertices.emplace_back(0, 0, -abc.z());
-  for (int s = 1; s < nv; ++s) {
-    const double v = -kPi / 2 + kPi * s / nv;
-    for (int i = 0; i < nu; ++i) {
-      const double u = 2.0 * kPi * i / nu;
-      m.vertices.emplace_back(abc.x() * SignedPow(std::cos(v), e) * SignedPow(std::cos(u), e),
-                              abc.y() * SignedPow(std::cos(v), e) * SignedPow(std::sin(u), e),
-                              abc.z() * SignedPow(std::sin(v), e));
-    }
-  }
-  const auto top = static_cast<uint32_t>(m.vertices.size());
-  m.vertices.emplace_back(0, 0, abc.z());
-  auto ring = [&](int s, int i) { return static_cast<uint32_t>(1 + (s - 1) * nu + (i % nu)); };
-  for (int i = 0; i < nu; ++i) {
-    m.triangles.push_back({0, ring(1, i + 1), ring(1, i)});
-    m.triangles.push_back({top, ring(nv - 1, i), ring(nv - 1, i + 1)});
-    for (int s = 1; s + 1 < nv; ++s) {
-      m.triangles.push_back({ring(s, i), ring(s, i + 1), ring(s + 1, i + 1)});
-      m.triangles.push_back({ring(s, i), ring(s + 1, i + 1), ring(s + 1, i)});
-    }
-  }
-  return m;
-}
-
-// A straight bar between two points with a square cross-section of side `t`: 12 triangles.
-TriangleMesh MakeBar(const Vec3& a, const Vec3& b, double t) {
-  const Vec3 d = b - a;
-  Pose X = Pose::Identity();
-  X.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d.normalized()).toRotationMatrix();
-  X.translation() = 0.5 * (a + b);
-  return Placed(MakeBox(Vec3(t, t, d.norm())), X);
-}
-
-// ---------------------------------------------------------------------------------------------
-// Robots.
-
-void AddLink(RobotDescription& r, const std::string& name, TriangleMesh mesh) {
-  r.links.push_back({name, std::move(mesh)});
-}
-
-void AddRevolute(RobotDescription& r, const std::string& name, const std::string& parent,
-                 const std::string& child, const Pose& X_PJ, const Vec3& axis, double lower,
-                 double upper) {
-  JointDescription j;
-  j.name = name;
-  j.type = JointType::kRevolute;
-  j.parent_link = parent;
-  j.child_link = child;
-  j.X_PJ = X_PJ;
-  j.axis = axis;
-  j.lower = lower;
-  j.upper = upper;
-  r.joints.push_back(std::move(j));
-}
-
-// A skinny serial linkage (Fig. 1a, 11c): a small mounting block `base`, then `n` links of
-// `length` hanging along -z, each a square prism of 16 triangles; joint axes alternate x, y so
-// the chain is spatial. At q = 0 the chain is a straight vertical line below its base.
-RobotDescription MakeLinkage(const std::string& name, int n, double length, double radius,
-                             double limit) {
-  RobotDescription r;
-  r.name = name;
-  r.source = "builtin:linkage";
-  r.root_link = "base";
-  AddLink(r, "base", MakeBox(Vec3(4 * radius, 4 * radius, 0.1 * length)));
-  // MakeCylinder with 4 segments: a square prism, 8 side + 8 cap triangles.
-  const TriangleMesh prism = Placed(MakeCylinder(radius, 0.9 * length, 4), T(0, 0, -0.5 * length));
-  std::string parent = "base";
-  for (int k = 1; k <= n; ++k) {
-    const std::string link = "link_" + std::to_string(k);
-    AddLink(r, link, prism);
-    const Pose X_PJ = k == 1 ? T(0, 0, -0.05 * length) : T(0, 0, -length);
-    AddRevolute(r, "joint_" + std::to_string(k), parent, link, X_PJ,
-                k % 2 == 1 ? Vec3::UnitX() : Vec3::UnitY(), -limit, limit);
-    parent = link;
-  }
-  return r;
-}
-
-enum class Tool { kNone, kGripper, kThinTool, kGrazingTool };
-
-struct Arm6Options {
-  double scale = 1.0;  // multiplies the IRB 2400 dimensions (metres at 1)
-  int segments = 24;   // circle segments of the link cylinders (sets the triangle count)
-  Tool tool = Tool::kNone;
-  double tool_length = 0.0;  // grazing tool only, in units of `scale`
-};
-
-// A procedural 6R arm with the IRB 2400's kinematics (same joint origins, axes and limits as
-// the URDF, joints 4 and 6 clamped to [-pi, pi]) and links made of cylinders and boxes. Link
-// frames coincide with the URDF's, so poses and configurations carry over.
-RobotDescription MakeArm6(const std::string& name, const Arm6Options& o) {
-  const double s = o.scale;
-  const int n = o.segments;
-  auto cyl = [&](double r, double len, const Pose& X) {
-    return Placed(MakeCylinder(r * s, len * s, n), X);
-  };
-  auto box = [&](double x, double y, double z, const Pose& X) {
-    return Placed(MakeBox(Vec3(x, y, z) * s), X);
-  };
-  RobotDescription r;
-  r.name = name;
-  r.source = "builtin:arm6";
-  r.root_link = "base_link";
-
-  AddLink(r, "base_link", cyl(0.30, 0.20, T(0, 0, 0.10 * s)));
-  TriangleMesh l1 = cyl(0.22, 0.28, T(0, 0, 0.37 * s));
-  l1.Append(box(0.30, 0.40, 0.16, T(kIrbJ2X * s, 0, 0.56 * s)));
-  AddLink(r, "link_1", std::move(l1));
-  TriangleMesh l2 = box(0.16, 0.16, kIrbUpperArm - 0.16, T(0, 0, 0.5 * kIrbUpperArm * s));
-  l2.Append(cyl(0.10, 0.24, ZToY()));
-  l2.Append(cyl(0.10, 0.24, T(0, 0, kIrbUpperArm * s) * ZToY()));
-  AddLink(r, "link_2", std::move(l2));
-  TriangleMesh l3 = box(0.28, 0.20, 0.22, T(0.12 * s, 0, kIrbJ4Z * s));
-  l3.Append(cyl(0.11, 0.22, ZToY()));
-  AddLink(r, "link_3", std::move(l3));
-  AddLink(r, "link_4", cyl(0.07, 0.42, T(0.21 * s, 0, 0) * ZToX()));
-  TriangleMesh l5 = cyl(0.06, 0.12, ZToY());
-  l5.Append(cyl(0.045, 0.06, T(0.04 * s, 0, 0) * ZToX()));
-  AddLink(r, "link_5", std::move(l5));
-  TriangleMesh l6 = Placed(MakeCylinder(0.04 * s, 0.02 * s, std::min(n, 24)),
-                           T(0.01 * s, 0, 0) * ZToX());  // flange, x in [0, 0.02]
-  switch (o.tool) {
-    case Tool::kNone:
-      break;
-    case Tool::kGripper:  // two fingers
-      l6.Append(box(0.04, 0.10, 0.03, T(0.04 * s, 0, 0)));
-      l6.Append(box(0.08, 0.015, 0.03, T(0.10 * s, 0.04 * s, 0)));
-      l6.Append(box(0.08, 0.015, 0.03, T(0.10 * s, -0.04 * s, 0)));
-      break;
-    case Tool::kThinTool:  // Fig. 12a's arc-welding gun: a long thin torch
-      l6.Append(cyl(0.012, 0.50, T(0.27 * s, 0, 0) * ZToX()));
-      break;
-    case Tool::kGrazingTool:  // Fig. 14's end-effector: a flat-bottomed rod, 1,080 triangles
-      l6.Append(Placed(MakeCylinder(0.03 * s, o.tool_length * s, 246),
-                       T((0.02 + 0.5 * o.tool_length) * s, 0, 0) * ZToX()));
-      break;
-  }
-  AddLink(r, "link_6", std::move(l6));
-
-  AddRevolute(r, "joint_1", "base_link", "link_1", Pose::Identity(), Vec3::UnitZ(), -kPi, kPi);
-  AddRevolute(r, "joint_2", "link_1", "link_2", T(kIrbJ2X * s, 0, kIrbJ2Z * s), Vec3::UnitY(),
-              -1.7453, 1.9199);
-  AddRevolute(r, "joint_3", "link_2", "link_3", T(0, 0, kIrbUpperArm * s), Vec3::UnitY(), -1.0472,
-              1.1345);
-  AddRevolute(r, "joint_4", "link_3", "link_4", T(kIrbJ4X * s, 0, kIrbJ4Z * s), Vec3::UnitX(), -kPi,
-              kPi);
-  AddRevolute(r, "joint_5", "link_4", "link_5", T(kIrbJ5X * s, 0, 0), Vec3::UnitY(), -2.0944,
-              2.0944);
-  AddRevolute(r, "joint_6", "link_5", "link_6", T(kIrbJ6X * s, 0, 0), Vec3::UnitX(), -kPi, kPi);
-  return r;
-}
-
-// Circle segments giving a procedural 6R arm of about `triangles` triangles: eight link
-// cylinders (nine with the torch) of 4n triangles, 36 in boxes, 96 in the flange.
-int Arm6SegmentsFor(int triangles, Tool tool) {
-  const int fixed = 36 + 96 + (tool == Tool::kGripper ? 36 : 0);
-  const int cylinders = tool == Tool::kThinTool ? 9 : 8;
-  return std::max(8, static_cast<int>(std::lround((triangles - fixed) / (4.0 * cylinders))));
-}
-
-// World pose of every link of a serial or tree robot at `q` (joints in parents-first order).
-std::map<std::string, Pose> LinkPoses(const RobotDescription& r, const Pose& X_WB,
-                                      const Config& q) {
-  std::map<std::string, Pose> X_WL{{r.root_link, X_WB}};
-  size_t k = 0;
-  for (const JointDescription& j : r.joints) {
-    Pose X_JC = Pose::Identity();
-    if (j.type == JointType::kRevolute || j.type == JointType::kContinuous) {
-      X_JC.linear() = Eigen::AngleAxisd(q[k++], j.axis).toRotationMatrix();
-    } else if (j.type == JointType::kPrismatic) {
-      X_JC.translation() = q[k++] * j.axis;
-    }
-    X_WL[j.child_link] = X_WL.at(j.parent_link) * j.X_PJ * X_JC;
-  }
-  return X_WL;
-}
-
-// The arm used for the IRB 2400 scenes: the shared URDF (+SRDF) when present, else the
-// procedural proxy with about `procedural_triangles` triangles at `procedural_scale`.
-struct ArmChoice {
-  RobotDescription robot;
-  double scale = 1.0;    // scene units per IRB metre
-  double forearm = 0.0;  // joint 3 to wrist centre, scene units (L_ref)
-};
-
-ArmChoice IrbArm(const std::string& name, double procedural_scale, int procedural_triangles,
-                 const LoadOptions& options) {
-  ArmChoice c;
-  const FileSource& files = internal::FilesOf(options);
-  const std::string& dir = options.models_dir;
-  const std::string urdf = dir.empty() ? "" : dir + "/abb_irb2400/robot.urdf";
-  if (!urdf.empty() && files.Exists(urdf)) {
-    c.robot = LoadUrdfFile(urdf, options);
-    const std::string srdf = dir + "/abb_irb2400/robot.srdf";
-    if (files.Exists(srdf)) ApplySrdfFile(srdf, c.robot, options);
-    c.scale = 1.0;
-    // Measured, not assumed: joint 4 and joint 5 origins give the forearm.
-    Vec3 p = Vec3::Zero();
-    for (const JointDescription& j : c.robot.joints)
-      if (j.name == "joint_4" || j.name == "joint_5") p += j.X_PJ.translation();
-    c.forearm = p.norm() > 0 ? p.norm() : kIrbForearm;
-  } else {
-    Arm6Options o;
-    o.scale = procedural_scale;
-    o.segments = Arm6SegmentsFor(procedural_triangles, Tool::kNone);
-    c.robot = MakeArm6(name, o);
-    c.scale = procedural_scale;
-    c.forearm = kIrbForearm * procedural_scale;
-  }
-  c.robot.name = name;
-  return c;
-}
-
-// The F 200 stand-in (Fig. 11b, 12a, 12d, 14): the procedural 6R arm with a tool, scaled so its
-// forearm is `forearm`, about 2,502 triangles as in the paper.
-RobotDescription F200Arm(const std::string& name, double forearm, Tool tool,
-                         double tool_length = 0.0) {
-  Arm6Options o;
-  o.scale = forearm / kIrbForearm;
-  o.tool = tool;
-  o.tool_length = tool_length;
-  o.segments = tool == Tool::kGrazingTool ? 43 : Arm6SegmentsFor(2502, tool);
-  return MakeArm6(name, o);
-}
+using namespace internal::builtin;  // NOLINT: the builtin meshes and robots, by their short names
 
 RobotInstance Instance(RobotDescription r, const Pose& X_WB = Pose::Identity()) {
   RobotInstance inst;
@@ -344,8 +31,7 @@ RobotInstance Instance(RobotDescription r, const Pose& X_WB = Pose::Identity()) 
   return inst;
 }
 
-void AddObstacle(SceneDescription& s, const std::string& name, TriangleMesh mesh,
-                 const Pose& X_WO = Pose::Identity()) {
+void AddObstacle(SceneDescription& s, const std::string& name, TriangleMesh mesh, const Pose& X_WO = Pose::Identity()) {
   s.obstacles.push_back({name, std::move(mesh), X_WO});
 }
 
@@ -360,13 +46,11 @@ SceneDescription MakeFig1a() {
   s.reference_length = 0.5;
   const double top = 10.25;
   for (int a = 0; a < 2; ++a) {
-    s.robots.push_back(
-        Instance(MakeLinkage("arm" + std::to_string(a + 1), 20, 0.5, 0.02, 2 * kPi / 3),
-                 T(a == 0 ? -0.25 : 0.25, 0, top)));
+    s.robots.push_back(Instance(MakeLinkage("arm" + std::to_string(a + 1), 20, 0.5, 0.02, 2 * kPi / 3),
+                                T(a == 0 ? -0.25 : 0.25, 0, top)));
   }
   const TriangleMesh torus = MakeTorus(0.6, 0.03, 150, 20);
-  for (int k = 0; k < 3; ++k)
-    AddObstacle(s, "torus" + std::to_string(k + 1), torus, T(0, 0, 2.5 * (k + 1)));
+  for (int k = 0; k < 3; ++k) AddObstacle(s, "torus" + std::to_string(k + 1), torus, T(0, 0, 2.5 * (k + 1)));
   return s;
 }
 
@@ -413,9 +97,8 @@ SceneDescription MakeFig11c(int linkages) {
   for (int iy = -1; iy <= 1 && count < linkages; ++iy)
     for (int ix = -1; ix <= 1 && count < linkages; ++ix) {
       const int cx = linkages == 1 ? 0 : ix, cy = linkages == 1 ? 0 : iy;
-      s.robots.push_back(
-          Instance(MakeLinkage("arm" + std::to_string(++count), 20, 0.5, 0.03, 2 * kPi / 3),
-                   T(cx * 1.0, cy * 1.0, 10.1)));
+      s.robots.push_back(Instance(MakeLinkage("arm" + std::to_string(++count), 20, 0.5, 0.03, 2 * kPi / 3),
+                                  T(cx * 1.0, cy * 1.0, 10.1)));
     }
   TriangleMesh lattice;
   const double t = 0.1, half = 2.0;
@@ -463,27 +146,6 @@ SceneDescription MakeFig12a() {
   AddObstacle(s, "machine_tool", std::move(m), T(1.35 * k, 0, 0));
   return s;
 }
-
-// A car body (Fig. 12c, 12d) in IRB metres times k: a boxy superellipsoid body, a cabin and
-// four tyres (tori). `fine` gives ~19,668 triangles, otherwise ~4,016.
-TriangleMesh MakeCarBody(double k, bool fine) {
-  TriangleMesh m;
-  const int body_u = fine ? 144 : 60, body_v = fine ? 48 : 20;
-  const int cabin_u = fine ? 96 : 32, cabin_v = fine ? 20 : 10;
-  const int wheel_u = fine ? 40 : 24, wheel_v = fine ? 8 : 6;
-  m.Append(MakeSuperellipsoid(Vec3(2.25, 0.9, 0.5) * k, 4.0, body_u, body_v), T(0, 0, 0.75 * k));
-  m.Append(MakeSuperellipsoid(Vec3(1.2, 0.8, 0.35) * k, 3.0, cabin_u, cabin_v),
-           T(-0.2 * k, 0, 1.25 * k));
-  const TriangleMesh wheel = MakeTorus(0.25 * k, 0.1 * k, wheel_u, wheel_v);
-  for (int sx = -1; sx <= 1; sx += 2)
-    for (int sy = -1; sy <= 1; sy += 2)
-      m.Append(wheel, T(sx * 1.4 * k, sy * 0.85 * k, 0.35 * k) * ZToY());
-  return m;
-}
-
-// Fig. 12c / 12d: six arms around a car body, three per side at x = -1.5, 0, 1.5 and
-// |y| = 2.05 (12c) or 2.5 (12d, whose arms carry the 0.5 torch; IRB metres, scaled), each
-// facing the body: at q = 0 the forearms point at the body and stop short of it; neighbours
 // can reach each other.
 SceneDescription MakeSixArmsAroundCar(bool irb, const LoadOptions& options) {
   SceneDescription s;
@@ -504,8 +166,7 @@ SceneDescription MakeSixArmsAroundCar(bool irb, const LoadOptions& options) {
     const int side = i < 3 ? 1 : -1;
     const double x = (i % 3 - 1) * 1.5 * k;
     const double y = (irb ? 2.05 : 2.5) * k;
-    s.robots.push_back(
-        Instance(std::move(r), T(x, side * y, 0) * R(Vec3::UnitZ(), -side * kPi / 2)));
+    s.robots.push_back(Instance(std::move(r), T(x, side * y, 0) * R(Vec3::UnitZ(), -side * kPi / 2)));
   }
   AddObstacle(s, "car_body", MakeCarBody(k, irb));
   return s;
@@ -523,8 +184,7 @@ SceneDescription MakeDemo() {
   AddObstacle(s, "floor", MakeBox(Vec3(4, 4, 0.05)), T(0, 0, -0.035));
   TriangleMesh table = Placed(MakeBox(Vec3(0.8, 1.2, 0.04)), T(0, 0, 0.70));
   for (int sx = -1; sx <= 1; sx += 2)
-    for (int sy = -1; sy <= 1; sy += 2)
-      table.Append(MakeBox(Vec3(0.04, 0.04, 0.68)), T(sx * 0.36, sy * 0.56, 0.34));
+    for (int sy = -1; sy <= 1; sy += 2) table.Append(MakeBox(Vec3(0.04, 0.04, 0.68)), T(sx * 0.36, sy * 0.56, 0.34));
   AddObstacle(s, "table", std::move(table), T(1.05, 0, 0));
   AddObstacle(s, "box_a", MakeBox(Vec3(0.2, 0.3, 0.25)), T(0.95, 0.3, 0.845));
   AddObstacle(s, "box_b", MakeBox(Vec3(0.15, 0.15, 0.4)), T(1.2, -0.35, 0.92));
@@ -554,8 +214,7 @@ Config Fig14StartConfiguration() {
 
 SceneDescription MakeFig14Scene(const std::string& variant, double clearance) {
   const std::string source = "builtin:fig14_" + variant;
-  if (std::find(std::begin(kFig14Variants), std::end(kFig14Variants), variant) ==
-      std::end(kFig14Variants))
+  if (std::find(std::begin(kFig14Variants), std::end(kFig14Variants), variant) == std::end(kFig14Variants))
     throw InputError(source, "variant", "unknown Fig. 14 variant; known: floor, box, narrow_box");
   if (!(clearance > 0.0) || !std::isfinite(clearance))
     throw InputError(source, "clearance", "expected a positive finite clearance, got " + FormatNumber(clearance));
@@ -564,13 +223,13 @@ SceneDescription MakeFig14Scene(const std::string& variant, double clearance) {
 
   // Tool length: from the flange face (x = 0.02 in link 6) down to kFig14TipHeight at q_a.
   RobotDescription probe = F200Arm("f200", kFig14Forearm, Tool::kNone);
-  const Pose X_B6 = LinkPoses(probe, Pose::Identity(), q_a).at("link_6");
+  const Pose X_B6 = LinkPose(probe, q_a, "link_6");
   const double tool_length = (X_B6.translation().z() / k - 0.02) - kFig14TipHeight;
   RobotDescription robot = F200Arm("f200", kFig14Forearm, Tool::kGrazingTool, tool_length);
 
   // The obstacle top sits exactly `clearance` below the end-effector's lowest vertex at q_a;
   // joint 1's axis is vertical, so turning it keeps that height (Fig. 14).
-  const Pose X_WE = LinkPoses(robot, Pose::Identity(), q_a).at("link_6");
+  const Pose X_WE = LinkPose(robot, q_a, "link_6");
   double lowest = std::numeric_limits<double>::infinity();
   double radius = 0.0;  // end-effector's distance from joint 1's axis
   for (const Vec3& p : robot.links.back().collision.vertices) {
@@ -596,10 +255,8 @@ SceneDescription MakeFig14Scene(const std::string& variant, double clearance) {
     // joint 1 = 0) has 8,000 triangles per face; "narrow_box" is narrower across the circle.
     const double height = 1.0 * k;
     const double across = (variant == "box" ? 1.0 : 0.3) * k;
-    AddObstacle(s, "pedestal", MakeBox(Vec3(0.7, 0.7, 1.0) * k),
-                T(0, 0, kFig14TipHeight * k * 0.5 - 0.5 * k));
-    AddObstacle(s, "box", MakeGridBox(Vec3(0.6 * k, across, height), 80, 50),
-                T(r_tip, 0, top - 0.5 * height));
+    AddObstacle(s, "pedestal", MakeBox(Vec3(0.7, 0.7, 1.0) * k), T(0, 0, kFig14TipHeight * k * 0.5 - 0.5 * k));
+    AddObstacle(s, "box", MakeGridBox(Vec3(0.6 * k, across, height), 80, 50), T(r_tip, 0, top - 0.5 * height));
   }
   return s;
 }
@@ -638,8 +295,7 @@ SceneDescription MakeBuiltinScene(const std::string& name, const LoadOptions& op
   const auto it = kBuilders.find(name);
   if (it == kBuilders.end()) {
     std::string known;
-    for (const BuiltinSceneInfo& info : ListBuiltinScenes())
-      known += (known.empty() ? "" : ", ") + info.name;
+    for (const BuiltinSceneInfo& info : ListBuiltinScenes()) known += (known.empty() ? "" : ", ") + info.name;
     throw InputError("builtin:" + name, "", "unknown builtin scene; known: " + known);
   }
   SceneDescription s = it->second(options);

@@ -10,7 +10,6 @@
 
 #include "adcc/core/errors.h"
 #include "adcc/core/format.h"
-#include "adcc/scene/scene_description.h"
 #include "internal/checksum.h"
 
 namespace adcc {

@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "adcc/scene/joint_type.h"
+
 namespace adcc::flat {
 
 inline constexpr char kMagic[8] = {'A', 'D', 'C', 'C', 'S', 'C', 'N', '1'};

@@ -10,12 +10,9 @@
 
 #include "adcc/core/types.h"
 #include "adcc/geometry/triangle_mesh.h"
+#include "adcc/scene/joint_type.h"
 
 namespace adcc {
-
-enum class JointType : int32_t { kFixed = 0, kRevolute = 1, kContinuous = 2, kPrismatic = 3 };
-
-const char* JointTypeName(JointType type);
 
 /// A joint that copies another: value = multiplier * value(joint) + offset (URDF <mimic>).
 struct MimicDescription {

@@ -1,4 +1,4 @@
-#include "adcc/scene/scene_description.h"
+#include "adcc/scene/joint_type.h"
 
 namespace adcc {
 

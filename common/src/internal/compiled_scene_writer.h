@@ -1,0 +1,49 @@
+// The blob writer: lays the sections a compiler produced out into one validated CompiledScene
+// (flat_layout.h). It sits beside CompiledScene::Validate (scene/compiled_scene.cc), which
+// checks exactly what this writes.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "adcc/scene/compiled_scene.h"
+
+namespace adcc::internal {
+
+class StringTable {
+ public:
+  flat::Name Add(std::string_view s) {
+    flat::Name n{static_cast<uint32_t>(data_.size()), static_cast<uint32_t>(s.size())};
+    data_.append(s);
+    return n;
+  }
+  const std::string& data() const { return data_; }
+  std::string_view str(flat::Name n) const { return std::string_view(data_).substr(n.offset, n.length); }
+
+ private:
+  std::string data_;
+};
+
+/// Every section of a compiled scene, as plain vectors.
+struct SceneSections {
+  StringTable strings;
+  std::vector<flat::FrameRecord> frames;
+  std::vector<flat::DofRecord> dofs;
+  std::vector<flat::ObjectRecord> objects;
+  std::vector<flat::Vertex> vertices;
+  std::vector<flat::Triangle> triangles;
+  std::vector<flat::RssNode> rss;
+  std::vector<flat::ObbNode> obb;
+  std::vector<flat::MotionTerm> motion;
+  std::vector<flat::PairRecord> pairs;
+  std::vector<double> node_alpha;  ///< per RSS node of moving objects, per motion term
+  flat::PairCounts pair_counts{};
+};
+
+/// Adds the scene's name and source to the strings (last, so earlier names keep their offsets),
+/// writes header and sections, and validates the result (CompiledScene::FromBytes).
+CompiledScene WriteCompiledScene(SceneSections& sections, std::string_view name, std::string_view source,
+                                 double reference_length, uint32_t num_robots);
+
+}  // namespace adcc::internal

@@ -1,0 +1,49 @@
+#include "internal/compiled_scene_writer.h"
+
+#include <cstring>
+
+#include "internal/checksum.h"
+
+namespace adcc::internal {
+namespace {
+
+template <typename T>
+void Place(std::vector<std::byte>& blob, flat::Header& h, flat::Section s, const std::vector<T>& v) {
+  size_t offset = (blob.size() + flat::kSectionAlign - 1) / flat::kSectionAlign * flat::kSectionAlign;
+  blob.resize(offset + v.size() * sizeof(T));
+  if (!v.empty()) std::memcpy(blob.data() + offset, v.data(), v.size() * sizeof(T));
+  h.sections[s] = {offset, v.size()};
+}
+
+}  // namespace
+
+CompiledScene WriteCompiledScene(SceneSections& b, std::string_view name, std::string_view source,
+                                 double reference_length, uint32_t num_robots) {
+  flat::Header h{};
+  std::memcpy(h.magic, flat::kMagic, sizeof h.magic);
+  h.version = flat::kVersion;
+  h.header_size = sizeof(flat::Header);
+  h.pair_counts = b.pair_counts;
+  h.reference_length = reference_length;
+  h.scene_name = b.strings.Add(name);
+  h.scene_source = b.strings.Add(source);
+  h.num_robots = num_robots;
+  std::vector<std::byte> blob(sizeof(flat::Header));
+  Place(blob, h, flat::kFrames, b.frames);
+  Place(blob, h, flat::kDofs, b.dofs);
+  Place(blob, h, flat::kObjects, b.objects);
+  Place(blob, h, flat::kVertices, b.vertices);
+  Place(blob, h, flat::kTriangles, b.triangles);
+  Place(blob, h, flat::kRssNodes, b.rss);
+  Place(blob, h, flat::kObbNodes, b.obb);
+  Place(blob, h, flat::kMotionTerms, b.motion);
+  Place(blob, h, flat::kPairs, b.pairs);
+  Place(blob, h, flat::kNodeAlphas, b.node_alpha);
+  Place(blob, h, flat::kStrings, std::vector<char>(b.strings.data().begin(), b.strings.data().end()));
+  h.total_size = blob.size();
+  h.checksum = Fnv1a(std::span<const std::byte>(blob).subspan(sizeof(flat::Header)));
+  std::memcpy(blob.data(), &h, sizeof h);
+  return CompiledScene::FromBytes(blob);
+}
+
+}  // namespace adcc::internal
