@@ -1,7 +1,12 @@
 // adcc scene list|info|check|compile|export and adcc distance.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <limits>
+#include <map>
+#include <random>
+#include <sstream>
 #include <string>
 
 #include "adcc/core/errors.h"
@@ -113,9 +118,12 @@ int SceneInfo(const SceneArgs& a) {
                 {"adjacent", pc.adjacent},
                 {"disabled", pc.disabled},
                 {"culled", pc.culled},
+                {"pruned", pc.pruned},
+                {"prune_threshold", scene.prune_threshold()},
                 {"before_culling", pc.candidates + pc.culled}};
   if (a.json) {
     std::cout << json{{"name", scene.name()},
+                      {"id", scene.id().hex()},
                       {"source", scene.source()},
                       {"dof", scene.dof()},
                       {"joints", joints},
@@ -129,6 +137,7 @@ int SceneInfo(const SceneArgs& a) {
     return 0;
   }
   std::printf("scene %s (%s)\n", std::string(scene.name()).c_str(), std::string(scene.source()).c_str());
+  std::printf("  id %s\n", scene.id().hex().c_str());
   std::printf("  %zu DOF, %zu objects, %llu triangles, compiled blob %zu bytes\n", scene.dof(), scene.objects().size(),
               static_cast<unsigned long long>(triangles), scene.bytes().size());
   std::printf("\nconfiguration order:\n");
@@ -143,11 +152,12 @@ int SceneInfo(const SceneArgs& a) {
                 static_cast<unsigned long long>(o["bvh_nodes"].get<uint64_t>()), o["kind"].get<std::string>().c_str());
   std::printf(
       "\npairs: %llu in all; %llu rigid, %llu adjacent, %llu disabled; %llu before culling, %llu culled, "
-      "%llu candidates\n",
+      "%llu candidates (%llu certified never within %g: skipped when epsilon + clearance <= it)\n",
       static_cast<unsigned long long>(pc.all), static_cast<unsigned long long>(pc.rigid),
       static_cast<unsigned long long>(pc.adjacent), static_cast<unsigned long long>(pc.disabled),
       static_cast<unsigned long long>(pc.candidates + pc.culled), static_cast<unsigned long long>(pc.culled),
-      static_cast<unsigned long long>(pc.candidates));
+      static_cast<unsigned long long>(pc.candidates), static_cast<unsigned long long>(pc.pruned),
+      scene.prune_threshold());
   return 0;
 }
 
@@ -236,13 +246,163 @@ int Distance(const SceneArgs& a, const std::string& config, const std::string& m
   return 0;
 }
 
+std::string XmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// MoveIt setup-assistant style <disable_collisions> for the robot links of a one-robot scene:
+// Adjacent (a joint chain with nothing moving between them, or parent and child), Never
+// (certified: swept spheres farther apart than epsilon, or pruned by a proof over the
+// joint-limit box, pair_pruning.h) and, only with --sampled, Never (sampled), flagged in a
+// comment as not certified.
+int SceneSrdf(const SceneArgs& a, double epsilon, int sampled, uint32_t max_boxes, const std::string& output) {
+  if (!(std::isfinite(epsilon) && epsilon >= 0.0)) throw InputError("--epsilon", "", "expected a finite number >= 0");
+  if (sampled < 0) throw InputError("--sampled", "", "expected a number of configurations >= 0");
+  const SceneDescription description = LoadSceneArgument(a.scene, a.srdf, Options(a));
+  if (description.robots.size() != 1)
+    throw InputError(a.scene, "", "scene srdf needs a scene with exactly one robot, got " +
+                                      std::to_string(description.robots.size()));
+  CompileOptions co;
+  co.prune_threshold = epsilon;
+  co.prune_max_boxes = max_boxes;
+  co.prune_max_dims = std::numeric_limits<uint32_t>::max();  // one robot: try every pair
+  co.prune_max_total_boxes = std::numeric_limits<uint64_t>::max();
+  const CompiledScene scene = CompileScene(description, co);
+  const auto frames = scene.frames();
+  const auto objects = scene.objects();
+  std::map<std::pair<uint32_t, uint32_t>, size_t> candidate;
+  for (size_t p = 0; p < scene.pairs().size(); ++p) candidate[{scene.pairs()[p].a, scene.pairs()[p].b}] = p;
+  const size_t active = scene.pairs_for(epsilon).size();
+  auto moves_below = [&](int32_t f, int32_t c) {
+    for (; f != c; f = frames[f].parent)
+      if (frames[f].dof >= 0) return true;
+    return false;
+  };
+  auto ancestor = [&](int32_t x, int32_t y) {
+    while (frames[x].depth > frames[y].depth) x = frames[x].parent;
+    while (frames[y].depth > frames[x].depth) y = frames[y].parent;
+    while (x != y) x = frames[x].parent, y = frames[y].parent;
+    return x;
+  };
+  std::vector<int32_t> object_of_frame(frames.size(), -1);
+  for (uint32_t i = 0; i < objects.size(); ++i) object_of_frame[objects[i].frame] = static_cast<int32_t>(i);
+  auto geometric_parent = [&](int32_t f) {
+    for (f = frames[f].parent; f > 0; f = frames[f].parent)
+      if (object_of_frame[f] >= 0) return f;
+    return -1;
+  };
+  struct Entry {
+    uint32_t a, b;
+    std::string reason;
+  };
+  std::vector<Entry> adjacent, never, sampled_never;
+  std::vector<std::pair<uint32_t, uint32_t>> to_sample;
+  for (uint32_t i = 0; i < objects.size(); ++i) {
+    if (objects[i].kind != static_cast<int32_t>(flat::ObjectKind::kRobotLink)) continue;
+    for (uint32_t j = i + 1; j < objects.size(); ++j) {
+      if (objects[j].kind != static_cast<int32_t>(flat::ObjectKind::kRobotLink)) continue;
+      const int32_t fi = objects[i].frame, fj = objects[j].frame, c = ancestor(fi, fj);
+      const auto it = candidate.find({i, j});
+      if (it != candidate.end()) {
+        if (it->second >= active) never.push_back({i, j, "Never"});
+        else to_sample.emplace_back(i, j);
+        continue;
+      }
+      if ((!moves_below(fi, c) && !moves_below(fj, c)) || geometric_parent(fi) == fj || geometric_parent(fj) == fi) {
+        adjacent.push_back({i, j, "Adjacent"});
+        continue;
+      }
+      // Not a candidate, not adjacent: culled by swept spheres, or disabled by the input. The
+      // spheres certify a distance above epsilon only if their gap exceeds it.
+      const double gap = (AsVec3(objects[i].swept_center) - AsVec3(objects[j].swept_center)).norm() -
+                         objects[i].swept_radius - objects[j].swept_radius;
+      if (gap > epsilon * (1.0 + 1e-12) + DistanceSlack(gap)) never.push_back({i, j, "Never"});
+      else to_sample.emplace_back(i, j);
+    }
+  }
+  if (sampled > 0) {
+    std::mt19937 rng(12345);
+    std::vector<char> close(to_sample.size(), 0);
+    std::vector<Pose> X;
+    DistanceWorkspace ws;
+    CheckStats stats;
+    Config q(scene.dof());
+    for (int k = 0; k < sampled; ++k) {
+      for (size_t d = 0; d < scene.dof(); ++d)
+        q[d] = std::uniform_real_distribution<double>(scene.dofs()[d].lower, scene.dofs()[d].upper)(rng);
+      ForwardKinematics(scene, q.data(), X);
+      for (size_t s = 0; s < to_sample.size(); ++s) {
+        if (close[s]) continue;
+        const auto [i, j] = to_sample[s];
+        const Pose X_AB = X[objects[i].frame].inverse() * X[objects[j].frame];
+        if (ExactDistance(scene, i, j, X_AB, stats, ws) <= epsilon) close[s] = 1;
+      }
+    }
+    for (size_t s = 0; s < to_sample.size(); ++s)
+      if (!close[s]) sampled_never.push_back({to_sample[s].first, to_sample[s].second, "Never"});
+  }
+  const std::string robot_name = description.robots[0].robot.name.empty() ? "robot" : description.robots[0].robot.name;
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\"?>\n"
+      << "<!-- Written by `adcc scene srdf` for " << XmlEscape(a.scene) << ".\n"
+      << "     Adjacent: no joint moves the links relative to each other, or parent and child.\n"
+      << "     Never: certified never within " << FormatNumber(epsilon)
+      << " over the joint-limit box (swept spheres, or a\n"
+      << "     proof by subdivision with adcc's distance and motion bounds).\n"
+      << "     Pairs disabled by the input SRDF are not repeated. -->\n"
+      << "<robot name=\"" << XmlEscape(robot_name) << "\">\n";
+  auto line = [&](const Entry& e) {
+    out << "  <disable_collisions link1=\"" << XmlEscape(std::string(scene.str(frames[objects[e.a].frame].link_name)))
+        << "\" link2=\"" << XmlEscape(std::string(scene.str(frames[objects[e.b].frame].link_name))) << "\" reason=\""
+        << e.reason << "\"/>\n";
+  };
+  for (const Entry& e : adjacent) line(e);
+  for (const Entry& e : never) line(e);
+  for (const Entry& e : sampled_never) {
+    out << "  <!-- Never (sampled): NOT certified; never within " << FormatNumber(epsilon) << " at " << sampled
+        << " random configurations -->\n";
+    line(e);
+  }
+  out << "</robot>\n";
+  std::ofstream file(output, std::ios::trunc);
+  file << out.str();
+  if (!file) throw InputError(output, "", "cannot write the SRDF");
+  if (a.json) {
+    std::cout << json{{"output", output},
+                      {"epsilon", epsilon},
+                      {"adjacent", adjacent.size()},
+                      {"never", never.size()},
+                      {"never_sampled", sampled_never.size()}}
+                     .dump()
+              << "\n";
+  } else {
+    std::printf("wrote %s: %zu Adjacent, %zu Never (certified), %zu Never (sampled, not certified)\n", output.c_str(),
+                adjacent.size(), never.size(), sampled_never.size());
+  }
+  return 0;
+}
+
 }  // namespace
 
 void RegisterSceneCommands(CLI::App& app, Command& selected) {
   // Arguments live as long as the program: the parse fills them, the command reads them.
   struct Args {
     bool list_json = false;
-    SceneArgs info, check, compile, exp, dist;
+    SceneArgs info, check, compile, exp, dist, srdf;
+    std::string srdf_output;
+    double srdf_epsilon = 0.01;
+    int srdf_sampled = 0;
+    uint32_t srdf_max_boxes = CompileOptions{}.prune_max_boxes;
     std::string check_config, export_config, export_output, compile_output, dist_config, dist_method = "greedy";
     double dist_epsilon = 0.0;
   };
@@ -264,6 +424,15 @@ void RegisterSceneCommands(CLI::App& app, Command& selected) {
   exp->add_option("--config", a.export_config, "comma-separated joint values (default: all zeros)");
   exp->add_option("-o,--output", a.export_output, "output file (.obj, .stl, .ply, .gltf, .glb)")->required();
 
+  CLI::App* srdf = scene_cmd->add_subcommand("srdf", "write an SRDF of disabled collision pairs (MoveIt style)");
+  AddSceneOptions(srdf, a.srdf);
+  srdf->add_option("--epsilon", a.srdf_epsilon, "distance the Never pairs are certified to stay above")
+      ->capture_default_str();
+  srdf->add_option("--sampled", a.srdf_sampled,
+                   "also list pairs never within epsilon at this many random configurations (NOT certified)");
+  srdf->add_option("--max-boxes", a.srdf_max_boxes, "sub-boxes per pair before a proof gives up")
+      ->capture_default_str();
+  srdf->add_option("-o,--output", a.srdf_output, "output file (.srdf)")->required();
   CLI::App* dist = app.add_subcommand("distance", "distance bounds of every candidate pair at one configuration");
   AddSceneOptions(dist, a.dist);
   dist->add_option("--config", a.dist_config, "comma-separated joint values, in `scene info` order")->required();
@@ -271,6 +440,9 @@ void RegisterSceneCommands(CLI::App& app, Command& selected) {
       ->check(CLI::IsMember({"greedy", "exact", "approx", "collide"}));
   dist->add_option("--epsilon", a.dist_epsilon, "clearance threshold for greedy (workspace units)");
 
+  srdf->callback([&selected] {
+    selected = [] { return SceneSrdf(a.srdf, a.srdf_epsilon, a.srdf_sampled, a.srdf_max_boxes, a.srdf_output); };
+  });
   list->callback([&selected] { selected = [] { return SceneList(a.list_json); }; });
   info->callback([&selected] { selected = [] { return SceneInfo(a.info); }; });
   check->callback([&selected] { selected = [] { return SceneCheck(a.check, a.check_config); }; });

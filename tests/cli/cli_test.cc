@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "adcc/scene/scene_compiler.h"
+#include "adcc/scene/urdf_loader.h"
 #include "test_util.h"
 
 namespace adcc {
@@ -182,6 +184,43 @@ TEST(Cli, SceneExportWritesAMesh) {
   ASSERT_EQ(test::RunCli("scene export --scene builtin:demo -o " + path.string() + " --json", &out), 0) << out;
   EXPECT_GT(std::filesystem::file_size(path), 1000u);
   std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace adcc
+
+namespace adcc {
+namespace {
+
+// `scene srdf` writes MoveIt-style <disable_collisions> that the SRDF loader reads back: every
+// listed pair is disabled, and compiling with it leaves exactly the other candidates.
+TEST(Cli, SceneSrdfParsesWithTheSrdfLoader) {
+  ADCC_REQUIRE_SHARED_MODEL(dir, "kuka_iiwa14");
+  const std::string urdf = dir + "/robot.urdf";
+  const std::string out_path = TempFile("iiwa.srdf", "");
+  std::string out;
+  ASSERT_EQ(test::RunCli("scene srdf --scene " + urdf + " --epsilon 0.01 --sampled 200 --json -o " + out_path, &out),
+            0)
+      << out;
+  const json j = JsonLines(out).back();
+  const size_t listed = j["adjacent"].get<size_t>() + j["never"].get<size_t>() + j["never_sampled"].get<size_t>();
+  EXPECT_GT(j["never"].get<size_t>(), 0u);
+  std::ifstream in(out_path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("reason=\"Adjacent\""), std::string::npos);
+  if (j["never_sampled"].get<size_t>() > 0) EXPECT_NE(text.find("Never (sampled): NOT certified"), std::string::npos);
+
+  RobotDescription robot = LoadUrdfFile(urdf, test::SharedModelsOptions());
+  ApplySrdfFile(out_path, robot, test::SharedModelsOptions());
+  EXPECT_EQ(robot.disabled_pairs.size(), listed);
+  SceneDescription bare, with_srdf;
+  bare.robots.push_back({LoadUrdfFile(urdf, test::SharedModelsOptions()), Pose::Identity(), false});
+  with_srdf.robots.push_back({robot, Pose::Identity(), false});
+  CompileOptions no_prune;
+  no_prune.prune_pairs = false;
+  const CompiledScene a = CompileScene(bare, no_prune), b = CompileScene(with_srdf, no_prune);
+  EXPECT_EQ(b.pairs().size() + j["never"].get<size_t>() + j["never_sampled"].get<size_t>(), a.pairs().size());
+  std::filesystem::remove(out_path);
 }
 
 }  // namespace

@@ -68,10 +68,10 @@ class AdaptiveSearch {
 
   AdaptiveSearch(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, SegmentState& st,
                  uint32_t id)
-      : scene_(scene), o_(o), ws_(ws), st_(st), id_(id), pairs_(scene.pairs()) {}
+      : scene_(scene), o_(o), ws_(ws), st_(st), id_(id), pairs_(scene.pairs_for(o.epsilon + o.clearance)) {}
 
   void ComputeLambdas() {
-    internal::SegmentBounds b = internal::ComputeSegmentBounds(scene_, st_.q_a, st_.q_b);
+    internal::SegmentBounds b = internal::ComputeSegmentBounds(scene_, pairs_.size(), st_.q_a, st_.q_b);
     st_.pair_lambda = std::move(b.along);
     st_.pair_rounding = std::move(b.rounding);
   }
@@ -196,7 +196,7 @@ std::vector<double> EtaAll(const CompiledScene& scene, const CheckOptions& o, Ch
   std::vector<Pose> X;
   ForwardKinematics(scene, q.data(), X);
   ++stats.fk_configs;
-  std::vector<double> eta(scene.pairs().size());
+  std::vector<double> eta(scene.pairs_for(o.epsilon + o.clearance).size());
   for (uint32_t p = 0; p < eta.size(); ++p) eta[p] = internal::PairEta(scene, o, X, p, ws.distance, stats);
   return eta;
 }

@@ -17,7 +17,7 @@ int CollidingPair(const CompiledScene& scene, const Config& q, CheckerWorkspace&
   ++stats.fk_configs;
   CheckStats c;
   int hit = -1;
-  const auto pairs = scene.pairs();
+  const auto pairs = scene.pairs_for(0.0);  // overlap tests: pruned pairs never overlap
   for (size_t p = 0; p < pairs.size() && hit < 0; ++p) {
     const Pose X_AB = X[scene.objects()[pairs[p].a].frame].inverse() * X[scene.objects()[pairs[p].b].frame];
     ++stats.distance_queries;

@@ -33,7 +33,13 @@ class RefinedSearch {
  public:
   RefinedSearch(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, const Config& q_a,
                 const Config& q_b, uint32_t id)
-      : scene_(scene), o_(o), ws_(ws), q_a_(q_a), q_b_(q_b), id_(id), bounds_(ComputeSegmentBounds(scene, q_a, q_b)),
+      : scene_(scene),
+        o_(o),
+        ws_(ws),
+        q_a_(q_a),
+        q_b_(q_b),
+        id_(id),
+        bounds_(ComputeSegmentBounds(scene, scene.pairs_for(o.epsilon + o.clearance).size(), q_a, q_b)),
         travel_(scene.dof()) {
     StraightTravel(q_a, q_b, travel_.data());
   }
@@ -159,7 +165,7 @@ CheckResult RefinedPath(const CompiledScene& scene, const std::vector<Config>& w
   const auto t0 = std::chrono::steady_clock::now();
   CheckResult result;
   const size_t nseg = waypoints.size() - 1;
-  const size_t npairs = scene.pairs().size();
+  const size_t npairs = scene.pairs_for(o.epsilon + o.clearance).size();
   ws.ClearPoses();
   std::vector<RefinedSearch> search;
   search.reserve(nseg);

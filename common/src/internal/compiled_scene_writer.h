@@ -39,11 +39,12 @@ struct SceneSections {
   std::vector<flat::PairRecord> pairs;
   std::vector<double> node_alpha;  ///< per RSS node of moving objects, per motion term
   flat::PairCounts pair_counts{};
+  double prune_threshold = 0.0;  ///< see flat::Header; pairs with pruned = 1 must come last
 };
 
-/// Adds the scene's name and source to the strings (last, so earlier names keep their offsets),
-/// writes header and sections, and validates the result (CompiledScene::FromBytes).
-CompiledScene WriteCompiledScene(SceneSections& sections, std::string_view name, std::string_view source,
+/// Writes header and sections, the scene's name and source appended to the strings, and validates
+/// the result (CompiledScene::FromBytes).
+CompiledScene WriteCompiledScene(const SceneSections& sections, std::string_view name, std::string_view source,
                                  double reference_length, uint32_t num_robots);
 
 }  // namespace adcc::internal

@@ -26,15 +26,17 @@ struct SegmentBounds {
   double Sub(uint32_t p, double t1, double t2) const { return (t2 - t1) * along[p] + rounding[p]; }
 };
 
-inline SegmentBounds ComputeSegmentBounds(const CompiledScene& scene, const Config& q_a, const Config& q_b) {
+/// For the first `npairs` candidate pairs: scene.pairs_for(epsilon + clearance).size().
+inline SegmentBounds ComputeSegmentBounds(const CompiledScene& scene, size_t npairs, const Config& q_a,
+                                          const Config& q_b) {
   const size_t n = scene.dof();
   std::vector<double> travel(n), detour(n);
   StraightTravel(q_a, q_b, travel.data());
   for (size_t k = 0; k < n; ++k)
     detour[k] = 4 * std::numeric_limits<double>::epsilon() * (std::abs(q_a[k]) + std::abs(q_b[k]));
   SegmentBounds b;
-  b.along.resize(scene.pairs().size());
-  b.rounding.resize(scene.pairs().size());
+  b.along.resize(npairs);
+  b.rounding.resize(npairs);
   for (size_t p = 0; p < b.along.size(); ++p) {
     b.along[p] = PairLambda(scene, scene.pairs()[p], travel.data());
     b.rounding[p] = 2 * PairLambda(scene, scene.pairs()[p], detour.data());

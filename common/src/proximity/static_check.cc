@@ -60,7 +60,7 @@ StaticCheckResult StaticCheck(const CompiledScene& scene, const Config& q, bool 
   ForwardKinematics(scene, q.data(), X_WF);
   StaticCheckResult result;
   std::vector<std::pair<int32_t, int32_t>> stack;
-  for (const flat::PairRecord& p : scene.pairs()) {
+  for (const flat::PairRecord& p : scene.pairs_for(0.0)) {  // pruned pairs never overlap
     const Pose X_AB = ObjectPose(scene, X_WF, p.a).inverse() * ObjectPose(scene, X_WF, p.b);
     if (ObbCollide(scene, p.a, p.b, X_AB, result.stats, stack)) {
       result.collides = true;

@@ -109,6 +109,14 @@ void CompiledScene::Validate(std::span<const std::byte> bytes) {
     if (p.a >= nobj || p.b >= nobj || p.a == p.b || p.common_frame < 0 ||
         static_cast<size_t>(p.common_frame) >= frames.size())
       Fail("pair out of range");
+  // Pruning: the unpruned pairs form a prefix, and the certificate's threshold is a distance.
+  const auto pairs = s.pairs();
+  if (h.active_pairs > pairs.size()) Fail("active pair count out of range");
+  for (size_t i = 0; i < pairs.size(); ++i)
+    if (pairs[i].pruned != (i < h.active_pairs ? 0u : 1u)) Fail("pruned pairs must follow the active ones");
+  if (!(std::isfinite(h.prune_threshold) && h.prune_threshold >= 0.0)) Fail("prune threshold must be finite and >= 0");
+  if (h.active_pairs == pairs.size() && h.prune_threshold != 0.0) Fail("prune threshold without pruned pairs");
+  if (h.pair_counts.pruned != pairs.size() - h.active_pairs) Fail("pruned pair count mismatch");
 }
 
 CompiledScene CompiledScene::FromBytes(std::span<const std::byte> bytes) {

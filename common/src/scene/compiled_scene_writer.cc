@@ -17,16 +17,20 @@ void Place(std::vector<std::byte>& blob, flat::Header& h, flat::Section s, const
 
 }  // namespace
 
-CompiledScene WriteCompiledScene(SceneSections& b, std::string_view name, std::string_view source,
+CompiledScene WriteCompiledScene(const SceneSections& b, std::string_view name, std::string_view source,
                                  double reference_length, uint32_t num_robots) {
   flat::Header h{};
   std::memcpy(h.magic, flat::kMagic, sizeof h.magic);
   h.version = flat::kVersion;
   h.header_size = sizeof(flat::Header);
   h.pair_counts = b.pair_counts;
+  h.prune_threshold = b.prune_threshold;
+  h.active_pairs = 0;
+  for (const flat::PairRecord& p : b.pairs) h.active_pairs += p.pruned == 0;
   h.reference_length = reference_length;
-  h.scene_name = b.strings.Add(name);
-  h.scene_source = b.strings.Add(source);
+  StringTable strings = b.strings;
+  h.scene_name = strings.Add(name);
+  h.scene_source = strings.Add(source);
   h.num_robots = num_robots;
   std::vector<std::byte> blob(sizeof(flat::Header));
   Place(blob, h, flat::kFrames, b.frames);
@@ -39,7 +43,7 @@ CompiledScene WriteCompiledScene(SceneSections& b, std::string_view name, std::s
   Place(blob, h, flat::kMotionTerms, b.motion);
   Place(blob, h, flat::kPairs, b.pairs);
   Place(blob, h, flat::kNodeAlphas, b.node_alpha);
-  Place(blob, h, flat::kStrings, std::vector<char>(b.strings.data().begin(), b.strings.data().end()));
+  Place(blob, h, flat::kStrings, std::vector<char>(strings.data().begin(), strings.data().end()));
   h.total_size = blob.size();
   h.checksum = Fnv1a(std::span<const std::byte>(blob).subspan(sizeof(flat::Header)));
   std::memcpy(blob.data(), &h, sizeof h);

@@ -1,14 +1,21 @@
 // CompileScene: runs the compiler's stages in order (internal/scene_build.h).
 #include "adcc/scene/scene_compiler.h"
 
+#include <algorithm>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "adcc/core/errors.h"
+#include "adcc/motion/pair_pruning.h"
 #include "internal/scene_build.h"
 
 namespace adcc {
+
+double PruneThreshold(const SceneDescription& scene, const CompileOptions& options) {
+  if (options.prune_threshold >= 0.0) return options.prune_threshold;
+  return scene.reference_length > 0.0 ? 0.01 * scene.reference_length : 0.01;
+}
 
 CompiledScene CompileScene(const SceneDescription& scene, const CompileOptions& options) {
   internal::SceneBuild b;
@@ -54,8 +61,40 @@ CompiledScene CompileScene(const SceneDescription& scene, const CompileOptions& 
   internal::SelectPairs(b, scene, frame_of, options);
 
   // Stage 4: the blob.
-  return internal::WriteCompiledScene(b.out, scene.name, scene.source, scene.reference_length,
-                                      static_cast<uint32_t>(scene.robots.size()));
+  const auto num_robots = static_cast<uint32_t>(scene.robots.size());
+  CompiledScene compiled =
+      internal::WriteCompiledScene(b.out, scene.name, scene.source, scene.reference_length, num_robots);
+
+  // Stage 5: certified pair pruning, on the compiled scene (it needs the checker's distance
+  // and motion bounds); certified pairs move to the end, in their order, and the blob is
+  // rewritten. Deterministic: the same description gives the same bytes.
+  if (options.prune_pairs && !b.out.pairs.empty()) {
+    PairPruningOptions po;
+    po.threshold = PruneThreshold(scene, options);
+    po.max_boxes = options.prune_max_boxes;
+    po.max_dims = options.prune_max_dims;
+    uint64_t spent = 0;
+    std::vector<flat::PairRecord> kept, pruned;
+    for (uint32_t p = 0; p < b.out.pairs.size(); ++p) {
+      flat::PairRecord r = b.out.pairs[p];
+      if (spent < options.prune_max_total_boxes) {
+        po.max_boxes =
+            static_cast<uint32_t>(std::min<uint64_t>(options.prune_max_boxes, options.prune_max_total_boxes - spent));
+        const PairCertificate c = CertifyPairFar(compiled, p, po);
+        spent += c.boxes;
+        r.pruned = c.certified ? 1 : 0;
+      }
+      (r.pruned ? pruned : kept).push_back(r);
+    }
+    if (!pruned.empty()) {
+      b.out.pairs = std::move(kept);
+      b.out.pairs.insert(b.out.pairs.end(), pruned.begin(), pruned.end());
+      b.out.pair_counts.pruned = pruned.size();
+      b.out.prune_threshold = po.threshold;
+      compiled = internal::WriteCompiledScene(b.out, scene.name, scene.source, scene.reference_length, num_robots);
+    }
+  }
+  return compiled;
 }
 
 }  // namespace adcc

@@ -44,7 +44,16 @@ class CompiledScene {
   std::span<const flat::FrameRecord> frames() const { return section<flat::FrameRecord>(flat::kFrames); }
   std::span<const flat::DofRecord> dofs() const { return section<flat::DofRecord>(flat::kDofs); }
   std::span<const flat::ObjectRecord> objects() const { return section<flat::ObjectRecord>(flat::kObjects); }
+  /// Every candidate pair, the pruned ones last.
   std::span<const flat::PairRecord> pairs() const { return section<flat::PairRecord>(flat::kPairs); }
+  /// The pairs a query with epsilon + clearance = `threshold` must test: without the pruned
+  /// ones when their certificate covers it (threshold <= prune_threshold()), else all. The
+  /// indices agree with pairs(): the unpruned pairs are its prefix.
+  std::span<const flat::PairRecord> pairs_for(double threshold) const {
+    return threshold <= header().prune_threshold ? pairs().first(header().active_pairs) : pairs();
+  }
+  /// See flat::Header::prune_threshold.
+  double prune_threshold() const { return header().prune_threshold; }
   size_t dof() const { return dofs().size(); }
 
   /// An object's geometry and hierarchies.

@@ -15,7 +15,7 @@
 namespace adcc::flat {
 
 inline constexpr char kMagic[8] = {'A', 'D', 'C', 'C', 'S', 'C', 'N', '1'};
-inline constexpr uint32_t kVersion = 2;
+inline constexpr uint32_t kVersion = 3;  ///< 3: certified pair pruning
 inline constexpr size_t kSectionAlign = 64;  ///< every section starts on a cache line
 
 /// A rigid transform X = [R | t], R row-major.
@@ -136,7 +136,7 @@ struct PairRecord {
   uint32_t a;
   uint32_t b;
   int32_t common_frame;
-  uint32_t reserved;
+  uint32_t pruned;  ///< 1: certified never within Header::prune_threshold (such pairs come last)
 };
 
 enum Section : uint32_t {
@@ -167,6 +167,7 @@ struct PairCounts {
   uint64_t disabled;     ///< SRDF or scene-file exclusions
   uint64_t culled;       ///< swept spheres disjoint
   uint64_t candidates;   ///< what remains: the PairRecords
+  uint64_t pruned;       ///< candidates certified never within prune_threshold (pair_pruning.h)
 };
 
 struct Header {
@@ -182,6 +183,10 @@ struct Header {
   Name scene_source;
   uint32_t num_robots;
   uint32_t reserved;
+  /// The pruned pairs are certified never within this distance (epsilon + clearance) over the
+  /// joint-limit box; 0 when nothing was pruned.
+  double prune_threshold;
+  uint64_t active_pairs;  ///< leading PairRecords that are not pruned
 };
 
 #define ADCC_FLAT_RECORD(T) \

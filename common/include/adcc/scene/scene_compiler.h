@@ -12,7 +12,22 @@ namespace adcc {
 struct CompileOptions {
   /// Drop pairs whose swept spheres are disjoint (METHOD.md section 5, "Pair culling").
   bool cull_by_swept_spheres = true;
+  /// Certified pair pruning (motion/pair_pruning.h): drop, for queries with epsilon + clearance
+  /// <= prune_threshold, the pairs proven never to come that close over the joint-limit box.
+  bool prune_pairs = true;
+  /// The threshold the proof is for; < 0: 0.01 * reference_length, or 0.01 when that is unknown.
+  double prune_threshold = -1.0;
+  /// Sub-boxes tried per pair before giving up (the pair then stays).
+  uint32_t prune_max_boxes = 256;
+  /// Pairs with more joints between them than this are not tried.
+  uint32_t prune_max_dims = 7;
+  /// Sub-boxes over all pairs (in pair order) before pruning stops trying: bounds compile time
+  /// on scenes with many pairs; deterministic, so scene ids stay reproducible.
+  uint64_t prune_max_total_boxes = 50'000;
 };
+
+/// The threshold CompileScene proves pruned pairs for, given the options (resolves "auto").
+double PruneThreshold(const SceneDescription& scene, const CompileOptions& options);
 
 /// Throws RobotModelError for inconsistent kinematics (unknown links, cycles, two roots,
 /// duplicate names, a mimic of a missing or mimic joint, inverted limits).
