@@ -27,13 +27,13 @@ class AdaptiveSearch {
     std::vector<Pose> X;
     ForwardKinematics(scene, q.data(), X);
     ++stats.fk_configs;
-    Seed eta(scene.pairs().size());
+    Seed eta(scene.pairs_for(o.epsilon + o.clearance).size());
     for (uint32_t p = 0; p < eta.size(); ++p) eta[p] = PairEta(scene, o, X, p, ws.distance, stats);
     return eta;
   }
 
   AdaptiveSearch(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, SegmentState& st, uint32_t id)
-      : scene_(scene), o_(o), ws_(ws), st_(st), id_(id), pairs_(scene.pairs()) {}
+      : scene_(scene), o_(o), ws_(ws), st_(st), id_(id), pairs_(scene.pairs_for(o.epsilon + o.clearance)) {}
 
   // Lemma 2 on [t1, t2], rounded configurations included (segment_bounds.h).
   double SubLambda(uint32_t p, double t1, double t2) const {
@@ -54,7 +54,7 @@ class AdaptiveSearch {
 
   // Seeds the queue from the endpoint etas (all pairs); false if an endpoint collides.
   bool Start(const Seed& eta_a, const Seed& eta_b) {
-    SegmentBounds b = ComputeSegmentBounds(scene_, st_.q_a, st_.q_b);
+    SegmentBounds b = ComputeSegmentBounds(scene_, pairs_.size(), st_.q_a, st_.q_b);
     st_.pair_lambda = std::move(b.along);
     st_.pair_rounding = std::move(b.rounding);
     st_.started = true;

@@ -34,14 +34,14 @@ class RefinedSearch {
     std::vector<Pose> X;
     ForwardKinematics(scene, q.data(), X);
     ++stats.fk_configs;
-    Seed trees(scene.pairs().size());
+    Seed trees(scene.pairs_for(o.epsilon + o.clearance).size());
     for (uint32_t p = 0; p < trees.size(); ++p)
       if (!TreeAt(scene, o, X, p, 0, 0, stats, trees[p])) trees[p].nodes.clear();
     return trees;
   }
 
   RefinedSearch(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, SegmentState& st, uint32_t id)
-      : scene_(scene), o_(o), ws_(ws), st_(st), id_(id), pairs_(scene.pairs()), travel_(scene.dof()) {
+      : scene_(scene), o_(o), ws_(ws), st_(st), id_(id), pairs_(scene.pairs_for(o.epsilon + o.clearance)), travel_(scene.dof()) {
     StraightTravel(st.q_a, st.q_b, travel_.data());
   }
 
@@ -55,7 +55,7 @@ class RefinedSearch {
   double Eta(int32_t n) const { return ClearanceEta(st_.nodes[n].bound, o_.clearance); }
 
   bool Start(const Seed& at_a, const Seed& at_b) {
-    SegmentBounds b = ComputeSegmentBounds(scene_, st_.q_a, st_.q_b);
+    SegmentBounds b = ComputeSegmentBounds(scene_, pairs_.size(), st_.q_a, st_.q_b);
     st_.pair_lambda = std::move(b.along);
     st_.pair_rounding = std::move(b.rounding);
     st_.started = true;
