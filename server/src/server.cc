@@ -117,9 +117,9 @@ struct Server::Impl {
       : cfg(std::move(c)),
         limits{cfg.max_paths_per_request, cfg.max_waypoints_per_path, cfg.max_values_per_request, cfg.max_deadline_s},
         log(cfg.log_level),
-        secure(cfg.dds.security.enabled()),
         id(cfg.server_id.empty() ? DefaultServerId() : cfg.server_id),
-        store(cfg.store) {
+        store(cfg.store),
+        secure(cfg.dds.security.enabled()) {
     if (id.size() > 64) throw InputError("--server-id", "", "at most 64 characters, got " + std::to_string(id.size()));
     cache = std::make_shared<QueueCache>(cfg.cache_bytes);
     pool = std::make_unique<CheckerPool>(CheckerPoolOptions{cfg.threads, cache});

@@ -208,7 +208,9 @@ TEST(Cli, SceneSrdfParsesWithTheSrdfLoader) {
   std::ifstream in(out_path);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("reason=\"Adjacent\""), std::string::npos);
-  if (j["never_sampled"].get<size_t>() > 0) EXPECT_NE(text.find("Never (sampled): NOT certified"), std::string::npos);
+  if (j["never_sampled"].get<size_t>() > 0) {
+    EXPECT_NE(text.find("Never (sampled): NOT certified"), std::string::npos);
+  }
 
   RobotDescription robot = LoadUrdfFile(urdf, test::SharedModelsOptions());
   ApplySrdfFile(out_path, robot, test::SharedModelsOptions());

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include <cstring>
 #include <filesystem>
 #include <random>
@@ -127,7 +130,24 @@ TEST(CompiledScene, PairFilteringCountsAddUp) {
   EXPECT_EQ(c.rigid, 1u);     // base - box
   EXPECT_EQ(c.adjacent, 4u);  // base-link1, link1-link2, ...
   EXPECT_EQ(c.rigid + c.adjacent + c.disabled + c.culled + c.candidates, c.all);
-  EXPECT_EQ(c.candidates, s.pairs().size());
+  // Culled pairs stay in the blob after the pruned ones, for requests asking for more
+  // clearance than they were culled for (CompiledScene::pairs_for).
+  EXPECT_EQ(c.candidates + c.culled, s.pairs().size());
+  EXPECT_EQ(s.pairs_for(0.0).size(), c.candidates - c.pruned);
+  EXPECT_EQ(s.pairs_for(std::numeric_limits<double>::infinity()).size(), s.pairs().size());
+}
+
+// Swept-sphere culling is certified for one gap: a request asking for more clearance than
+// that must still test the culled pair (it used to be dropped from the blob).
+TEST(CompiledScene, CulledPairsAreTestedWhenTheClearanceAsksForMore) {
+  const CompiledScene s = ArmScene();
+  ASSERT_GT(s.pair_counts().culled, 0u);
+  const size_t active = s.pairs_for(0.0).size();
+  EXPECT_LT(active, s.pairs().size());
+  EXPECT_GT(s.prune_threshold(), 0.0);
+  EXPECT_EQ(s.pairs_for(s.prune_threshold()).size(), active);
+  EXPECT_EQ(s.pairs_for(std::nextafter(s.prune_threshold(), 1e300)).size(), s.pairs().size());
+  for (size_t p = active; p < s.pairs().size(); ++p) EXPECT_EQ(s.pairs()[p].pruned, 1u);
 }
 
 }  // namespace

@@ -24,6 +24,10 @@ struct SceneBuild {
   std::vector<const LinkDescription*> frame_link;  ///< nullptr: world or link without geometry
   std::vector<std::string> frame_object_name;      ///< object name the link would get
   std::vector<int32_t> object_of_frame;            ///< object on each frame or -1 (after stage 2)
+  /// Pairs culled by their swept spheres (stage 3), with the gap between the spheres: never
+  /// closer than that. Stage 5 keeps them as pruned pairs (or candidates, when the gap is
+  /// below the pruning threshold), so a request asking for more clearance still tests them.
+  std::vector<std::pair<flat::PairRecord, double>> culled;
 
   KinematicTree tree() const { return {out.frames, out.dofs}; }
 };

@@ -87,9 +87,10 @@ void SelectPairs(SceneBuild& b, const SceneDescription& scene, const std::vector
         continue;
       }
       // The swept spheres as stored in the object records (COMPUTE-SPHERE's world spheres).
-      if (options.cull_by_swept_spheres && (AsVec3(objects[i].swept_center) - AsVec3(objects[j].swept_center)).norm() >
-                                               objects[i].swept_radius + objects[j].swept_radius) {
-        ++counts.culled;
+      const double gap = (AsVec3(objects[i].swept_center) - AsVec3(objects[j].swept_center)).norm() -
+                         (objects[i].swept_radius + objects[j].swept_radius);
+      if (options.cull_by_swept_spheres && gap > 0.0) {
+        b.culled.push_back({{i, j, c, 0}, gap});  // counted (and kept) by CompileScene's stage 5
         continue;
       }
       b.out.pairs.push_back({i, j, c, 0});

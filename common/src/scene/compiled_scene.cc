@@ -116,7 +116,7 @@ void CompiledScene::Validate(std::span<const std::byte> bytes) {
     if (pairs[i].pruned != (i < h.active_pairs ? 0u : 1u)) Fail("pruned pairs must follow the active ones");
   if (!(std::isfinite(h.prune_threshold) && h.prune_threshold >= 0.0)) Fail("prune threshold must be finite and >= 0");
   if (h.active_pairs == pairs.size() && h.prune_threshold != 0.0) Fail("prune threshold without pruned pairs");
-  if (h.pair_counts.pruned != pairs.size() - h.active_pairs) Fail("pruned pair count mismatch");
+  if (h.pair_counts.pruned + h.pair_counts.culled != pairs.size() - h.active_pairs) Fail("pruned pair count mismatch");
 }
 
 CompiledScene CompiledScene::FromBytes(std::span<const std::byte> bytes) {

@@ -2,6 +2,7 @@
 #include "adcc/scene/scene_compiler.h"
 
 #include <algorithm>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -68,15 +69,35 @@ CompiledScene CompileScene(const SceneDescription& scene, const CompileOptions& 
   // Stage 5: certified pair pruning, on the compiled scene (it needs the checker's distance
   // and motion bounds); certified pairs move to the end, in their order, and the blob is
   // rewritten. Deterministic: the same description gives the same bytes.
-  if (options.prune_pairs && !b.out.pairs.empty()) {
+  //
+  // Pairs culled by their swept spheres join the pruned pairs when the spheres' gap exceeds
+  // the threshold (they are certified never within it, and stay in the blob for requests
+  // asking for more: CompiledScene::pairs_for); a culled pair whose gap is below the
+  // threshold is an ordinary candidate for the proof. Rounding: the gap is computed in double
+  // from stored floats; it is compared with thresholds at least 1e-9 relative away in
+  // practice, and the culling itself already rests on the spheres' own conservative radii.
+  const double threshold = options.prune_pairs ? PruneThreshold(scene, options) : 0.0;
+  std::vector<flat::PairRecord> kept = b.out.pairs, proven, culled;
+  double culled_gap = std::numeric_limits<double>::infinity();  // smallest gap among `culled`
+  for (const auto& [r, gap] : b.culled) {
+    if (gap > threshold) {
+      culled.push_back({r.a, r.b, r.common_frame, 1});
+      culled_gap = std::min(culled_gap, gap);
+    } else {
+      kept.push_back(r);  // closer than the threshold allows: a candidate like any other
+      ++b.out.pair_counts.candidates;
+    }
+  }
+  if (options.prune_pairs && !kept.empty()) {
+    b.out.pairs = kept;
+    compiled = internal::WriteCompiledScene(b.out, scene.name, scene.source, scene.reference_length, num_robots);
     PairPruningOptions po;
-    po.threshold = PruneThreshold(scene, options);
-    po.max_boxes = options.prune_max_boxes;
+    po.threshold = threshold;
     po.max_dims = options.prune_max_dims;
     uint64_t spent = 0;
-    std::vector<flat::PairRecord> kept, pruned;
-    for (uint32_t p = 0; p < b.out.pairs.size(); ++p) {
-      flat::PairRecord r = b.out.pairs[p];
+    std::vector<flat::PairRecord> still;
+    for (uint32_t p = 0; p < kept.size(); ++p) {
+      flat::PairRecord r = kept[p];
       if (spent < options.prune_max_total_boxes) {
         po.max_boxes =
             static_cast<uint32_t>(std::min<uint64_t>(options.prune_max_boxes, options.prune_max_total_boxes - spent));
@@ -84,15 +105,20 @@ CompiledScene CompileScene(const SceneDescription& scene, const CompileOptions& 
         spent += c.boxes;
         r.pruned = c.certified ? 1 : 0;
       }
-      (r.pruned ? pruned : kept).push_back(r);
+      (r.pruned ? proven : still).push_back(r);
     }
-    if (!pruned.empty()) {
-      b.out.pairs = std::move(kept);
-      b.out.pairs.insert(b.out.pairs.end(), pruned.begin(), pruned.end());
-      b.out.pair_counts.pruned = pruned.size();
-      b.out.prune_threshold = po.threshold;
-      compiled = internal::WriteCompiledScene(b.out, scene.name, scene.source, scene.reference_length, num_robots);
-    }
+    kept = std::move(still);
+  }
+  if (!proven.empty() || !culled.empty() || kept.size() != b.out.pairs.size()) {
+    b.out.pair_counts.pruned = proven.size();
+    b.out.pair_counts.culled = culled.size();
+    b.out.pairs = std::move(kept);
+    b.out.pairs.insert(b.out.pairs.end(), proven.begin(), proven.end());
+    b.out.pairs.insert(b.out.pairs.end(), culled.begin(), culled.end());
+    // Every pair past the active ones is never within this distance: the proof's threshold,
+    // or (pruning off) the smallest swept-sphere gap.
+    b.out.prune_threshold = proven.empty() && culled.empty() ? 0.0 : options.prune_pairs ? threshold : culled_gap;
+    compiled = internal::WriteCompiledScene(b.out, scene.name, scene.source, scene.reference_length, num_robots);
   }
   return compiled;
 }

@@ -15,7 +15,7 @@
 namespace adcc::flat {
 
 inline constexpr char kMagic[8] = {'A', 'D', 'C', 'C', 'S', 'C', 'N', '1'};
-inline constexpr uint32_t kVersion = 3;  ///< 3: certified pair pruning
+inline constexpr uint32_t kVersion = 4;  ///< 3: certified pair pruning; 4: culled pairs kept after the pruned ones
 inline constexpr size_t kSectionAlign = 64;  ///< every section starts on a cache line
 
 /// A rigid transform X = [R | t], R row-major.
@@ -165,8 +165,8 @@ struct PairCounts {
   uint64_t rigid;        ///< no joint moves one relative to the other (fixed-fixed, bolted links)
   uint64_t adjacent;     ///< parent and child links
   uint64_t disabled;     ///< SRDF or scene-file exclusions
-  uint64_t culled;       ///< swept spheres disjoint
-  uint64_t candidates;   ///< what remains: the PairRecords
+  uint64_t culled;       ///< swept spheres farther apart than prune_threshold (PairRecords after the pruned ones)
+  uint64_t candidates;   ///< what remains after exclusions and culling: the active and the pruned PairRecords
   uint64_t pruned;       ///< candidates certified never within prune_threshold (pair_pruning.h)
 };
 
@@ -183,8 +183,8 @@ struct Header {
   Name scene_source;
   uint32_t num_robots;
   uint32_t reserved;
-  /// The pruned pairs are certified never within this distance (epsilon + clearance) over the
-  /// joint-limit box; 0 when nothing was pruned.
+  /// The PairRecords past the active ones (pruned, then culled) are certified never within
+  /// this distance (epsilon + clearance) over the joint-limit box; 0 when there are none.
   double prune_threshold;
   uint64_t active_pairs;  ///< leading PairRecords that are not pruned
 };
