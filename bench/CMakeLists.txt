@@ -24,6 +24,9 @@ target_link_libraries(adcc_bench_cells_lib PUBLIC adcc_core PRIVATE adcc_build_o
 target_include_directories(adcc_bench_cells_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 adcc_bench(adcc_bench_cells cells/export_cells.cc)
 target_link_libraries(adcc_bench_cells PRIVATE adcc_bench_cells_lib)
+# Grazing contacts on the cells (issue 9): segments ending just short of / past a first contact.
+adcc_bench(adcc_bench_grazing grazing.cc)
+target_link_libraries(adcc_bench_grazing PRIVATE adcc_bench_cells_lib)
 if(ADCC_BUILD_TESTS)
   add_test(NAME BenchCells.ExportReadsBackTheSameCells
            COMMAND adcc_bench_cells --out ${CMAKE_CURRENT_BINARY_DIR}/cells_check --segments 5 --check 1)

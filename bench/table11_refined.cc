@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     CheckOptions a, r;
     a.epsilon = r.epsilon = std::stod(args["epsilon"]);
     a.free_prefix = r.free_prefix = false;
+    a.method = CheckMethod::kAdaptive;  // explicit: the default of CheckOptions is refined
     r.method = CheckMethod::kRefined;
     const auto A = bench::Run(checker, segs, a);
     const auto R = bench::Run(checker, segs, r);

@@ -36,17 +36,21 @@ int main(int argc, char** argv) {
      << " BV tests per segment; 'capped' counts the segments where it had not found the collision by then.\n\n"
      << "'skipped' counts sampled candidates that adaptive (epsilon 0) could not classify within 2e6 BV tests "
         "(grazing contacts, thin slivers): they are left out, which favours fixed-res.\n\n"
-     << "| env | fixed d=0: T (ms) | BV | Tri | capped | adaptive e=0: T/fixed | BV | Tri | adaptive e=0.001: T/fixed | BV | Tri | skipped |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "Refined (Section VI) is the default method (`CheckOptions::method`); refined e=0.001 is what a user gets "
+        "without options, but with the free prefix off as for the others.\n\n"
+     << "| env | fixed d=0: T (ms) | BV | Tri | capped | adaptive e=0: T/fixed | BV | Tri | adaptive e=0.001: T/fixed | BV | "
+        "Tri | refined e=0: T/fixed | BV | Tri | refined e=0.001: T/fixed | BV | Tri | skipped |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   csv << "scene,segments,fixed_ms,fixed_bv,fixed_tri,fixed_capped,adaptive0_ratio,adaptive0_bv,adaptive0_tri,adaptive_eps_ratio,"
-         "adaptive_eps_bv,adaptive_eps_tri\n";
+         "adaptive_eps_bv,adaptive_eps_tri,refined0_ratio,refined0_bv,refined0_tri,refined_eps_ratio,refined_eps_bv,"
+         "refined_eps_tri,adaptive0_colliding,refined0_colliding\n";
   for (const std::string& name : bench::Split(args["scenes"])) {
     const auto scene = bench::Builtin(name);
     DynamicChecker checker(scene);
     std::fprintf(stderr, "  %s: sampling %zu colliding segments\n", name.c_str(), n);
     size_t skipped = 0;
     const auto segs = bench::Sample(checker, n, SegmentKind::kColliding, 303, &skipped);
-    CheckOptions fixed, a0, ae;
+    CheckOptions fixed, a0, ae, r0, re;
     fixed.method = CheckMethod::kFixed;
     fixed.delta = 0.0;
     // delta = 0 has no stopping rule but the hit: a collision that is a thin sliver along the
@@ -54,33 +58,45 @@ int main(int argc, char** argv) {
     // enters the means at the cap (so fixed-res figures are lower bounds).
     fixed.max_bv_tests = std::stoull(args["fixed_cap"]);
     fixed.max_seconds = 0;
-    a0.epsilon = 0.0;
-    ae.epsilon = 0.001;
-    for (CheckOptions* o : {&fixed, &a0, &ae}) o->free_prefix = false;  // the paper's checkers stop at the hit
+    // The method is explicit: the default of CheckOptions is refined.
+    a0.method = ae.method = CheckMethod::kAdaptive;
+    r0.method = re.method = CheckMethod::kRefined;
+    a0.epsilon = r0.epsilon = 0.0;
+    ae.epsilon = re.epsilon = 0.001;
+    for (CheckOptions* o : {&fixed, &a0, &ae, &r0, &re}) o->free_prefix = false;  // the paper's checkers stop at the hit
     // Two rounds, summed, to even out noise on a shared machine.
-    bench::Aggregate F, A0, AE;
-    for (int round = 0; round < 2; ++round) {
-      auto f = bench::Run(checker, segs, fixed), x = bench::Run(checker, segs, a0), y = bench::Run(checker, segs, ae);
-      F.seconds += f.seconds, A0.seconds += x.seconds, AE.seconds += y.seconds;
-      if (round == 0) {
-        F.n = f.n, F.bv = f.bv, F.tri = f.tri, F.colliding = f.colliding, F.undecided = f.undecided;
-        A0.n = x.n, A0.bv = x.bv, A0.tri = x.tri, A0.colliding = x.colliding;
-        AE.n = y.n, AE.bv = y.bv, AE.tri = y.tri;
+    const std::vector<const CheckOptions*> opts = {&fixed, &a0, &ae, &r0, &re};
+    std::vector<bench::Aggregate> agg(opts.size());
+    for (int round = 0; round < 2; ++round)
+      for (size_t k = 0; k < opts.size(); ++k) {
+        bench::Aggregate x = bench::Run(checker, segs, *opts[k]);
+        if (round == 0) {
+          const double s = agg[k].seconds;
+          agg[k] = x;
+          agg[k].seconds += s;
+        } else {
+          agg[k].seconds += x.seconds;
+        }
       }
-    }
-    F.seconds /= 2, A0.seconds /= 2, AE.seconds /= 2;
-    char line[512];
-    std::snprintf(line, sizeof line, "| %s | %.3f | %.0f | %.1f | %zu | %.2f | %.0f | %.1f | %.2f | %.0f | %.1f | %zu |\n",
-                  name.c_str(), F.ms_per(), F.bv_per(), F.tri_per(), F.undecided, A0.seconds / F.seconds, A0.bv_per(), A0.tri_per(),
-                  AE.seconds / F.seconds, AE.bv_per(), AE.tri_per(), skipped);
+    for (auto& x : agg) x.seconds /= 2;
+    const bench::Aggregate &F = agg[0], &A0 = agg[1], &AE = agg[2], &R0 = agg[3], &RE = agg[4];
+    char line[768];
+    std::snprintf(line, sizeof line,
+                  "| %s | %.3f | %.0f | %.1f | %zu | %.2f | %.0f | %.1f | %.2f | %.0f | %.1f | %.2f | %.0f | %.1f | %.2f | %.0f "
+                  "| %.1f | %zu |\n",
+                  name.c_str(), F.ms_per(), F.bv_per(), F.tri_per(), F.undecided, A0.seconds / F.seconds, A0.bv_per(),
+                  A0.tri_per(), AE.seconds / F.seconds, AE.bv_per(), AE.tri_per(), R0.seconds / F.seconds, R0.bv_per(),
+                  R0.tri_per(), RE.seconds / F.seconds, RE.bv_per(), RE.tri_per(), skipped);
     md << line;
     auto it = kPaper.find(name);
     if (it != kPaper.end())
       md << "| *paper " << name << "* | *" << it->second.fixed << "* | | | | *" << it->second.adaptive0 << "* | | | *"
-         << it->second.adaptive_eps << "* | | | |\n";
+         << it->second.adaptive_eps << "* | | | | | | | | | |\n";
     csv << name << "," << n << "," << F.ms_per() << "," << F.bv_per() << "," << F.tri_per() << "," << F.undecided << ","
         << A0.seconds / F.seconds << "," << A0.bv_per() << "," << A0.tri_per() << "," << AE.seconds / F.seconds << ","
-        << AE.bv_per() << "," << AE.tri_per() << "\n";
+        << AE.bv_per() << "," << AE.tri_per() << "," << R0.seconds / F.seconds << "," << R0.bv_per() << ","
+        << R0.tri_per() << "," << RE.seconds / F.seconds << "," << RE.bv_per() << "," << RE.tri_per() << ","
+        << A0.colliding << "," << R0.colliding << "\n";
     std::fprintf(stderr, "  %s", line);
   }
   bench::Write("table3.md", md.str());

@@ -1,5 +1,6 @@
 // Table VI and Fig. 13: random collision-free segments. Fixed-res over a ladder of deltas
-// against adaptive (epsilon 0.005 as in the paper's Fig. 13 text, and 0): time as a ratio to
+// against adaptive and refined (the default method), each at epsilon 0.005 as in the paper's
+// Fig. 13 text and at 0: time as a ratio to
 // adaptive in the same run, BV / triangle pairs, and the *miss rate* of fixed-res on random
 // colliding segments (called free although adaptive with epsilon = 0 found a colliding
 // configuration, which an independent static check confirms). Adaptive's miss rate is zero by
@@ -49,11 +50,16 @@ int main(int argc, char** argv) {
           coll_segs.push_back(seg);
       }
     }
-    CheckOptions ad, ad0;
-    ad.epsilon = 0.005;
-    ad0.epsilon = 0.0;
+    CheckOptions ad, ad0, rf, rf0;
+    ad.method = ad0.method = CheckMethod::kAdaptive;  // explicit: the default of CheckOptions is refined
+    rf.method = rf0.method = CheckMethod::kRefined;
+    ad.epsilon = rf.epsilon = 0.005;
+    ad0.epsilon = rf0.epsilon = 0.0;
     const auto A = bench::Run(checker, free_segs, ad);
     const auto A0 = bench::Run(checker, free_segs, ad0);
+    const auto R = bench::Run(checker, free_segs, rf);
+    const auto R0 = bench::Run(checker, free_segs, rf0);
+    const auto D = bench::Run(checker, free_segs, CheckOptions{});  // what a user gets without options
     md << "## " << name << "\n\n| checker | T (ms) | T / adaptive | BV | Tri | miss rate |\n|---|---|---|---|---|---|\n";
     char line[256];
     std::snprintf(line, sizeof line, "| adaptive eps=0.005 | %.3f | 1.00 | %.0f | %.1f | 0 (by construction) |\n", A.ms_per(),
@@ -62,9 +68,28 @@ int main(int argc, char** argv) {
     std::snprintf(line, sizeof line, "| adaptive eps=0 | %.3f | %.2f | %.0f | %.1f | 0 (by construction) |\n", A0.ms_per(),
                   A0.seconds / A.seconds, A0.bv_per(), A0.tri_per());
     md << line;
+    std::snprintf(line, sizeof line, "| refined eps=0.005 | %.3f | %.2f | %.0f | %.1f | 0 (by construction) |\n",
+                  R.ms_per(), R.seconds / A.seconds, R.bv_per(), R.tri_per());
+    md << line;
+    std::snprintf(line, sizeof line, "| refined eps=0 | %.3f | %.2f | %.0f | %.1f | 0 (by construction) |\n", R0.ms_per(),
+                  R0.seconds / A.seconds, R0.bv_per(), R0.tri_per());
+    md << line;
+    std::snprintf(line, sizeof line, "| default (%s eps=%g) | %.3f | %.2f | %.0f | %.1f | 0 (by construction) |\n",
+                  CheckMethodName(CheckOptions{}.method), CheckOptions{}.epsilon, D.ms_per(), D.seconds / A.seconds,
+                  D.bv_per(), D.tri_per());
+    md << line;
+    csv << name << ",default,," << CheckOptions{}.epsilon << "," << D.ms_per() << "," << D.seconds / A.seconds << ","
+        << D.bv_per() << "," << D.tri_per() << ",0\n";
     csv << name << ",adaptive,," << 0.005 << "," << A.ms_per() << ",1," << A.bv_per() << "," << A.tri_per() << ",0\n";
     csv << name << ",adaptive,,0," << A0.ms_per() << "," << A0.seconds / A.seconds << "," << A0.bv_per() << ","
         << A0.tri_per() << ",0\n";
+    csv << name << ",refined,," << 0.005 << "," << R.ms_per() << "," << R.seconds / A.seconds << "," << R.bv_per() << ","
+        << R.tri_per() << ",0\n";
+    csv << name << ",refined,,0," << R0.ms_per() << "," << R0.seconds / A.seconds << "," << R0.bv_per() << ","
+        << R0.tri_per() << ",0\n";
+    // The claim: at every delta where fixed-res still misses, is the certified checker
+    // faster? Listed per checker (eps 0.005).
+    std::string missing, ad_slower, rf_slower, df_slower;
     double matched_delta = -1, matched_miss = 0;
     bench::Aggregate finest;
     for (double delta : deltas) {
@@ -80,6 +105,15 @@ int main(int argc, char** argv) {
       csv << name << ",fixed," << delta << ",," << F.ms_per() << "," << F.seconds / A.seconds << "," << F.bv_per()
           << "," << F.tri_per() << "," << miss << "\n";
       if (matched_delta < 0 && F.seconds >= A.seconds) matched_delta = delta, matched_miss = miss;
+      if (M.free > 0) {
+        char d[32];
+        std::snprintf(d, sizeof d, "%g", delta);
+        const auto add = [&d](std::string& list) { list += (list.empty() ? "" : ", ") + std::string(d); };
+        add(missing);
+        if (A.seconds >= F.seconds) add(ad_slower);
+        if (R.seconds >= F.seconds) add(rf_slower);
+        if (D.seconds >= F.seconds) add(df_slower);
+      }
       finest = F;
       std::fprintf(stderr, "  %s", line);
     }
@@ -89,7 +123,11 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < free_segs.size(); ++i) contradicted += finest.verdicts[i] == Verdict::kColliding;
     md << "\nFixed-res first costs as much as adaptive (eps 0.005) at delta = " << matched_delta
        << ", where it still misses " << 100 * matched_miss << "% of colliding segments. Adaptive free verdicts "
-       << "contradicted by fixed-res at delta = " << deltas.back() << ": " << contradicted << " of " << n << ".\n\n";
+       << "contradicted by fixed-res at delta = " << deltas.back() << ": " << contradicted << " of " << n << ".\n\n"
+       << "Deltas where fixed-res still misses: " << (missing.empty() ? "none" : missing)
+       << ". Of those, fixed-res is faster than adaptive eps=0.005 at: " << (ad_slower.empty() ? "none" : ad_slower)
+       << "; faster than refined eps=0.005 at: " << (rf_slower.empty() ? "none" : rf_slower)
+       << "; faster than the default at: " << (df_slower.empty() ? "none" : df_slower) << ".\n\n";
   }
   bench::Write("table6.md", md.str());
   bench::Write("table6.csv", csv.str());
