@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -39,6 +40,15 @@ inline std::string ResultsDir() {
 
 inline double Seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// CPU time of the calling thread: on a machine shared with other jobs (load averages of 7 on
+/// 2 cores were seen) wall time mostly measures the neighbours; single-threaded checks are
+/// timed by this instead.
+inline double CpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 /// One progress line on stderr, overwritten in place.

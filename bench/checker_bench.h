@@ -20,7 +20,7 @@ using Segments = std::vector<std::pair<Config, Config>>;
 
 struct Aggregate {
   size_t n = 0, free = 0, colliding = 0, undecided = 0;
-  double seconds = 0;
+  double seconds = 0;  ///< CPU time of the thread (CpuSeconds): single-threaded, robust to neighbours' load
   uint64_t bv = 0, tri = 0, fk = 0;
   std::vector<Verdict> verdicts;
   double ms_per() const { return n ? 1e3 * seconds / n : 0; }
@@ -28,13 +28,13 @@ struct Aggregate {
   double tri_per() const { return n ? double(tri) / n : 0; }
 };
 
-/// Runs every segment once with `o` (no cache), timing the whole loop.
+/// Runs every segment once with `o` (no cache), timing the whole loop in thread CPU time.
 inline Aggregate Run(const DynamicChecker& checker, const Segments& segs, CheckOptions o) {
   o.use_cache = false;
   CheckerWorkspace ws;
   Aggregate a;
   a.n = segs.size();
-  const double t0 = Seconds();
+  const double t0 = CpuSeconds();
   for (const auto& [q_a, q_b] : segs) {
     const CheckResult r = checker.CheckSegment(q_a, q_b, o, ws);
     a.bv += r.stats.bv_tests;
@@ -45,7 +45,7 @@ inline Aggregate Run(const DynamicChecker& checker, const Segments& segs, CheckO
     a.undecided += r.verdict == Verdict::kUndecided;
     a.verdicts.push_back(r.verdict);
   }
-  a.seconds = Seconds() - t0;
+  a.seconds = CpuSeconds() - t0;
   return a;
 }
 
@@ -68,8 +68,8 @@ inline Segments Sample(const DynamicChecker& checker, size_t n, SegmentKind kind
 }
 
 /// Parses `--name value` pairs; unknown names print usage and exit.
-inline std::map<std::string, std::string> Args(int argc, char** argv, const std::map<std::string, std::string>& defaults,
-                                               const char* usage) {
+inline std::map<std::string, std::string> Args(int argc, char** argv,
+                                               const std::map<std::string, std::string>& defaults, const char* usage) {
   std::map<std::string, std::string> a = defaults;
   for (int i = 1; i < argc; i += 2) {
     const std::string k = argv[i];

@@ -48,9 +48,9 @@ bool FirstContact(const CompiledScene& s, const Config& q_a, const Config& q_b, 
 }
 
 struct Case {
-  size_t segment = 0;  // index among the cell's seeded segments
+  size_t segment = 0;    // index among the cell's seeded segments
   double d = 0, hi = 0;  // hi: q(hi) of the original segment collides (t* within 1e-12 below)
-  bool past = false;  // ends at t* + d (colliding) rather than t* - d (free)
+  bool past = false;     // ends at t* + d (colliding) rather than t* - d (free)
   Config q_a, q_b;
 };
 
@@ -83,10 +83,15 @@ std::string Vec(const Config& q) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  auto args = bench::Args(argc, argv,
-                          {{"segments", "10"}, {"cells", ""}, {"builtins", "fig1a,fig11a,fig12d"}, {"budget", "2"},
-                           {"samples", "2000"}, {"seed", "1"}},
-                          "[--segments N] [--cells a,b,...] [--builtins a,b,...] [--budget S] [--samples M] [--seed S]");
+  auto args =
+      bench::Args(argc, argv,
+                  {{"segments", "10"},
+                   {"cells", ""},
+                   {"builtins", "fig1a,fig11a,fig12d"},
+                   {"budget", "2"},
+                   {"samples", "2000"},
+                   {"seed", "1"}},
+                  "[--segments N] [--cells a,b,...] [--builtins a,b,...] [--budget S] [--samples M] [--seed S]");
   const size_t n = std::stoul(args["segments"]), samples = std::stoul(args["samples"]);
   const double budget = std::stod(args["budget"]);
   const uint64_t seed = std::stoull(args["seed"]);
@@ -128,8 +133,9 @@ int main(int argc, char** argv) {
   };
 
   std::ostringstream md, csv, summary, repro;
-  csv << "cell,method,side,d,segments,ms_median,ms_p90,ms_max,free,colliding,undecided,static_ms,median_over_static,"
-         "past_called_free,short_colliding_confirmed\n";
+  csv << "cell,method,side,d,segments,ms_mean,ms_median,ms_p90,ms_max,free,colliding,undecided,static_ms,median_over_"
+         "static,"
+         "past_called_free,short_colliding_confirmed,wall_ms_mean\n";
   md << "# Grazing contacts: segments ending just short of / just past a first contact, epsilon = 0\n\n"
      << "Machine: " << bench::CpuName() << " (2 cores shared with other jobs; one thread). Command: "
      << "`build/bench/adcc_bench_grazing --segments " << n << " --budget " << args["budget"] << " --samples " << samples
@@ -138,9 +144,11 @@ int main(int argc, char** argv) {
      << ", reach 1) that collide by dense static sampling (" << samples << " uniform samples of t, plain overlap, "
      << "`StaticCheck`); the first contact t* is bisected with static checks to " << tol
      << " in t (q(t) = q_a + t (q_b - q_a), the checkers' interpolation). Short: q_a -> q(t* - d), free but grazing. "
-     << "Past: q_a -> q(t* + d), colliding (it contains q(t*), whose static collision is re-checked on the new segment). "
+     << "Past: q_a -> q(t* + d), colliding (it contains q(t*), whose static collision is re-checked on the new "
+        "segment). "
      << "Checkers at epsilon 0, no cache, free prefix off, time budget " << args["budget"]
-     << " s per segment (undecided when it runs out: never called free). "
+     << " s of wall time per segment (undecided when it runs out: never called free). Times are the thread's CPU "
+        "time (the machine is shared with other jobs; wall time, in the CSV, mostly measures their load). "
      << (default_is_refined ? "The default method is refined, so the refined rows are the default's. " : "")
      << "static = one static check (all candidate pairs, at free endpoints), measured in the same run: the ratio "
         "baseline.\n\n"
@@ -192,29 +200,33 @@ int main(int argc, char** argv) {
     double static_ms = 0;
     {
       const size_t reps = std::max<size_t>(200, free_qs.size());
-      const double t0 = bench::Seconds();
+      const double t0 = bench::CpuSeconds();
       for (size_t i = 0; i < reps; ++i) (void)Collides(*scene, free_qs[i % free_qs.size()]);
-      static_ms = 1e3 * (bench::Seconds() - t0) / reps;
+      static_ms = 1e3 * (bench::CpuSeconds() - t0) / reps;
     }
     std::fprintf(stderr, "[%5.0f s] %s: %zu dof, %zu pairs, %zu colliding of %zu segments, static %.4f ms\n",
-                 bench::Seconds() - t_start, name.c_str(), scene->dof(), scene->pairs().size(), found, tried, static_ms);
+                 bench::Seconds() - t_start, name.c_str(), scene->dof(), scene->pairs().size(), found, tried,
+                 static_ms);
 
-    md << "## " << name << "\n\n" << cell.description << ". " << scene->dof() << " dof, " << scene->pairs().size()
-       << " candidate pairs; " << found << " colliding among the first " << tried << " segments; one static check "
-       << Fmt("%.4f", static_ms) << " ms.";
+    md << "## " << name << "\n\n"
+       << cell.description << ". " << scene->dof() << " dof, " << scene->pairs().size() << " candidate pairs; " << found
+       << " colliding among the first " << tried << " segments; one static check " << Fmt("%.4f", static_ms) << " ms.";
     if (past_unconfirmed) md << " " << past_unconfirmed << " past segments whose collision the re-check missed.";
-    md << "\n\n| method | side | d | ms median | p90 | max | median / static | free | colliding | undecided |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|\n";
+    md << "\n\n| method | side | d | ms mean | median | p90 | max | median / static | free | colliding | undecided |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Method& m : methods) {
       for (const bool past : {false, true})
         for (double d : ds) {
           std::vector<double> ms;
           size_t fr = 0, co = 0, un = 0, confirmed = 0, past_free = 0;
+          double wall = 0;  // total wall ms (the budget is wall time)
           for (const Case& c : cases) {
             if (c.past != past || c.d != d) continue;
-            const double t0 = bench::Seconds();
+            const double w0 = bench::Seconds(), t0 = bench::CpuSeconds();
             const CheckResult r = checker.CheckSegment(c.q_a, c.q_b, m.o, ws);
-            ms.push_back(1e3 * (bench::Seconds() - t0));
+            const double t = 1e3 * (bench::CpuSeconds() - t0);
+            wall += 1e3 * (bench::Seconds() - w0);
+            ms.push_back(t);
             fr += r.verdict == Verdict::kFree;
             co += r.verdict == Verdict::kColliding;
             un += r.verdict != Verdict::kFree && r.verdict != Verdict::kColliding;
@@ -223,40 +235,49 @@ int main(int argc, char** argv) {
             if (!past && r.verdict == Verdict::kColliding && Collides(*scene, r.witness->q)) ++confirmed;
             if (past && r.verdict == Verdict::kFree) {
               ++past_free;
-              std::fprintf(stderr, "SOUNDNESS: %s called a past-contact segment free: cell %s seed %lu segment %zu d %g\n",
+              std::fprintf(stderr,
+                           "SOUNDNESS: %s called a past-contact segment free: cell %s seed %lu segment %zu d %g\n",
                            m.name.c_str(), name.c_str(), (unsigned long)seed, c.segment, d);
               repro << "cell " << name << " seed " << seed << " segment " << c.segment << " d " << d << " method "
                     << m.name << " epsilon 0\nq_a " << Vec(c.q_a) << "\nq_b " << Vec(c.q_b) << "\n";
             }
           }
           total_past_free += past_free;
+          double mean = 0;
+          for (double x : ms) mean += x / ms.size();
           const double med = Quantile(ms, 0.5), p90 = Quantile(ms, 0.9),
                        mx = ms.empty() ? 0 : *std::max_element(ms.begin(), ms.end());
           const char* side = past ? "past" : "short";
-          md << "| " << label(m) << " | " << side << " | " << Fmt("%g", d) << " | " << Fmt("%.3f", med) << " | "
-             << Fmt("%.3f", p90) << " | " << Fmt("%.3f", mx) << " | " << Fmt("%.0f", med / static_ms) << " | " << fr
-             << " | " << co;
+          md << "| " << label(m) << " | " << side << " | " << Fmt("%g", d) << " | " << Fmt("%.3f", mean) << " | "
+             << Fmt("%.3f", med) << " | " << Fmt("%.3f", p90) << " | " << Fmt("%.3f", mx) << " | "
+             << Fmt("%.0f", med / static_ms) << " | " << fr << " | " << co;
           if (confirmed) md << " (" << confirmed << " earlier contact)";
           md << " | " << un << " |\n";
-          csv << name << "," << m.name << "," << side << "," << d << "," << ms.size() << "," << Fmt("%.6f", med) << ","
-              << Fmt("%.6f", p90) << "," << Fmt("%.6f", mx) << "," << fr << "," << co << "," << un << ","
-              << Fmt("%.6f", static_ms) << "," << Fmt("%.2f", med / static_ms) << "," << past_free << ","
-              << confirmed << "\n";
+          csv << name << "," << m.name << "," << side << "," << d << "," << ms.size() << "," << Fmt("%.6f", mean) << ","
+              << Fmt("%.6f", med) << "," << Fmt("%.6f", p90) << "," << Fmt("%.6f", mx) << "," << fr << "," << co << ","
+              << un << "," << Fmt("%.6f", static_ms) << "," << Fmt("%.2f", med / static_ms) << "," << past_free << ","
+              << confirmed << "," << Fmt("%.6f", ms.empty() ? 0 : wall / ms.size()) << "\n";
           if (!past)
-            summary << "| " << name << " | " << label(m) << " | " << Fmt("%g", d) << " | " << Fmt("%.3f", med) << " | "
-                    << Fmt("%.3f", p90) << " | " << Fmt("%.3f", mx) << " | " << fr << "/" << co << "/" << un << " |\n";
-          std::fprintf(stderr, "  %-20s %-5s d=%-6g median %9.3f ms  p90 %9.3f  max %9.3f  free %zu coll %zu und %zu\n",
-                       label(m).c_str(), side, d, med, p90, mx, fr, co, un);
+            summary << "| " << name << " | " << label(m) << " | " << Fmt("%g", d) << " | " << Fmt("%.3f", mean) << " | "
+                    << Fmt("%.3f", med) << " | " << Fmt("%.3f", p90) << " | " << Fmt("%.3f", mx) << " | " << fr << "/"
+                    << co << "/" << un << " |\n";
+          std::fprintf(
+              stderr,
+              "  %-20s %-5s d=%-6g mean %9.3f median %9.3f ms  p90 %9.3f  max %9.3f  free %zu coll %zu und %zu\n",
+              label(m).c_str(), side, d, mean, med, p90, mx, fr, co, un);
         }
     }
     md << "\n";
     std::fprintf(stderr, "  cell done in %.0f s\n", bench::Seconds() - t_cell);
   }
   std::ostringstream head;
-  head << "## Summary: short segments (free, grazing)\n\nms per segment; verdicts free/colliding/undecided. Past-contact "
-          "segments called free, over all cells and methods: **"
-       << total_past_free << "**.\n\n| cell | method | d | median | p90 | max | free/coll/und |\n|---|---|---|---|---|---|---|\n"
-       << summary.str() << "\n";
+  head
+      << "## Summary: short segments (free, grazing)\n\nms per segment; verdicts free/colliding/undecided. "
+         "Past-contact "
+         "segments called free, over all cells and methods: **"
+      << total_past_free
+      << "**.\n\n| cell | method | d | mean | median | p90 | max | free/coll/und |\n|---|---|---|---|---|---|---|---|\n"
+      << summary.str() << "\n";
   const std::string text = md.str();
   const size_t cut = text.find("## ");
   bench::Write("grazing.md", text.substr(0, cut) + head.str() + text.substr(cut));

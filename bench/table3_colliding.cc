@@ -24,24 +24,29 @@ const std::map<std::string, Paper> kPaper = {
 
 int main(int argc, char** argv) {
   using namespace adcc;
-  auto args = bench::Args(argc, argv, {{"segments", "1000"}, {"fixed_cap", "5000000"}, {"scenes", "fig1a,fig11a,fig11c,fig12a,fig12c,fig12d"}},
-                          "[--segments N] [--fixed_cap BV] [--scenes a,b,...]");
+  auto args = bench::Args(
+      argc, argv,
+      {{"segments", "1000"}, {"fixed_cap", "5000000"}, {"scenes", "fig1a,fig11a,fig11c,fig12a,fig12c,fig12d"}},
+      "[--segments N] [--fixed_cap BV] [--scenes a,b,...]");
   const size_t n = std::stoul(args["segments"]);
   std::ostringstream md, csv;
   md << "# Table III: " << n << " random colliding segments per environment\n\n"
      << "Machine: " << bench::CpuName() << ". Command: `build/bench/adcc_bench_table3 --segments " << n << "`.\n"
      << "T = mean time per segment (fixed-res in ms; adaptive as a ratio to fixed-res, same run), BV / Tri = pairs "
         "tested per segment. Paper (PQP, 1 GHz PIII) in italics, times in ms.\n\n"
+     << "Times are the thread's CPU time (the machine is shared with other jobs).\n\n"
      << "Fixed-res runs until a midpoint collides, capped at " << args["fixed_cap"]
      << " BV tests per segment; 'capped' counts the segments where it had not found the collision by then.\n\n"
      << "'skipped' counts sampled candidates that adaptive (epsilon 0) could not classify within 2e6 BV tests "
         "(grazing contacts, thin slivers): they are left out, which favours fixed-res.\n\n"
      << "Refined (Section VI) is the default method (`CheckOptions::method`); refined e=0.001 is what a user gets "
         "without options, but with the free prefix off as for the others.\n\n"
-     << "| env | fixed d=0: T (ms) | BV | Tri | capped | adaptive e=0: T/fixed | BV | Tri | adaptive e=0.001: T/fixed | BV | "
+     << "| env | fixed d=0: T (ms) | BV | Tri | capped | adaptive e=0: T/fixed | BV | Tri | adaptive e=0.001: T/fixed "
+        "| BV | "
         "Tri | refined e=0: T/fixed | BV | Tri | refined e=0.001: T/fixed | BV | Tri | skipped |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  csv << "scene,segments,fixed_ms,fixed_bv,fixed_tri,fixed_capped,adaptive0_ratio,adaptive0_bv,adaptive0_tri,adaptive_eps_ratio,"
+  csv << "scene,segments,fixed_ms,fixed_bv,fixed_tri,fixed_capped,adaptive0_ratio,adaptive0_bv,adaptive0_tri,adaptive_"
+         "eps_ratio,"
          "adaptive_eps_bv,adaptive_eps_tri,refined0_ratio,refined0_bv,refined0_tri,refined_eps_ratio,refined_eps_bv,"
          "refined_eps_tri,adaptive0_colliding,refined0_colliding\n";
   for (const std::string& name : bench::Split(args["scenes"])) {
@@ -63,7 +68,8 @@ int main(int argc, char** argv) {
     r0.method = re.method = CheckMethod::kRefined;
     a0.epsilon = r0.epsilon = 0.0;
     ae.epsilon = re.epsilon = 0.001;
-    for (CheckOptions* o : {&fixed, &a0, &ae, &r0, &re}) o->free_prefix = false;  // the paper's checkers stop at the hit
+    for (CheckOptions* o : {&fixed, &a0, &ae, &r0, &re})
+      o->free_prefix = false;  // the paper's checkers stop at the hit
     // Two rounds, summed, to even out noise on a shared machine.
     const std::vector<const CheckOptions*> opts = {&fixed, &a0, &ae, &r0, &re};
     std::vector<bench::Aggregate> agg(opts.size());
@@ -81,12 +87,13 @@ int main(int argc, char** argv) {
     for (auto& x : agg) x.seconds /= 2;
     const bench::Aggregate &F = agg[0], &A0 = agg[1], &AE = agg[2], &R0 = agg[3], &RE = agg[4];
     char line[768];
-    std::snprintf(line, sizeof line,
-                  "| %s | %.3f | %.0f | %.1f | %zu | %.2f | %.0f | %.1f | %.2f | %.0f | %.1f | %.2f | %.0f | %.1f | %.2f | %.0f "
-                  "| %.1f | %zu |\n",
-                  name.c_str(), F.ms_per(), F.bv_per(), F.tri_per(), F.undecided, A0.seconds / F.seconds, A0.bv_per(),
-                  A0.tri_per(), AE.seconds / F.seconds, AE.bv_per(), AE.tri_per(), R0.seconds / F.seconds, R0.bv_per(),
-                  R0.tri_per(), RE.seconds / F.seconds, RE.bv_per(), RE.tri_per(), skipped);
+    std::snprintf(
+        line, sizeof line,
+        "| %s | %.3f | %.0f | %.1f | %zu | %.2f | %.0f | %.1f | %.2f | %.0f | %.1f | %.2f | %.0f | %.1f | %.2f | %.0f "
+        "| %.1f | %zu |\n",
+        name.c_str(), F.ms_per(), F.bv_per(), F.tri_per(), F.undecided, A0.seconds / F.seconds, A0.bv_per(),
+        A0.tri_per(), AE.seconds / F.seconds, AE.bv_per(), AE.tri_per(), R0.seconds / F.seconds, R0.bv_per(),
+        R0.tri_per(), RE.seconds / F.seconds, RE.bv_per(), RE.tri_per(), skipped);
     md << line;
     auto it = kPaper.find(name);
     if (it != kPaper.end())

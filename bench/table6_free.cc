@@ -17,7 +17,8 @@
 int main(int argc, char** argv) {
   using namespace adcc;
   auto args = bench::Args(argc, argv,
-                          {{"segments", "1000"}, {"scenes", "fig11c,fig12a,fig11a,fig12d"},
+                          {{"segments", "1000"},
+                           {"scenes", "fig11c,fig12a,fig11a,fig12d"},
                            {"deltas", "0.4,0.2,0.1,0.05,0.02,0.01,0.005,0.002,0.001"}},
                           "[--segments N] [--scenes a,b] [--deltas d1,d2,...]");
   const size_t n = std::stoul(args["segments"]);
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   md << "# Table VI and Fig. 13: " << n << " random free segments (and " << n
      << " colliding ones for miss rates)\n\nMachine: " << bench::CpuName()
      << ". Command: `build/bench/adcc_bench_table6 --segments " << n << "`.\n"
+     << "Times are the thread's CPU time (the machine is shared with other jobs).\n\n"
      << "Fixed-res time is a ratio to adaptive (epsilon 0.005) on the same free segments, same run. Miss rate: "
         "fraction of colliding segments that fixed-res calls free.\n"
      << "Paper, Table VI: 11c fixed 14.6 ms / 15,060 BV / 19.8 tri vs adaptive 11.3 ms / 9,239 / 200.8; 12a fixed "
@@ -46,7 +48,8 @@ int main(int argc, char** argv) {
       exact.epsilon = 0.0;
       for (const auto& seg : bench::Sample(checker, 2 * n, SegmentKind::kColliding, 607)) {
         const CheckResult r = checker.CheckSegment(seg.first, seg.second, exact, ws);
-        if (coll_segs.size() < n && r.verdict == Verdict::kColliding && StaticCheck(*scene, r.witness->q, false).collides)
+        if (coll_segs.size() < n && r.verdict == Verdict::kColliding &&
+            StaticCheck(*scene, r.witness->q, false).collides)
           coll_segs.push_back(seg);
       }
     }
@@ -60,19 +63,20 @@ int main(int argc, char** argv) {
     const auto R = bench::Run(checker, free_segs, rf);
     const auto R0 = bench::Run(checker, free_segs, rf0);
     const auto D = bench::Run(checker, free_segs, CheckOptions{});  // what a user gets without options
-    md << "## " << name << "\n\n| checker | T (ms) | T / adaptive | BV | Tri | miss rate |\n|---|---|---|---|---|---|\n";
+    md << "## " << name
+       << "\n\n| checker | T (ms) | T / adaptive | BV | Tri | miss rate |\n|---|---|---|---|---|---|\n";
     char line[256];
-    std::snprintf(line, sizeof line, "| adaptive eps=0.005 | %.3f | 1.00 | %.0f | %.1f | 0 (by construction) |\n", A.ms_per(),
-                  A.bv_per(), A.tri_per());
+    std::snprintf(line, sizeof line, "| adaptive eps=0.005 | %.3f | 1.00 | %.0f | %.1f | 0 (by construction) |\n",
+                  A.ms_per(), A.bv_per(), A.tri_per());
     md << line;
-    std::snprintf(line, sizeof line, "| adaptive eps=0 | %.3f | %.2f | %.0f | %.1f | 0 (by construction) |\n", A0.ms_per(),
-                  A0.seconds / A.seconds, A0.bv_per(), A0.tri_per());
+    std::snprintf(line, sizeof line, "| adaptive eps=0 | %.3f | %.2f | %.0f | %.1f | 0 (by construction) |\n",
+                  A0.ms_per(), A0.seconds / A.seconds, A0.bv_per(), A0.tri_per());
     md << line;
     std::snprintf(line, sizeof line, "| refined eps=0.005 | %.3f | %.2f | %.0f | %.1f | 0 (by construction) |\n",
                   R.ms_per(), R.seconds / A.seconds, R.bv_per(), R.tri_per());
     md << line;
-    std::snprintf(line, sizeof line, "| refined eps=0 | %.3f | %.2f | %.0f | %.1f | 0 (by construction) |\n", R0.ms_per(),
-                  R0.seconds / A.seconds, R0.bv_per(), R0.tri_per());
+    std::snprintf(line, sizeof line, "| refined eps=0 | %.3f | %.2f | %.0f | %.1f | 0 (by construction) |\n",
+                  R0.ms_per(), R0.seconds / A.seconds, R0.bv_per(), R0.tri_per());
     md << line;
     std::snprintf(line, sizeof line, "| default (%s eps=%g) | %.3f | %.2f | %.0f | %.1f | 0 (by construction) |\n",
                   CheckMethodName(CheckOptions{}.method), CheckOptions{}.epsilon, D.ms_per(), D.seconds / A.seconds,
@@ -83,8 +87,8 @@ int main(int argc, char** argv) {
     csv << name << ",adaptive,," << 0.005 << "," << A.ms_per() << ",1," << A.bv_per() << "," << A.tri_per() << ",0\n";
     csv << name << ",adaptive,,0," << A0.ms_per() << "," << A0.seconds / A.seconds << "," << A0.bv_per() << ","
         << A0.tri_per() << ",0\n";
-    csv << name << ",refined,," << 0.005 << "," << R.ms_per() << "," << R.seconds / A.seconds << "," << R.bv_per() << ","
-        << R.tri_per() << ",0\n";
+    csv << name << ",refined,," << 0.005 << "," << R.ms_per() << "," << R.seconds / A.seconds << "," << R.bv_per()
+        << "," << R.tri_per() << ",0\n";
     csv << name << ",refined,,0," << R0.ms_per() << "," << R0.seconds / A.seconds << "," << R0.bv_per() << ","
         << R0.tri_per() << ",0\n";
     // The claim: at every delta where fixed-res still misses, is the certified checker
