@@ -28,6 +28,13 @@ target_link_libraries(adcc_bench_cells PRIVATE adcc_bench_cells_lib)
 adcc_bench(adcc_bench_grazing grazing.cc)
 target_link_libraries(adcc_bench_grazing PRIVATE adcc_bench_cells_lib)
 if(ADCC_BUILD_TESTS)
+  # Exits 1 when a checker calls a segment ending just past a contact free.
+  add_test(NAME BenchGrazing.PastContactNeverFree
+           COMMAND adcc_bench_grazing --cells fig11a,fig1a --segments 3 --budget 2)
+  set_tests_properties(BenchGrazing.PastContactNeverFree PROPERTIES LABELS "bench;slow"
+                       ENVIRONMENT "ADCC_BENCH_RESULTS=${CMAKE_CURRENT_BINARY_DIR}/results")
+endif()
+if(ADCC_BUILD_TESTS)
   add_test(NAME BenchCells.ExportReadsBackTheSameCells
            COMMAND adcc_bench_cells --out ${CMAKE_CURRENT_BINARY_DIR}/cells_check --segments 5 --check 1)
   set_tests_properties(BenchCells.ExportReadsBackTheSameCells PROPERTIES LABELS "bench;slow")

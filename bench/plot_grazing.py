@@ -38,6 +38,7 @@ for ax, name in zip(axes.flat, names):
 for ax in list(axes.flat)[len(names):]:
     ax.axis("off")
 axes.flat[0].legend(fontsize=7)
-fig.suptitle("Grazing segments ending at t* - d, epsilon 0: median ms (bar to p90); dotted: 10 ms", fontsize=10)
+fig.suptitle("Grazing segments ending at t* - d, epsilon 0: median CPU ms (bar to p90); refined is the default; dotted: 10 ms",
+             fontsize=10)
 fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=110)
