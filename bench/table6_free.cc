@@ -126,7 +126,8 @@ int main(int argc, char** argv) {
     size_t contradicted = 0;
     for (size_t i = 0; i < free_segs.size(); ++i) contradicted += finest.verdicts[i] == Verdict::kColliding;
     md << "\nFixed-res first costs as much as adaptive (eps 0.005) at delta = " << matched_delta
-       << ", where it still misses " << 100 * matched_miss << "% of colliding segments. Adaptive free verdicts "
+       << ", where it still misses " << std::to_string(int(matched_miss * coll_segs.size() + 0.5)) << " of "
+       << coll_segs.size() << " colliding segments. Adaptive free verdicts "
        << "contradicted by fixed-res at delta = " << deltas.back() << ": " << contradicted << " of " << n << ".\n\n"
        << "Deltas where fixed-res still misses: " << (missing.empty() ? "none" : missing)
        << ". Of those, fixed-res is faster than adaptive eps=0.005 at: " << (ad_slower.empty() ? "none" : ad_slower)
