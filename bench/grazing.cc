@@ -82,7 +82,7 @@ std::string Vec(const Config& q) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   auto args =
       bench::Args(argc, argv,
                   {{"segments", "10"},
@@ -291,4 +291,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+// Bad input (an unknown cell, a missing model) ends with the error, naming what was wrong.
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "adcc_bench_grazing: %s\n", e.what());
+    return 2;
+  }
 }
