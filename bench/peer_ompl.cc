@@ -156,11 +156,13 @@ int main(int argc, char** argv) {
         "candidate pairs, plain overlap.\n"
      << "- adcc `adaptive e=0` / `refined e=0`: certified, epsilon 0 (same semantics as plain overlap), time budget 1 s "
         "per segment (undecided when it runs out: never called free); `default` "
-        "is what a user gets without `--method`: adaptive, epsilon 1e-3 (pairs closer than 1 mm count as colliding), "
-        "free prefix on.\n"
+        "is what a user gets without `--method`: "
+     << CheckMethodName(CheckOptions{}.method) << ", epsilon " << CheckOptions{}.epsilon
+     << " (pairs closer than that count as colliding), free prefix on.\n"
      << "- Ground truth: OMPL's bisection at f = 1e-4 over the same FCL checker, united with the adcc e=0 witnesses "
         "that FCL confirms. missed = called free but colliding; extra = called colliding, ground truth free.\n"
-     << "- x@zero-miss: adcc time / OMPL time at the coarsest f where OMPL misses nothing (`-` when none does); "
+     << "- x@zero-miss: adcc time / OMPL time at the coarsest f from which on OMPL misses nothing (there and at every "
+        "finer f measured; `-` when none does); "
         "x@0.01: / OMPL at f = 0.01.\n\n";
   const double t_start = bench::Seconds();
   for (const std::string& name : names) {
@@ -196,6 +198,7 @@ int main(int argc, char** argv) {
     };
     std::vector<AdccRun> runs(3);
     runs[0].name = "adaptive e=0";
+    runs[0].o.method = CheckMethod::kAdaptive;
     runs[1].name = "refined e=0";
     runs[1].o.method = CheckMethod::kRefined;
     for (int k = 0; k < 2; ++k) {
@@ -259,12 +262,10 @@ int main(int argc, char** argv) {
       peer.push_back(row);
       std::fprintf(stderr, "  OMPL f=%-11g %9.3f ms/segment, %zu missed\n", f, row.ms, row.missed);
     }
+    // The coarsest fraction from which on OMPL misses nothing: zero misses there and at every
+    // finer fraction measured (peer rows run from coarse to fine).
     const Row* zero = nullptr;
-    for (const Row& r : peer)
-      if (r.missed == 0) {
-        zero = &r;
-        break;
-      }
+    for (auto it = peer.rbegin(); it != peer.rend() && it->missed == 0; ++it) zero = &*it;
 
     md << "## " << name << "\n\n" << cell.description << ". " << scene->dof() << " dof, " << scene->pairs().size()
        << " candidate pairs, " << segs.size() << " segments, " << gt_colliding << " colliding by ground truth ("

@@ -3,7 +3,17 @@
 #include <algorithm>
 #include <utility>
 
+#include "adcc/checker/dynamic_checker.h"
+
 namespace adcc {
+
+void SegmentState::Collide(double t, uint32_t a, uint32_t b) {
+  verdict = Verdict::kColliding;
+  witness.t = t;
+  witness.a = a;
+  witness.b = b;
+  CheckerWorkspace::Interpolate(q_a, q_b, t, witness.q);  // q(t) exactly as the checkers compute it
+}
 
 void SegmentState::ReleaseQueue() {
   heap.clear();

@@ -135,13 +135,7 @@ class AdaptiveSearch {
     return prefix;
   }
 
-  void Collide(double t, uint32_t p) {
-    st_.verdict = Verdict::kColliding;
-    st_.witness.t = t;
-    st_.witness.a = pairs_[p].a;
-    st_.witness.b = pairs_[p].b;
-    CheckerWorkspace::Interpolate(st_.q_a, st_.q_b, t, st_.witness.q);
-  }
+  void Collide(double t, uint32_t p) { st_.Collide(t, pairs_[p].a, pairs_[p].b); }
 
   CheckStats work;  // spent in this query on this segment
 

@@ -41,7 +41,13 @@ class RefinedSearch {
   }
 
   RefinedSearch(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, SegmentState& st, uint32_t id)
-      : scene_(scene), o_(o), ws_(ws), st_(st), id_(id), pairs_(scene.pairs_for(o.epsilon + o.clearance)), travel_(scene.dof()) {
+      : scene_(scene),
+        o_(o),
+        ws_(ws),
+        st_(st),
+        id_(id),
+        pairs_(scene.pairs_for(o.epsilon + o.clearance)),
+        travel_(scene.dof()) {
     StraightTravel(st.q_a, st.q_b, travel_.data());
   }
 
@@ -91,38 +97,27 @@ class RefinedSearch {
     const RefinedEntry e = heap.back();
     heap.pop_back();
     ++work.queue_pops;
-    auto keep = [&] {  // back into the queue, uncertified: the free prefix must see it
-      heap.push_back(e);
-      std::push_heap(heap.begin(), heap.end());
-    };
-    stack_.clear();
-    stack_.emplace_back(e.n1, e.n2);
-    while (!stack_.empty()) {
-      const auto [x1, x2] = stack_.back();
-      stack_.pop_back();
-      // Copies: the arena may grow (and move) below.
-      const GreedyTree::Node a = st_.nodes[x1];
-      const GreedyTree::Node b = st_.nodes[x2];
-      ADCC_ASSERT(a.i == b.i && a.j == b.j);  // both trees split the same BV pair the same way
-      if (CertifiedSeparated(BvLambda(e.pair, x1, e.t1, e.t2), Eta(x1), Eta(x2))) continue;
-      if (a.child >= 0 && b.child >= 0) {
-        stack_.emplace_back(a.child, b.child);
-        stack_.emplace_back(a.child + 1, b.child + 1);
-        continue;
-      }
+    StepStatus status = StepStatus::kOpen;
+    Descend(e, [&](int32_t x1, int32_t x2, int32_t i, int32_t j) {
       const double tm = 0.5 * (e.t1 + e.t2);
       if (!(e.t1 < tm && tm < e.t2)) {
-        keep();
-        return StepStatus::kStuck;
+        status = StepStatus::kStuck;
+        return false;
       }
-      const int32_t mid = MidTree(tm, e.pair, a.i, a.j);
+      const int32_t mid = MidTree(tm, e.pair, i, j);
       if (mid < 0) {
-        keep();
-        Collide(tm, e.pair);
-        return StepStatus::kColliding;
+        st_.Collide(tm, pairs_[e.pair].a, pairs_[e.pair].b);
+        status = StepStatus::kColliding;
+        return false;
       }
       Push(e.t1, tm, e.pair, x1, mid);
       Push(tm, e.t2, e.pair, mid, x2);
+      return true;
+    });
+    if (status != StepStatus::kOpen) {  // back into the queue, uncertified: the free prefix must see it
+      heap.push_back(e);
+      std::push_heap(heap.begin(), heap.end());
+      return status;
     }
     return heap.empty() ? StepStatus::kFree : StepStatus::kOpen;
   }
@@ -145,34 +140,23 @@ class RefinedSearch {
       const RefinedEntry e = q.back();
       q.pop_back();
       ++work.queue_pops;
-      stack_.clear();
-      stack_.emplace_back(e.n1, e.n2);
-      while (!stack_.empty()) {
-        const auto [x1, x2] = stack_.back();
-        stack_.pop_back();
-        const GreedyTree::Node a = st_.nodes[x1];
-        const GreedyTree::Node b = st_.nodes[x2];
-        if (CertifiedSeparated(BvLambda(e.pair, x1, e.t1, e.t2), Eta(x1), Eta(x2))) continue;
-        if (a.child >= 0 && b.child >= 0) {
-          stack_.emplace_back(a.child, b.child);
-          stack_.emplace_back(a.child + 1, b.child + 1);
-          continue;
-        }
+      Descend(e, [&](int32_t x1, int32_t x2, int32_t i, int32_t j) {
         const double tm = 0.5 * (e.t1 + e.t2);
         if (!(e.t1 < tm && tm < e.t2)) {
           cap = std::min(cap, e.t1);
           stuck = true;
-          break;
+          return false;
         }
-        const int32_t mid = MidTree(tm, e.pair, a.i, a.j);
+        const int32_t mid = MidTree(tm, e.pair, i, j);
         if (mid < 0) {
           cap = std::min(cap, tm);
-          push(e.t1, tm, e.pair, x1, ZeroNode(e.pair, a.i, a.j));  // the half after the contact cannot extend it
+          push(e.t1, tm, e.pair, x1, ZeroNode(e.pair, i, j));  // the half after the contact cannot extend it
         } else {
           push(e.t1, tm, e.pair, x1, mid);
           push(tm, e.t2, e.pair, mid, x2);
         }
-      }
+        return true;
+      });
     }
     double prefix = cap;
     for (const RefinedEntry& e : q) prefix = std::min(prefix, e.t1);
@@ -182,17 +166,35 @@ class RefinedSearch {
     return prefix;
   }
 
-  void Collide(double t, uint32_t p) {
-    st_.verdict = Verdict::kColliding;
-    st_.witness.t = t;
-    st_.witness.a = pairs_[p].a;
-    st_.witness.b = pairs_[p].b;
-    CheckerWorkspace::Interpolate(st_.q_a, st_.q_b, t, st_.witness.q);
-  }
+  void Collide(double t, uint32_t p) { st_.Collide(t, pairs_[p].a, pairs_[p].b); }
 
   CheckStats work;  // spent in this query on this segment
 
  private:
+  // COLLISION-TEST's walk (Fig. 16) over the intersection of entry e's two trees: BV pairs that
+  // pass inequality (1) are pruned, internal pairs descended, and at every surviving leaf pair
+  // `bisect(x1, x2, i, j)` is called (nodes x1, x2 of BV pair (i, j)); false ends the walk.
+  template <typename Bisect>
+  void Descend(const RefinedEntry& e, Bisect bisect) {
+    stack_.clear();
+    stack_.emplace_back(e.n1, e.n2);
+    while (!stack_.empty()) {
+      const auto [x1, x2] = stack_.back();
+      stack_.pop_back();
+      // Copies: `bisect` may grow (and move) the arena.
+      const GreedyTree::Node a = st_.nodes[x1];
+      const GreedyTree::Node b = st_.nodes[x2];
+      ADCC_ASSERT(a.i == b.i && a.j == b.j);  // both trees split the same BV pair the same way
+      if (CertifiedSeparated(BvLambda(e.pair, x1, e.t1, e.t2), Eta(x1), Eta(x2))) continue;
+      if (a.child >= 0 && b.child >= 0) {
+        stack_.emplace_back(a.child, b.child);
+        stack_.emplace_back(a.child + 1, b.child + 1);
+        continue;
+      }
+      if (!bisect(x1, x2, a.i, a.j)) return;
+    }
+  }
+
   // GREEDY-DIST2 below BV pair (i, j) of pair p at poses X into `out`; false on contact (or
   // closer than epsilon + clearance), the tree then partial.
   static bool TreeAt(const CompiledScene& scene, const CheckOptions& o, const std::vector<Pose>& X, uint32_t p,

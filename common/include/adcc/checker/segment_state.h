@@ -60,6 +60,8 @@ struct SegmentState {
   bool finished() const { return verdict != Verdict::kUndecided; }
   bool queue_empty() const { return heap.empty() && refined_heap.empty(); }
   size_t queue_size() const { return heap.size() + refined_heap.size(); }
+  /// Records the verdict: objects a and b collide (or come closer than allowed) at q(t).
+  void Collide(double t, uint32_t a, uint32_t b);
   /// Drops the queue (a decided segment needs it no more).
   void ReleaseQueue();
   /// The same state for the segment traversed the other way (q_b -> q_a): t -> 1 - t, the
