@@ -26,6 +26,7 @@
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/scene/scene_compiler.h"
 #include "bench_util.h"
+#include "ompl/fcl_checker.h"
 #include "cells/cells.h"
 #include "checker_bench.h"
 
@@ -33,47 +34,7 @@ namespace {
 
 using namespace adcc;
 namespace ob = ompl::base;
-
-// FCL over the compiled scene's objects and candidate pairs: plain overlap, first hit stops.
-class FclChecker {
- public:
-  explicit FclChecker(const CompiledScene& s) : s_(s) {
-    for (size_t o = 0; o < s.objects().size(); ++o) {
-      const auto& rec = s.objects()[o];
-      auto m = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      std::vector<fcl::Vector3d> v;
-      std::vector<fcl::Triangle> t;
-      for (const auto& p : s.vertices(rec)) v.emplace_back(p.p[0], p.p[1], p.p[2]);
-      for (const auto& tr : s.triangles(rec)) t.emplace_back(tr.v[0], tr.v[1], tr.v[2]);
-      m->beginModel();
-      m->addSubModel(v, t);
-      m->endModel();
-      objects_.push_back(std::make_unique<fcl::CollisionObjectd>(m));
-    }
-  }
-  bool Collides(const double* q) {
-    ++calls_;
-    ForwardKinematics(s_, q, X_WF_);
-    for (size_t o = 0; o < objects_.size(); ++o) {
-      const Pose& X = X_WF_[s_.objects()[o].frame];
-      objects_[o]->setTransform(X.linear(), X.translation());
-      objects_[o]->computeAABB();
-    }
-    const fcl::CollisionRequestd req;  // one contact, no distances: plain overlap
-    for (const auto& p : s_.pairs()) {
-      fcl::CollisionResultd res;
-      if (fcl::collide(objects_[p.a].get(), objects_[p.b].get(), req, res) > 0) return true;
-    }
-    return false;
-  }
-  uint64_t calls() const { return calls_; }
-
- private:
-  const CompiledScene& s_;
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects_;
-  std::vector<Pose> X_WF_;
-  uint64_t calls_ = 0;
-};
+using adcc::bench::FclChecker;
 
 // OMPL at one longest-valid-segment fraction, over the FCL checker.
 struct OmplPeer {
@@ -90,9 +51,8 @@ struct OmplPeer {
     }
     space->setBounds(bounds);
     si = std::make_shared<ob::SpaceInformation>(space);
-    si->setStateValidityChecker([&fcl](const ob::State* st) {
-      return !fcl.Collides(st->as<ob::RealVectorStateSpace::StateType>()->values);
-    });
+    si->setStateValidityChecker(
+        [&fcl](const ob::State* st) { return !fcl.Collides(st->as<ob::RealVectorStateSpace::StateType>()->values); });
     si->setStateValidityCheckingResolution(fraction);
     mv = std::make_shared<ob::DiscreteMotionValidator>(si);
     si->setMotionValidator(mv);
@@ -129,15 +89,17 @@ std::string Fmt(const char* f, double v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  auto args = bench::Args(argc, argv, {{"segments", "150"}, {"cells", ""}, {"quick", "0"}, {"seed", "1"}, {"reach", "1"}},
-                          "[--segments N] [--cells a,b,...] [--quick 1] [--seed S] [--reach R]");
+  auto args =
+      bench::Args(argc, argv, {{"segments", "150"}, {"cells", ""}, {"quick", "0"}, {"seed", "1"}, {"reach", "1"}},
+                  "[--segments N] [--cells a,b,...] [--quick 1] [--seed S] [--reach R]");
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const bool quick = args["quick"] == "1";
   const size_t n = quick ? 4 : std::stoul(args["segments"]);
   const uint64_t seed = std::stoull(args["seed"]);
   const std::string models = bench::ModelsDir();
   if (models.empty()) std::fprintf(stderr, "shared models not found: builtin cells only\n");
-  std::vector<std::string> names = args["cells"].empty() ? bench::cells::CellNames(models) : bench::Split(args["cells"]);
+  std::vector<std::string> names =
+      args["cells"].empty() ? bench::cells::CellNames(models) : bench::Split(args["cells"]);
   if (quick && args["cells"].empty()) names = {names.front(), "fig11a"};
   const std::vector<double> fractions = {0.01, 0.005, 0.001, 0.0005};
   const double gt_fraction = 1e-4;
@@ -147,14 +109,17 @@ int main(int argc, char** argv) {
   md << "# Peer benchmark, segment level: adcc vs OMPL DiscreteMotionValidator + FCL\n\n"
      << "Machine: " << bench::CpuName() << " (2 cores shared with other jobs; every figure of a cell is "
      << "measured in the same run, ratios are what count). Command: `build/bench/adcc_bench_peer_ompl --segments " << n
-     << " --reach " << args["reach"] << "`. " << n << " seeded segments per cell with free endpoints (bench/cells/README.md; "
-     << "q_b = q_a + f (q_c - q_a), f uniform in (0, " << args["reach"] << "]: at reach 1 they average 0.2 of the extent, "
+     << " --reach " << args["reach"] << "`. " << n
+     << " seeded segments per cell with free endpoints (bench/cells/README.md; "
+     << "q_b = q_a + f (q_c - q_a), f uniform in (0, " << args["reach"]
+     << "]: at reach 1 they average 0.2 of the extent, "
      << "RRTConnect's default range), single thread, "
      << "no cache.\n\n"
      << "- OMPL 1.5 `DiscreteMotionValidator` at longest-valid-segment fraction f of the space extent, state "
         "validity by `fcl::collide` (FCL 0.7, `BVHModel<OBBRSS>` of the same triangles) over the compiled scene's "
         "candidate pairs, plain overlap.\n"
-     << "- adcc `adaptive e=0` / `refined e=0`: certified, epsilon 0 (same semantics as plain overlap), time budget 1 s "
+     << "- adcc `adaptive e=0` / `refined e=0`: certified, epsilon 0 (same semantics as plain overlap), time budget 1 "
+        "s "
         "per segment (undecided when it runs out: never called free); `default` "
         "is what a user gets without `--method`: "
      << CheckMethodName(CheckOptions{}.method) << ", epsilon " << CheckOptions{}.epsilon
@@ -177,7 +142,7 @@ int main(int argc, char** argv) {
     DynamicChecker checker(scene);
     CheckerWorkspace ws;
     std::fprintf(stderr, "[%5.0f s] %s: %zu dof, %zu pairs, %zu segments\n", bench::Seconds() - t_start, name.c_str(),
-                 scene->dof(), scene->pairs().size(), segs.size());
+                 scene->dof(), scene->pairs_for(0.0).size(), segs.size());
 
     // Ground truth by dense sampling (OMPL's bisection order, early exit).
     std::vector<bool> gt(segs.size());
@@ -267,9 +232,10 @@ int main(int argc, char** argv) {
     const Row* zero = nullptr;
     for (auto it = peer.rbegin(); it != peer.rend() && it->missed == 0; ++it) zero = &*it;
 
-    md << "## " << name << "\n\n" << cell.description << ". " << scene->dof() << " dof, " << scene->pairs().size()
-       << " candidate pairs, " << segs.size() << " segments, " << gt_colliding << " colliding by ground truth ("
-       << from_witness << " of them found only by adcc's witnesses";
+    md << "## " << name << "\n\n"
+       << cell.description << ". " << scene->dof() << " dof, " << scene->pairs_for(0.0).size() << " candidate pairs, "
+       << segs.size() << " segments, " << gt_colliding << " colliding by ground truth (" << from_witness
+       << " of them found only by adcc's witnesses";
     if (unconfirmed) md << "; " << unconfirmed << " e=0 witnesses FCL does not confirm (touching)";
     if (endpoint_disagree) md << "; " << endpoint_disagree << " endpoints FCL calls colliding";
     md << ").\n\n| checker | ms / segment | colliding | missed | extra | undecided | x@zero-miss | x@0.01 |\n"

@@ -23,6 +23,7 @@
 #include "adcc/proximity/static_check.h"
 #include "adcc/scene/scene_compiler.h"
 #include "bench_util.h"
+#include "ompl/fcl_checker.h"
 #include "cells/cells.h"
 #include "checker_bench.h"
 #include "ompl/adcc_motion_validator.h"
@@ -32,43 +33,7 @@ namespace {
 using namespace adcc;
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
-
-class FclChecker {  // as in peer_ompl.cc: plain overlap over the candidate pairs
- public:
-  explicit FclChecker(const CompiledScene& s) : s_(s) {
-    for (size_t o = 0; o < s.objects().size(); ++o) {
-      const auto& rec = s.objects()[o];
-      auto m = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      std::vector<fcl::Vector3d> v;
-      std::vector<fcl::Triangle> t;
-      for (const auto& p : s.vertices(rec)) v.emplace_back(p.p[0], p.p[1], p.p[2]);
-      for (const auto& tr : s.triangles(rec)) t.emplace_back(tr.v[0], tr.v[1], tr.v[2]);
-      m->beginModel();
-      m->addSubModel(v, t);
-      m->endModel();
-      objects_.push_back(std::make_unique<fcl::CollisionObjectd>(m));
-    }
-  }
-  bool Collides(const double* q) {
-    ForwardKinematics(s_, q, X_WF_);
-    for (size_t o = 0; o < objects_.size(); ++o) {
-      const Pose& X = X_WF_[s_.objects()[o].frame];
-      objects_[o]->setTransform(X.linear(), X.translation());
-      objects_[o]->computeAABB();
-    }
-    const fcl::CollisionRequestd req;
-    for (const auto& p : s_.pairs()) {
-      fcl::CollisionResultd res;
-      if (fcl::collide(objects_[p.a].get(), objects_[p.b].get(), req, res) > 0) return true;
-    }
-    return false;
-  }
-
- private:
-  const CompiledScene& s_;
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects_;
-  std::vector<Pose> X_WF_;
-};
+using adcc::bench::FclChecker;
 
 struct Stats {
   std::string validator;
@@ -79,9 +44,9 @@ struct Stats {
 }  // namespace
 
 int main(int argc, char** argv) {
-  auto args = bench::Args(argc, argv, {{"queries", "15"}, {"cells", "ur10_thin,franka_fer_thin"}, {"time", "2"},
-                                       {"seed", "1"}},
-                          "[--queries N] [--cells a,b] [--time SECONDS] [--seed S]");
+  auto args =
+      bench::Args(argc, argv, {{"queries", "15"}, {"cells", "ur10_thin,franka_fer_thin"}, {"time", "2"}, {"seed", "1"}},
+                  "[--queries N] [--cells a,b] [--time SECONDS] [--seed S]");
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const uint64_t seed = std::stoull(args["seed"]);
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
@@ -124,7 +89,9 @@ int main(int argc, char** argv) {
       double fraction;  // 0: adcc
       CheckOptions o;
     };
-    std::vector<V> vs = {{"OMPL+FCL f=0.01", 0.01, {}}, {"OMPL+FCL f=0.001", 0.001, {}}, {"adcc default", 0, {}},
+    std::vector<V> vs = {{"OMPL+FCL f=0.01", 0.01, {}},
+                         {"OMPL+FCL f=0.001", 0.001, {}},
+                         {"adcc default", 0, {}},
                          {"adcc refined e=0", 0, {}}};
     vs[3].o.method = CheckMethod::kRefined;
     vs[3].o.epsilon = 0;
@@ -140,9 +107,8 @@ int main(int argc, char** argv) {
     CheckerWorkspace ws;
     for (const V& v : vs) {
       og::SimpleSetup ss(space);
-      ss.setStateValidityChecker([&fcl](const ob::State* st) {
-        return !fcl.Collides(st->as<ob::RealVectorStateSpace::StateType>()->values);
-      });
+      ss.setStateValidityChecker(
+          [&fcl](const ob::State* st) { return !fcl.Collides(st->as<ob::RealVectorStateSpace::StateType>()->values); });
       auto si = ss.getSpaceInformation();
       if (v.fraction > 0) {
         si->setStateValidityCheckingResolution(v.fraction);
@@ -182,8 +148,8 @@ int main(int argc, char** argv) {
       const double median = t.empty() ? 0 : t[t.size() / 2];
       const double mean = t.empty() ? 0 : std::accumulate(t.begin(), t.end(), 0.0) / t.size();
       char line[256];
-      std::snprintf(line, sizeof line, "| %s | %s | %zu/%zu | %.1f | %.1f | %zu (%zu) |\n", name.c_str(), v.name.c_str(),
-                    st.solved, st.queries, median, mean, st.not_certified, st.colliding);
+      std::snprintf(line, sizeof line, "| %s | %s | %zu/%zu | %.1f | %.1f | %zu (%zu) |\n", name.c_str(),
+                    v.name.c_str(), st.solved, st.queries, median, mean, st.not_certified, st.colliding);
       md << line;
       std::fprintf(stderr, "%s", line);
       csv << name << "," << v.name << "," << st.queries << "," << st.solved << "," << median << "," << mean << ","

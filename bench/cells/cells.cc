@@ -469,7 +469,7 @@ std::string ExportCell(const Cell& cell, const CompiledScene& compiled, const Se
 
   std::ostringstream p;
   p << "a,b\n";
-  for (const auto& pr : compiled.pairs()) p << compiled.object_name(pr.a) << "," << compiled.object_name(pr.b) << "\n";
+  for (const auto& pr : compiled.pairs_for(0.0)) p << compiled.object_name(pr.a) << "," << compiled.object_name(pr.b) << "\n";
   WriteText((dir / "pairs.csv").string(), p.str());
 
   std::ostringstream c;
