@@ -144,6 +144,19 @@ struct ServiceSecurityTest : ::testing::Test {
     CheckRequest request = SegmentRequest(SampleSegments(DynamicChecker(scene), 20, so), o, scene->id());
     return {request, CheckerPool({.threads = 1}).Check(scene, request)};
   }
+  /// Runs the probe with `args` while client_a (connected before the probe starts, so that its
+  /// answers overlap the probe's run) checks batches; the probe's JSON, client_a's answered
+  /// batches and its mismatched or failed answers.
+  json ProbeWhileClientAIsServed(const std::vector<std::string>& args, int* answered, int* bad) const {
+    Client client(Secured("client_a"));
+    Probe probe(args);
+    std::atomic<bool> stop{false};
+    std::thread checker([&] { *bad = CheckUntil(client, stop, answered); });
+    const json out = probe.Finish();
+    stop = true;
+    checker.join();
+    return out;
+  }
   /// client_a checking batches (at least one) until `stop`; the number of mismatched or failed
   /// answers.
   int CheckUntil(Client& client, const std::atomic<bool>& stop, int* answered) const {
@@ -195,14 +208,8 @@ TEST_F(ServiceSecurityTest, UnauthenticatedParticipantCanNeitherSubmitNorRead) {
   for (const char* a : {"--read-partition", "adcc.c.client_a", "--read-partition", "default", "--request-partition",
                         "adcc.c.client_a", "--client-id", "client_a/intruder"})
     args.push_back(a);
-  Client client(Secured("client_a"));  // connected before the probe starts: answers overlap its run
-  Probe probe(args);
-  std::atomic<bool> stop{false};
   int answered = 0, bad = 0;
-  std::thread checker([&] { bad = CheckUntil(client, stop, &answered); });
-  const json out = probe.Finish();
-  stop = true;
-  checker.join();
+  const json out = ProbeWhileClientAIsServed(args, &answered, &bad);
   ASSERT_FALSE(out.contains("error")) << out.dump();
   EXPECT_GT(answered, 0);
   EXPECT_EQ(bad, 0);
@@ -226,14 +233,8 @@ TEST_F(ServiceSecurityTest, OtherIdentityCannotReadClientAResults) {
                         "adcc.c.client_a", "--read-partition", "adcc.c.client_b", "--request-partition",
                         "adcc.c.client_b", "--client-id", "client_a/posing"})
     args.push_back(a);
-  Client client(Secured("client_a"));  // connected before the probe starts: answers overlap its run
-  Probe probe(args);
-  std::atomic<bool> stop{false};
   int answered = 0, bad = 0;
-  std::thread checker([&] { bad = CheckUntil(client, stop, &answered); });
-  const json out = probe.Finish();
-  stop = true;
-  checker.join();
+  const json out = ProbeWhileClientAIsServed(args, &answered, &bad);
   ASSERT_FALSE(out.contains("error")) << out.dump();
   EXPECT_GT(answered, 0);
   EXPECT_EQ(bad, 0);
@@ -253,14 +254,8 @@ TEST_F(ServiceSecurityTest, ProbeWithClientAIdentityDoesReadItsResults) {
   for (const char* a :
        {"--security-dir", PkiDir().c_str(), "--identity", "client_a", "--read-partition", "adcc.c.client_a"})
     args.push_back(a);
-  Client client(Secured("client_a"));
-  Probe probe(args);
-  std::atomic<bool> stop{false};
   int answered = 0, bad = 0;
-  std::thread checker([&] { bad = CheckUntil(client, stop, &answered); });
-  const json out = probe.Finish();
-  stop = true;
-  checker.join();
+  const json out = ProbeWhileClientAIsServed(args, &answered, &bad);
   ASSERT_FALSE(out.contains("error")) << out.dump();
   EXPECT_EQ(bad, 0);
   EXPECT_GT(out["results"]["adcc.c.client_a"].get<int>(), 0) << out.dump();

@@ -54,10 +54,7 @@ class AdaptiveSearch {
 
   // Seeds the queue from the endpoint etas (all pairs); false if an endpoint collides.
   bool Start(const Seed& eta_a, const Seed& eta_b) {
-    SegmentBounds b = ComputeSegmentBounds(scene_, pairs_.size(), st_.q_a, st_.q_b);
-    st_.pair_lambda = std::move(b.along);
-    st_.pair_rounding = std::move(b.rounding);
-    st_.started = true;
+    StartSegment(scene_, pairs_.size(), st_);
     // Seed first: with a colliding q_b the free prefix still comes from this queue.
     st_.heap.clear();
     for (uint32_t p = 0; p < pairs_.size(); ++p) Push(0.0, 1.0, p, eta_a[p], eta_b[p]);

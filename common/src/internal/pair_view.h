@@ -110,5 +110,4 @@ struct PairView {
   }
 };
 
-
 }  // namespace adcc::internal

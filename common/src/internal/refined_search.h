@@ -61,10 +61,7 @@ class RefinedSearch {
   double Eta(int32_t n) const { return ClearanceEta(st_.nodes[n].bound, o_.clearance); }
 
   bool Start(const Seed& at_a, const Seed& at_b) {
-    SegmentBounds b = ComputeSegmentBounds(scene_, pairs_.size(), st_.q_a, st_.q_b);
-    st_.pair_lambda = std::move(b.along);
-    st_.pair_rounding = std::move(b.rounding);
-    st_.started = true;
+    StartSegment(scene_, pairs_.size(), st_);
     st_.refined_heap.clear();
     st_.nodes.clear();
     st_.node_along.clear();

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "adcc/checker/check_types.h"
+#include "adcc/checker/segment_state.h"
 #include "adcc/motion/motion_bounds.h"
 #include "adcc/proximity/distance_queries.h"
 #include "adcc/scene/compiled_scene.h"
@@ -42,6 +43,15 @@ inline SegmentBounds ComputeSegmentBounds(const CompiledScene& scene, size_t npa
     b.rounding[p] = 2 * PairLambda(scene, scene.pairs()[p], detour.data());
   }
   return b;
+}
+
+/// Marks a segment's state started with its motion bounds for the first `npairs` pairs; the
+/// searches then seed its queue.
+inline void StartSegment(const CompiledScene& scene, size_t npairs, SegmentState& st) {
+  SegmentBounds b = ComputeSegmentBounds(scene, npairs, st.q_a, st.q_b);
+  st.pair_lambda = std::move(b.along);
+  st.pair_rounding = std::move(b.rounding);
+  st.started = true;
 }
 
 /// The clearance guarantee (METHOD.md 8): objects grown by mu / 2 each, i.e. a distance bound

@@ -40,28 +40,12 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
     const flat::RssNode& n1 = v.na[i];
     const flat::RssNode& n2 = v.nb[j];
     ++counters.bv_tests;
-    // Cheap rejections (once some path has stopped at `lowest`): a bound above both the
-    // threshold and `lowest` stops the path as the exact distance would (which is larger),
-    // and cannot be the minimum unless later tightening raises the minimum above it.
-    PairView::Relative x;
-    if (lowest < kInf) {
-      const double ds = v.SphereLower(n1, n2);
-      if (ds > threshold && ds >= lowest) {
-        stops.push_back({ds, i, j, 0});
-        continue;
-      }
-      x = v.Relate(n1, n2);
-      const double da = PairView::AxesLower(n1, n2, x);
-      if (da > threshold && da >= lowest) {
-        stops.push_back({da, i, j, 1});
-        continue;
-      }
-    } else {
-      x = v.Relate(n1, n2);
-    }
-    const double d = v.BvDistance(n1, n2, x);
+    // (Sphere and separating-axis rejections before the exact RSS distance were measured
+    // here and cost more than they saved: +15-19% instructions in GreedyDistance on fig11a
+    // and fig12c's adaptive checks. The exact distance is taken at once.)
+    const double d = v.BvDistance(n1, n2);
     if (d > threshold) {
-      stops.push_back({d, i, j, 2});
+      if (lookahead > 0) stops.push_back({d, i, j, 2});
       lowest = std::min(lowest, d);
       continue;
     }
@@ -69,7 +53,7 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
       ++counters.tri_tests;
       const double dt = v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
       if (dt <= threshold) return 0.0;
-      stops.push_back({dt, i, j, 3});
+      if (lookahead > 0) stops.push_back({dt, i, j, 3});
       lowest = std::min(lowest, dt);
       continue;
     }
@@ -81,7 +65,8 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
       stack.emplace_back(i, n2.child);
     }
   }
-  // Tighten the smallest bound only: every other one already exceeds it. The minimum stays a
+  if (lookahead <= 0 || stops.empty()) return v.Lower(lowest);  // Fig. 4's minimum
+  // Look-ahead: tighten the smallest bound only: every other one already exceeds it. The minimum stays a
   // lower bound on the distance throughout (each stopped pair's bound is one for the triangles
   // below it, and tightening replaces a bound by a larger valid one).
   std::make_heap(stops.begin(), stops.end());
@@ -179,8 +164,8 @@ double BestFirst(const PairView& v, double rel_err, CheckStats& counters, Distan
                  TrianglePairCache* cache) {
   double ub = std::numeric_limits<double>::infinity();
   int32_t best_a = -1, best_b = -1;
-  if (cache != nullptr && cache->tri_a >= 0 && static_cast<size_t>(cache->tri_a) < v.ta.size() &&
-      cache->tri_b >= 0 && static_cast<size_t>(cache->tri_b) < v.tb.size()) {
+  if (cache != nullptr && cache->tri_a >= 0 && static_cast<size_t>(cache->tri_a) < v.ta.size() && cache->tri_b >= 0 &&
+      static_cast<size_t>(cache->tri_b) < v.tb.size()) {
     ++counters.tri_tests;
     ub = v.TriDistance(cache->tri_a, cache->tri_b);
     best_a = cache->tri_a;

@@ -55,11 +55,10 @@ inline double DistanceSlack(double scale) { return 1e-12 * (1.0 + scale); }
 /// 0 when the objects are closer than epsilon (or overlap), otherwise a lower bound > epsilon
 /// on their distance. X_AB is the pose of b's frame in a's.
 ///
-/// A path stops at the first of three ever tighter (and dearer) lower bounds on a BV pair's
-/// distance that exceeds epsilon; then only the smallest stopped bound is tightened, until it
-/// is an exact RSS distance, and `lookahead` more times by descending that pair one level (its
-/// children's bounds, never below the parent's). The answer is never looser than Fig. 4's
-/// minimum over exact RSS distances; lookahead 0 returns exactly that.
+/// lookahead 0 returns Fig. 4's minimum over the exact RSS distances of the stopped pairs.
+/// With lookahead k > 0 the smallest stopped bound is then tightened k more times by
+/// descending that pair one level (its children's bounds, sphere bound first, never below the
+/// parent's): never looser than lookahead 0.
 double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
                       CheckStats& counters, DistanceWorkspace& ws, int lookahead = kGreedyLookahead) noexcept;
 
