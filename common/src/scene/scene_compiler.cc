@@ -89,8 +89,10 @@ CompiledScene CompileScene(const SceneDescription& scene, const CompileOptions& 
     }
   }
   if (options.prune_pairs && !kept.empty()) {
-    b.out.pairs = kept;
-    compiled = internal::WriteCompiledScene(b.out, scene.name, scene.source, scene.reference_length, num_robots);
+    if (kept.size() != b.out.pairs.size()) {  // culled pairs re-entered: the proof needs them in the blob
+      b.out.pairs = kept;
+      compiled = internal::WriteCompiledScene(b.out, scene.name, scene.source, scene.reference_length, num_robots);
+    }
     PairPruningOptions po;
     po.threshold = threshold;
     po.max_dims = options.prune_max_dims;
