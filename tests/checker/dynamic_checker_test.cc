@@ -391,6 +391,19 @@ TEST_P(CacheByMethod, ReversedSegmentsShareTheirEntry) {
         const Config q_p = q_b + back.free_prefix * (q_a - q_b);
         ASSERT_LT(DenseOracle(*scene, q_b, q_p, 3000, nullptr), 0) << "prefix not free";
       }
+      // Both directions are answered from the cache now, each with its own free prefix.
+      for (const bool again_back : {true, false}) {
+        const CheckResult r = again_back ? cached.CheckSegment(q_b, q_a, o, ws) : cached.CheckSegment(q_a, q_b, o, ws);
+        EXPECT_EQ(r.verdict, Verdict::kColliding);
+        if (again_back) {
+          EXPECT_EQ(r.stats.bv_tests, 0u);  // forward may have had only the other end's prefix
+        }
+        EXPECT_GE(r.free_prefix, 0.0);
+        EXPECT_LE(r.free_prefix, r.witness->t);
+        if (again_back) {
+          EXPECT_EQ(r.free_prefix, back.free_prefix);
+        }
+      }
     }
     if (back.verdict == Verdict::kFree) {
       // Finished now: the forward direction is answered from the cache without any work.

@@ -81,7 +81,8 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
   ws.ClearPoses();  // segment ids below are local to this query
   std::vector<std::shared_ptr<SegmentState>> states(nseg);
   std::vector<QueueCacheKey> keys(nseg);
-  std::vector<char> reversed(nseg, 0);  // cached the other way round (QueueCache::MakeKey)
+  std::vector<char> reversed(nseg, 0);     // cached the other way round (QueueCache::MakeKey)
+  std::vector<double> suffix(nseg, -1.0);  // a collision's free prefix from the other end, if known
   const bool caching = o.use_cache && cache != nullptr;
   for (size_t s = 0; s < nseg; ++s) {
     if (caching) {
@@ -89,11 +90,13 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
       keys[s] = QueueCache::MakeKey(scene.id(), waypoints[s], waypoints[s + 1], o, &rev);
       reversed[s] = rev;
       states[s] = cache->Take(keys[s]);
-      if (states[s] != nullptr && rev) {
-        states[s]->Reverse();
-        // A collision seen from the other end has lost its free prefix: work it afresh when
-        // the caller wants the prefix (the cache keeps its own copy).
-        if (states[s]->verdict == Verdict::kColliding && o.free_prefix) states[s] = nullptr;
+      if (states[s] != nullptr && rev) states[s]->Reverse();
+      // A collision known only from the other end has no free prefix from this one: work it
+      // afresh when the caller wants the prefix, keeping what is known from the other end.
+      if (states[s] != nullptr && states[s]->verdict == Verdict::kColliding && o.free_prefix &&
+          states[s]->free_prefix < 0) {
+        suffix[s] = states[s]->free_suffix;
+        states[s] = nullptr;
       }
       if (states[s] != nullptr) {
         ++result.stats.cache_hits;
@@ -104,6 +107,7 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
       states[s] = std::make_shared<SegmentState>();
       states[s]->q_a = waypoints[s];
       states[s]->q_b = waypoints[s + 1];
+      states[s]->free_suffix = suffix[s];
     }
   }
   std::vector<Search> search;
@@ -116,11 +120,7 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
       states[s]->work += search[s].work;
       result.stats += search[s].work;
       if (!caching || !states[s]->started) continue;
-      if (reversed[s]) {
-        // Stored in the key's direction; a collision's prefix would not survive the flip.
-        if (states[s]->verdict == Verdict::kColliding) continue;
-        states[s]->Reverse();
-      }
+      if (reversed[s]) states[s]->Reverse();  // stored in the key's direction
       cache->Put(keys[s], states[s]);
     }
   };

@@ -39,7 +39,7 @@ void SegmentState::Reverse() {
   }
   if (verdict == Verdict::kColliding) {
     witness.t = 1.0 - witness.t;
-    free_prefix = 0.0;  // measured from the other end; unknown from this one
+    std::swap(free_prefix, free_suffix);
   } else if (verdict == Verdict::kFree) {
     free_prefix = 1.0;
   }

@@ -43,6 +43,9 @@ struct SegmentState {
   Verdict verdict = Verdict::kUndecided;  ///< kUndecided while the queue is open
   Witness witness;
   double free_prefix = 0.0;
+  /// Colliding segments: the certified-free stretch measured from q_b (the free prefix of the
+  /// segment traversed the other way), or -1 when not known.
+  double free_suffix = -1.0;
   std::vector<QueueEntry> heap;  ///< adaptive: std::push_heap order
   /// Refined: the queue, and every GREEDY-DIST2 tree its entries point into, concatenated
   /// (child indices absolute). Append-only while the segment is worked.
@@ -66,9 +69,8 @@ struct SegmentState {
   void ReleaseQueue();
   /// The same state for the segment traversed the other way (q_b -> q_a): t -> 1 - t, the
   /// ends of every entry swapped. Exact: bisection times are dyadic, so 1 - t is exact, and
-  /// the rounding allowance covers configurations computed from either end. Only a free or
-  /// open state can be reversed meaningfully: a colliding one keeps its witness (flipped)
-  /// but its free prefix, which is measured from q_a, is lost (set to 0).
+  /// the rounding allowance covers configurations computed from either end. A colliding
+  /// state's witness is flipped and its free prefix and suffix swap.
   void Reverse();
   size_t bytes() const;
 };
