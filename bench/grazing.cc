@@ -205,11 +205,11 @@ int Main(int argc, char** argv) {
       static_ms = 1e3 * (bench::CpuSeconds() - t0) / reps;
     }
     std::fprintf(stderr, "[%5.0f s] %s: %zu dof, %zu pairs, %zu colliding of %zu segments, static %.4f ms\n",
-                 bench::Seconds() - t_start, name.c_str(), scene->dof(), scene->pairs().size(), found, tried,
+                 bench::Seconds() - t_start, name.c_str(), scene->dof(), scene->pairs_for(0.0).size(), found, tried,
                  static_ms);
 
     md << "## " << name << "\n\n"
-       << cell.description << ". " << scene->dof() << " dof, " << scene->pairs().size() << " candidate pairs; " << found
+       << cell.description << ". " << scene->dof() << " dof, " << scene->pairs_for(0.0).size() << " candidate pairs; " << found
        << " colliding among the first " << tried << " segments; one static check " << Fmt("%.4f", static_ms) << " ms.";
     if (past_unconfirmed) md << " " << past_unconfirmed << " past segments whose collision the re-check missed.";
     md << "\n\n| method | side | d | ms mean | median | p90 | max | median / static | free | colliding | undecided |\n"

@@ -212,8 +212,9 @@ BvRow MeasureBvTests(const CompiledScene& scene, const Queries& queries, int rou
 Row Measure(const std::string& name, int samples, int rounds, int lookahead) {
   const CompiledScene scene = CompileScene(MakeBuiltinScene(name, bench::BuiltinOptions()));
   std::vector<int> pair_ids;
-  for (size_t i = 0; i < scene.pairs().size(); ++i) {
-    const auto& p = scene.pairs()[i];
+  const auto candidates = scene.pairs_for(0.0);  // what the checkers test (not culled or pruned)
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const auto& p = candidates[i];
     const auto ka = static_cast<flat::ObjectKind>(scene.objects()[p.a].kind);
     const auto kb = static_cast<flat::ObjectKind>(scene.objects()[p.b].kind);
     if ((ka == flat::ObjectKind::kRobotLink) != (kb == flat::ObjectKind::kRobotLink) &&
@@ -319,7 +320,9 @@ int main(int argc, char** argv) {
   md << "# Table I: distance queries (" << samples << " random configurations per environment, fastest of " << rounds << " rounds)\n\n"
      << "Machine: " << adcc::bench::CpuName() << ". Command: `build/bench/adcc_bench_table1 --samples " << samples
      << " --rounds " << rounds << "`.\nBV / triangle pairs tested per query; time as a ratio to the OBB collision query of the same run; "
-        "rho = greedy / exact, rho' = approx / exact over collision-free pairs. Paper's figures in italics.\n\n"
+        "rho = greedy / exact, rho' = approx / exact over collision-free pairs. Queries: every robot link - fixed "
+        "obstacle pair the checkers test at epsilon 0 (pairs certified never within the pruning threshold excluded). "
+        "Paper's figures in italics.\n\n"
      << "| env | queries | COLL (OBB) | GREEDY-DIST | EXACT | APPROX 0.2 | coll time | greedy/coll | exact/coll | "
         "approx/coll | rho | rho' |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
