@@ -123,7 +123,8 @@ int main(int argc, char** argv) {
         "per segment (undecided when it runs out: never called free); `default` "
         "is what a user gets without `--method`: "
      << CheckMethodName(CheckOptions{}.method) << ", epsilon " << CheckOptions{}.epsilon
-     << " (pairs closer than that count as colliding), free prefix on.\n"
+     << " (pairs closer than that count as colliding), free prefix "
+     << (CheckOptions{}.free_prefix ? "on" : "off (opt-in)") << ".\n"
      << "- Ground truth: OMPL's bisection at f = 1e-4 over the same FCL checker, united with the adcc e=0 witnesses "
         "that FCL confirms. missed = called free but colliding; extra = called colliding, ground truth free.\n"
      << "- x@zero-miss: adcc time / OMPL time at the coarsest f from which on OMPL misses nothing (there and at every "

@@ -23,6 +23,7 @@ struct CheckArgs {
   size_t random = 0;
   uint64_t seed = 1;
   bool colliding = false, free = false;
+  bool free_prefix = false;  // --free-prefix
   double epsilon = 1e-3, delta = 0.01, clearance = 0.0, max_seconds = 30.0;
   uint64_t max_bv_tests = 200'000'000;
   int threads = 1;
@@ -119,7 +120,8 @@ std::vector<Item> ReadPaths(const std::string& file, size_t dof) {
 json ConfigJson(const Config& q) { return std::vector<double>(q.data(), q.data() + q.size()); }
 
 /// One result as a JSON line (docs/cli.md); `objects` names the witness pair.
-json ResultJson(const std::vector<std::string>& objects, size_t index, const CheckResult& r, bool path) {
+json ResultJson(const std::vector<std::string>& objects, size_t index, const CheckResult& r, bool path,
+                bool with_prefix) {
   json j = {{"index", index}, {"verdict", VerdictName(r.verdict)}};
   if (!r.message.empty()) j["message"] = r.message;
   if (r.error != ErrorCode::kOk) j["error"] = ErrorCodeName(r.error);
@@ -130,7 +132,9 @@ json ResultJson(const std::vector<std::string>& objects, size_t index, const Che
     if (path) w["segment"] = r.witness->segment;
     j["witness"] = w;
   }
-  if (r.verdict == Verdict::kColliding || r.verdict == Verdict::kFree) j["free_prefix"] = r.free_prefix;
+  // A colliding result's prefix is computed only when asked (--free-prefix).
+  if (r.verdict == Verdict::kFree || (r.verdict == Verdict::kColliding && with_prefix))
+    j["free_prefix"] = r.free_prefix;
   j["stats"] = {{"bv_tests", r.stats.bv_tests},
                 {"tri_tests", r.stats.tri_tests},
                 {"fk_configs", r.stats.fk_configs},
@@ -154,6 +158,7 @@ CheckOptions OptionsOf(const CheckArgs& a) {
              : a.method == "adaptive" ? CheckMethod::kAdaptive
                                       : CheckMethod::kRefined;
   o.epsilon = a.epsilon;
+  o.free_prefix = a.free_prefix;
   o.delta = a.delta;
   o.clearance = a.clearance;
   o.max_bv_tests = a.max_bv_tests;
@@ -204,21 +209,21 @@ std::vector<std::vector<Config>> ValidPaths(const std::vector<Item>& items, std:
 
 /// Prints every result (JSON lines or text) and, in text, a summary ending in `how`.
 void Report(const std::vector<CheckResult>& all, const std::vector<std::string>& objects, bool as_json, bool paths,
-            const std::string& method, double epsilon, const std::string& how) {
+            bool with_prefix, const std::string& method, double epsilon, const std::string& how) {
   size_t counts[4] = {0, 0, 0, 0};
   for (size_t i = 0; i < all.size(); ++i) {
     const auto& r = all[i];
     ++counts[static_cast<int>(r.verdict)];
     if (as_json) {
-      std::cout << ResultJson(objects, i, r, paths).dump(-1, ' ', false, json::error_handler_t::replace) << "\n";
+      std::cout << ResultJson(objects, i, r, paths, with_prefix).dump(-1, ' ', false, json::error_handler_t::replace) << "\n";
       continue;
     }
     std::printf("%4zu  %-9s", i, VerdictName(r.verdict));
     if (r.witness) {
       auto name = [&](uint32_t k) { return k < objects.size() ? objects[k] : "object " + std::to_string(k); };
-      std::printf("  %s <-> %s at %st=%.6f, free prefix %.4f", name(r.witness->a).c_str(), name(r.witness->b).c_str(),
-                  paths ? ("segment " + std::to_string(r.witness->segment) + " ").c_str() : "", r.witness->t,
-                  r.free_prefix);
+      std::printf("  %s <-> %s at %st=%.6f", name(r.witness->a).c_str(), name(r.witness->b).c_str(),
+                  paths ? ("segment " + std::to_string(r.witness->segment) + " ").c_str() : "", r.witness->t);
+      if (with_prefix) std::printf(", free prefix %.4f", r.free_prefix);
     }
     if (!r.message.empty()) std::printf("  %s", r.message.c_str());
     std::printf("  [%llu BV, %llu tri, %llu FK, %.0f us]\n", static_cast<unsigned long long>(r.stats.bv_tests),
@@ -237,7 +242,7 @@ int Check(const CheckArgs& a) {
   CheckerPool pool({.threads = a.threads, .cache = std::make_shared<QueueCache>()});
   std::vector<size_t> where;
   auto results = pool.Check(scene, CheckRequest{scene->id(), ValidPaths(items, where), OptionsOf(a)});
-  Report(Merge(items, where, std::move(results)), ObjectNames(*scene), a.scene.json, !a.paths_file.empty(), a.method,
+  Report(Merge(items, where, std::move(results)), ObjectNames(*scene), a.scene.json, !a.paths_file.empty(), a.free_prefix, a.method,
          a.epsilon, std::to_string(pool.threads()) + (pool.threads() == 1 ? " thread" : " threads"));
   return kExitOk;
 }
@@ -265,7 +270,7 @@ int Submit(const CheckArgs& a) {
       throw InputError("adcc submit", "", msg);
     throw std::runtime_error(msg);
   }
-  Report(Merge(items, where, r.paths), scene.object_names, a.scene.json, !a.paths_file.empty(), a.method, a.epsilon,
+  Report(Merge(items, where, r.paths), scene.object_names, a.scene.json, !a.paths_file.empty(), a.free_prefix, a.method, a.epsilon,
          "server " + r.server_id);
   return kExitOk;
 }
@@ -278,6 +283,8 @@ void AddBatchOptions(CLI::App* cmd, CheckArgs& a) {
   cmd->add_option("--seed", a.seed, "seed for --random");
   cmd->add_flag("--colliding", a.colliding, "with --random: only colliding segments");
   cmd->add_flag("--free", a.free, "with --random: only collision-free segments");
+  cmd->add_flag("--free-prefix", a.free_prefix,
+                "also certify the collision-free stretch before each collision (free_prefix; costs more)");
   cmd->add_option("--method", a.method, "refined (default), adaptive, fixed")
       ->check(CLI::IsMember({"adaptive", "refined", "fixed"}));
   cmd->add_option("--epsilon", a.epsilon, "clearance threshold epsilon (workspace units, default 1e-3)");

@@ -37,12 +37,12 @@ $ADCC submit --scene builtin:demo --random 16 --seed 7 --domain "$DOMAIN"
 
 echo
 echo "== adcc submit: 6 colliding motions: the pair, where, and the certified-free prefix"
-$ADCC submit --scene builtin:demo --random 6 --seed 7 --colliding --domain "$DOMAIN"
+$ADCC submit --scene builtin:demo --random 6 --seed 7 --colliding --free-prefix --domain "$DOMAIN"
 
 echo
 echo "== the same 200-motion batch through the daemon and in process: same verdicts?"
-$ADCC submit --scene builtin:demo --random 200 --seed 11 --domain "$DOMAIN" --json > build/demo-remote.jsonl
-$ADCC check --scene builtin:demo --random 200 --seed 11 --threads 2 --json > build/demo-local.jsonl
+$ADCC submit --scene builtin:demo --random 200 --seed 11 --free-prefix --domain "$DOMAIN" --json > build/demo-remote.jsonl
+$ADCC check --scene builtin:demo --random 200 --seed 11 --free-prefix --threads 2 --json > build/demo-local.jsonl
 python3 - build/demo-remote.jsonl build/demo-local.jsonl <<'PY'
 import json, sys
 remote = [json.loads(l) for l in open(sys.argv[1])]
@@ -56,7 +56,7 @@ PY
 
 echo
 echo "== adcc submit again: the daemon's partial-queue cache answers what it has seen"
-$ADCC submit --scene builtin:demo --random 200 --seed 11 --domain "$DOMAIN" --json |
+$ADCC submit --scene builtin:demo --random 200 --seed 11 --free-prefix --domain "$DOMAIN" --json |
   python3 -c 'import json,sys; r=[json.loads(l) for l in sys.stdin]; h=sum(x["stats"]["cache_hits"] for x in r); print(len(r), "motions,", h, "answered from the cache")'
 
 echo

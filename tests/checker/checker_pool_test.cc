@@ -50,23 +50,26 @@ TEST(CheckerPool, OneSegmentIsNotStuckBehindAnotherLanesBatch) {
   const CheckRequest small = RandomRequest(1, 12);
   std::mutex m;
   std::vector<int> order;  // lane of every finished path, in completion order
-  std::promise<void> big_done, small_done;
-  size_t big_finished_at_submit = 0;
+  std::promise<void> big_done, small_done, probe_queued;
+  std::shared_future<void> queued = probe_queued.get_future().share();
   pool.Submit(
       DemoScene(), big, {.lane = 1},
       [&](size_t, const CheckResult&) {
-        std::lock_guard<std::mutex> lock(m);
-        order.push_back(1);
+        size_t n;
+        {
+          std::lock_guard<std::mutex> lock(m);
+          order.push_back(1);
+          n = order.size();
+        }
+        // The worker holds here (outside the pool's lock) until the probe is queued, so the
+        // test does not depend on how fast the batch runs or how busy the machine is.
+        if (n == 3) queued.wait();
       },
       [&](std::vector<CheckResult>) { big_done.set_value(); });
-  // Let the batch get going, then submit the probe from another lane.
   for (;;) {
     {
       std::lock_guard<std::mutex> lock(m);
-      if (order.size() >= 3) {
-        big_finished_at_submit = order.size();
-        break;
-      }
+      if (order.size() >= 3) break;
     }
     std::this_thread::yield();
   }
@@ -77,16 +80,17 @@ TEST(CheckerPool, OneSegmentIsNotStuckBehindAnotherLanesBatch) {
         order.push_back(2);
       },
       [&](std::vector<CheckResult>) { small_done.set_value(); });
+  probe_queued.set_value();
   small_done.get_future().wait();
   big_done.get_future().wait();
   std::lock_guard<std::mutex> lock(m);
+  ASSERT_EQ(order.size(), 151u);
   size_t probe_at = 0;
   for (size_t i = 0; i < order.size(); ++i)
     if (order[i] == 2) probe_at = i;
-  // Round-robin: at most the item running at submit time plus one more of lane 1 (and the
-  // few that finished while the test thread was between its check and its Submit).
-  EXPECT_LE(probe_at, big_finished_at_submit + 4) << "probe finished after " << probe_at << " of " << order.size();
-  EXPECT_LT(probe_at, order.size() - 100);
+  // Round-robin: lane 1 was back in the ring before the probe's lane joined it, so exactly one
+  // more of its items runs first: 3 finished, 1 more, then the probe.
+  EXPECT_EQ(probe_at, 4u) << "probe finished after " << probe_at << " of " << order.size();
 }
 
 TEST(CheckerPool, CancelAnswersTheRestOnce) {

@@ -73,6 +73,7 @@ void RunOracle(const std::shared_ptr<const CompiledScene>& scene, int segments, 
   o.method = method;
   o.epsilon = epsilon;
   o.max_seconds = 20;
+  o.free_prefix = true;  // the oracle checks the certified prefix too
   for (size_t i = 0; i < segs.size(); ++i) {
     const auto& [q_a, q_b] = segs[i];
     const CheckResult r = checker.CheckSegment(q_a, q_b, o, ws);
@@ -198,6 +199,7 @@ TEST(DynamicChecker, RefinedAgreesWithAdaptive) {
     so.seed = 57;
     CheckOptions a, r;
     r.method = CheckMethod::kRefined;
+    r.free_prefix = true;
     int free = 0;
     for (const auto& [q_a, q_b] : SampleSegments(checker, 15 * test::SampleScale(), so)) {
       const CheckResult ra = checker.CheckSegment(q_a, q_b, a, ws);
@@ -239,6 +241,7 @@ TEST(DynamicChecker, EndpointsAreCheckedFirst) {
   Config hit = Config::Zero(2), away(2);
   away << M_PI / 2, 0;
   CheckOptions o;
+  o.free_prefix = true;
   CheckResult r = checker.CheckSegment(hit, away, o, ws);
   ASSERT_EQ(r.verdict, Verdict::kColliding);
   EXPECT_EQ(r.witness->t, 0.0);
@@ -247,6 +250,36 @@ TEST(DynamicChecker, EndpointsAreCheckedFirst) {
   ASSERT_EQ(r.verdict, Verdict::kColliding);
   EXPECT_GT(r.free_prefix, 0.0);  // certified part of the way towards the colliding end
   EXPECT_LE(r.free_prefix, 1.0);
+}
+
+// The prefix is opt-in: without it a collision reports 0, and a cached collision whose prefix
+// was not computed is worked afresh when a later query asks for it (never answered with 0).
+TEST(DynamicChecker, FreePrefixIsOptInAndComputedWhenAskedLater) {
+  const auto scene = Compile(test::MakeArmAndBox(2, Vec3(1.5, 0, 0), Vec3(0.2, 0.2, 0.2)));
+  DynamicChecker checker(scene, std::make_shared<QueueCache>());
+  CheckerWorkspace ws;
+  Config hit = Config::Zero(2), away(2);
+  away << M_PI / 2, 0;
+  for (CheckMethod m : {CheckMethod::kRefined, CheckMethod::kAdaptive}) {
+    SCOPED_TRACE(CheckMethodName(m));
+    checker.cache()->Clear();
+    CheckOptions o;
+    o.method = m;
+    EXPECT_FALSE(o.free_prefix);
+    const CheckResult bare = checker.CheckSegment(away, hit, o, ws);
+    ASSERT_EQ(bare.verdict, Verdict::kColliding);
+    EXPECT_EQ(bare.free_prefix, 0.0);
+    o.free_prefix = true;
+    const CheckResult asked = checker.CheckSegment(away, hit, o, ws);
+    ASSERT_EQ(asked.verdict, Verdict::kColliding);
+    EXPECT_GT(asked.free_prefix, 0.0);
+    EXPECT_LT(DenseOracle(*scene, away, away + asked.free_prefix * (hit - away), 3000, nullptr), 0);
+    // Now known: answered from the cache, same prefix, no work.
+    const CheckResult again = checker.CheckSegment(away, hit, o, ws);
+    EXPECT_EQ(again.free_prefix, asked.free_prefix);
+    EXPECT_EQ(again.stats.bv_tests, 0u);
+    EXPECT_EQ(again.stats.cache_hits, 1u);
+  }
 }
 
 // A tangential graze: the tip corner of a turning link touches a plane at one isolated,
@@ -372,6 +405,7 @@ TEST_P(CacheByMethod, ReversedSegmentsShareTheirEntry) {
   CheckOptions o;
   o.method = GetParam();
   o.epsilon = 0.0;
+  o.free_prefix = true;
   CheckOptions tight = o;
   tight.max_bv_tests = 3000;  // leaves most queues open
   int undecided_first = 0, free_again = 0;

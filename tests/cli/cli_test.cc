@@ -166,7 +166,7 @@ TEST(Cli, CheckPathsAndRandomColliding) {
   const auto rows = JsonLines(out);
   ASSERT_EQ(rows.size(), 2u);
   for (const auto& r : rows) EXPECT_TRUE(r["verdict"] == "free" || r["verdict"] == "colliding") << r;
-  ASSERT_EQ(test::RunCli("check --scene builtin:fig11a --random 5 --seed 2 --colliding --json --threads 2", &out), 0);
+  ASSERT_EQ(test::RunCli("check --scene builtin:fig11a --random 5 --seed 2 --colliding --free-prefix --json --threads 2", &out), 0);
   const auto colliding = JsonLines(out);
   ASSERT_EQ(colliding.size(), 5u);
   for (const auto& r : colliding) {

@@ -205,6 +205,7 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
       result.free_prefix = prefix;
     } else {
       result.free_prefix = 0.0;
+      if (!known_collision) st.free_prefix = -1.0;  // not computed: a later query asking for it works it afresh
     }
     // A colliding segment's answer is final: its queue is not needed any more.
     st.ReleaseQueue();
@@ -236,7 +237,9 @@ CheckResult DynamicChecker::CheckSegment(const Config& q_a, const Config& q_b, c
 
 bool DynamicChecker::CheckMotion(const Config& q_a, const Config& q_b, const CheckOptions& options,
                                  CheckerWorkspace& ws, Config& last_valid, double& last_fraction) const {
-  const CheckResult r = CheckSegment(q_a, q_b, options, ws);
+  CheckOptions o = options;
+  o.free_prefix = true;  // last_valid is the end of the certified-free prefix
+  const CheckResult r = CheckSegment(q_a, q_b, o, ws);
   last_fraction = r.verdict == Verdict::kFree ? 1.0 : r.verdict == Verdict::kColliding ? r.free_prefix : 0.0;
   if (r.verdict == Verdict::kInvalid) {
     last_valid = q_a;

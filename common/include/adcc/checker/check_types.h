@@ -47,8 +47,11 @@ struct CheckOptions {
   uint64_t max_bv_tests = 200'000'000;
   /// Time budget per query in seconds. 0 = unlimited.
   double max_seconds = 30.0;
-  /// Compute the certified-free prefix of colliding segments.
-  bool free_prefix = true;
+  /// Compute the certified-free prefix of colliding segments (CheckResult::free_prefix).
+  /// Opt-in: certifying the stretch before a collision costs 4-8x the work of finding the
+  /// collision on the robot cells (bench/results/breakdown.md); without it a colliding
+  /// result's free_prefix is 0.
+  bool free_prefix = false;
   /// Use (and fill) the partial-queue cache.
   bool use_cache = true;
 };

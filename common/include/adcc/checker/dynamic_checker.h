@@ -71,7 +71,9 @@ class DynamicChecker {
 
   /// OMPL's MotionValidator::checkMotion(s1, s2): true iff the segment is certified free.
   bool CheckMotion(const Config& q_a, const Config& q_b, const CheckOptions& options, CheckerWorkspace& ws) const {
-    return CheckSegment(q_a, q_b, options, ws).verdict == Verdict::kFree;
+    CheckOptions o = options;
+    o.free_prefix = false;  // only the verdict is returned: the prefix would be work thrown away
+    return CheckSegment(q_a, q_b, o, ws).verdict == Verdict::kFree;
   }
   /// checkMotion(s1, s2, lastValid): when not free, `last_valid` receives the end of the
   /// certified-free prefix (q_a itself when nothing is certified) and `last_fraction` its
