@@ -35,8 +35,10 @@ std::vector<Vec3> SamplePoints(const CompiledScene& s, const flat::ObjectRecord&
 }
 
 // Max over sampled points of the polyline length (a lower bound of the curve length) of the
-// point in frame `in`, along the straight segment, and the ratio statistics.
-void CheckScene(const CompiledScene& s, int segments, uint32_t seed, double step) {
+// point in frame `in`, along the straight segment, and the ratio statistics. Both Lambda and
+// LocalLambda (factors taken at q_a) must bound it; counts into `tighter` how often the local
+// bound was below 0.9 of the global one.
+void CheckScene(const CompiledScene& s, int segments, uint32_t seed, double step, int* tighter = nullptr) {
   std::mt19937 rng(seed);
   std::vector<std::vector<Vec3>> points;
   for (const auto& o : s.objects()) {
@@ -56,6 +58,7 @@ void CheckScene(const CompiledScene& s, int segments, uint32_t seed, double step
   const int steps = 200;
   SampledPoses X(steps + 1);
   std::vector<double> travel(s.dof());
+  std::vector<double> axis(s.motion_term_count());
   for (int seg = 0; seg < segments; ++seg) {
     const Config q_a = test::RandomConfig(s, rng);
     const Config q_b = step > 0 ? test::NearbyConfig(s, q_a, step, rng) : test::RandomConfig(s, rng);
@@ -71,16 +74,24 @@ void CheckScene(const CompiledScene& s, int segments, uint32_t seed, double step
       const double longest = LongestSampledCurve(X, of, frame, points[obj]);
       ASSERT_GE(lambda, longest * (1 - 1e-9) - 1e-9)  // the test's own FK rounds too
           << s.object_name(obj) << " measured in frame " << frame << ", segment " << seg;
+      AxisDistances(s, obj, X[0], axis.data());
+      const double local = LocalLambda(s, obj, frame, axis.data(), travel.data(), 1.0, 0.0);
+      ASSERT_LE(local, lambda * (1 + 1e-12) + 1e-15);
+      ASSERT_GE(local, longest * (1 - 1e-9) - 1e-9)
+          << "local bound: " << s.object_name(obj) << " measured in frame " << frame << ", segment " << seg;
+      if (tighter != nullptr) *tighter += local < 0.9 * lambda;
     }
   }
 }
 
 TEST(MotionBounds, LambdaBoundsSampledCurvesOnBuiltinScenes) {
+  int tighter = 0;
   for (const auto& info : ListBuiltinScenes()) {
     SCOPED_TRACE(info.name);
     CheckScene(CompileScene(MakeBuiltinScene(info.name, test::SharedModelsOptions())), 4 * test::SampleScale(), 31,
-               0.3);
+               0.3, &tighter);
   }
+  EXPECT_GT(tighter, 0);  // the local bound is not just the global one
 }
 
 TEST(MotionBounds, LambdaBoundsSampledCurvesOnSharedModels) {
@@ -88,6 +99,7 @@ TEST(MotionBounds, LambdaBoundsSampledCurvesOnSharedModels) {
   for (const char* m : {"abb_irb2400", "abb_irb2400_12_155", "ur5", "franka_fer", "fetch"}) {
     SCOPED_TRACE(m);
     CheckScene(CompileScene(LoadSceneArgument(root + "/" + m + "/robot.urdf")), 6 * test::SampleScale(), 33, 0.0);
+    CheckScene(CompileScene(LoadSceneArgument(root + "/" + m + "/robot.urdf")), 6 * test::SampleScale(), 35, 0.2);
   }
 }
 

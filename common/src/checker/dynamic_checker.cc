@@ -37,23 +37,43 @@ void CheckerWorkspace::Interpolate(const Config& q_a, const Config& q_b, double 
   }
 }
 
-const std::vector<Pose>& CheckerWorkspace::Poses(const CompiledScene& scene, uint32_t segment, double t,
-                                                 const Config& q_a, const Config& q_b, CheckStats& stats) {
+uint32_t CheckerWorkspace::PoseIndex(const CompiledScene& scene, uint32_t segment, double t, const Config& q_a,
+                                     const Config& q_b, CheckStats& stats) {
   const Key key{segment, t};
   auto it = index_.find(key);
-  if (it != index_.end()) return poses_[it->second];
+  if (it != index_.end()) return it->second;
   if (poses_.size() >= max_cached_configs) ClearPoses();
   Interpolate(q_a, q_b, t, q_);
   poses_.emplace_back();
+  axis_distances_.emplace_back();
   ForwardKinematics(scene, q_.data(), poses_.back());
   ++stats.fk_configs;
-  index_.emplace(key, static_cast<uint32_t>(poses_.size() - 1));
-  return poses_.back();
+  const auto index = static_cast<uint32_t>(poses_.size() - 1);
+  index_.emplace(key, index);
+  return index;
+}
+
+const std::vector<Pose>& CheckerWorkspace::Poses(const CompiledScene& scene, uint32_t segment, double t,
+                                                 const Config& q_a, const Config& q_b, CheckStats& stats) {
+  return poses_[PoseIndex(scene, segment, t, q_a, q_b, stats)];
+}
+
+const double* CheckerWorkspace::AxisDistances(const CompiledScene& scene, uint32_t segment, double t,
+                                              const Config& q_a, const Config& q_b, uint32_t object,
+                                              CheckStats& stats) {
+  const uint32_t index = PoseIndex(scene, segment, t, q_a, q_b, stats);
+  std::vector<double>& d = axis_distances_[index];
+  if (d.empty()) d.assign(scene.motion_term_count(), -1.0);
+  const flat::ObjectRecord& o = scene.objects()[object];
+  double* out = d.data() + o.motion_begin;
+  if (o.motion_count > 0 && out[0] < 0.0) adcc::AxisDistances(scene, object, poses_[index], out);
+  return out;
 }
 
 void CheckerWorkspace::ClearPoses() {
   index_.clear();
   poses_.clear();
+  axis_distances_.clear();
 }
 
 namespace {

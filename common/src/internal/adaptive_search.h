@@ -33,11 +33,29 @@ class AdaptiveSearch {
   }
 
   AdaptiveSearch(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, SegmentState& st, uint32_t id)
-      : scene_(scene), o_(o), ws_(ws), st_(st), id_(id), pairs_(scene.pairs_for(o.epsilon + o.clearance)) {}
+      : scene_(scene),
+        o_(o),
+        ws_(ws),
+        st_(st),
+        id_(id),
+        pairs_(scene.pairs_for(o.epsilon + o.clearance)),
+        travel_(scene.dof()) {
+    StraightTravel(st.q_a, st.q_b, travel_.data());
+  }
 
   // Lemma 2 on [t1, t2], rounded configurations included (segment_bounds.h).
   double SubLambda(uint32_t p, double t1, double t2) const {
     return (t2 - t1) * st_.pair_lambda[p] + st_.pair_rounding[p];
+  }
+
+  // Inequality (1) on entry e: the global bound first, then (only where it fails) the tighter
+  // one with the factors taken at the entry's ends.
+  bool Certified(const QueueEntry& e) {
+    const double lambda = SubLambda(e.pair, e.t1, e.t2);
+    if (CertifiedSeparated(lambda, e.eta1, e.eta2)) return true;
+    return lambda < kLocalBoundReach * (e.eta1 + e.eta2) &&
+           CertifiedSeparated(LocalSubLambda(scene_, ws_, id_, st_, travel_.data(), e.pair, e.t1, e.t2, work), e.eta1,
+                              e.eta2);
   }
 
   // eta_ij(q(t)) by GREEDY-DIST with threshold epsilon + clearance; the clearance is then
@@ -78,7 +96,7 @@ class AdaptiveSearch {
     const QueueEntry e = st_.heap.back();
     st_.heap.pop_back();
     ++work.queue_pops;
-    if (CertifiedSeparated(SubLambda(e.pair, e.t1, e.t2), e.eta1, e.eta2))  // inequality (1)
+    if (Certified(e))  // inequality (1)
       return st_.heap.empty() ? StepStatus::kFree : StepStatus::kOpen;
     const double tm = 0.5 * (e.t1 + e.t2);
     if (!(e.t1 < tm && tm < e.t2)) {  // floating-point resolution reached: keep the entry
@@ -111,7 +129,7 @@ class AdaptiveSearch {
       const QueueEntry e = q.back();
       q.pop_back();
       ++work.queue_pops;
-      if (CertifiedSeparated(SubLambda(e.pair, e.t1, e.t2), e.eta1, e.eta2)) continue;
+      if (Certified(e)) continue;
       const double tm = 0.5 * (e.t1 + e.t2);
       if (!(e.t1 < tm && tm < e.t2)) {
         cap = std::min(cap, e.t1);
@@ -143,6 +161,7 @@ class AdaptiveSearch {
   SegmentState& st_;
   uint32_t id_;
   std::span<const flat::PairRecord> pairs_;
+  std::vector<double> travel_;
 };
 
 }  // namespace adcc::internal

@@ -175,6 +175,7 @@ class RefinedSearch {
   void Descend(const RefinedEntry& e, Bisect bisect) {
     stack_.clear();
     stack_.emplace_back(e.n1, e.n2);
+    double local = -1.0;
     while (!stack_.empty()) {
       const auto [x1, x2] = stack_.back();
       stack_.pop_back();
@@ -183,6 +184,15 @@ class RefinedSearch {
       const GreedyTree::Node b = st_.nodes[x2];
       ADCC_ASSERT(a.i == b.i && a.j == b.j);  // both trees split the same BV pair the same way
       if (CertifiedSeparated(BvLambda(e.pair, x1, e.t1, e.t2), Eta(x1), Eta(x2))) continue;
+      // The object pair's bound with factors taken at the entry's start (both are sound: the
+      // smaller counts), computed once per entry, and only for a BV pair that fails by less
+      // than kLocalBoundReach: further off, the tighter bound rarely certifies and costs more
+      // than it saves (bench/results/breakdown.md).
+      const double lambda = BvLambda(e.pair, x1, e.t1, e.t2);
+      if (lambda < kLocalBoundReach * (Eta(x1) + Eta(x2))) {
+        if (local < 0) local = LocalSubLambda(scene_, ws_, id_, st_, travel_.data(), e.pair, e.t1, e.t2, work);
+        if (local < lambda && CertifiedSeparated(local, Eta(x1), Eta(x2))) continue;
+      }
       if (a.child >= 0 && b.child >= 0) {
         stack_.emplace_back(a.child, b.child);
         stack_.emplace_back(a.child + 1, b.child + 1);

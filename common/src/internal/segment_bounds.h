@@ -1,11 +1,13 @@
 // Per-segment motion bounds shared by the adaptive and refined checkers.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "adcc/checker/check_types.h"
+#include "adcc/checker/dynamic_checker.h"
 #include "adcc/checker/segment_state.h"
 #include "adcc/motion/motion_bounds.h"
 #include "adcc/proximity/distance_queries.h"
@@ -53,6 +55,27 @@ inline void StartSegment(const CompiledScene& scene, size_t npairs, SegmentState
   st.pair_rounding = std::move(b.rounding);
   st.started = true;
 }
+
+/// Lemma 2 over sub-segment [t1, t2] of pair p with the factors taken at its start (LocalLambda,
+/// METHOD.md 8), plus the rounding allowance. Never
+/// above SegmentBounds::Sub; it pays where the global alphas (over every configuration) are
+/// loose, as for an arm folded in while its base joint turns. `travel` is |q_b - q_a| per dof.
+/// The poses come from the workspace (cached at the bisection points already visited).
+inline double LocalSubLambda(const CompiledScene& scene, CheckerWorkspace& ws, uint32_t segment,
+                             const SegmentState& st, const double* travel, uint32_t p, double t1, double t2,
+                             CheckStats& work) {
+  const flat::PairRecord& pr = scene.pairs()[p];
+  const double slack = st.pair_rounding[p];
+  // From the start only: the end's distances rarely tighten it enough to pay (measured).
+  const double* da = ws.AxisDistances(scene, segment, t1, st.q_a, st.q_b, pr.a, work);
+  const double la = LocalLambda(scene, pr.a, pr.common_frame, da, travel, t2 - t1, slack);
+  const double* db = ws.AxisDistances(scene, segment, t1, st.q_a, st.q_b, pr.b, work);  // da may move
+  return la + LocalLambda(scene, pr.b, pr.common_frame, db, travel, t2 - t1, slack) + slack;
+}
+
+/// LocalSubLambda is tried only where the global bound fails inequality (1) by less than this
+/// factor (lambda < kLocalBoundReach * (eta1 + eta2)); measured best among 1.5, 2, 4 and always.
+inline constexpr double kLocalBoundReach = 2.0;
 
 /// The clearance guarantee (METHOD.md 8): objects grown by mu / 2 each, i.e. a distance bound
 /// computed with threshold epsilon + mu, minus mu. 0 means "collides, or closer than allowed".

@@ -1,5 +1,10 @@
 #include "adcc/motion/motion_bounds.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include "adcc/scene/joint_type.h"
+
 namespace adcc {
 
 double Lambda(const CompiledScene& scene, uint32_t object, int32_t measured_in, const double* travel) noexcept {
@@ -25,6 +30,43 @@ double NodeLambda(const CompiledScene& scene, uint32_t object, uint32_t node, in
   for (size_t m = 0; m < terms.size(); ++m) {
     if (terms[m].depth <= depth) break;
     lambda += alphas[m] * travel[terms[m].dof];
+  }
+  return lambda;
+}
+
+void AxisDistances(const CompiledScene& scene, uint32_t object, std::span<const Pose> X_WF, double* out) noexcept {
+  const flat::ObjectRecord& o = scene.objects()[object];
+  const Vec3 c = X_WF[o.frame] * AsVec3(o.sphere_center);
+  size_t m = 0;
+  for (const flat::MotionTerm& t : scene.motion_terms(o)) {
+    double r = 0.0;
+    const auto type = static_cast<JointType>(t.joint_type);
+    if (type == JointType::kRevolute || type == JointType::kContinuous) {
+      const Pose& X = X_WF[t.frame];
+      const Vec3 a = X.linear() * AsVec3(scene.frames()[t.frame].axis);
+      const Vec3 d = c - X.translation();
+      // Rounded up by far more than the few ulps of error in the poses and this arithmetic.
+      r = ((d - a * a.dot(d)).norm() + o.sphere_radius) * (1.0 + 1e-9) + 1e-12;
+    }
+    out[m++] = r;
+  }
+}
+
+double LocalLambda(const CompiledScene& scene, uint32_t object, int32_t measured_in, const double* axis_distance,
+                   const double* travel, double scale, double slack) noexcept {
+  const flat::ObjectRecord& o = scene.objects()[object];
+  const int32_t depth = scene.frames()[measured_in].depth;
+  const auto terms = scene.motion_terms(o);
+  double lambda = 0.0;  // motion relative to the current term's frame: the deeper terms' sum
+  for (size_t m = 0; m < terms.size(); ++m) {
+    const flat::MotionTerm& t = terms[m];
+    if (t.depth <= depth) break;
+    double alpha = t.alpha;  // prismatic: |multiplier|, exact
+    if (axis_distance[m] > 0.0) {
+      const double r = (axis_distance[m] + lambda + slack) * (1.0 + 1e-12);
+      alpha = std::min(alpha, r * std::abs(scene.frames()[t.frame].multiplier));
+    }
+    lambda += alpha * travel[t.dof] * scale;
   }
   return lambda;
 }

@@ -34,6 +34,10 @@ class CheckerWorkspace {
   const std::vector<Pose>& Poses(const CompiledScene& scene, uint32_t segment, double t, const Config& q_a,
                                  const Config& q_b, CheckStats& stats);
   /// q(t) on the segment: exactly q_a at 0 and q_b at 1.
+  /// AxisDistances (motion_bounds.h) of `object` at q(t) of segment `segment`: computed once
+  /// per configuration and object, as every pair of the object asks for the same.
+  const double* AxisDistances(const CompiledScene& scene, uint32_t segment, double t, const Config& q_a,
+                              const Config& q_b, uint32_t object, CheckStats& stats);
   static void Interpolate(const Config& q_a, const Config& q_b, double t, Config& q);
   void ClearPoses();
 
@@ -48,8 +52,13 @@ class CheckerWorkspace {
   struct KeyHash {
     size_t operator()(const Key& k) const noexcept;
   };
+  uint32_t PoseIndex(const CompiledScene& scene, uint32_t segment, double t, const Config& q_a, const Config& q_b,
+                     CheckStats& stats);
   std::unordered_map<Key, uint32_t, KeyHash> index_;
   std::vector<std::vector<Pose>> poses_;
+  /// Per cached configuration: every object's axis distances (by motion term index), -1 where
+  /// not computed yet; empty until one is asked for.
+  std::vector<std::vector<double>> axis_distances_;
   Config q_;
 };
 

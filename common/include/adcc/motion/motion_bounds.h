@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 
 #include "adcc/core/types.h"
 #include "adcc/scene/compiled_scene.h"
@@ -21,6 +22,26 @@ double Lambda(const CompiledScene& scene, uint32_t object, int32_t measured_in, 
 /// the same terms with the node's own factors, never looser than Lambda().
 double NodeLambda(const CompiledScene& scene, uint32_t object, uint32_t node, int32_t measured_in,
                   const double* travel) noexcept;
+
+/// The distance of `object`'s enclosing sphere (its farthest point) to the axis of each of its
+/// motion terms at the frame poses `X_WF`, rounded up; 0 for prismatic terms. LocalLambda's
+/// per-configuration input, `out[m]` for motion term m of the object.
+void AxisDistances(const CompiledScene& scene, uint32_t object, std::span<const Pose> X_WF, double* out) noexcept;
+
+/// Lemma 2 with factors taken at a configuration instead of over every configuration
+/// (METHOD.md 8, "tighter motion bounds"), for a sub-segment that starts or ends there;
+/// `axis_distance` is AxisDistances() at that end and the sub-segment's travel is
+/// `scale * travel[k]`.
+///
+/// Each factor bounds the distance of the object's points to joint k's axis anywhere on the
+/// sub-segment: that distance changes only by the motion relative to frame k (the axis is
+/// fixed there), i.e. by the terms below k, so it is at most the distance at this end plus the
+/// lambda accumulated over the deeper terms. Every factor is the smaller of that and the global
+/// alpha, so the result is never above Lambda(). `slack` covers the gap between the
+/// configuration the poses were computed at and the exact one (the rounding allowance of
+/// segment_bounds.h).
+double LocalLambda(const CompiledScene& scene, uint32_t object, int32_t measured_in, const double* axis_distance,
+                   const double* travel, double scale, double slack) noexcept;
 
 /// lambda_a + lambda_b for a candidate pair, measured in the pair's common frame.
 inline double PairLambda(const CompiledScene& scene, const flat::PairRecord& pair, const double* travel) noexcept {

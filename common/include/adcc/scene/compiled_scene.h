@@ -69,6 +69,8 @@ class CompiledScene {
   std::span<const flat::ObbNode> obb_nodes(const flat::ObjectRecord& o) const {
     return section<flat::ObbNode>(flat::kObbNodes).subspan(o.obb_begin, o.obb_count);
   }
+  /// Motion terms of every object together (an object's start at ObjectRecord::motion_begin).
+  size_t motion_term_count() const { return section<flat::MotionTerm>(flat::kMotionTerms).size(); }
   std::span<const flat::MotionTerm> motion_terms(const flat::ObjectRecord& o) const {
     return section<flat::MotionTerm>(flat::kMotionTerms).subspan(o.motion_begin, o.motion_count);
   }
