@@ -1,8 +1,10 @@
 // Peer benchmark, planner level (issue 9): OMPL's RRTConnect on seeded random start/goal queries
 // in thin-obstacle cells (bench/cells/README.md), with (a) DiscreteMotionValidator over FCL at
 // fractions 0.01 and 0.001 and (b) adcc as the motion validator (bench/ompl/
-// adcc_motion_validator.h). Every returned path is then checked with adcc's refined checker at
-// epsilon 0: paths not certified free are counted.
+// adcc_motion_validator.h), and (c) lazy certified planning (bench/ompl/certified_planner.h:
+// sampled at 0.01, then only the returned path certified and its rejected segments re-planned).
+// Every returned path is then checked with adcc's refined checker at epsilon 0: paths not
+// certified free are counted.
 //
 //   build/bench/adcc_bench_peer_planner [--queries 15] [--cells ur10_thin,franka_fer_thin] [--time 2]
 //
@@ -27,6 +29,7 @@
 #include "cells/cells.h"
 #include "checker_bench.h"
 #include "ompl/adcc_motion_validator.h"
+#include "ompl/certified_planner.h"
 
 namespace {
 
@@ -40,6 +43,22 @@ struct Stats {
   size_t solved = 0, queries = 0, not_certified = 0, colliding = 0;
   std::vector<double> times;
 };
+
+// One table row (and CSV line) per validator: solved, median and mean planning time, and the
+// paths adcc's refined checker at epsilon 0 does not certify free.
+void Report(const std::string& cell, const Stats& st, std::ostringstream& md, std::ostringstream& csv) {
+  std::vector<double> t = st.times;
+  std::sort(t.begin(), t.end());
+  const double median = t.empty() ? 0 : t[t.size() / 2];
+  const double mean = t.empty() ? 0 : std::accumulate(t.begin(), t.end(), 0.0) / t.size();
+  char line[320];
+  std::snprintf(line, sizeof line, "| %s | %s | %zu/%zu | %.1f | %.1f | %zu (%zu) |\n", cell.c_str(),
+                st.validator.c_str(), st.solved, st.queries, median, mean, st.not_certified, st.colliding);
+  md << line;
+  std::fprintf(stderr, "%s", line);
+  csv << cell << "," << st.validator << "," << st.queries << "," << st.solved << "," << median << "," << mean << ","
+      << st.not_certified << "," << st.colliding << "\n";
+}
 
 }  // namespace
 
@@ -57,7 +76,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "shared models not found: the planner benchmark needs them; nothing to do\n");
     return 0;
   }
-  std::ostringstream md, csv;
+  std::ostringstream md, csv, lazy_notes;
   md << "# Peer benchmark, planner level: RRTConnect with OMPL + FCL vs adcc as motion validator\n\nMachine: "
      << bench::CpuName() << " (shared). Command: `build/bench/adcc_bench_peer_planner --queries " << nq << " --time "
      << limit << "`. " << nq << " seeded start/goal pairs (free by a static check) per cell, RRTConnect with its "
@@ -143,19 +162,47 @@ int main(int argc, char** argv) {
         }
         bench::Progress(name + " " + v.name, k + 1, queries.size());
       }
-      std::vector<double> t = st.times;
-      std::sort(t.begin(), t.end());
-      const double median = t.empty() ? 0 : t[t.size() / 2];
-      const double mean = t.empty() ? 0 : std::accumulate(t.begin(), t.end(), 0.0) / t.size();
-      char line[256];
-      std::snprintf(line, sizeof line, "| %s | %s | %zu/%zu | %.1f | %.1f | %zu (%zu) |\n", name.c_str(),
-                    v.name.c_str(), st.solved, st.queries, median, mean, st.not_certified, st.colliding);
-      md << line;
-      std::fprintf(stderr, "%s", line);
-      csv << name << "," << v.name << "," << st.queries << "," << st.solved << "," << median << "," << mean << ","
-          << st.not_certified << "," << st.colliding << "\n";
+      Report(name, st, md, csv);
+    }
+    // Lazy certified planning (bench/ompl/certified_planner.h): RRTConnect over the same FCL
+    // states at f = 0.01, then adcc certifies the returned path (refined, epsilon 0) and
+    // re-plans each rejected segment finer. The time includes the certification.
+    {
+      CheckOptions lazy_o;
+      lazy_o.epsilon = 0;
+      lazy_o.max_seconds = 2;
+      ompl_bridge::CertifiedPlanner lazy(
+          scene, [&fcl](const double* q) { return !fcl.Collides(q); }, lazy_o, 0.01);
+      Stats st{"adcc lazy: f=0.01 + certify/repair"};
+      size_t repairs = 0;
+      double certify_ms = 0;
+      for (size_t k = 0; k < queries.size(); ++k) {
+        const double t0 = bench::Seconds();
+        const ompl_bridge::CertifiedPlan plan = lazy.Plan(queries[k].first, queries[k].second, limit);
+        const double ms = 1e3 * (bench::Seconds() - t0);
+        ++st.queries;
+        repairs += plan.repairs;
+        certify_ms += 1e-6 * plan.certify_work.time_ns;
+        if (plan.solved) {
+          ++st.solved;
+          st.times.push_back(ms);
+          const CheckResult r = checker->CheckPath(plan.path, verify, ws);
+          st.not_certified += r.verdict != Verdict::kFree;
+          st.colliding += r.verdict == Verdict::kColliding;
+        }
+        bench::Progress(name + " " + st.validator, k + 1, queries.size());
+      }
+      Report(name, st, md, csv);
+      char note[256];
+      std::snprintf(note, sizeof note, "- %s: %zu segments re-planned over %zu queries; certification %.1f ms per query.\n",
+                    name.c_str(), repairs, st.queries, certify_ms / std::max<size_t>(st.queries, 1));
+      lazy_notes << note;
     }
   }
+  md << "\nThe lazy row plans with the sampled validator at f = 0.01, thins the path (OMPL's reduceVertices, "
+        "sampled) and certifies only that path (bench/ompl/certified_planner.h): each segment adcc rejects is re-planned between its waypoints at a 10x "
+        "finer fraction (again finer if rejected again) and spliced in; its time includes the certification.\n\n"
+     << lazy_notes.str();
   bench::Write("peer_planner.md", md.str());
   bench::Write("peer_planner.csv", csv.str());
   return 0;
