@@ -27,6 +27,12 @@ target_link_libraries(adcc_bench_cells_lib PUBLIC adcc_core PRIVATE adcc_build_o
 target_include_directories(adcc_bench_cells_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 adcc_bench(adcc_bench_cells cells/export_cells.cc)
 target_link_libraries(adcc_bench_cells PRIVATE adcc_bench_cells_lib)
+# Where a certified check's work goes, per verdict, on the peer benchmark's segments.
+adcc_bench(adcc_bench_breakdown breakdown.cc)
+target_link_libraries(adcc_bench_breakdown PRIVATE adcc_bench_cells_lib)
+# One long segment split over threads (CheckSegmentOnThreads) against one thread.
+adcc_bench(adcc_bench_one_segment one_segment.cc)
+target_link_libraries(adcc_bench_one_segment PRIVATE adcc_bench_cells_lib)
 # Grazing contacts on the cells (issue 9): segments ending just short of / past a first contact.
 adcc_bench(adcc_bench_grazing grazing.cc)
 target_link_libraries(adcc_bench_grazing PRIVATE adcc_bench_cells_lib)
@@ -76,5 +82,3 @@ if(OMPL_FOUND)
 else()
   message(STATUS "OMPL not found: adcc_bench_peer_ompl not built (ADCC_BENCH_PEERS=1 scripts/install-deps.sh)")
 endif()
-adcc_bench(adcc_bench_breakdown breakdown.cc)
-target_link_libraries(adcc_bench_breakdown PRIVATE adcc_bench_cells_lib)

@@ -1,7 +1,14 @@
-// Where the time of a certified check goes (issue 9): per cell, the default checker's work on
-// free and on colliding segments (queue pops, distance queries, BV tests, FK configurations)
-// beside the peer's static checks (OMPL f = 0.01 over FCL), same seeded segments as peer_ompl.
+// Where the work of a certified check goes (issue 9): per cell, the default checker's work on
+// the segments it calls free and on those it calls colliding (queue pops, distance queries,
+// BV and triangle tests, forward-kinematics configurations, CPU ms), without and with the
+// free prefix, on the very segments of adcc_bench_peer_ompl (bench/cells/README.md).
+//
+//   build/bench/adcc_bench_breakdown [--segments 100] [--cells a,b,...] [--reach 1]
+//
+// Writes bench/results/breakdown.{md,csv}.
 #include <cstdio>
+#include <sstream>
+
 #include "adcc/checker/dynamic_checker.h"
 #include "adcc/scene/scene_compiler.h"
 #include "bench_util.h"
@@ -11,41 +18,64 @@
 using namespace adcc;
 
 int main(int argc, char** argv) {
-  auto args = bench::Args(argc, argv, {{"segments", "100"}, {"cells", "ur10_thin"}, {"seed", "1"}, {"method", "refined"},
-                                       {"eps", "0.001"}, {"prefix", "1"}, {"reps", "1"}},
-                          "[--segments N] [--cells a,b] [--method m] [--eps e] [--prefix 0|1]");
+  auto args = bench::Args(argc, argv, {{"segments", "100"}, {"cells", ""}, {"seed", "1"}, {"reach", "1"}},
+                          "[--segments N] [--cells a,b,...] [--reach R]");
   const std::string models = bench::ModelsDir();
-  for (const std::string& name : bench::Split(args["cells"])) {
-    const auto cell = bench::cells::MakeCell(name, models, 1);
+  const std::vector<std::string> names =
+      args["cells"].empty() ? bench::cells::CellNames(models) : bench::Split(args["cells"]);
+  const size_t n = std::stoul(args["segments"]);
+  std::ostringstream md, csv;
+  md << "# Where the work of a certified check goes\n\nMachine: " << bench::CpuName()
+     << ". Command: `build/bench/adcc_bench_breakdown --segments " << n << " --reach " << args["reach"]
+     << "`. The segments of `adcc_bench_peer_ompl` (seed " << args["seed"]
+     << "), the default checker (refined, epsilon " << CheckOptions{}.epsilon
+     << "), single thread, no cache; CPU ms and work per segment, split by verdict. `prefix` rows ask for the "
+        "certified-free prefix of colliding segments (`--free-prefix`; the default does not).\n\n"
+     << "| cell | options | verdict | segments | CPU ms | queue pops | distance queries | BV tests | triangle tests "
+        "| FK configs |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  csv << "cell,options,verdict,segments,cpu_ms,queue_pops,distance_queries,bv_tests,tri_tests,fk_configs\n";
+  for (const std::string& name : names) {
+    const auto cell = bench::cells::MakeCell(name, models, std::stoull(args["seed"]));
     auto scene = std::make_shared<const CompiledScene>(CompileScene(cell.scene));
     bench::cells::SegmentOptions so;
-    const auto segs = bench::cells::MakeSegments(*scene, std::stoul(args["segments"]), so);
+    so.seed = std::stoull(args["seed"]);
+    so.reach = std::stod(args["reach"]);
+    const auto segs = bench::cells::MakeSegments(*scene, n, so);
     DynamicChecker checker(scene);
     CheckerWorkspace ws;
-    CheckOptions o;
-    o.use_cache = false;
-    o.method = args["method"] == "adaptive" ? CheckMethod::kAdaptive : CheckMethod::kRefined;
-    o.epsilon = std::stod(args["eps"]);
-    o.free_prefix = args["prefix"] == "1";
-    CheckStats st[2];
-    double cpu[2] = {0, 0};
-    size_t cnt[2] = {0, 0};
-    const int reps = std::stoi(args["reps"]);
-    for (int r = 0; r < reps; ++r)
+    for (const bool prefix : {false, true}) {
+      CheckOptions o;
+      o.use_cache = false;
+      o.free_prefix = prefix;
+      CheckStats st[2];
+      double cpu[2] = {0, 0};
+      size_t count[2] = {0, 0};
       for (const auto& [a, b] : segs) {
         const double t0 = bench::CpuSeconds();
-        const CheckResult res = checker.CheckSegment(a, b, o, ws);
-        const int k = res.verdict == Verdict::kColliding;
+        const CheckResult r = checker.CheckSegment(a, b, o, ws);
+        const int k = r.verdict == Verdict::kColliding ? 1 : 0;  // undecided ones count with free
         cpu[k] += bench::CpuSeconds() - t0;
-        st[k] += res.stats;
-        ++cnt[k];
+        st[k] += r.stats;
+        ++count[k];
       }
-    std::printf("%s: %zu pairs\n", name.c_str(), scene->pairs_for(o.epsilon).size());
-    for (int k = 0; k < 2; ++k) {
-      const double n = std::max<size_t>(cnt[k], 1);
-      std::printf("  %-9s n=%4zu ms=%.3f pops=%.0f dq=%.0f bv=%.0f tri=%.0f fk=%.0f\n", k ? "colliding" : "free",
-                  cnt[k], 1e3 * cpu[k] / n, st[k].queue_pops / n, st[k].distance_queries / n, st[k].bv_tests / n,
-                  st[k].tri_tests / n, st[k].fk_configs / n);
+      for (int k = 0; k < 2; ++k) {
+        if (prefix && k == 0) continue;  // the prefix changes nothing for free segments
+        const double m = static_cast<double>(std::max<size_t>(count[k], 1));
+        char line[320];
+        std::snprintf(line, sizeof line, "| %s | %s | %s | %zu | %.3f | %.0f | %.0f | %.0f | %.0f | %.0f |\n",
+                      name.c_str(), prefix ? "prefix" : "default", k ? "colliding" : "free", count[k],
+                      1e3 * cpu[k] / m, st[k].queue_pops / m, st[k].distance_queries / m, st[k].bv_tests / m,
+                      st[k].tri_tests / m, st[k].fk_configs / m);
+        md << line;
+        std::fprintf(stderr, "%s", line);
+        csv << name << "," << (prefix ? "prefix" : "default") << "," << (k ? "colliding" : "free") << ","
+            << count[k] << "," << 1e3 * cpu[k] / m << "," << st[k].queue_pops / m << ","
+            << st[k].distance_queries / m << "," << st[k].bv_tests / m << "," << st[k].tri_tests / m << ","
+            << st[k].fk_configs / m << "\n";
+      }
     }
   }
+  bench::Write("breakdown.md", md.str());
+  bench::Write("breakdown.csv", csv.str());
+  return 0;
 }

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <thread>
 
 #include "adcc/core/errors.h"
 #include "adcc/kinematics/forward_kinematics.h"
@@ -87,6 +88,41 @@ std::optional<std::string> ValidateOptions(const CheckOptions& o) {
   if (bad(o.delta)) return "delta must be a finite number >= 0";
   if (bad(o.max_seconds)) return "max_seconds must be a finite number >= 0";
   return std::nullopt;
+}
+
+// Bad options or configurations: fills `r` (invalid, with a message naming the field) and
+// returns true.
+bool InvalidRequest(const CompiledScene& scene, const std::vector<Config>& waypoints, const CheckOptions& o,
+                    CheckResult& r) {
+  r.verdict = Verdict::kInvalid;
+  if (auto msg = ValidateOptions(o)) {
+    r.message = *msg;
+    return true;
+  }
+  if (waypoints.size() < 2) {
+    r.message = "a path needs at least 2 waypoints, got " + std::to_string(waypoints.size());
+    return true;
+  }
+  try {
+    for (size_t i = 0; i < waypoints.size(); ++i)
+      scene.ValidateConfig(waypoints[i],
+                           waypoints.size() == 2 ? (i == 0 ? "q_a" : "q_b") : "waypoint " + std::to_string(i));
+  } catch (const ConfigurationError& e) {
+    r.message = e.what();
+    return true;
+  }
+  r.verdict = Verdict::kFree;
+  return false;
+}
+
+CheckResult& Finish(CheckResult& r, Clock::time_point t0) {
+  r.stats.time_ns =
+      static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
+  if (r.verdict == Verdict::kInvalid) {
+    r.error = ErrorCode::kInvalidArgument;
+    r.free_prefix = 0.0;
+  }
+  return r;
 }
 
 // The path driver shared by ADAPTIVE- and REFINED-ADAPTIVE-BISECTION (II-D): segment states
@@ -241,6 +277,172 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
   return result;
 }
 
+// Moves the top entry of `heap` into `inside` if it is no longer than `part`, and says so:
+// bisection intervals are dyadic, so such an entry lies within one dyadic part.
+template <typename Entry>
+bool MoveInside(std::vector<Entry>& heap, std::vector<Entry>& inside, double part) {
+  if (heap.empty() || heap.front().t2 - heap.front().t1 > part) return false;
+  std::pop_heap(heap.begin(), heap.end());
+  inside.push_back(heap.back());
+  heap.pop_back();
+  return true;
+}
+
+// Gives each part state the entries of `inside` that start in it.
+template <typename Entry>
+void Distribute(std::vector<Entry>& inside, std::vector<SegmentState>& states, std::vector<Entry> SegmentState::*heap) {
+  const auto parts = static_cast<double>(states.size());
+  for (const Entry& e : inside) {
+    const auto k = std::min(states.size() - 1, static_cast<size_t>(e.t1 * parts));  // exact: dyadic t1
+    (states[k].*heap).push_back(e);
+  }
+  for (SegmentState& s : states) std::make_heap((s.*heap).begin(), (s.*heap).end());
+}
+
+// CheckSegmentOnThreads: one segment's queue, split by time over threads. The search is the
+// single-threaded one; only who pops which entry changes, so a free verdict certifies exactly
+// what CheckSegment certifies.
+template <typename Search>
+CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, const Config& q_b, CheckOptions o,
+                             std::span<CheckerWorkspace> ws, int parts, const CheckControl& control,
+                             Clock::time_point t0) {
+  o.free_prefix = false;
+  o.use_cache = false;
+  CheckResult result;
+  result.free_prefix = 0.0;
+  SegmentState st;
+  st.q_a = q_a;
+  st.q_b = q_b;
+  ws[0].ClearPoses();
+  Search first(scene, o, ws[0], st, 0);
+  auto colliding = [&](const SegmentState& s) {
+    result.verdict = Verdict::kColliding;
+    result.witness = s.witness;
+    result.witness->segment = 0;
+  };
+  {
+    const auto seed_a = Search::SeedAt(scene, o, ws[0], q_a, result.stats);
+    const auto seed_b = Search::SeedAt(scene, o, ws[0], q_b, result.stats);
+    if (!first.Start(seed_a, seed_b)) {
+      colliding(st);
+      result.stats += first.work;
+      return result;
+    }
+  }
+  // The entries spanning more than one part, on this thread, until none is left.
+  const double part = 1.0 / parts;
+  std::vector<QueueEntry> inside;
+  std::vector<RefinedEntry> inside_refined;
+  for (uint64_t steps = 0; !st.queue_empty(); ++steps) {
+    // Entries inside one part leave the queue as they reach its top; the spanning ones are
+    // worked in the queue's order.
+    if (MoveInside(st.heap, inside, part) || MoveInside(st.refined_heap, inside_refined, part)) continue;
+    if ((steps & 63) == 63 && control.stop_requested()) {
+      internal::PathRun run;
+      run.stopped = true;
+      internal::SetUndecided(run, control, result);
+      result.stats += first.work;
+      return result;
+    }
+    const internal::StepStatus s = first.Step();
+    if (s == internal::StepStatus::kColliding) {
+      colliding(st);
+      result.stats += first.work;
+      return result;
+    }
+    if (s == internal::StepStatus::kStuck) {  // float resolution (parts far below it): undecided
+      internal::PathRun run;
+      run.stuck = true;
+      internal::SetUndecided(run, control, result);
+      result.stats += first.work;
+      return result;
+    }
+  }
+  result.stats += first.work;
+  // The parts: copies of the state (bounds, tree arena), each with its own entries.
+  st.heap.clear();
+  st.refined_heap.clear();
+  std::vector<SegmentState> states(static_cast<size_t>(parts), st);
+  Distribute(inside, states, &SegmentState::heap);
+  Distribute(inside_refined, states, &SegmentState::refined_heap);
+  const size_t threads = ws.size();
+  std::atomic<bool> decided{false};
+  std::vector<internal::PathRun> runs(threads);
+  std::vector<CheckStats> work(threads);
+  std::vector<int> hit(threads, -1);  // part that collided, per thread
+  std::vector<std::exception_ptr> error(threads);
+  // Parts are handed out one at a time, those with the most open entries first (a cheap
+  // proxy of their work), so one part holding a near-contact does not leave a thread idle.
+  std::vector<size_t> order(states.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t x, size_t y) { return states[x].queue_size() > states[y].queue_size(); });
+  std::atomic<size_t> next{0};
+  auto work_part = [&](size_t i) {
+    if (i > 0) ws[i].ClearPoses();  // its cached poses are another query's
+    CheckControl c = control;
+    c.sibling_decided = &decided;
+    for (size_t n = next++; n < order.size() && !decided.load(std::memory_order_relaxed); n = next++) {
+      const size_t k = order[n];
+      if (states[k].queue_empty()) continue;
+      std::vector<Search> search;
+      search.emplace_back(scene, o, ws[i], states[k], 0);
+      const std::vector<char> open(1, 1);
+      auto spent_bv = [&] { return work[i].bv_tests + search[0].work.bv_tests; };
+      auto on_free = [&](uint32_t) { states[k].ReleaseQueue(); };
+      const internal::PathRun run = internal::RunPathQueue(search, open, o, c, t0, spent_bv, on_free);
+      work[i] += search[0].work;
+      if (run.colliding >= 0) {
+        hit[i] = static_cast<int>(k);
+        decided.store(true, std::memory_order_relaxed);
+        return;
+      }
+      if (!run.decided()) {
+        runs[i] = run;  // undecided unless a collision turns up elsewhere
+        if (run.stopped) return;
+      }
+    }
+  };
+  auto run_thread = [&](size_t i) noexcept {
+    try {
+      work_part(i);
+    } catch (...) {  // rethrown on the calling thread, as CheckSegment would throw it
+      error[i] = std::current_exception();
+      decided.store(true, std::memory_order_relaxed);
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(threads);
+  try {
+    for (size_t i = 1; i < threads; ++i) pool.emplace_back(run_thread, i);
+  } catch (...) {  // no thread to be had: stop the started ones, and report it as any throw
+    decided.store(true, std::memory_order_relaxed);
+    for (std::thread& t : pool) t.join();
+    throw;
+  }
+  run_thread(0);
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : error)
+    if (e) std::rethrow_exception(e);
+  for (const CheckStats& w : work) result.stats += w;
+  // The earliest collision any thread found; else free when every part was decided.
+  int first_hit = -1;
+  for (int k : hit)
+    if (k >= 0 && (first_hit < 0 || states[k].witness.t < states[first_hit].witness.t)) first_hit = k;
+  if (first_hit >= 0) {
+    colliding(states[first_hit]);
+    return result;
+  }
+  for (const internal::PathRun& r : runs)
+    if (!r.decided()) {
+      internal::SetUndecided(r, control, result);
+      return result;
+    }
+  result.verdict = Verdict::kFree;
+  result.free_prefix = 1.0;
+  return result;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
@@ -274,42 +476,34 @@ CheckResult DynamicChecker::CheckPath(const std::vector<Config>& waypoints, cons
   const auto t0 = Clock::now();
   const CompiledScene& scene = *scene_;
   CheckResult result;
-  auto finish = [&](CheckResult& r) -> CheckResult& {
-    r.stats.time_ns =
-        static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
-    if (r.verdict == Verdict::kInvalid) {
-      r.error = ErrorCode::kInvalidArgument;
-      r.free_prefix = 0.0;
-    }
-    return r;
-  };
-  if (auto msg = ValidateOptions(o)) {
-    result.verdict = Verdict::kInvalid;
-    result.message = *msg;
-    return finish(result);
-  }
-  if (waypoints.size() < 2) {
-    result.verdict = Verdict::kInvalid;
-    result.message = "a path needs at least 2 waypoints, got " + std::to_string(waypoints.size());
-    return finish(result);
-  }
-  try {
-    for (size_t i = 0; i < waypoints.size(); ++i)
-      scene.ValidateConfig(waypoints[i],
-                           waypoints.size() == 2 ? (i == 0 ? "q_a" : "q_b") : "waypoint " + std::to_string(i));
-  } catch (const ConfigurationError& e) {
-    result.verdict = Verdict::kInvalid;
-    result.message = e.what();
-    return finish(result);
-  }
+  if (InvalidRequest(scene, waypoints, o, result)) return Finish(result, t0);
   if (o.method == CheckMethod::kFixed) {
     result = internal::FixedResolutionPath(scene, waypoints, o, control, ws);
-    return finish(result);
+    return Finish(result, t0);
   }
   result = o.method == CheckMethod::kRefined
                ? BisectPath<internal::RefinedSearch>(scene, waypoints, o, control, ws, cache_.get(), t0)
                : BisectPath<internal::AdaptiveSearch>(scene, waypoints, o, control, ws, cache_.get(), t0);
-  return finish(result);
+  return Finish(result, t0);
+}
+
+CheckResult DynamicChecker::CheckSegmentOnThreads(const Config& q_a, const Config& q_b, const CheckOptions& options,
+                                                  std::span<CheckerWorkspace> workspaces, int parts,
+                                                  const CheckControl& control) const {
+  if (workspaces.size() <= 1 || options.method == CheckMethod::kFixed) {
+    CheckerWorkspace local;
+    return CheckSegment(q_a, q_b, options, workspaces.empty() ? local : workspaces[0], control);
+  }
+  const auto t0 = Clock::now();
+  CheckResult result;
+  if (InvalidRequest(*scene_, {q_a, q_b}, options, result)) return Finish(result, t0);
+  if (parts <= 0) parts = 4 * static_cast<int>(workspaces.size());  // a few per thread, to balance
+  int p = 1;
+  while (p < parts && p < 1024) p *= 2;  // dyadic parts: bisection intervals never cross them
+  result = options.method == CheckMethod::kRefined
+               ? SegmentOnThreads<internal::RefinedSearch>(*scene_, q_a, q_b, options, workspaces, p, control, t0)
+               : SegmentOnThreads<internal::AdaptiveSearch>(*scene_, q_a, q_b, options, workspaces, p, control, t0);
+  return Finish(result, t0);
 }
 
 }  // namespace adcc

@@ -118,8 +118,12 @@ inline CheckRequest SegmentRequest(const std::vector<std::pair<Config, Config>>&
 struct CheckControl {
   const std::atomic<bool>* cancel = nullptr;
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Set by DynamicChecker::CheckSegmentOnThreads when another part of the same segment has
+  /// decided it (a collision): the others stop. Not a caller's cancel; callers leave it null.
+  const std::atomic<bool>* sibling_decided = nullptr;
   bool stop_requested() const {
     return (cancel != nullptr && cancel->load(std::memory_order_relaxed)) ||
+           (sibling_decided != nullptr && sibling_decided->load(std::memory_order_relaxed)) ||
            (deadline != std::chrono::steady_clock::time_point::max() && std::chrono::steady_clock::now() > deadline);
   }
   /// Which of the two stopped it (cancel wins).

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <unordered_map>
 #include <vector>
 
@@ -77,6 +78,19 @@ class DynamicChecker {
   /// then the certified prefix in segment units (2.5 = segments 0 and 1 and half of 2).
   CheckResult CheckPath(const std::vector<Config>& waypoints, const CheckOptions& options, CheckerWorkspace& ws,
                         const CheckControl& control = {}) const;
+
+  /// One straight segment on `workspaces.size()` threads, for the latency of one long motion
+  /// (a planner's single query; batches are faster on CheckerPool, one path per thread). The
+  /// queue entries that span more than 1/parts of the segment are worked first, on the calling
+  /// thread; the rest is split by time into `parts` (a power of two) and the parts run on
+  /// their own threads, each with its own workspace (the first is the caller's). The verdict
+  /// is CheckSegment's; a colliding segment may report another witness, and undecided is
+  /// possible where one thread's part runs out of budget (each thread has the whole budget).
+  /// No partial-queue cache and no free prefix here: options.use_cache / free_prefix are
+  /// ignored. kFixed runs single-threaded (CheckSegment).
+  CheckResult CheckSegmentOnThreads(const Config& q_a, const Config& q_b, const CheckOptions& options,
+                                    std::span<CheckerWorkspace> workspaces, int parts = 0,
+                                    const CheckControl& control = {}) const;
 
   /// OMPL's MotionValidator::checkMotion(s1, s2): true iff the segment is certified free.
   bool CheckMotion(const Config& q_a, const Config& q_b, const CheckOptions& options, CheckerWorkspace& ws) const {
