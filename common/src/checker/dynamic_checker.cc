@@ -6,6 +6,8 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 
 #include "adcc/core/errors.h"
@@ -277,31 +279,34 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
   return result;
 }
 
-// Moves the top entry of `heap` into `inside` if it is no longer than `part`, and says so:
-// bisection intervals are dyadic, so such an entry lies within one dyadic part.
+// Moves the top entry of `heap` into `aside` if it is shorter than `length`, and says so.
 template <typename Entry>
-bool MoveInside(std::vector<Entry>& heap, std::vector<Entry>& inside, double part) {
-  if (heap.empty() || heap.front().t2 - heap.front().t1 > part) return false;
+bool SetAsideShorter(std::vector<Entry>& heap, std::vector<Entry>& aside, double length) {
+  if (heap.empty() || heap.front().t2 - heap.front().t1 >= length) return false;
   std::pop_heap(heap.begin(), heap.end());
-  inside.push_back(heap.back());
+  aside.push_back(heap.back());
   heap.pop_back();
   return true;
 }
 
-// Gives each part state the entries of `inside` that start in it.
+// Moves the entries of `from` that start at or after `mid` into `to` (both heaps afterwards).
 template <typename Entry>
-void Distribute(std::vector<Entry>& inside, std::vector<SegmentState>& states, std::vector<Entry> SegmentState::*heap) {
-  const auto parts = static_cast<double>(states.size());
-  for (const Entry& e : inside) {
-    const auto k = std::min(states.size() - 1, static_cast<size_t>(e.t1 * parts));  // exact: dyadic t1
-    (states[k].*heap).push_back(e);
-  }
-  for (SegmentState& s : states) std::make_heap((s.*heap).begin(), (s.*heap).end());
+void SplitAt(std::vector<Entry>& from, std::vector<Entry>& to, double mid) {
+  const auto cut = std::partition(from.begin(), from.end(), [&](const Entry& e) { return e.t1 < mid; });
+  to.assign(cut, from.end());
+  from.erase(cut, from.end());
+  std::make_heap(from.begin(), from.end());
+  std::make_heap(to.begin(), to.end());
 }
 
-// CheckSegmentOnThreads: one segment's queue, split by time over threads. The search is the
-// single-threaded one; only who pops which entry changes, so a free verdict certifies exactly
-// what CheckSegment certifies.
+// CheckSegmentOnThreads: one segment's queue, split by time over threads on demand. A piece
+// is a dyadic stretch [a, b] of the segment with its own state (bounds, tree arena, the
+// entries inside it). A thread works its piece in chunks; when another thread is idle it
+// first works the entries spanning the piece's midpoint (for a dyadic piece, exactly those
+// covering all of it), then hands the right half to the idle thread and keeps the left. The
+// search is the single-threaded one - only who pops which entry changes - so a free verdict
+// certifies exactly what CheckSegment certifies; no entry is ever dropped: each lives in
+// exactly one piece, and a piece ends free, colliding, or makes the segment undecided.
 template <typename Search>
 CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, const Config& q_b, CheckOptions o,
                              std::span<CheckerWorkspace> ws, int parts, const CheckControl& control,
@@ -310,113 +315,165 @@ CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, cons
   o.use_cache = false;
   CheckResult result;
   result.free_prefix = 0.0;
-  SegmentState st;
-  st.q_a = q_a;
-  st.q_b = q_b;
+  auto root = std::make_unique<SegmentState>();
+  root->q_a = q_a;
+  root->q_b = q_b;
   ws[0].ClearPoses();
-  Search first(scene, o, ws[0], st, 0);
-  auto colliding = [&](const SegmentState& s) {
-    result.verdict = Verdict::kColliding;
-    result.witness = s.witness;
-    result.witness->segment = 0;
-  };
   {
+    Search first(scene, o, ws[0], *root, 0);
     const auto seed_a = Search::SeedAt(scene, o, ws[0], q_a, result.stats);
     const auto seed_b = Search::SeedAt(scene, o, ws[0], q_b, result.stats);
-    if (!first.Start(seed_a, seed_b)) {
-      colliding(st);
-      result.stats += first.work;
+    const bool open = first.Start(seed_a, seed_b);
+    result.stats += first.work;
+    if (!open) {
+      result.verdict = Verdict::kColliding;
+      result.witness = root->witness;
+      result.witness->segment = 0;
       return result;
     }
   }
-  // The entries spanning more than one part, on this thread, until none is left.
-  const double part = 1.0 / parts;
-  std::vector<QueueEntry> inside;
-  std::vector<RefinedEntry> inside_refined;
-  for (uint64_t steps = 0; !st.queue_empty(); ++steps) {
-    // Entries inside one part leave the queue as they reach its top; the spanning ones are
-    // worked in the queue's order.
-    if (MoveInside(st.heap, inside, part) || MoveInside(st.refined_heap, inside_refined, part)) continue;
-    if ((steps & 63) == 63 && control.stop_requested()) {
-      internal::PathRun run;
-      run.stopped = true;
-      internal::SetUndecided(run, control, result);
-      result.stats += first.work;
-      return result;
-    }
-    const internal::StepStatus s = first.Step();
-    if (s == internal::StepStatus::kColliding) {
-      colliding(st);
-      result.stats += first.work;
-      return result;
-    }
-    if (s == internal::StepStatus::kStuck) {  // float resolution (parts far below it): undecided
-      internal::PathRun run;
-      run.stuck = true;
-      internal::SetUndecided(run, control, result);
-      result.stats += first.work;
-      return result;
-    }
-  }
-  result.stats += first.work;
-  // The parts: copies of the state (bounds, tree arena), each with its own entries.
-  st.heap.clear();
-  st.refined_heap.clear();
-  std::vector<SegmentState> states(static_cast<size_t>(parts), st);
-  Distribute(inside, states, &SegmentState::heap);
-  Distribute(inside_refined, states, &SegmentState::refined_heap);
-  const size_t threads = ws.size();
+  struct Piece {
+    std::unique_ptr<SegmentState> st;
+    double a = 0, b = 1;
+  };
+  const double shortest = 1.0 / parts;  // pieces are not split below this
+  constexpr int kChunk = 64;            // pops between looks at the budget and the idle threads
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::vector<Piece> pending;
+  pending.push_back({std::move(root), 0.0, 1.0});
+  size_t busy = 0, waiting = 0;
   std::atomic<bool> decided{false};
-  std::vector<internal::PathRun> runs(threads);
-  std::vector<CheckStats> work(threads);
-  std::vector<int> hit(threads, -1);  // part that collided, per thread
-  std::vector<std::exception_ptr> error(threads);
-  // Parts are handed out one at a time, those with the most open entries first (a cheap
-  // proxy of their work), so one part holding a near-contact does not leave a thread idle.
-  std::vector<size_t> order(states.size());
-  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t x, size_t y) { return states[x].queue_size() > states[y].queue_size(); });
-  std::atomic<size_t> next{0};
-  auto work_part = [&](size_t i) {
-    if (i > 0) ws[i].ClearPoses();  // its cached poses are another query's
-    CheckControl c = control;
-    c.sibling_decided = &decided;
-    for (size_t n = next++; n < order.size() && !decided.load(std::memory_order_relaxed); n = next++) {
-      const size_t k = order[n];
-      if (states[k].queue_empty()) continue;
-      std::vector<Search> search;
-      search.emplace_back(scene, o, ws[i], states[k], 0);
-      const std::vector<char> open(1, 1);
-      auto spent_bv = [&] { return work[i].bv_tests + search[0].work.bv_tests; };
-      auto on_free = [&](uint32_t) { states[k].ReleaseQueue(); };
-      const internal::PathRun run = internal::RunPathQueue(search, open, o, c, t0, spent_bv, on_free);
-      work[i] += search[0].work;
-      if (run.colliding >= 0) {
-        hit[i] = static_cast<int>(k);
-        decided.store(true, std::memory_order_relaxed);
-        return;
+  std::atomic<uint64_t> spent_bv{0};
+  std::optional<Witness> hit;               // the earliest collision found
+  std::optional<internal::PathRun> open;    // why a piece stayed undecided
+  std::vector<CheckStats> work(ws.size());
+  std::vector<std::exception_ptr> error(ws.size());
+  CheckControl c = control;
+  c.sibling_decided = &decided;
+
+  auto work_piece = [&](size_t i, Piece& piece) {
+    Search search(scene, o, ws[i], *piece.st, 0);
+    CheckStats counted;  // of search.work, already added to spent_bv
+    auto finish = [&] { work[i] += search.work; };
+    for (;;) {
+      for (int k = 0; k < kChunk; ++k) {
+        const internal::StepStatus s = search.Step();
+        if (s == internal::StepStatus::kOpen) continue;
+        if (s == internal::StepStatus::kColliding) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!hit || piece.st->witness.t < hit->t) hit = piece.st->witness;
+          decided.store(true, std::memory_order_relaxed);
+        } else if (s == internal::StepStatus::kStuck) {
+          std::lock_guard<std::mutex> lock(mutex);
+          internal::PathRun run;
+          run.stuck = true;
+          if (!open) open = run;
+        }
+        return finish();  // kFree: the piece is done
       }
-      if (!run.decided()) {
-        runs[i] = run;  // undecided unless a collision turns up elsewhere
-        if (run.stopped) return;
+      spent_bv += search.work.bv_tests - counted.bv_tests;
+      counted = search.work;
+      const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+      internal::PathRun run;
+      run.stopped = c.stop_requested();
+      run.out_of_budget = (o.max_bv_tests > 0 && spent_bv.load() > o.max_bv_tests) ||
+                          (o.max_seconds > 0 && elapsed > o.max_seconds);
+      if (run.stopped || run.out_of_budget) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!open && !decided.load()) open = run;
+        return finish();
       }
+      bool idle;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        idle = waiting > 0 && pending.empty();
+      }
+      if (!idle || piece.b - piece.a <= shortest) continue;
+      // Split: the entries covering the whole piece first (their halves fall on either side).
+      SegmentState& st = *piece.st;
+      std::vector<QueueEntry> aside;
+      std::vector<RefinedEntry> aside_refined;
+      const double whole = piece.b - piece.a;
+      while (!st.queue_empty()) {
+        if (SetAsideShorter(st.heap, aside, whole) || SetAsideShorter(st.refined_heap, aside_refined, whole))
+          continue;
+        const internal::StepStatus s = search.Step();
+        if (s == internal::StepStatus::kColliding || s == internal::StepStatus::kStuck) {
+          // Put the rest back (the state stays whole) and record it.
+          for (const auto& e : aside) st.heap.push_back(e);
+          for (const auto& e : aside_refined) st.refined_heap.push_back(e);
+          std::make_heap(st.heap.begin(), st.heap.end());
+          std::make_heap(st.refined_heap.begin(), st.refined_heap.end());
+          std::lock_guard<std::mutex> lock(mutex);
+          if (s == internal::StepStatus::kColliding) {
+            if (!hit || st.witness.t < hit->t) hit = st.witness;
+            decided.store(true, std::memory_order_relaxed);
+          } else if (!open) {
+            internal::PathRun r;
+            r.stuck = true;
+            open = r;
+          }
+          return finish();
+        }
+      }
+      st.heap = std::move(aside);
+      st.refined_heap = std::move(aside_refined);
+      const double mid = 0.5 * (piece.a + piece.b);
+      auto right = std::make_unique<SegmentState>();
+      *right = st;  // bounds and tree arena; its entries are set next
+      SplitAt(st.heap, right->heap, mid);
+      SplitAt(st.refined_heap, right->refined_heap, mid);
+      const double b = piece.b;
+      piece.b = mid;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        pending.push_back({std::move(right), mid, b});
+      }
+      wake.notify_one();
+      if (st.queue_empty()) return finish();
     }
   };
   auto run_thread = [&](size_t i) noexcept {
+    bool holding = false;
     try {
-      work_part(i);
+      if (i > 0) ws[i].ClearPoses();  // its cached poses are another query's
+      for (;;) {
+        Piece piece;
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          ++waiting;
+          wake.wait(lock, [&] { return decided.load() || !pending.empty() || busy == 0; });
+          --waiting;
+          if (decided.load() || pending.empty()) break;  // decided, or nothing left anywhere
+          piece = std::move(pending.back());
+          pending.pop_back();
+          ++busy;
+          holding = true;
+        }
+        work_piece(i, piece);
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          --busy;
+          holding = false;
+        }
+        wake.notify_all();
+      }
     } catch (...) {  // rethrown on the calling thread, as CheckSegment would throw it
+      std::lock_guard<std::mutex> lock(mutex);
       error[i] = std::current_exception();
       decided.store(true, std::memory_order_relaxed);
+      if (holding) --busy;
     }
+    wake.notify_all();
   };
   std::vector<std::thread> pool;
-  pool.reserve(threads);
+  pool.reserve(ws.size());
   try {
-    for (size_t i = 1; i < threads; ++i) pool.emplace_back(run_thread, i);
+    for (size_t i = 1; i < ws.size(); ++i) pool.emplace_back(run_thread, i);
   } catch (...) {  // no thread to be had: stop the started ones, and report it as any throw
     decided.store(true, std::memory_order_relaxed);
+    wake.notify_all();
     for (std::thread& t : pool) t.join();
     throw;
   }
@@ -425,19 +482,16 @@ CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, cons
   for (const std::exception_ptr& e : error)
     if (e) std::rethrow_exception(e);
   for (const CheckStats& w : work) result.stats += w;
-  // The earliest collision any thread found; else free when every part was decided.
-  int first_hit = -1;
-  for (int k : hit)
-    if (k >= 0 && (first_hit < 0 || states[k].witness.t < states[first_hit].witness.t)) first_hit = k;
-  if (first_hit >= 0) {
-    colliding(states[first_hit]);
+  if (hit) {
+    result.verdict = Verdict::kColliding;
+    result.witness = *hit;
+    result.witness->segment = 0;
     return result;
   }
-  for (const internal::PathRun& r : runs)
-    if (!r.decided()) {
-      internal::SetUndecided(r, control, result);
-      return result;
-    }
+  if (open) {
+    internal::SetUndecided(*open, control, result);
+    return result;
+  }
   result.verdict = Verdict::kFree;
   result.free_prefix = 1.0;
   return result;
@@ -497,9 +551,9 @@ CheckResult DynamicChecker::CheckSegmentOnThreads(const Config& q_a, const Confi
   const auto t0 = Clock::now();
   CheckResult result;
   if (InvalidRequest(*scene_, {q_a, q_b}, options, result)) return Finish(result, t0);
-  if (parts <= 0) parts = 4 * static_cast<int>(workspaces.size());  // a few per thread, to balance
+  if (parts <= 0) parts = 64;  // the finest split: 1/64 of the segment
   int p = 1;
-  while (p < parts && p < 1024) p *= 2;  // dyadic parts: bisection intervals never cross them
+  while (p < parts && p < 1024) p *= 2;  // dyadic pieces: bisection intervals never cross them
   result = options.method == CheckMethod::kRefined
                ? SegmentOnThreads<internal::RefinedSearch>(*scene_, q_a, q_b, options, workspaces, p, control, t0)
                : SegmentOnThreads<internal::AdaptiveSearch>(*scene_, q_a, q_b, options, workspaces, p, control, t0);

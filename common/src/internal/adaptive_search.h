@@ -17,7 +17,7 @@
 
 namespace adcc::internal {
 
-class AdaptiveSearch {
+class AdaptiveSearch : SegmentSearch {
  public:
   /// What the path driver computes once per waypoint and hands to the two segments that meet
   /// there: eta of every candidate pair (0 = contact or closer than epsilon + clearance).
@@ -33,15 +33,7 @@ class AdaptiveSearch {
   }
 
   AdaptiveSearch(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, SegmentState& st, uint32_t id)
-      : scene_(scene),
-        o_(o),
-        ws_(ws),
-        st_(st),
-        id_(id),
-        pairs_(scene.pairs_for(o.epsilon + o.clearance)),
-        travel_(scene.dof()) {
-    StraightTravel(st.q_a, st.q_b, travel_.data());
-  }
+      : SegmentSearch(scene, o, ws, st, id) {}
 
   // Lemma 2 on [t1, t2], rounded configurations included (segment_bounds.h).
   double SubLambda(uint32_t p, double t1, double t2) const {
@@ -54,7 +46,7 @@ class AdaptiveSearch {
     const double lambda = SubLambda(e.pair, e.t1, e.t2);
     if (CertifiedSeparated(lambda, e.eta1, e.eta2)) return true;
     return lambda < kLocalBoundReach * (e.eta1 + e.eta2) &&
-           CertifiedSeparated(LocalSubLambda(scene_, ws_, id_, st_, travel_.data(), e.pair, e.t1, e.t2, work), e.eta1,
+           CertifiedSeparated(LocalSubLambda(e.pair, e.t1, e.t2, work), e.eta1,
                               e.eta2);
   }
 
@@ -155,13 +147,6 @@ class AdaptiveSearch {
   CheckStats work;  // spent in this query on this segment
 
  private:
-  const CompiledScene& scene_;
-  const CheckOptions& o_;
-  CheckerWorkspace& ws_;
-  SegmentState& st_;
-  uint32_t id_;
-  std::span<const flat::PairRecord> pairs_;
-  std::vector<double> travel_;
 };
 
 }  // namespace adcc::internal

@@ -24,7 +24,7 @@
 
 namespace adcc::internal {
 
-class RefinedSearch {
+class RefinedSearch : SegmentSearch {
  public:
   /// Per waypoint: the GREEDY-DIST2 tree of every candidate pair from its roots, or an empty
   /// tree where the pair is in contact (closer than epsilon + clearance) there.
@@ -41,15 +41,7 @@ class RefinedSearch {
   }
 
   RefinedSearch(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, SegmentState& st, uint32_t id)
-      : scene_(scene),
-        o_(o),
-        ws_(ws),
-        st_(st),
-        id_(id),
-        pairs_(scene.pairs_for(o.epsilon + o.clearance)),
-        travel_(scene.dof()) {
-    StraightTravel(st.q_a, st.q_b, travel_.data());
-  }
+      : SegmentSearch(scene, o, ws, st, id) {}
 
   // Section VI's lambda_c + lambda_c' on [t1, t2] for the BV pair of arena node n (of pair
   // p): the nodes' own Lemma 2 factors (never looser than the objects'), plus the
@@ -190,7 +182,7 @@ class RefinedSearch {
       // than it saves (bench/results/breakdown.md).
       const double lambda = BvLambda(e.pair, x1, e.t1, e.t2);
       if (lambda < kLocalBoundReach * (Eta(x1) + Eta(x2))) {
-        if (local < 0) local = LocalSubLambda(scene_, ws_, id_, st_, travel_.data(), e.pair, e.t1, e.t2, work);
+        if (local < 0) local = LocalSubLambda(e.pair, e.t1, e.t2, work);
         if (local < lambda && CertifiedSeparated(local, Eta(x1), Eta(x2))) continue;
       }
       if (a.child >= 0 && b.child >= 0) {
@@ -253,13 +245,6 @@ class RefinedSearch {
     std::push_heap(st_.refined_heap.begin(), st_.refined_heap.end());
   }
 
-  const CompiledScene& scene_;
-  const CheckOptions& o_;
-  CheckerWorkspace& ws_;
-  SegmentState& st_;
-  uint32_t id_;
-  std::span<const flat::PairRecord> pairs_;
-  std::vector<double> travel_;
   std::vector<std::pair<int32_t, int32_t>> stack_;
   GreedyTree scratch_;
 };

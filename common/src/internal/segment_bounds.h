@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "adcc/checker/check_types.h"
@@ -56,22 +57,43 @@ inline void StartSegment(const CompiledScene& scene, size_t npairs, SegmentState
   st.started = true;
 }
 
-/// Lemma 2 over sub-segment [t1, t2] of pair p with the factors taken at its start (LocalLambda,
-/// METHOD.md 8), plus the rounding allowance. Never
-/// above SegmentBounds::Sub; it pays where the global alphas (over every configuration) are
-/// loose, as for an arm folded in while its base joint turns. `travel` is |q_b - q_a| per dof.
-/// The poses come from the workspace (cached at the bisection points already visited).
-inline double LocalSubLambda(const CompiledScene& scene, CheckerWorkspace& ws, uint32_t segment,
-                             const SegmentState& st, const double* travel, uint32_t p, double t1, double t2,
-                             CheckStats& work) {
-  const flat::PairRecord& pr = scene.pairs()[p];
-  const double slack = st.pair_rounding[p];
-  // From the start only: the end's distances rarely tighten it enough to pay (measured).
-  const double* da = ws.AxisDistances(scene, segment, t1, st.q_a, st.q_b, pr.a, work);
-  const double la = LocalLambda(scene, pr.a, pr.common_frame, da, travel, t2 - t1, slack);
-  const double* db = ws.AxisDistances(scene, segment, t1, st.q_a, st.q_b, pr.b, work);  // da may move
-  return la + LocalLambda(scene, pr.b, pr.common_frame, db, travel, t2 - t1, slack) + slack;
-}
+/// What both searches (adaptive_search.h, refined_search.h) hold for one segment of one query.
+struct SegmentSearch {
+  SegmentSearch(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, SegmentState& st,
+                uint32_t id)
+      : scene_(scene),
+        o_(o),
+        ws_(ws),
+        st_(st),
+        id_(id),
+        pairs_(scene.pairs_for(o.epsilon + o.clearance)),
+        travel_(scene.dof()) {
+    StraightTravel(st.q_a, st.q_b, travel_.data());
+  }
+
+  /// Lemma 2 over sub-segment [t1, t2] of pair p with the factors taken at its start
+  /// (LocalLambda, METHOD.md 8), plus the rounding allowance. Never above SegmentBounds::Sub;
+  /// it pays where the global alphas (over every configuration) are loose, as for an arm
+  /// folded in while its base joint turns. The distances come from the workspace, once per
+  /// configuration and object. From the start only: the end's rarely tighten it enough to
+  /// pay (measured).
+  double LocalSubLambda(uint32_t p, double t1, double t2, CheckStats& work) {
+    const flat::PairRecord& pr = scene_.pairs()[p];
+    const double slack = st_.pair_rounding[p];
+    const double* da = ws_.AxisDistances(scene_, id_, t1, st_.q_a, st_.q_b, pr.a, work);
+    const double la = LocalLambda(scene_, pr.a, pr.common_frame, da, travel_.data(), t2 - t1, slack);
+    const double* db = ws_.AxisDistances(scene_, id_, t1, st_.q_a, st_.q_b, pr.b, work);  // da may move
+    return la + LocalLambda(scene_, pr.b, pr.common_frame, db, travel_.data(), t2 - t1, slack) + slack;
+  }
+
+  const CompiledScene& scene_;
+  const CheckOptions& o_;
+  CheckerWorkspace& ws_;
+  SegmentState& st_;
+  uint32_t id_;
+  std::span<const flat::PairRecord> pairs_;
+  std::vector<double> travel_;  ///< |q_b - q_a| per dof
+};
 
 /// LocalSubLambda is tried only where the global bound fails inequality (1) by less than this
 /// factor (lambda < kLocalBoundReach * (eta1 + eta2)); measured best among 1.5, 2, 4 and always.

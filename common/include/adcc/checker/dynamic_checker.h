@@ -81,13 +81,12 @@ class DynamicChecker {
 
   /// One straight segment on `workspaces.size()` threads, for the latency of one long motion
   /// (a planner's single query; batches are faster on CheckerPool, one path per thread). The
-  /// queue entries that span more than 1/parts of the segment are worked first, on the calling
-  /// thread; the rest is split by time into `parts` (a power of two) and the parts run on
-  /// their own threads, each with its own workspace (the first is the caller's). The verdict
-  /// is CheckSegment's; a colliding segment may report another witness, and undecided is
-  /// possible where one thread's part runs out of budget (each thread has the whole budget).
-  /// No partial-queue cache and no free prefix here: options.use_cache / free_prefix are
-  /// ignored. kFixed runs single-threaded (CheckSegment).
+  /// segment's queue is split by time on demand: a thread that sees another idle hands it the
+  /// right half of its dyadic stretch (never finer than 1/parts of the segment, parts a power
+  /// of two, default 64), each thread with its own workspace (the first is the caller's). The
+  /// verdict is CheckSegment's; a colliding segment may report another witness. The work and
+  /// time budgets are the query's, over all threads. No partial-queue cache and no free prefix
+  /// here: options.use_cache / free_prefix are ignored. kFixed runs single-threaded.
   CheckResult CheckSegmentOnThreads(const Config& q_a, const Config& q_b, const CheckOptions& options,
                                     std::span<CheckerWorkspace> workspaces, int parts = 0,
                                     const CheckControl& control = {}) const;
