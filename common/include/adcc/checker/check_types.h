@@ -48,7 +48,7 @@ struct CheckOptions {
   /// Time budget per query in seconds. 0 = unlimited.
   double max_seconds = 30.0;
   /// Compute the certified-free prefix of colliding segments (CheckResult::free_prefix).
-  /// Opt-in: certifying the stretch before a collision costs 4-8x the work of finding the
+  /// Opt-in: certifying the stretch before a collision costs 6-13x the time of finding the
   /// collision on the robot cells (bench/results/breakdown.md); without it a colliding
   /// result's free_prefix is 0.
   bool free_prefix = false;
