@@ -42,6 +42,13 @@ struct Stats {
   std::string validator;
   size_t solved = 0, queries = 0, not_certified = 0, colliding = 0;
   std::vector<double> times;
+  // A solved query: its time, and its path's check by adcc's refined checker at epsilon 0.
+  void Solved(double ms, const CheckResult& verified) {
+    ++solved;
+    times.push_back(ms);
+    not_certified += verified.verdict != Verdict::kFree;
+    colliding += verified.verdict == Verdict::kColliding;
+  }
 };
 
 // One table row (and CSV line) per validator: solved, median and mean planning time, and the
@@ -151,14 +158,10 @@ int main(int argc, char** argv) {
         const double ms = 1e3 * (bench::Seconds() - t0);
         ++st.queries;
         if (status == ob::PlannerStatus::EXACT_SOLUTION) {
-          ++st.solved;
-          st.times.push_back(ms);
           std::vector<Config> wps;
           for (const ob::State* s : ss.getSolutionPath().getStates())
             wps.push_back(Eigen::Map<const Config>(s->as<ob::RealVectorStateSpace::StateType>()->values, n));
-          const CheckResult r = checker->CheckPath(wps, verify, ws);
-          st.not_certified += r.verdict != Verdict::kFree;
-          st.colliding += r.verdict == Verdict::kColliding;
+          st.Solved(ms, checker->CheckPath(wps, verify, ws));
         }
         bench::Progress(name + " " + v.name, k + 1, queries.size());
       }
@@ -184,11 +187,7 @@ int main(int argc, char** argv) {
         repairs += plan.repairs;
         certify_ms += 1e-6 * plan.certify_work.time_ns;
         if (plan.solved) {
-          ++st.solved;
-          st.times.push_back(ms);
-          const CheckResult r = checker->CheckPath(plan.path, verify, ws);
-          st.not_certified += r.verdict != Verdict::kFree;
-          st.colliding += r.verdict == Verdict::kColliding;
+          st.Solved(ms, checker->CheckPath(plan.path, verify, ws));
         }
         bench::Progress(name + " " + st.validator, k + 1, queries.size());
       }

@@ -96,8 +96,6 @@ class CertifiedPlanner {
     return out;
   }
 
-  const DynamicChecker& checker() const { return checker_; }
-
  private:
   // RRTConnect with OMPL's DiscreteMotionValidator at `fraction`: the raw path's waypoints
   // (start and goal included), or empty when it finds none in time.

@@ -61,16 +61,19 @@ const std::vector<Pose>& CheckerWorkspace::Poses(const CompiledScene& scene, uin
   return poses_[PoseIndex(scene, segment, t, q_a, q_b, stats)];
 }
 
-const double* CheckerWorkspace::AxisDistances(const CompiledScene& scene, uint32_t segment, double t,
-                                              const Config& q_a, const Config& q_b, uint32_t object,
-                                              CheckStats& stats) {
+std::pair<const double*, const double*> CheckerWorkspace::AxisDistances(const CompiledScene& scene, uint32_t segment,
+                                                                        double t, const Config& q_a, const Config& q_b,
+                                                                        uint32_t a, uint32_t b, CheckStats& stats) {
   const uint32_t index = PoseIndex(scene, segment, t, q_a, q_b, stats);
   std::vector<double>& d = axis_distances_[index];
   if (d.empty()) d.assign(scene.motion_term_count(), -1.0);
-  const flat::ObjectRecord& o = scene.objects()[object];
-  double* out = d.data() + o.motion_begin;
-  if (o.motion_count > 0 && out[0] < 0.0) adcc::AxisDistances(scene, object, poses_[index], out);
-  return out;
+  auto of = [&](uint32_t object) {
+    const flat::ObjectRecord& o = scene.objects()[object];
+    double* out = d.data() + o.motion_begin;
+    if (o.motion_count > 0 && out[0] < 0.0) adcc::AxisDistances(scene, object, poses_[index], out);
+    return static_cast<const double*>(out);
+  };
+  return {of(a), of(b)};
 }
 
 void CheckerWorkspace::ClearPoses() {
@@ -352,6 +355,18 @@ CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, cons
   CheckControl c = control;
   c.sibling_decided = &decided;
 
+  // A piece's step ended it: a collision (the earliest one wins, the others stop) or float
+  // resolution (the segment stays undecided). kFree needs nothing.
+  auto record = [&](internal::StepStatus s, const SegmentState& st) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (s == internal::StepStatus::kColliding) {
+      if (!hit || st.witness.t < hit->t) hit = st.witness;
+      decided.store(true, std::memory_order_relaxed);
+    } else if (s == internal::StepStatus::kStuck && !open) {
+      open.emplace();
+      open->stuck = true;
+    }
+  };
   auto work_piece = [&](size_t i, Piece& piece) {
     Search search(scene, o, ws[i], *piece.st, 0);
     CheckStats counted;  // of search.work, already added to spent_bv
@@ -360,16 +375,7 @@ CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, cons
       for (int k = 0; k < kChunk; ++k) {
         const internal::StepStatus s = search.Step();
         if (s == internal::StepStatus::kOpen) continue;
-        if (s == internal::StepStatus::kColliding) {
-          std::lock_guard<std::mutex> lock(mutex);
-          if (!hit || piece.st->witness.t < hit->t) hit = piece.st->witness;
-          decided.store(true, std::memory_order_relaxed);
-        } else if (s == internal::StepStatus::kStuck) {
-          std::lock_guard<std::mutex> lock(mutex);
-          internal::PathRun run;
-          run.stuck = true;
-          if (!open) open = run;
-        }
+        record(s, *piece.st);
         return finish();  // kFree: the piece is done
       }
       spent_bv += search.work.bv_tests - counted.bv_tests;
@@ -400,30 +406,18 @@ CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, cons
           continue;
         const internal::StepStatus s = search.Step();
         if (s == internal::StepStatus::kColliding || s == internal::StepStatus::kStuck) {
-          // Put the rest back (the state stays whole) and record it.
-          for (const auto& e : aside) st.heap.push_back(e);
-          for (const auto& e : aside_refined) st.refined_heap.push_back(e);
-          std::make_heap(st.heap.begin(), st.heap.end());
-          std::make_heap(st.refined_heap.begin(), st.refined_heap.end());
-          std::lock_guard<std::mutex> lock(mutex);
-          if (s == internal::StepStatus::kColliding) {
-            if (!hit || st.witness.t < hit->t) hit = st.witness;
-            decided.store(true, std::memory_order_relaxed);
-          } else if (!open) {
-            internal::PathRun r;
-            r.stuck = true;
-            open = r;
-          }
+          record(s, st);  // the piece ends here; what is set aside is not needed any more
           return finish();
         }
       }
+      // The queue is empty now: the right half's state is a copy of the bounds and the tree
+      // arena, and each half takes its own entries.
+      const double mid = 0.5 * (piece.a + piece.b);
+      auto right = std::make_unique<SegmentState>(st);
+      SplitAt(aside, right->heap, mid);
+      SplitAt(aside_refined, right->refined_heap, mid);
       st.heap = std::move(aside);
       st.refined_heap = std::move(aside_refined);
-      const double mid = 0.5 * (piece.a + piece.b);
-      auto right = std::make_unique<SegmentState>();
-      *right = st;  // bounds and tree arena; its entries are set next
-      SplitAt(st.heap, right->heap, mid);
-      SplitAt(st.refined_heap, right->refined_heap, mid);
       const double b = piece.b;
       piece.b = mid;
       {

@@ -175,15 +175,16 @@ class RefinedSearch : SegmentSearch {
       const GreedyTree::Node a = st_.nodes[x1];
       const GreedyTree::Node b = st_.nodes[x2];
       ADCC_ASSERT(a.i == b.i && a.j == b.j);  // both trees split the same BV pair the same way
-      if (CertifiedSeparated(BvLambda(e.pair, x1, e.t1, e.t2), Eta(x1), Eta(x2))) continue;
+      const double lambda = BvLambda(e.pair, x1, e.t1, e.t2);
+      const double eta1 = Eta(x1), eta2 = Eta(x2);
+      if (CertifiedSeparated(lambda, eta1, eta2)) continue;
       // The object pair's bound with factors taken at the entry's start (both are sound: the
       // smaller counts), computed once per entry, and only for a BV pair that fails by less
       // than kLocalBoundReach: further off, the tighter bound rarely certifies and costs more
       // than it saves (bench/results/breakdown.md).
-      const double lambda = BvLambda(e.pair, x1, e.t1, e.t2);
-      if (lambda < kLocalBoundReach * (Eta(x1) + Eta(x2))) {
+      if (lambda < kLocalBoundReach * (eta1 + eta2)) {
         if (local < 0) local = LocalSubLambda(e.pair, e.t1, e.t2, work);
-        if (local < lambda && CertifiedSeparated(local, Eta(x1), Eta(x2))) continue;
+        if (local < lambda && CertifiedSeparated(local, eta1, eta2)) continue;
       }
       if (a.child >= 0 && b.child >= 0) {
         stack_.emplace_back(a.child, b.child);

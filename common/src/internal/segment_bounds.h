@@ -80,10 +80,9 @@ struct SegmentSearch {
   double LocalSubLambda(uint32_t p, double t1, double t2, CheckStats& work) {
     const flat::PairRecord& pr = scene_.pairs()[p];
     const double slack = st_.pair_rounding[p];
-    const double* da = ws_.AxisDistances(scene_, id_, t1, st_.q_a, st_.q_b, pr.a, work);
-    const double la = LocalLambda(scene_, pr.a, pr.common_frame, da, travel_.data(), t2 - t1, slack);
-    const double* db = ws_.AxisDistances(scene_, id_, t1, st_.q_a, st_.q_b, pr.b, work);  // da may move
-    return la + LocalLambda(scene_, pr.b, pr.common_frame, db, travel_.data(), t2 - t1, slack) + slack;
+    const auto [da, db] = ws_.AxisDistances(scene_, id_, t1, st_.q_a, st_.q_b, pr.a, pr.b, work);
+    return LocalLambda(scene_, pr.a, pr.common_frame, da, travel_.data(), t2 - t1, slack) +
+           LocalLambda(scene_, pr.b, pr.common_frame, db, travel_.data(), t2 - t1, slack) + slack;
   }
 
   const CompiledScene& scene_;

@@ -14,6 +14,7 @@
 #include <memory>
 #include <span>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "adcc/checker/check_types.h"
@@ -35,10 +36,11 @@ class CheckerWorkspace {
   const std::vector<Pose>& Poses(const CompiledScene& scene, uint32_t segment, double t, const Config& q_a,
                                  const Config& q_b, CheckStats& stats);
   /// q(t) on the segment: exactly q_a at 0 and q_b at 1.
-  /// AxisDistances (motion_bounds.h) of `object` at q(t) of segment `segment`: computed once
-  /// per configuration and object, as every pair of the object asks for the same.
-  const double* AxisDistances(const CompiledScene& scene, uint32_t segment, double t, const Config& q_a,
-                              const Config& q_b, uint32_t object, CheckStats& stats);
+  /// AxisDistances (motion_bounds.h) of objects `a` and `b` at q(t) of segment `segment`:
+  /// computed once per configuration and object, as every pair of an object asks for the same.
+  std::pair<const double*, const double*> AxisDistances(const CompiledScene& scene, uint32_t segment, double t,
+                                                        const Config& q_a, const Config& q_b, uint32_t a, uint32_t b,
+                                                        CheckStats& stats);
   static void Interpolate(const Config& q_a, const Config& q_b, double t, Config& q);
   void ClearPoses();
 
