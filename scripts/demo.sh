@@ -32,7 +32,7 @@ echo "== adcc status"
 $ADCC status --domain "$DOMAIN" --connect-timeout 20
 
 echo
-echo "== adcc submit: 16 random motions of the demo arm, certified by the daemon (adaptive, epsilon 1e-3)"
+echo "== adcc submit: 16 random motions of the demo arm, certified by the daemon (refined, the default; epsilon 1e-3)"
 $ADCC submit --scene builtin:demo --random 16 --seed 7 --domain "$DOMAIN"
 
 echo
