@@ -7,7 +7,7 @@ target_include_directories(adcc_wire PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SO
 target_link_libraries(adcc_wire PUBLIC adcc_core adcc_idl CycloneDDS::ddsc PRIVATE $<BUILD_INTERFACE:adcc_build_options>)
 set_target_properties(adcc_wire PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME wire)
 
-add_library(adcc_client STATIC src/client/client.cc)
+add_library(adcc_client STATIC src/client/client.cc src/client/remote_path_checker.cc)
 add_library(adcc::client ALIAS adcc_client)
 target_link_libraries(adcc_client PUBLIC adcc_core PRIVATE adcc_wire $<BUILD_INTERFACE:adcc_build_options>)
 target_include_directories(adcc_client PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -15,6 +15,6 @@ target_include_directories(adcc_client PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
 set_target_properties(adcc_client PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME client)
 
 install(TARGETS adcc_wire adcc_client EXPORT adccTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(FILES include/adcc/client/client.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/adcc/client)
+install(FILES include/adcc/client/client.h include/adcc/client/remote_path_checker.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/adcc/client)
 install(FILES include/adcc/wire/domain.h include/adcc/wire/remote_scene.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/adcc/wire)
