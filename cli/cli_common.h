@@ -54,5 +54,6 @@ ClientOptions ClientOptionsOf(const ServiceArgs& a);
 void RegisterSceneCommands(CLI::App& app, Command& selected);    // scene_commands.cc
 void RegisterCheckCommands(CLI::App& app, Command& selected);    // check_commands.cc
 void RegisterServiceCommands(CLI::App& app, Command& selected);  // service_commands.cc
+void RegisterPlanCommands(CLI::App& app, Command& selected);     // plan_commands.cc
 
 }  // namespace adcc::cli

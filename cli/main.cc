@@ -5,6 +5,7 @@
 //   adcc check                                  dynamic checks, in process (check_commands.cc)
 //   adcc submit                                 the same batch through an adccd daemon
 //   adcc status | adcc scenes list|remove       the service (service_commands.cc)
+//   adcc plan                                   SBL / A-SBL, local or through adccd (plan_commands.cc)
 //
 // Every subcommand takes --json and then prints JSON (schemas: docs/cli.md). Errors go to
 // stderr (or as {"error": ...} with --json) with a non-zero exit status.
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   RegisterSceneCommands(app, selected);
   RegisterCheckCommands(app, selected);
   RegisterServiceCommands(app, selected);
+  RegisterPlanCommands(app, selected);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -19,6 +19,7 @@ PlanningSpace SpaceOf(const RemoteScene& scene) {
   s.joint_names = scene.joint_names;
   s.lower = scene.lower;
   s.upper = scene.upper;
+  s.object_names = scene.object_names;
   for (size_t i = 0; i < scene.dof(); ++i) {
     const auto k = static_cast<Eigen::Index>(i);
     const bool continuous = !std::isfinite(s.lower[k]) || !std::isfinite(s.upper[k]);

@@ -23,6 +23,7 @@ PlanningSpace PlanningSpace::FromScene(const CompiledScene& scene) {
     s.upper[static_cast<Eigen::Index>(i)] = dofs[i].upper;
     s.continuous.push_back(dofs[i].continuous != 0);
   }
+  for (size_t i = 0; i < scene.objects().size(); ++i) s.object_names.emplace_back(scene.object_name(i));
   return s;
 }
 

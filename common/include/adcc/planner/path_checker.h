@@ -35,6 +35,7 @@ struct PlanningSpace {
   std::vector<std::string> joint_names;  ///< configuration order
   VecX lower, upper;                     ///< sampling box (continuous joints: one turn, -pi..pi)
   std::vector<bool> continuous;          ///< per dof: no limits (the box above is for sampling only)
+  std::vector<std::string> object_names; ///< witnesses name objects by index into these
   size_t dof() const { return joint_names.size(); }
 
   /// From a compiled scene (dof records in configuration order).
