@@ -10,6 +10,7 @@ target_include_directories(adcc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJ
 target_link_libraries(adcc_tests PRIVATE adcc_core adcc_client adcc_wire adcc_server adcc_build_options GTest::gtest_main fcl)
 target_compile_definitions(adcc_tests PRIVATE
   ADCC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  ADCC_QUERIES_DIR="${PROJECT_SOURCE_DIR}/bench/queries"
   ADCC_SHARED_DIR="${ADCC_SHARED_DIR}"
   ADCC_CLI_PATH="$<TARGET_FILE:adcc>"
   ADCCD_PATH="$<TARGET_FILE:adccd>")

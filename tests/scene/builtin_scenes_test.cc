@@ -14,6 +14,7 @@
 #include <set>
 
 #include "adcc/core/errors.h"
+#include "adcc/scene/scene_compiler.h"
 #include "test_util.h"
 
 namespace adcc {
@@ -122,9 +123,11 @@ const Target kTargets[] = {
     {"demo", 0, 0, 6},
     {"fig1a", 2 * 320, 3 * 6000, 40},
     {"fig11a", 2991, 432, 6},
+    {"fig11b", 2502, 432, 6},
     {"fig11c", 320, 384, 20},
     {"fig11c_9", 9 * 320, 384, 180},
     {"fig12a", 2502, 34171, 6},
+    {"fig12b", 5450, 74681, 6},
     {"fig12c", 6 * 3594, 19668, 36},
     {"fig12d", 6 * 2502, 4016, 36},
     {"fig14_floor", 2502, 8000, 6},
@@ -224,6 +227,36 @@ TEST(BuiltinScenes, TableIIReferenceLengths) {
   EXPECT_DOUBLE_EQ(MakeBuiltinScene("fig12d").reference_length, 1.32);
   EXPECT_DOUBLE_EQ(MakeBuiltinScene("fig11a").reference_length, 1.77);
   EXPECT_DOUBLE_EQ(MakeBuiltinScene("fig12c").reference_length, 1.59);
+  EXPECT_DOUBLE_EQ(MakeBuiltinScene("fig11b").reference_length, 1.65);
+  EXPECT_DOUBLE_EQ(MakeBuiltinScene("fig12b").reference_length, 0.64);
+}
+
+// Fig. 11b and 12b (the planning environments of Tables IV and V): they compile, with the
+// paper's triangle counts within 5% (the +-25% band above is for every scene), and the welding
+// gun of 11b is bent: its nozzle ends below the flange axis.
+TEST(BuiltinScenes, Fig11bAnd12bCompileWithThePapersCounts) {
+  for (const char* name : {"fig11b", "fig12b"}) {
+    SCOPED_TRACE(name);
+    const SceneDescription s = MakeBuiltinScene(name);
+    bool procedural = false;
+    const size_t robot_tris = RobotTriangles(s, &procedural);
+    ASSERT_TRUE(procedural);
+    const Target& t = *FindTarget(name);
+    EXPECT_NEAR(static_cast<double>(robot_tris), t.robot_triangles, 0.05 * t.robot_triangles);
+    EXPECT_NEAR(static_cast<double>(ObstacleTriangles(s)), t.obstacle_triangles, 0.05 * t.obstacle_triangles);
+    const CompiledScene c = CompileScene(s);
+    EXPECT_EQ(c.dof(), 6u);
+    EXPECT_EQ(c.num_robots(), 1u);
+    EXPECT_EQ(c.reference_length(), s.reference_length);
+    EXPECT_GT(c.pairs().size(), s.obstacles.size());  // every obstacle meets some moving link
+  }
+  const SceneDescription s = MakeBuiltinScene("fig11b");
+  const TriangleMesh& ee = Link(s.robots[0].robot, "link_6").collision;
+  const auto [lo, hi] = ee.Bounds();
+  const double k = 1.65 / 0.767;  // F 200 units per IRB metre (forearm 1.65)
+  EXPECT_GT(hi.x(), 0.4 * k);    // body + neck + nozzle reach ~0.45 along the flange axis
+  EXPECT_LT(lo.z(), -0.1 * k);   // the swan neck bends the nozzle off the axis
+  EXPECT_LT(hi.z(), 0.05 * k);   // and only to one side (the flange is 0.04 in radius)
 }
 
 TEST(BuiltinScenes, Deterministic) {
@@ -279,7 +312,7 @@ TEST(BuiltinScenes, WithoutSharedModelsTheIrbScenesUseTheProceduralArm) {
   ScopedEnv env("ADCC_SHARED_MODELS", irb.empty() ? "/nonexistent" : std::filesystem::path(irb).parent_path().c_str());
   LoadOptions missing;
   missing.models_dir = "/nonexistent";
-  for (const char* name : {"fig11a", "fig12c"}) {
+  for (const char* name : {"fig11a", "fig12b", "fig12c"}) {
     SCOPED_TRACE(name);
     EXPECT_TRUE(IsProcedural(MakeBuiltinScene(name, missing).robots[0].robot));
     const SceneDescription s = MakeBuiltinScene(name);
@@ -306,6 +339,10 @@ TEST(BuiltinScenes, WithTheSharedIrb2400TheIrbScenesLoadIt) {
   const SceneDescription c = MakeBuiltinScene("fig12c", with_models);
   ASSERT_EQ(c.robots.size(), 6u);
   for (const RobotInstance& r : c.robots) EXPECT_FALSE(IsProcedural(r.robot));
+  const SceneDescription b = MakeBuiltinScene("fig12b", with_models);
+  ASSERT_EQ(b.robots.size(), 1u);
+  EXPECT_FALSE(IsProcedural(b.robots[0].robot));
+  EXPECT_NEAR(b.reference_length, 0.767, 0.001);
 }
 
 // Fig. 14: at q_a and through a full turn of joint 1, the end-effector's lowest vertex stays
@@ -487,7 +524,7 @@ TEST(BuiltinScenes, HomeIsFreeAndRandomConfigurationsMix) {
 }
 
 TEST(BuiltinScenes, HomeIsFreeAndRandomConfigurationsMixWithTheProceduralIrb) {
-  ExpectHomeFreeAndAMix({"fig11a", "fig12c"}, LoadOptions{});
+  ExpectHomeFreeAndAMix({"fig11a", "fig12b", "fig12c"}, LoadOptions{});
 }
 
 }  // namespace

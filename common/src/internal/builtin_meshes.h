@@ -28,6 +28,10 @@ TriangleMesh MakePerforatedPanel(double w, double h, int hx, int hy);
 TriangleMesh MakeSuperellipsoid(const Vec3& abc, double n, int nu, int nv);
 /// A straight bar from a to b with a square cross-section of side t: 12 triangles.
 TriangleMesh MakeBar(const Vec3& a, const Vec3& b, double t);
+/// A cylinder of radius r from a to b (4 * segments triangles).
+TriangleMesh MakeRod(const Vec3& a, const Vec3& b, double r, int segments);
+/// The cage of Fig. 11a / 11b: 36 bars of side t (432 triangles), half-width w, height h.
+TriangleMesh MakeCage(double w, double h, double t);
 /// The car body of Fig. 12c/12d in IRB metres times k: ~19,668 triangles if `fine`, else ~4,016.
 TriangleMesh MakeCarBody(double k, bool fine);
 

@@ -22,7 +22,9 @@ inline const double kIrbForearm = std::hypot(kIrbJ4X + kIrbJ5X, kIrbJ4Z);
 /// limits [-limit, limit]; q = 0 is straight down.
 RobotDescription MakeLinkage(const std::string& name, int n, double length, double radius, double limit);
 
-enum class Tool { kNone, kGripper, kThinTool, kGrazingTool };
+/// kWeldingGun (Fig. 11b): a torch body on the flange, a swan neck bending 45 degrees off the
+/// flange axis (toward link 6's -z) and a nozzle: five cylinders.
+enum class Tool { kNone, kGripper, kThinTool, kGrazingTool, kWeldingGun };
 
 struct Arm6Options {
   double scale = 1.0;  ///< multiplies the IRB 2400 dimensions (metres at 1)

@@ -63,26 +63,21 @@ SceneDescription MakeFig11a(const LoadOptions& options) {
   const double k = arm.scale, w = 1.1 * k, h = 2.4 * k, t = 0.04 * k;
   s.reference_length = arm.forearm;
   s.robots.push_back(Instance(std::move(arm.robot)));
-  TriangleMesh cage;
-  const double corners[4][2] = {{w, w}, {-w, w}, {-w, -w}, {w, -w}};
-  for (int c = 0; c < 4; ++c) {
-    const double* p = corners[c];
-    const double* q = corners[(c + 1) % 4];
-    cage.Append(MakeBar(Vec3(p[0], p[1], 0), Vec3(p[0], p[1], h), t));  // corner post
-    const Vec3 mid(0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0);
-    cage.Append(MakeBar(mid, mid + Vec3(0, 0, h), t));  // side post
-    for (int level = 1; level <= 5; ++level) {          // horizontal rails, the top one included
-      const double z = h * level / 5.0;
-      cage.Append(MakeBar(Vec3(p[0], p[1], z), Vec3(q[0], q[1], z), t));
-    }
-  }
-  for (int i = -1; i <= 1; ++i) {  // roof: three bars each way and two diagonals
-    cage.Append(MakeBar(Vec3(-w, 0.5 * i * w, h), Vec3(w, 0.5 * i * w, h), t));
-    cage.Append(MakeBar(Vec3(0.5 * i * w, -w, h), Vec3(0.5 * i * w, w, h), t));
-  }
-  cage.Append(MakeBar(Vec3(-w, -w, h), Vec3(w, w, h), t));
-  cage.Append(MakeBar(Vec3(-w, w, h), Vec3(w, -w, h), t));
-  AddObstacle(s, "cage", std::move(cage));
+  AddObstacle(s, "cage", MakeCage(w, h, t));
+  return s;
+}
+
+// Fig. 11b: the F 200 stand-in (forearm 1.65 = Table II) with an arc-welding gun (a torch
+// body, a swan neck bent 45 degrees and a nozzle; 2,524 triangles) in the bar cage of Fig. 11a
+// (432 triangles, half-width 1.45 and height 2.3 in IRB metres, scaled). At q = 0 the nozzle
+// stops short of the front wall; with the gun the arm reaches ~0.5 past the walls, so a small
+// turn of the base swings the gun between bars (the Fig. 1b difficulty).
+SceneDescription MakeFig11b() {
+  SceneDescription s;
+  const double L = 1.65, k = L / kIrbForearm;
+  s.reference_length = L;
+  s.robots.push_back(Instance(F200Arm("f200", L, Tool::kWeldingGun)));
+  AddObstacle(s, "cage", MakeCage(1.45 * k, 2.3 * k, 0.04 * k));
   return s;
 }
 
@@ -146,6 +141,110 @@ SceneDescription MakeFig12a() {
   AddObstacle(s, "machine_tool", std::move(m), T(1.35 * k, 0, 0));
   return s;
 }
+
+// Fig. 12b: an IRB 2400 (shared URDF, else the procedural proxy of 5,450 triangles at forearm
+// 0.64 = Table II) in a workshop of ~74,700 triangles (IRB metres, scaled by the arm's scale):
+// a finely tessellated floor just below the base, a workbench ahead (+x) with a vise and a tray
+// of small parts (bolts, washers, bearing balls: the dense clutter), shelves on the left (+y)
+// with boxes and cans, a lathe with a perforated chip guard on the right (-y), a drill press
+// behind on the right, a pegboard wall of hanging tools behind (-x) and two pillars. Everything
+// stands at 0.8-1.6 from the base, inside the arm's reach (~1.6) but clear of it at q = 0, so
+// the arm moves in the open middle and reaches into the furniture.
+SceneDescription MakeFig12b(const LoadOptions& options) {
+  SceneDescription s;
+  ArmChoice arm = IrbArm("irb2400", 0.64 / kIrbForearm, 5450, options);
+  const double k = arm.scale;
+  s.reference_length = arm.forearm;
+  s.robots.push_back(Instance(std::move(arm.robot)));
+  auto box = [&](double x, double y, double z, double cx, double cy, double cz) {
+    return Placed(MakeBox(Vec3(x, y, z) * k), T(cx * k, cy * k, cz * k));
+  };
+  auto cyl = [&](double r, double len, int n, const Pose& X) {
+    return Placed(MakeCylinder(r * k, len * k, n), X);
+  };
+  auto at = [&](double x, double y, double z) { return T(x * k, y * k, z * k); };
+
+  AddObstacle(s, "floor", MakeGridPlane(5.0 * k, 5.0 * k, 110, 110), at(0, 0, -0.005));
+
+  // Workbench ahead: top at z = 0.74, legs, a vise and a tray of small parts.
+  TriangleMesh bench = box(0.7, 1.6, 0.05, 1.2, 0.0, 0.715);
+  for (int sx = -1; sx <= 1; sx += 2)
+    for (int sy = -1; sy <= 1; sy += 2) bench.Append(box(0.05, 0.05, 0.69, 1.2 + sx * 0.3, sy * 0.75, 0.345));
+  bench.Append(box(0.6, 1.5, 0.03, 1.2, 0.0, 0.2));                    // lower shelf
+  bench.Append(box(0.16, 0.2, 0.08, 1.05, 0.55, 0.78));                // vise: body,
+  bench.Append(box(0.04, 0.22, 0.1, 1.12, 0.55, 0.87));                // fixed jaw,
+  bench.Append(box(0.04, 0.22, 0.1, 1.0, 0.55, 0.87));                 // moving jaw,
+  bench.Append(cyl(0.012, 0.3, 24, at(0.85, 0.55, 0.8) * ZToX()));      // screw handle
+  AddObstacle(s, "workbench", std::move(bench));
+  TriangleMesh parts = box(0.42, 0.5, 0.02, 1.25, -0.4, 0.75);  // tray on the bench
+  const TriangleMesh bolt = MakeCylinder(0.01 * k, 0.06 * k, 32);
+  const TriangleMesh washer = MakeTorus(0.022 * k, 0.007 * k, 24, 10);
+  const TriangleMesh ball = MakeSphere(0.02 * k, 24, 12);
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 10; ++j) {
+      const double x = 1.075 + 0.05 * i, y = -0.61 + 0.045 * j;
+      const int kind = (i + 2 * j) % 3;
+      if (kind == 0) parts.Append(bolt, at(x, y, 0.79));
+      if (kind == 1) parts.Append(washer, at(x, y, 0.767));
+      if (kind == 2) parts.Append(ball, at(x, y, 0.78));
+    }
+  AddObstacle(s, "parts_tray", std::move(parts));
+
+  // Shelves on the left: four boards on four uprights, boxes and cans on them.
+  TriangleMesh shelves;
+  for (int sx = -1; sx <= 1; sx += 2)
+    for (int sy = 0; sy <= 1; ++sy)
+      shelves.Append(box(0.04, 0.04, 1.9, sx * 0.8, 1.15 + 0.4 * sy, 0.95));
+  for (int level = 0; level < 4; ++level) shelves.Append(box(1.64, 0.44, 0.03, 0, 1.35, 0.3 + 0.45 * level));
+  for (int level = 0; level < 4; ++level) {
+    const double z = 0.315 + 0.45 * level;
+    shelves.Append(box(0.3, 0.3, 0.22, -0.5 + 0.15 * (level % 2), 1.33, z + 0.11));  // cartons
+    shelves.Append(box(0.2, 0.25, 0.15, 0.45, 1.38, z + 0.075));
+    for (int c = 0; c < 3; ++c)  // cans
+      shelves.Append(cyl(0.06, 0.16, 64, at(-0.05 + 0.14 * c, 1.3, z + 0.08)));
+  }
+  AddObstacle(s, "shelves", std::move(shelves));
+
+  // Lathe on the right: bed, headstock with a chuck, tailstock, and a perforated chip guard
+  // facing the robot.
+  TriangleMesh lathe = box(1.6, 0.5, 0.85, 0.2, -1.45, 0.425);
+  lathe.Append(box(0.4, 0.45, 0.4, -0.4, -1.45, 1.05));
+  lathe.Append(cyl(0.12, 0.12, 192, at(-0.14, -1.45, 1.05) * ZToX()));  // chuck
+  lathe.Append(cyl(0.025, 0.6, 96, at(0.22, -1.45, 1.05) * ZToX()));    // workpiece
+  lathe.Append(box(0.25, 0.3, 0.3, 0.75, -1.45, 1.0));                  // tailstock
+  lathe.Append(Placed(MakePerforatedPanel(1.3 * k, 0.5 * k, 32, 12), at(0.25, -1.15, 1.15) * ZToY()));
+  AddObstacle(s, "lathe", std::move(lathe));
+
+  // Drill press behind on the right.
+  TriangleMesh drill = box(0.4, 0.5, 0.08, -1.1, -0.95, 0.04);
+  drill.Append(cyl(0.05, 1.7, 64, at(-1.2, -0.95, 0.93)));
+  drill.Append(cyl(0.18, 0.03, 96, at(-1.05, -0.95, 0.8)));   // table
+  drill.Append(box(0.45, 0.2, 0.25, -1.05, -0.95, 1.55));       // head
+  drill.Append(cyl(0.03, 0.15, 48, at(-0.92, -0.95, 1.36)));  // chuck
+  drill.Append(Placed(MakeTorus(0.1 * k, 0.012 * k, 48, 12), at(-1.05, -0.82, 1.5) * ZToY()));  // feed wheel
+  AddObstacle(s, "drill_press", std::move(drill));
+
+  // Pegboard wall behind, with tools hanging on it: wrenches, a hammer, a hose coil, a saw.
+  TriangleMesh wall = Placed(MakePerforatedPanel(2.4 * k, 1.2 * k, 48, 24), at(-1.6, 0.2, 1.2) * ZToX());
+  for (int w = 0; w < 5; ++w) {
+    const double y = -0.6 + 0.12 * w;
+    wall.Append(MakeBar(Vec3(-1.56, y, 1.45) * k, Vec3(-1.56, y, 1.2 - 0.03 * w) * k, 0.025 * k));
+    wall.Append(Placed(MakeTorus(0.03 * k, 0.01 * k, 16, 8), at(-1.56, y, 1.45 - 0.0) * ZToX()));
+  }
+  wall.Append(box(0.04, 0.05, 0.32, -1.56, 0.1, 1.2));                    // hammer handle
+  wall.Append(box(0.05, 0.14, 0.05, -1.55, 0.1, 1.38));                   // hammer head
+  wall.Append(Placed(MakeTorus(0.2 * k, 0.02 * k, 96, 12), at(-1.55, 0.55, 1.25) * ZToX()));  // hose coil
+  wall.Append(box(0.01, 0.5, 0.12, -1.57, 1.05, 1.1));                    // saw blade
+  AddObstacle(s, "pegboard", std::move(wall));
+
+  AddObstacle(s, "pillar_1", cyl(0.18, 3.0, 128, at(-1.5, 1.55, 1.5)));
+  AddObstacle(s, "pillar_2", cyl(0.18, 3.0, 128, at(1.7, -1.6, 1.5)));
+  return s;
+}
+
+// Fig. 12c / 12d: six arms around a car body, three per side at x = -1.5, 0, 1.5 and
+// |y| = 2.05 (12c) or 2.5 (12d, whose arms carry the 0.5 torch; IRB metres, scaled), each
+// facing the body: at q = 0 the forearms point at the body and stop short of it; neighbours
 // can reach each other.
 SceneDescription MakeSixArmsAroundCar(bool irb, const LoadOptions& options) {
   SceneDescription s;
@@ -266,9 +365,11 @@ std::vector<BuiltinSceneInfo> ListBuiltinScenes() {
       {"demo", "quick start: a coarse 6R arm by a table with a few objects (~1.4k triangles)"},
       {"fig1a", "Fig. 1a: two skinny 20-DOF arms threaded through three thin tori"},
       {"fig11a", "Fig. 11a: IRB 2400 (shared URDF or procedural 6R) in a cage of thin bars"},
+      {"fig11b", "Fig. 11b: 6R arm with a bent arc-welding gun in a cage of thin bars"},
       {"fig11c", "Fig. 11c: a 20-DOF arm threaded through an obstacle lattice"},
       {"fig11c_9", "Fig. 11c / Table VII: nine 20-DOF arms, one per lattice hole"},
       {"fig12a", "Fig. 12a: 6R arm with a thin torch by a machine tool (~34k triangles)"},
+      {"fig12b", "Fig. 12b: IRB 2400 (shared URDF or procedural 6R) in a workshop (~74.7k triangles)"},
       {"fig12c", "Fig. 12c: six IRB 2400 arms around a car body (~19.7k triangles)"},
       {"fig12d", "Fig. 12d: six 6R arms around a coarse car body (~4k triangles)"},
       {"fig14_floor", "Fig. 14a / Table VIII: end-effector grazing a floor through a full turn"},
@@ -283,9 +384,11 @@ SceneDescription MakeBuiltinScene(const std::string& name, const LoadOptions& op
       {"demo", [](Options) { return MakeDemo(); }},
       {"fig1a", [](Options) { return MakeFig1a(); }},
       {"fig11a", MakeFig11a},
+      {"fig11b", [](Options) { return MakeFig11b(); }},
       {"fig11c", [](Options) { return MakeFig11c(1); }},
       {"fig11c_9", [](Options) { return MakeFig11c(9); }},
       {"fig12a", [](Options) { return MakeFig12a(); }},
+      {"fig12b", MakeFig12b},
       {"fig12c", [](Options o) { return MakeSixArmsAroundCar(true, o); }},
       {"fig12d", [](Options o) { return MakeSixArmsAroundCar(false, o); }},
       {"fig14_floor", [](Options) { return MakeFig14Scene("floor", kFig14DefaultClearance); }},

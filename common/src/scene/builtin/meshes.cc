@@ -114,13 +114,49 @@ TriangleMesh MakeSuperellipsoid(const Vec3& abc, double n, int nu, int nv) {
   return m;
 }
 
+namespace {
+// The pose taking the shapes' z axis onto a -> b, centred between them.
+Pose Between(const Vec3& a, const Vec3& b) {
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), (b - a).normalized()).toRotationMatrix();
+  X.translation() = 0.5 * (a + b);
+  return X;
+}
+}  // namespace
+
 // A straight bar between two points with a square cross-section of side `t`: 12 triangles.
 TriangleMesh MakeBar(const Vec3& a, const Vec3& b, double t) {
-  const Vec3 d = b - a;
-  Pose X = Pose::Identity();
-  X.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d.normalized()).toRotationMatrix();
-  X.translation() = 0.5 * (a + b);
-  return Placed(MakeBox(Vec3(t, t, d.norm())), X);
+  return Placed(MakeBox(Vec3(t, t, (b - a).norm())), Between(a, b));
+}
+
+TriangleMesh MakeRod(const Vec3& a, const Vec3& b, double r, int segments) {
+  return Placed(MakeCylinder(r, (b - a).norm(), segments), Between(a, b));
+}
+
+// The cage of Fig. 11a / 11b: 36 bars of side t (432 triangles) on a square of half-width w,
+// height h: per wall a corner post, a side post and five rails (the top one included), and a
+// roof of three bars each way and two diagonals.
+TriangleMesh MakeCage(double w, double h, double t) {
+  TriangleMesh cage;
+  const double corners[4][2] = {{w, w}, {-w, w}, {-w, -w}, {w, -w}};
+  for (int c = 0; c < 4; ++c) {
+    const double* p = corners[c];
+    const double* q = corners[(c + 1) % 4];
+    cage.Append(MakeBar(Vec3(p[0], p[1], 0), Vec3(p[0], p[1], h), t));  // corner post
+    const Vec3 mid(0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0);
+    cage.Append(MakeBar(mid, mid + Vec3(0, 0, h), t));  // side post
+    for (int level = 1; level <= 5; ++level) {          // horizontal rails, the top one included
+      const double z = h * level / 5.0;
+      cage.Append(MakeBar(Vec3(p[0], p[1], z), Vec3(q[0], q[1], z), t));
+    }
+  }
+  for (int i = -1; i <= 1; ++i) {  // roof: three bars each way and two diagonals
+    cage.Append(MakeBar(Vec3(-w, 0.5 * i * w, h), Vec3(w, 0.5 * i * w, h), t));
+    cage.Append(MakeBar(Vec3(0.5 * i * w, -w, h), Vec3(0.5 * i * w, w, h), t));
+  }
+  cage.Append(MakeBar(Vec3(-w, -w, h), Vec3(w, w, h), t));
+  cage.Append(MakeBar(Vec3(-w, w, h), Vec3(w, -w, h), t));
+  return cage;
 }
 
 // A car body (Fig. 12c, 12d) in IRB metres times k: a boxy superellipsoid body, a cabin and
@@ -137,9 +173,5 @@ TriangleMesh MakeCarBody(double k, bool fine) {
     for (int sy = -1; sy <= 1; sy += 2) m.Append(wheel, T(sx * 1.4 * k, sy * 0.85 * k, 0.35 * k) * ZToY());
   return m;
 }
-
-// Fig. 12c / 12d: six arms around a car body, three per side at x = -1.5, 0, 1.5 and
-// |y| = 2.05 (12c) or 2.5 (12d, whose arms carry the 0.5 torch; IRB metres, scaled), each
-// facing the body: at q = 0 the forearms point at the body and stop short of it; neighbours
 
 }  // namespace adcc::internal::builtin

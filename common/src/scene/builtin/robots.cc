@@ -35,11 +35,31 @@ void AddRevolute(RobotDescription& r, const std::string& name, const std::string
   r.joints.push_back(std::move(j));
 }
 
+// The welding gun of Fig. 11b (Tool::kWeldingGun), in link 6's frame at scale 1: a body, a
+// swan neck of three chords around a bend of kGunBend radians, a nozzle.
+constexpr int kWeldingGunCylinders = 5;
+constexpr double kGunBodyEnd = 0.24, kGunBendRadius = 0.14, kGunBend = M_PI / 4, kGunNozzle = 0.10;
+
+TriangleMesh MakeWeldingGun(double s, int n) {
+  TriangleMesh m;
+  auto at = [&](double x, double z) -> Vec3 { return Vec3(x, 0, z) * s; };
+  m.Append(MakeRod(at(0.02, 0), at(kGunBodyEnd, 0), 0.035 * s, n));  // body, on the flange
+  // The neck bends toward -z about a centre kGunBendRadius below the body's end.
+  auto neck = [&](double phi) -> Vec3 {
+    return at(kGunBodyEnd + kGunBendRadius * std::sin(phi), -kGunBendRadius * (1 - std::cos(phi)));
+  };
+  for (int i = 0; i < 3; ++i) m.Append(MakeRod(neck(kGunBend * i / 3), neck(kGunBend * (i + 1) / 3), 0.018 * s, n));
+  const Vec3 tip = neck(kGunBend), dir(std::cos(kGunBend), 0, -std::sin(kGunBend));
+  m.Append(MakeRod(tip, tip + kGunNozzle * s * dir, 0.022 * s, n));  // nozzle
+  return m;
+}
+
 // Circle segments giving a procedural 6R arm of about `triangles` triangles: eight link
-// cylinders (nine with the torch) of 4n triangles, 36 in boxes, 96 in the flange.
+// cylinders (nine with the thin torch, thirteen with the welding gun) of 4n triangles, 36 in
+// boxes, 96 in the flange.
 int Arm6SegmentsFor(int triangles, Tool tool) {
   const int fixed = 36 + 96 + (tool == Tool::kGripper ? 36 : 0);
-  const int cylinders = tool == Tool::kThinTool ? 9 : 8;
+  const int cylinders = 8 + (tool == Tool::kThinTool ? 1 : 0) + (tool == Tool::kWeldingGun ? kWeldingGunCylinders : 0);
   return std::max(8, static_cast<int>(std::lround((triangles - fixed) / (4.0 * cylinders))));
 }
 
@@ -108,6 +128,9 @@ RobotDescription MakeArm6(const std::string& name, const Arm6Options& o) {
       break;
     case Tool::kThinTool:  // Fig. 12a's arc-welding gun: a long thin torch
       l6.Append(cyl(0.012, 0.50, T(0.27 * s, 0, 0) * ZToX()));
+      break;
+    case Tool::kWeldingGun:
+      l6.Append(MakeWeldingGun(s, n));
       break;
     case Tool::kGrazingTool:  // Fig. 14's end-effector: a flat-bottomed rod, 1,080 triangles
       l6.Append(
