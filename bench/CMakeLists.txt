@@ -82,3 +82,8 @@ if(OMPL_FOUND)
 else()
   message(STATUS "OMPL not found: adcc_bench_peer_ompl not built (ADCC_BENCH_PEERS=1 scripts/install-deps.sh)")
 endif()
+# Planners (Section V-D, V-E): Tables IV and V (SBL vs A-SBL), Table VII (random walk and
+# smoothing), and A-SBL in process against A-SBL through adccd.
+adcc_bench(adcc_bench_planning planning_tables.cc)
+adcc_bench_service(adcc_bench_planner_remote planner_remote.cc)
+adcc_bench(adcc_bench_table7 table7_walk.cc)

@@ -1,6 +1,8 @@
 #include "adcc/client/remote_path_checker.h"
 
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -66,23 +68,49 @@ std::vector<CheckResult> RemotePathChecker::Check(const std::vector<std::vector<
   const auto now = std::chrono::steady_clock::now();
   if (control.deadline != std::chrono::steady_clock::time_point::max())
     call.deadline = std::max(std::chrono::duration<double>(control.deadline - now), std::chrono::duration<double>(1e-3));
-  // Streamed results arrive on the client's callback thread; a collision only raises a flag
-  // here, and this thread sends the cancel (no call back into the client from its callback).
-  std::atomic<bool> collided{false};
-  call.on_path = [&](size_t i, const CheckResult& r) {
-    if (r.verdict == Verdict::kColliding) collided.store(true);
-    if (control.on_path) control.on_path(i, r);
+  // Streamed results arrive on the client's callback thread; it only records them and wakes
+  // this thread, which sends the cancel (no call back into the client from its callback) and,
+  // once every path is reported, blocks on the final answer (no polling delay per request).
+  struct Stream {
+    std::mutex mutex;
+    std::condition_variable wake;
+    std::vector<bool> seen;
+    size_t reported = 0;
+    bool collided = false;
+  };
+  auto stream = std::make_shared<Stream>();
+  stream->seen.assign(paths.size(), false);
+  call.on_path = [stream, &control](size_t i, const CheckResult& r) {
+    bool first = false;
+    {
+      std::lock_guard<std::mutex> lock(stream->mutex);
+      if (i < stream->seen.size() && !stream->seen[i]) stream->seen[i] = first = true, ++stream->reported;
+      stream->collided |= r.verdict == Verdict::kColliding;
+    }
+    stream->wake.notify_one();
+    // A path re-sent after a failover is reported once (before the final answer, so `control`
+    // is still alive).
+    if (first && control.on_path) control.on_path(i, r);
   };
   Client::Pending pending = client_.CheckAsync(request, std::move(call));
   ++requests_;
   bool cancelled = false;
-  while (pending.result.wait_for(std::chrono::milliseconds(1)) != std::future_status::ready) {
-    const bool stop = (control.stop_at_first_collision && collided.load()) ||
+  for (;;) {
+    std::unique_lock<std::mutex> lock(stream->mutex);
+    if (stream->reported == paths.size()) break;
+    const bool stop = (control.stop_at_first_collision && stream->collided) ||
                       (control.cancel != nullptr && control.cancel->load(std::memory_order_relaxed));
     if (stop && !cancelled) {
+      lock.unlock();
       client_.Cancel(pending.request_id);
       cancelled = true;
+      continue;
     }
+    // Woken by a streamed result; the timeout serves the caller's cancel flag and answers
+    // that end a request without streaming (busy, unknown scene, a lost server).
+    stream->wake.wait_for(lock, std::chrono::milliseconds(2));
+    lock.unlock();
+    if (pending.result.wait_for(std::chrono::seconds(0)) == std::future_status::ready) break;
   }
   BatchResult batch = pending.result.get();
   if (batch.error != ErrorCode::kOk && batch.paths.size() != paths.size())
