@@ -15,6 +15,7 @@
 #include "adcc/planner/clearance_profile.h"
 #include "adcc/planner/local_path_checker.h"
 #include "adcc/planner/path_smoothing.h"
+#include "adcc/planner/planning_query.h"
 #include "adcc/planner/sbl_planner.h"
 #include "cli_common.h"
 
@@ -24,6 +25,7 @@ namespace {
 struct PlanArgs {
   SceneArgs scene;
   std::string start, goal, method = "refined", output, clearance_png;
+  std::string query_file, query_name;  // --query FILE [--name NAME]: a problem of bench/queries/
   double epsilon = 1e-3, delta = 0.01, clearance = 0.0, time = 60.0, rho = 0.25;
   uint64_t seed = 1;
   int smooth = 0;
@@ -118,8 +120,37 @@ void PlotClearance(const std::string& png, const std::vector<ClearanceSample>& p
   if (status != 0) throw std::runtime_error("python3/matplotlib failed to write " + png);
 }
 
-int Plan(const PlanArgs& a) {
+// The problem of --query FILE: the query named --name, else the first with a goal.
+const PlanningQuery* SelectQuery(const QueryFile& file, const PlanArgs& a) {
+  for (const PlanningQuery& q : file.queries)
+    if (a.query_name.empty() ? q.goal.has_value() : q.name == a.query_name) return &q;
+  std::string names;
+  for (const PlanningQuery& q : file.queries) names += (names.empty() ? "" : ", ") + q.name;
+  throw InputError(a.query_file, "queries",
+                   a.query_name.empty() ? "no query with a goal (queries: " + names + ")"
+                                        : "no query named '" + a.query_name + "' (queries: " + names + ")");
+}
+
+std::string Joined(const Config& q) {
+  std::string s;
+  for (Eigen::Index j = 0; j < q.size(); ++j) s += (j ? "," : "") + FormatNumber(q[j]);
+  return s;
+}
+
+int Plan(PlanArgs a) {
   const CheckOptions options = OptionsOf(a);
+  if (!a.query_file.empty()) {
+    const QueryFile file = LoadQueryFile(a.query_file);
+    const PlanningQuery& q = *SelectQuery(file, a);
+    if (a.scene.scene.empty()) a.scene.scene = file.scene;
+    if (a.start.empty()) a.start = Joined(q.start);
+    if (a.goal.empty()) {
+      if (!q.goal) throw InputError(a.query_file, q.name, "this query has no goal (a random-walk start): give --goal");
+      a.goal = Joined(*q.goal);
+    }
+  }
+  if (a.scene.scene.empty()) throw InputError("--scene", "", "give --scene, or --query with a query file");
+  if (a.start.empty() || a.goal.empty()) throw InputError(a.start.empty() ? "--start" : "--goal", "", "is required without --query");
   auto scene = std::make_shared<const CompiledScene>(Load(a.scene));
   std::unique_ptr<Client> client;
   std::unique_ptr<PathChecker> checker;
@@ -213,8 +244,11 @@ void RegisterPlanCommands(CLI::App& app, Command& selected) {
   static PlanArgs a;
   CLI::App* cmd = app.add_subcommand("plan", "plan a path with A-SBL (certified) or SBL (fixed resolution)");
   AddSceneOptions(cmd, a.scene);
-  cmd->add_option("--start", a.start, "start configuration, comma-separated, in `scene info` order")->required();
-  cmd->add_option("--goal", a.goal, "goal configuration")->required();
+  cmd->get_option("--scene")->required(false);  // a query file names its scene
+  cmd->add_option("--start", a.start, "start configuration, comma-separated, in `scene info` order");
+  cmd->add_option("--goal", a.goal, "goal configuration");
+  cmd->add_option("--query", a.query_file, "a query file (docs/query-format.md, e.g. bench/queries/fig11a.yaml)");
+  cmd->add_option("--name", a.query_name, "with --query: which query (default: the first with a goal)");
   cmd->add_option("--method", a.method, "refined (default, A-SBL), adaptive (A-SBL), fixed (SBL)")
       ->check(CLI::IsMember({"adaptive", "refined", "fixed"}));
   cmd->add_option("--epsilon", a.epsilon, "clearance threshold epsilon of A-SBL (default 1e-3)");
