@@ -87,6 +87,8 @@ TEST_F(QueryFileTest, MalformedFilesNameTheFileTheQueryAndTheField) {
   ExpectError("scene: builtin:demo\n", {"queries", "missing required key 'queries'"});
   ExpectError("scene: builtin:demo\nqueries: []\n", {"queries", "a non-empty list"});
   ExpectError("scene: builtin:demo\nsecne: x\nqueries: [{name: a, start: [0]}]\n", {"secne", "unknown key"});
+  ExpectError("scene: builtin:demo\nqueries: [1]\n", {"queries[0]", "expected a map, got '1'"});
+  ExpectError("scene: [a]\nqueries: [{name: a, start: [0]}]\n", {"scene", "a non-empty string"});
   ExpectError("scene: builtin:demo\nqueries:\n  - {name: a, start: [0]}\n  - {start: [0]}\n",
               {"queries[1].name", "missing required key 'name'"});
   ExpectError("scene: builtin:demo\nqueries:\n  - {name: a, start: [0]}\n  - {name: a, start: [0]}\n",

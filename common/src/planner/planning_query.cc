@@ -33,11 +33,12 @@ class QueryParser {
     for (size_t i = 0; i < list.size(); ++i) {
       const YAML::Node& n = list[i];
       std::string field = "queries[" + std::to_string(i) + "]";
-      Keys(n, field, {"name", "description", "start", "goal"});
+      if (!n.IsMap()) Expected(field, n, "a map");
       PlanningQuery q;
       q.name = Text(Required(n, "name", field), field + ".name");
       if (!names.insert(q.name).second) Fail(field + ".name", n["name"], "duplicate query name '" + q.name + "'");
-      field += " ('" + q.name + "')";
+      field += " ('" + q.name + "')";  // later messages name the query too
+      Keys(n, field, {"name", "description", "start", "goal"});
       if (n["description"]) q.description = Text(n["description"], field + ".description");
       q.start = Configuration(Required(n, "start", field), field + ".start");
       const YAML::Node goal = n["goal"];

@@ -21,7 +21,7 @@ struct BuiltinSceneInfo {
 std::vector<BuiltinSceneInfo> ListBuiltinScenes();
 
 /// Builds builtin scene `name` (without the "builtin:" prefix). The IRB 2400 scenes (fig11a,
-/// fig12c) load `abb_irb2400/robot.urdf` (+ robot.srdf) from options.models_dir through
+/// fig12b, fig12c) load `abb_irb2400/robot.urdf` (+ robot.srdf) from options.models_dir through
 /// options.files when it is there, else they use a procedural 6R arm; the other scenes read no
 /// files. Throws InputError listing the known names when it is unknown.
 SceneDescription MakeBuiltinScene(const std::string& name, const LoadOptions& options = {});
