@@ -10,10 +10,10 @@ queries:
       Tables IV and V, environment 12d (Fig. 12d: six F 200, 6 x 2,502 triangles, around a car
       body, 4,016 triangles). Start: all six arms at home, q = 0, outside the car body (forearms
       pointing at it and stopping short). Goal: every torch tip is below the body's underside
-      along its sills (z < 0.25, |y| < 0.8 IRB metres, scaled), as for welding the underbody. The
-      straight segment drives the torches through the body's sides; a path lowers each arm beside
-      the body and reaches in below it, neighbours keeping clear of each other. Six arms: joints
-      robot after robot, six per row.
+      along its sills (z < 0.25, |y| < 0.8 IRB metres), as for welding the underbody. The straight
+      segment drives the torches through the body's sides; a path lowers each arm beside the body
+      and reaches in below it, neighbours keeping clear of each other. Six arms: joints robot
+      after robot, six per row.
     start: [
       0, 0, 0, 0, 0, 0,
       0, 0, 0, 0, 0, 0,

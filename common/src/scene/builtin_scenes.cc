@@ -369,7 +369,7 @@ std::vector<BuiltinSceneInfo> ListBuiltinScenes() {
       {"fig11c", "Fig. 11c: a 20-DOF arm threaded through an obstacle lattice"},
       {"fig11c_9", "Fig. 11c / Table VII: nine 20-DOF arms, one per lattice hole"},
       {"fig12a", "Fig. 12a: 6R arm with a thin torch by a machine tool (~34k triangles)"},
-      {"fig12b", "Fig. 12b: IRB 2400 (shared URDF or procedural 6R) in a workshop (~74.7k triangles)"},
+      {"fig12b", "Fig. 12b: IRB 2400 (shared URDF or procedural 6R) in a workshop (~75k triangles)"},
       {"fig12c", "Fig. 12c: six IRB 2400 arms around a car body (~19.7k triangles)"},
       {"fig12d", "Fig. 12d: six 6R arms around a coarse car body (~4k triangles)"},
       {"fig14_floor", "Fig. 14a / Table VIII: end-effector grazing a floor through a full turn"},
