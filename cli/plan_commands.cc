@@ -52,27 +52,6 @@ CheckOptions OptionsOf(const PlanArgs& a) {
   return o;
 }
 
-Config ParseQuery(const PlanningSpace& space, const std::string& text, const std::string& what) {
-  std::vector<double> v;
-  size_t i = 0;
-  while (i < text.size()) {
-    while (i < text.size() && (text[i] == ',' || text[i] == ' ')) ++i;
-    if (i >= text.size()) break;
-    size_t j = i;
-    while (j < text.size() && text[j] != ',' && text[j] != ' ') ++j;
-    const std::string token = text.substr(i, j - i);
-    char* end = nullptr;
-    const double x = std::strtod(token.c_str(), &end);
-    if (end != token.c_str() + token.size())
-      throw InputError(what, "entry " + std::to_string(v.size()), "'" + token + "' is not a number");
-    v.push_back(x);
-    i = j;
-  }
-  Config q = Eigen::Map<const VecX>(v.data(), static_cast<Eigen::Index>(v.size()));
-  space.Validate(q, what);
-  return q;
-}
-
 void WritePath(const std::string& file, const std::vector<Config>& path) {
   std::ofstream out(file, std::ios::trunc);
   if (!out) throw InputError(file, "", "cannot write the path file");
@@ -167,9 +146,8 @@ int Plan(PlanArgs a) {
   } else {
     checker = std::make_unique<LocalPathChecker>(scene);
   }
-  const PlanningSpace& space = checker->space();
-  const Config start = ParseQuery(space, a.start, "--start");
-  const Config goal = ParseQuery(space, a.goal, "--goal");
+  const Config start = scene->ParseConfig(a.start, "--start");
+  const Config goal = scene->ParseConfig(a.goal, "--goal");
 
   PlanControl control;
   control.max_seconds = a.time;
