@@ -58,6 +58,15 @@ add_subdirectory(client)  # the DDS edge (adcc::wire) and adcc::client
 add_subdirectory(server)  # adccd
 add_subdirectory(cli)
 
+# The OMPL bindings (ompl/, adcc::ompl, docs/ompl.md): only when OMPL is found (scripts/
+# install-deps.sh installs it); -DCMAKE_DISABLE_FIND_PACKAGE_ompl=ON builds without them.
+find_package(ompl QUIET)
+if(OMPL_FOUND)
+  add_subdirectory(ompl)
+else()
+  message(STATUS "OMPL not found: adcc::ompl (ompl/) not built")
+endif()
+
 if(ADCC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -64,21 +64,20 @@ endfunction()
 
 adcc_bench_service(adcc_bench_service service_bench.cc)
 
-# Peer benchmarks against OMPL + FCL (issue 9): only when OMPL is installed
-# (ADCC_BENCH_PEERS=1 scripts/install-deps.sh). The core library never depends on it.
-find_package(ompl QUIET)
-if(OMPL_FOUND)
+# Peer benchmarks against OMPL + FCL (issue 9) and the OMPL bindings' planner benchmark
+# (issue 15): only when adcc::ompl is built (OMPL found). The core library never depends on it.
+if(TARGET adcc_ompl)
   adcc_bench(adcc_bench_peer_ompl peer_ompl.cc)
-  target_include_directories(adcc_bench_peer_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(adcc_bench_peer_ompl PRIVATE adcc_bench_cells_lib ${OMPL_LIBRARIES} fcl)
+  target_link_libraries(adcc_bench_peer_ompl PRIVATE adcc_bench_cells_lib adcc_ompl fcl)
   adcc_bench(adcc_bench_peer_planner peer_planner.cc)
-  target_include_directories(adcc_bench_peer_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(adcc_bench_peer_planner PRIVATE adcc_bench_cells_lib ${OMPL_LIBRARIES} fcl)
+  target_link_libraries(adcc_bench_peer_planner PRIVATE adcc_bench_cells_lib adcc_ompl fcl)
+  adcc_bench_service(adcc_bench_ompl_planners ompl_planners.cc)
+  target_link_libraries(adcc_bench_ompl_planners PRIVATE adcc_bench_cells_lib adcc_ompl fcl)
   if(ADCC_BUILD_TESTS)
     add_test(NAME BenchPeerOmpl.QuickRun COMMAND adcc_bench_peer_ompl --quick 1)
     set_tests_properties(BenchPeerOmpl.QuickRun PROPERTIES LABELS "bench;slow"
                          ENVIRONMENT "ADCC_BENCH_RESULTS=${CMAKE_CURRENT_BINARY_DIR}/results")
   endif()
 else()
-  message(STATUS "OMPL not found: adcc_bench_peer_ompl not built (ADCC_BENCH_PEERS=1 scripts/install-deps.sh)")
+  message(STATUS "adcc::ompl not built (OMPL not found): the OMPL benchmarks are not built")
 endif()

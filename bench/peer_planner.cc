@@ -1,7 +1,7 @@
 // Peer benchmark, planner level (issue 9): OMPL's RRTConnect on seeded random start/goal queries
 // in thin-obstacle cells (bench/cells/README.md), with (a) DiscreteMotionValidator over FCL at
-// fractions 0.01 and 0.001 and (b) adcc as the motion validator (bench/ompl/
-// adcc_motion_validator.h), and (c) lazy certified planning (bench/ompl/certified_planner.h:
+// fractions 0.01 and 0.001 and (b) adcc as the motion validator (adcc::ompl::MotionValidator,
+// ompl/), and (c) lazy certified planning (adcc::ompl::CertifiedPlanner around RRTConnect:
 // sampled at 0.01, then only the returned path certified and its rejected segments re-planned).
 // Every returned path is then checked with adcc's refined checker at epsilon 0: paths not
 // certified free are counted.
@@ -28,14 +28,15 @@
 #include "ompl/fcl_checker.h"
 #include "cells/cells.h"
 #include "checker_bench.h"
-#include "ompl/adcc_motion_validator.h"
-#include "ompl/certified_planner.h"
+#include "adcc/ompl/certified_planner.h"
+#include "adcc/ompl/motion_validator.h"
+#include "adcc/ompl/state_space.h"
 
 namespace {
 
 using namespace adcc;
-namespace ob = ompl::base;
-namespace og = ompl::geometric;
+namespace ob = ::ompl::base;
+namespace og = ::ompl::geometric;
 using adcc::bench::FclChecker;
 
 struct Stats {
@@ -73,9 +74,9 @@ int main(int argc, char** argv) {
   auto args =
       bench::Args(argc, argv, {{"queries", "15"}, {"cells", "ur10_thin,franka_fer_thin"}, {"time", "2"}, {"seed", "1"}},
                   "[--queries N] [--cells a,b] [--time SECONDS] [--seed S]");
-  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_ERROR);
   const uint64_t seed = std::stoull(args["seed"]);
-  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
+  ::ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
   const size_t nq = std::stoul(args["queries"]);
   const double limit = std::stod(args["time"]);
   const std::string models = bench::ModelsDir();
@@ -139,7 +140,7 @@ int main(int argc, char** argv) {
       if (v.fraction > 0) {
         si->setStateValidityCheckingResolution(v.fraction);
       } else {
-        si->setMotionValidator(std::make_shared<ompl_bridge::AdccMotionValidator>(si, checker, v.o));
+        si->setMotionValidator(std::make_shared<adcc::ompl::MotionValidator>(si, adcc::ompl::LocalCheckers(scene), v.o));
       }
       auto planner = std::make_shared<og::RRTConnect>(si);
       ss.setPlanner(planner);
@@ -167,30 +168,43 @@ int main(int argc, char** argv) {
       }
       Report(name, st, md, csv);
     }
-    // Lazy certified planning (bench/ompl/certified_planner.h): RRTConnect over the same FCL
+    // Lazy certified planning (adcc::ompl::CertifiedPlanner around RRTConnect): the same FCL
     // states at f = 0.01, then adcc certifies the returned path (refined, epsilon 0) and
-    // re-plans each rejected segment finer. The time includes the certification.
+    // re-plans each rejected segment finer. The time includes the certification; each query
+    // starts with fresh queues (SimpleSetup::clear drops the planner's checkers).
     {
       CheckOptions lazy_o;
       lazy_o.epsilon = 0;
       lazy_o.max_seconds = 2;
-      ompl_bridge::CertifiedPlanner lazy(
-          scene, [&fcl](const double* q) { return !fcl.Collides(q); }, lazy_o, 0.01);
+      og::SimpleSetup ss(space);
+      ss.setStateValidityChecker(
+          [&fcl](const ob::State* st) { return !fcl.Collides(st->as<ob::RealVectorStateSpace::StateType>()->values); });
+      auto lazy = std::make_shared<adcc::ompl::CertifiedPlanner>(
+          ss.getSpaceInformation(),
+          [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); },
+          adcc::ompl::LocalCheckers(scene), adcc::ompl::CertifiedPlannerOptions{.check = lazy_o, .fraction = 0.01});
+      ss.setPlanner(lazy);
+      ss.setup();
       Stats st{"adcc lazy: f=0.01 + certify/repair"};
-      size_t repairs = 0;
-      double certify_ms = 0;
       for (size_t k = 0; k < queries.size(); ++k) {
+        ob::ScopedState<> start(space), goal(space);
+        adcc::ompl::CopyToState(queries[k].first, start.get());
+        adcc::ompl::CopyToState(queries[k].second, goal.get());
+        ss.clear();
+        ss.setStartAndGoalStates(start, goal);
         const double t0 = bench::Seconds();
-        const ompl_bridge::CertifiedPlan plan = lazy.Plan(queries[k].first, queries[k].second, limit);
+        const ob::PlannerStatus status = ss.solve(limit);
         const double ms = 1e3 * (bench::Seconds() - t0);
         ++st.queries;
-        repairs += plan.repairs;
-        certify_ms += 1e-6 * plan.certify_work.time_ns;
-        if (plan.solved) {
-          st.Solved(ms, checker->CheckPath(plan.path, verify, ws));
+        if (status == ob::PlannerStatus::EXACT_SOLUTION) {
+          std::vector<Config> wps;
+          for (const ob::State* s : ss.getSolutionPath().getStates()) wps.push_back(adcc::ompl::ToConfig(s, n));
+          st.Solved(ms, checker->CheckPath(wps, verify, ws));
         }
         bench::Progress(name + " " + st.validator, k + 1, queries.size());
       }
+      const size_t repairs = lazy->statistics().repairs.load();
+      const double certify_ms = 1e-6 * static_cast<double>(lazy->statistics().certify_ns.load());
       Report(name, st, md, csv);
       char note[256];
       std::snprintf(note, sizeof note, "- %s: %zu segments re-planned over %zu queries; certification %.1f ms per query.\n",
@@ -199,7 +213,7 @@ int main(int argc, char** argv) {
     }
   }
   md << "\nThe lazy row plans with the sampled validator at f = 0.01, thins the path (OMPL's reduceVertices, "
-        "sampled) and certifies only that path (bench/ompl/certified_planner.h): each segment adcc rejects is re-planned between its waypoints at a 10x "
+        "sampled) and certifies only that path (adcc::ompl::CertifiedPlanner): each segment adcc rejects is re-planned between its waypoints at a 10x "
         "finer fraction (again finer if rejected again) and spliced in; its time includes the certification.\n\n"
      << lazy_notes.str();
   bench::Write("peer_planner.md", md.str());

@@ -14,7 +14,10 @@ target_include_directories(adcc_client PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
                                               $<INSTALL_INTERFACE:include>)
 set_target_properties(adcc_client PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME client)
 
-install(TARGETS adcc_wire adcc_client EXPORT adccTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# The client component (find_package(adcc COMPONENTS client)): adcc_idl (idl/) is in it too.
+install(TARGETS adcc_wire adcc_client EXPORT adccClientTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT adccClientTargets NAMESPACE adcc:: FILE adcc-client-targets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/adcc)
 install(FILES include/adcc/client/client.h include/adcc/client/remote_path_checker.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/adcc/client)
 install(FILES include/adcc/wire/domain.h include/adcc/wire/remote_scene.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/adcc/wire)

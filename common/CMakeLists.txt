@@ -12,14 +12,16 @@ target_link_libraries(adcc_core
           tinyxml2::tinyxml2 OpenSSL::Crypto)
 set_target_properties(adcc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# The installable package: find_package(adcc) gives adcc::core (see tests/cmake_consumer).
+# The installable package (see tests/cmake_consumer): find_package(adcc) gives adcc::core;
+# the components client (client/) and ompl (ompl/) install export sets of their own, so that
+# core users need neither Cyclone DDS nor OMPL (cmake/adccConfig.cmake.in).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set_target_properties(adcc_core PROPERTIES EXPORT_NAME core)
-install(TARGETS adcc_core EXPORT adccTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+install(TARGETS adcc_core EXPORT adccCoreTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/adcc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT adccTargets NAMESPACE adcc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/adcc)
+install(EXPORT adccCoreTargets NAMESPACE adcc:: FILE adcc-core-targets.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/adcc)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/adccConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/adccConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/adcc)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/adccConfigVersion.cmake COMPATIBILITY SameMinorVersion)

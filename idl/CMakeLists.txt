@@ -9,5 +9,5 @@ target_link_libraries(adcc_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(adcc_idl PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
                                            $<INSTALL_INTERFACE:include/adcc/idl>)
 set_target_properties(adcc_idl PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME idl)
-install(TARGETS adcc_idl EXPORT adccTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS adcc_idl EXPORT adccClientTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/adcc_service.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/adcc/idl)

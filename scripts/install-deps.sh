@@ -12,10 +12,10 @@ PACKAGES=(
   python3 python3-matplotlib
   openssl  # scripts/make-test-pki.sh: the DDS Security profile's test PKI (docs/service.md)
 )
-# Optional, benchmark peers only (bench/peer_ompl.cc): ADCC_BENCH_PEERS=1 scripts/install-deps.sh.
-# OMPL 1.5 links Boost libraries whose -dev packages it does not pull in (DEPENDENCIES.md).
-# The core library never depends on them.
-if [ "${ADCC_BENCH_PEERS:-0}" = "1" ]; then
+# OMPL 1.5 for the OMPL bindings (ompl/, adcc::ompl) and the OMPL benchmarks, by default;
+# ADCC_WITH_OMPL=0 skips them (the core and the service build without OMPL). OMPL 1.5 links
+# Boost libraries whose -dev packages it does not pull in (DEPENDENCIES.md).
+if [ "${ADCC_WITH_OMPL:-1}" != "0" ]; then
   PACKAGES+=(
     libompl-dev
     libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev

@@ -4,6 +4,7 @@ include(GoogleTest)
 # One test binary keeps the build short on small machines; tests are grouped by area
 # (tests/<area>/<concept>_test.cc) and selectable with --gtest_filter / ctest -R.
 file(GLOB_RECURSE ADCC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+list(FILTER ADCC_TEST_SOURCES EXCLUDE REGEX "/tests/ompl/")  # adcc_ompl_tests, below
 add_executable(adcc_tests ${ADCC_TEST_SOURCES} test_util.cc)
 # ${PROJECT_SOURCE_DIR}/common/src: tests of the library's private BV primitives (internal/).
 target_include_directories(adcc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/common/src)
@@ -22,7 +23,7 @@ gtest_discover_tests(adcc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 # configure, build and run tests/cmake_consumer against it.
 add_test(NAME CmakeConsumer.InstalledPackageBuildsAndRuns
   COMMAND ${CMAKE_COMMAND} -DADCC_BINARY_DIR=${PROJECT_BINARY_DIR} -DADCC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer/run.cmake)
+          -DADCC_WITH_OMPL=$<BOOL:$<TARGET_EXISTS:adcc_ompl>> -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer/run.cmake)
 set_tests_properties(CmakeConsumer.InstalledPackageBuildsAndRuns PROPERTIES TIMEOUT 600)
 
 # The load generator's smoke test (tests/service/load_generator_test.cc) runs the binary.
@@ -39,3 +40,15 @@ target_compile_definitions(adcc_tests PRIVATE
   ADCC_DDS_PROBE_PATH="$<TARGET_FILE:adcc_dds_probe>"
   ADCC_MAKE_TEST_PKI="${PROJECT_SOURCE_DIR}/scripts/make-test-pki.sh")
 add_dependencies(adcc_tests adcc_dds_probe)
+
+# The OMPL bindings (tests/ompl/), only when adcc::ompl is built: a binary of their own, so the
+# main suite never needs OMPL. The remote test starts adccd like tests/service/ does.
+if(TARGET adcc_ompl)
+  file(GLOB ADCC_OMPL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ompl/*_test.cc)
+  add_executable(adcc_ompl_tests ${ADCC_OMPL_TEST_SOURCES})
+  target_include_directories(adcc_ompl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(adcc_ompl_tests PRIVATE adcc_ompl adcc_client adcc_server adcc_build_options GTest::gtest_main)
+  target_compile_definitions(adcc_ompl_tests PRIVATE ADCCD_PATH="$<TARGET_FILE:adccd>")
+  add_dependencies(adcc_ompl_tests adccd)
+  gtest_discover_tests(adcc_ompl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()

@@ -1,0 +1,175 @@
+#include "adcc/ompl/certified_planner.h"
+
+#include <gtest/gtest.h>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/prm/LazyPRM.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "adcc/core/errors.h"
+#include "adcc/ompl/motion_validator.h"
+#include "adcc/ompl/state_validity_checker.h"
+#include "ompl_test_util.h"
+
+namespace adcc {
+namespace {
+
+namespace ob = ::ompl::base;
+namespace og = ::ompl::geometric;
+
+// Start / goal pairs that adcc certifies free and whose straight segment collides (so that the
+// planner has to go around something).
+std::vector<std::pair<Config, Config>> Queries(const CompiledScene& scene, size_t n, uint32_t seed) {
+  DynamicChecker core(std::make_shared<const CompiledScene>(scene));
+  CheckerWorkspace ws;
+  CheckOptions o;
+  std::mt19937 rng(seed);
+  std::vector<std::pair<Config, Config>> out;
+  for (int tries = 0; out.size() < n && tries < 5000; ++tries) {
+    const Config a = test::RandomConfig(scene, rng), b = test::RandomConfig(scene, rng);
+    if (core.CheckSegment(a, a, o, ws).verdict != Verdict::kFree) continue;
+    if (core.CheckSegment(b, b, o, ws).verdict != Verdict::kFree) continue;
+    if (core.CheckSegment(a, b, o, ws).verdict != Verdict::kColliding) continue;
+    out.emplace_back(a, b);
+  }
+  return out;
+}
+
+// Plans each query with a CertifiedPlanner around `make` and checks every returned path
+// independently: certified by a fresh core checker at epsilon 0 and free by dense static checks.
+void PlanAndVerify(const ompl::PlannerFactory& make, const std::string& what) {
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
+  ::ompl::RNG::setSeed(3);
+  const auto scene = test::OmplScene();
+  og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
+  // The cheap sampled state check: adcc's static certificate is cheap enough here.
+  ss.setStateValidityChecker(
+      std::make_shared<ompl::StateValidityChecker>(ss.getSpaceInformation(), ompl::LocalCheckers(scene)));
+  auto planner = std::make_shared<ompl::CertifiedPlanner>(ss.getSpaceInformation(), make, ompl::LocalCheckers(scene));
+  ss.setPlanner(planner);
+  DynamicChecker verify(scene);
+  CheckerWorkspace ws;
+  CheckOptions exact;
+  exact.epsilon = 0;
+  exact.use_cache = false;
+  exact.max_seconds = 0;
+  size_t solved = 0;
+  const auto queries = Queries(*scene, 6, 17);
+  ASSERT_EQ(queries.size(), 6u);
+  for (const auto& [a, b] : queries) {
+    ob::ScopedState<> s(ss.getStateSpace()), g(ss.getStateSpace());
+    ompl::CopyToState(a, s.get());
+    ompl::CopyToState(b, g.get());
+    ss.clear();
+    ss.setStartAndGoalStates(s, g);
+    const ob::PlannerStatus status = ss.solve(5.0);
+    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+      EXPECT_FALSE(ss.haveExactSolutionPath()) << what;
+      continue;
+    }
+    ++solved;
+    std::vector<Config> path;
+    for (const ob::State* st : ss.getSolutionPath().getStates()) path.push_back(ompl::ToConfig(st, scene->dof()));
+    ASSERT_GE(path.size(), 2u);
+    EXPECT_EQ(path.front(), a);
+    EXPECT_EQ(path.back(), b);
+    EXPECT_EQ(verify.CheckPath(path, exact, ws).verdict, Verdict::kFree) << what << ": a returned path is not certified";
+    EXPECT_TRUE(test::DenseFree(*scene, path, 2e-3)) << what << ": a returned path collides";
+    EXPECT_TRUE(planner->statistics().certified.load());
+    ob::PlannerData data(ss.getSpaceInformation());
+    ss.getPlannerData(data);
+    EXPECT_EQ(data.properties["certified BOOLEAN"], "1");
+    EXPECT_EQ(data.numVertices(), path.size());
+  }
+  EXPECT_GE(solved, 4u) << what;
+  EXPECT_GT(planner->statistics().certifications.load(), 0u);
+  EXPECT_EQ(planner->getPlannerProgressProperties().count("repairs INTEGER"), 1u);
+}
+
+TEST(OmplCertifiedPlanner, RrtConnectPathsAreCertifiedByAnIndependentDenseCheck) {
+  PlanAndVerify([](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); }, "RRTConnect");
+}
+
+TEST(OmplCertifiedPlanner, LazyPrmPathsAreCertifiedToo) {
+  PlanAndVerify([](const ob::SpaceInformationPtr& si) { return std::make_shared<og::LazyPRM>(si); }, "LazyPRM");
+}
+
+TEST(OmplCertifiedPlanner, RejectsACollidingStartAndBadOptions) {
+  const auto scene = test::OmplScene();
+  og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
+  ss.setStateValidityChecker([](const ob::State*) { return true; });  // a sampler that sees nothing
+  auto make = [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); };
+  auto zero_fraction = [&] {
+    ompl::CertifiedPlannerOptions o;
+    o.fraction = 0;
+    ompl::CertifiedPlanner p(ss.getSpaceInformation(), make, ompl::LocalCheckers(scene), o);
+  };
+  EXPECT_THROW(zero_fraction(), InputError);
+  auto planner = std::make_shared<ompl::CertifiedPlanner>(ss.getSpaceInformation(), make, ompl::LocalCheckers(scene));
+  ss.setPlanner(planner);
+  std::mt19937 rng(2);
+  Config a;
+  for (int i = 0; i < 1000; ++i) {
+    a = test::RandomConfig(*scene, rng);
+    if (StaticCheck(*scene, a, false).collides) break;
+  }
+  ASSERT_TRUE(StaticCheck(*scene, a, false).collides);
+  ob::ScopedState<> s(ss.getStateSpace()), g(ss.getStateSpace());
+  ompl::CopyToState(a, s.get());
+  ompl::CopyToState(test::RandomConfig(*scene, rng), g.get());
+  ss.setStartAndGoalStates(s, g);
+  EXPECT_EQ(ss.solve(1.0), ob::PlannerStatus::INVALID_START);
+  EXPECT_FALSE(ss.haveExactSolutionPath());
+}
+
+// A sampler that sees no obstacle at all proposes the straight, colliding line every time: the
+// certificate rejects it. With sampled repairs only, no path ever gets through; with certified
+// repairs (the default from depth 2), the path returned is certified and collision-free.
+TEST(OmplCertifiedPlanner, ABlindSamplerNeverGetsACollidingPathThrough) {
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
+  const auto scene = test::OmplScene();
+  const auto queries = Queries(*scene, 2, 31);
+  ASSERT_EQ(queries.size(), 2u);
+  DynamicChecker verify(scene);
+  CheckerWorkspace ws;
+  CheckOptions exact;
+  exact.epsilon = 0;
+  exact.use_cache = false;
+  for (const int certified_depth : {99, 2}) {
+    og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
+    ss.setStateValidityChecker([](const ob::State*) { return true; });
+    ompl::CertifiedPlannerOptions o;
+    o.certified_repair_depth = certified_depth;
+    auto planner = std::make_shared<ompl::CertifiedPlanner>(
+        ss.getSpaceInformation(), [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); },
+        ompl::LocalCheckers(scene), o);
+    ss.setPlanner(planner);
+    for (const auto& [a, b] : queries) {
+      ob::ScopedState<> s(ss.getStateSpace()), g(ss.getStateSpace());
+      ompl::CopyToState(a, s.get());
+      ompl::CopyToState(b, g.get());
+      ss.clear();
+      ss.setStartAndGoalStates(s, g);
+      const ob::PlannerStatus status = ss.solve(certified_depth == 99 ? 0.5 : 5.0);
+      EXPECT_FALSE(ss.getProblemDefinition()->hasApproximateSolution());
+      if (certified_depth == 99) {
+        EXPECT_EQ(status, ob::PlannerStatus::TIMEOUT);
+        EXPECT_FALSE(ss.haveExactSolutionPath());
+        continue;
+      }
+      if (status != ob::PlannerStatus::EXACT_SOLUTION) continue;
+      std::vector<Config> path;
+      for (const ob::State* st : ss.getSolutionPath().getStates()) path.push_back(ompl::ToConfig(st, scene->dof()));
+      EXPECT_EQ(verify.CheckPath(path, exact, ws).verdict, Verdict::kFree);
+      EXPECT_TRUE(test::DenseFree(*scene, path, 2e-3));
+    }
+    EXPECT_GE(planner->statistics().repairs.load(), 2u) << certified_depth;
+    EXPECT_GT(planner->statistics().certifications.load(), 2u);
+  }
+}
+
+}  // namespace
+}  // namespace adcc
