@@ -15,6 +15,7 @@
 //
 // Writes bench/results/ompl_planners.{md,csv}; plot_ompl_planners.py draws ompl_planners.png.
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -59,7 +60,7 @@ using adcc::bench::FclChecker;
 // adccd as a child process on a private domain, stopped (SIGTERM, then SIGKILL) at the end.
 class Daemon {
  public:
-  Daemon(uint32_t domain, const std::string& prefix, const std::string& log) {
+  Daemon(uint32_t domain, const std::string& prefix, const std::string& log) : prefix_(prefix) {
     std::vector<std::string> args = {ADCC_BENCH_ADCCD, "--domain", std::to_string(domain), "--shm-prefix", prefix,
                                      "--threads", "1", "--lease", "2"};
     std::vector<char*> argv;
@@ -82,10 +83,15 @@ class Daemon {
       kill(pid_, SIGKILL);
       waitpid(pid_, &status, 0);
     }
+    // Its scene segments (POSIX shm, /dev/shm/<prefix>.<scene id>): this run's only.
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec))
+      if (e.path().filename().string().rfind(prefix_ + ".", 0) == 0) shm_unlink(("/" + e.path().filename().string()).c_str());
   }
 
  private:
   pid_t pid_ = -1;
+  std::string prefix_;
 };
 
 enum class Kind { kSampled, kValidator, kCertified };
@@ -118,6 +124,45 @@ adcc::ompl::PlannerFactory Planner(const std::string& name) {
   throw InputError("--planners", name, "unknown planner (rrtconnect, lazyprm, sbl, rrtstar)");
 }
 
+// Writes the table (and CSV) of the rows so far, after every row, so that a long run that is
+// stopped leaves what it measured. Ratios are to OMPL at f = 0.01 with the same planner on the
+// same cell (same run, same queries).
+void Report(const std::vector<Row>& rows, const std::string& command, size_t nq, double limit, double dense,
+            const std::string& out) {
+  std::ostringstream md, csv;
+  md << "# OMPL planners with adcc (issue 15): sampled validators, adcc's validator, certified planning\n\n"
+     << "Machine: " << bench::CpuName() << " (2 cores, shared with other jobs: wall times are noisy, ratios within "
+     << "one run count). Command: `" << command << "`. " << nq << " seeded start/goal pairs per cell (both ends "
+     << "free by a static check), " << limit << " s per query (RRT*: the whole time, it optimizes; its certified "
+     << "variant plans the candidate for 3/4 of it). Planning time counts every query (an unsolved one counts the "
+     << "time it used). State validity by FCL in every variant. Returned paths are checked by adcc's refined "
+     << "checker at epsilon 0 (not certified / colliding) and by static checks every " << dense
+     << " rad of c-space (dense colliding). Remote: adccd on loopback (1 worker), RemotePathChecker with the "
+     << "local blob for milestones.\n\n"
+     << "| cell | planner | variant | solved | median ms | p90 ms | x median vs f=0.01 | not certified | colliding "
+        "(adcc e=0) | colliding (dense) | repairs | certify ms/query |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  csv << "cell,planner,variant,queries,solved,median_ms,p90_ms,ratio_median,not_certified,colliding,dense_colliding,"
+         "repairs,certify_ms_per_query\n";
+  for (const Row& r : rows) {
+    double base = 0;
+    for (const Row& b : rows)
+      if (b.cell == r.cell && b.planner == r.planner && b.variant == "OMPL f=0.01") base = Quantile(b.ms, 0.5);
+    const double med = Quantile(r.ms, 0.5), p90 = Quantile(r.ms, 0.9);
+    const double certify = r.certify_ms / static_cast<double>(std::max<size_t>(r.queries, 1));
+    char line[512];
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %zu/%zu | %.1f | %.1f | %.2f | %zu | %zu | %zu | %llu | %.1f |\n",
+                  r.cell.c_str(), r.planner.c_str(), r.variant.c_str(), r.solved, r.queries, med, p90,
+                  base > 0 ? med / base : 0.0, r.not_certified, r.colliding, r.dense_colliding,
+                  static_cast<unsigned long long>(r.repairs), certify);
+    md << line;
+    csv << r.cell << "," << r.planner << "," << r.variant << "," << r.queries << "," << r.solved << "," << med << ","
+        << p90 << "," << (base > 0 ? med / base : 0.0) << "," << r.not_certified << "," << r.colliding << ","
+        << r.dense_colliding << "," << r.repairs << "," << certify << "\n";
+  }
+  bench::Write(out + ".md", md.str());
+  bench::Write(out + ".csv", csv.str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -130,9 +175,10 @@ int main(int argc, char** argv) {
                            {"domain", "97"},
                            {"dense", "0.005"},
                            {"variants", "0.01,0.005,0.001,validator,certified"},
+                           {"out", "ompl_planners"},
                            {"seed", "1"}},
                           "[--queries N] [--cells a,b] [--planners p,q] [--time S] [--remote 0|1] [--domain D] "
-                          "[--dense RAD] [--variants 0.01,0.005,0.001,validator,certified] [--seed S]");
+                          "[--dense RAD] [--variants 0.01,0.005,0.001,validator,certified] [--out NAME] [--seed S]");
   ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
   const uint64_t seed = std::stoull(args["seed"]);
   const size_t nq = std::stoul(args["queries"]);
@@ -270,44 +316,17 @@ int main(int argc, char** argv) {
           bench::Progress(cell_name + " " + planner_name + " " + v.name, k + 1, queries.size());
         }
         rows.push_back(std::move(row));
+        Report(rows, command, nq, limit, dense, args["out"]);
       }
     }
   }
 
-  // Ratios to OMPL at f = 0.01 with the same planner on the same cell (same run, same queries).
-  std::ostringstream md, csv;
-  md << "# OMPL planners with adcc (issue 15): sampled validators, adcc's validator, certified planning\n\n"
-     << "Machine: " << bench::CpuName() << " (2 cores, shared with other jobs: wall times are noisy, ratios within "
-     << "one run count). Command: `" << command << "`. " << nq << " seeded start/goal pairs per cell (both ends "
-     << "free by a static check), " << limit << " s per query (RRT*: the whole time, it optimizes; its certified "
-     << "variant plans the candidate for 3/4 of it). Planning time counts every query (an unsolved one counts the "
-     << "time it used). State validity by FCL in every variant. Returned paths are checked by adcc's refined "
-     << "checker at epsilon 0 (not certified / colliding) and by static checks every " << dense
-     << " rad of c-space (dense colliding). Remote: adccd on loopback (1 worker), RemotePathChecker with the "
-     << "local blob for milestones.\n\n"
-     << "| cell | planner | variant | solved | median ms | p90 ms | x median vs f=0.01 | not certified | colliding "
-        "(adcc e=0) | colliding (dense) | repairs | certify ms/query |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  csv << "cell,planner,variant,queries,solved,median_ms,p90_ms,ratio_median,not_certified,colliding,dense_colliding,"
-         "repairs,certify_ms_per_query\n";
-  for (const Row& r : rows) {
-    double base = 0;
-    for (const Row& b : rows)
-      if (b.cell == r.cell && b.planner == r.planner && b.variant == "OMPL f=0.01") base = Quantile(b.ms, 0.5);
-    const double med = Quantile(r.ms, 0.5), p90 = Quantile(r.ms, 0.9);
-    const double certify = r.certify_ms / static_cast<double>(std::max<size_t>(r.queries, 1));
-    char line[512];
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %zu/%zu | %.1f | %.1f | %.2f | %zu | %zu | %zu | %llu | %.1f |\n",
-                  r.cell.c_str(), r.planner.c_str(), r.variant.c_str(), r.solved, r.queries, med, p90,
-                  base > 0 ? med / base : 0.0, r.not_certified, r.colliding, r.dense_colliding,
-                  static_cast<unsigned long long>(r.repairs), certify);
-    md << line;
-    std::fprintf(stderr, "%s", line);
-    csv << r.cell << "," << r.planner << "," << r.variant << "," << r.queries << "," << r.solved << "," << med << ","
-        << p90 << "," << (base > 0 ? med / base : 0.0) << "," << r.not_certified << "," << r.colliding << ","
-        << r.dense_colliding << "," << r.repairs << "," << certify << "\n";
-  }
-  bench::Write("ompl_planners.md", md.str());
-  bench::Write("ompl_planners.csv", csv.str());
+  Report(rows, command, nq, limit, dense, args["out"]);
+  // The system python (python3-matplotlib, scripts/install-deps.sh), not a venv's.
+  const std::string py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3 " : "python3 ";
+  const std::string plot = py + ADCC_BENCH_SOURCE_DIR + "/plot_ompl_planners.py " +
+                           bench::ResultsDir() + "/" + args["out"] + ".csv";
+  if (std::system(plot.c_str()) != 0) std::fprintf(stderr, "plot failed: %s\n", plot.c_str());
   client.reset();
   daemon.reset();
   std::error_code ec;

@@ -50,34 +50,20 @@ void PlanAndVerify(const ompl::PlannerFactory& make, const std::string& what) {
       std::make_shared<ompl::StateValidityChecker>(ss.getSpaceInformation(), ompl::LocalCheckers(scene)));
   auto planner = std::make_shared<ompl::CertifiedPlanner>(ss.getSpaceInformation(), make, ompl::LocalCheckers(scene));
   ss.setPlanner(planner);
-  DynamicChecker verify(scene);
-  CheckerWorkspace ws;
-  CheckOptions exact;
-  exact.epsilon = 0;
-  exact.use_cache = false;
-  exact.max_seconds = 0;
   size_t solved = 0;
   const auto queries = Queries(*scene, 6, 17);
   ASSERT_EQ(queries.size(), 6u);
   for (const auto& [a, b] : queries) {
-    ob::ScopedState<> s(ss.getStateSpace()), g(ss.getStateSpace());
-    ompl::CopyToState(a, s.get());
-    ompl::CopyToState(b, g.get());
-    ss.clear();
-    ss.setStartAndGoalStates(s, g);
-    const ob::PlannerStatus status = ss.solve(5.0);
-    if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+    if (test::Solve(ss, a, b, 5.0) != ob::PlannerStatus::EXACT_SOLUTION) {
       EXPECT_FALSE(ss.haveExactSolutionPath()) << what;
       continue;
     }
     ++solved;
-    std::vector<Config> path;
-    for (const ob::State* st : ss.getSolutionPath().getStates()) path.push_back(ompl::ToConfig(st, scene->dof()));
+    const std::vector<Config> path = test::SolutionConfigs(ss, scene->dof());
     ASSERT_GE(path.size(), 2u);
     EXPECT_EQ(path.front(), a);
     EXPECT_EQ(path.back(), b);
-    EXPECT_EQ(verify.CheckPath(path, exact, ws).verdict, Verdict::kFree) << what << ": a returned path is not certified";
-    EXPECT_TRUE(test::DenseFree(*scene, path, 2e-3)) << what << ": a returned path collides";
+    test::ExpectCertifiedAndFree(scene, path, what);
     EXPECT_TRUE(planner->statistics().certified.load());
     ob::PlannerData data(ss.getSpaceInformation());
     ss.getPlannerData(data);
@@ -133,11 +119,6 @@ TEST(OmplCertifiedPlanner, ABlindSamplerNeverGetsACollidingPathThrough) {
   const auto scene = test::OmplScene();
   const auto queries = Queries(*scene, 2, 31);
   ASSERT_EQ(queries.size(), 2u);
-  DynamicChecker verify(scene);
-  CheckerWorkspace ws;
-  CheckOptions exact;
-  exact.epsilon = 0;
-  exact.use_cache = false;
   for (const int certified_depth : {99, 2}) {
     og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
     ss.setStateValidityChecker([](const ob::State*) { return true; });
@@ -148,12 +129,7 @@ TEST(OmplCertifiedPlanner, ABlindSamplerNeverGetsACollidingPathThrough) {
         ompl::LocalCheckers(scene), o);
     ss.setPlanner(planner);
     for (const auto& [a, b] : queries) {
-      ob::ScopedState<> s(ss.getStateSpace()), g(ss.getStateSpace());
-      ompl::CopyToState(a, s.get());
-      ompl::CopyToState(b, g.get());
-      ss.clear();
-      ss.setStartAndGoalStates(s, g);
-      const ob::PlannerStatus status = ss.solve(certified_depth == 99 ? 0.5 : 5.0);
+      const ob::PlannerStatus status = test::Solve(ss, a, b, certified_depth == 99 ? 0.5 : 5.0);
       EXPECT_FALSE(ss.getProblemDefinition()->hasApproximateSolution());
       if (certified_depth == 99) {
         EXPECT_EQ(status, ob::PlannerStatus::TIMEOUT);
@@ -161,10 +137,7 @@ TEST(OmplCertifiedPlanner, ABlindSamplerNeverGetsACollidingPathThrough) {
         continue;
       }
       if (status != ob::PlannerStatus::EXACT_SOLUTION) continue;
-      std::vector<Config> path;
-      for (const ob::State* st : ss.getSolutionPath().getStates()) path.push_back(ompl::ToConfig(st, scene->dof()));
-      EXPECT_EQ(verify.CheckPath(path, exact, ws).verdict, Verdict::kFree);
-      EXPECT_TRUE(test::DenseFree(*scene, path, 2e-3));
+      test::ExpectCertifiedAndFree(scene, test::SolutionConfigs(ss, scene->dof()), "blind sampler");
     }
     EXPECT_GE(planner->statistics().repairs.load(), 2u) << certified_depth;
     EXPECT_GT(planner->statistics().certifications.load(), 2u);

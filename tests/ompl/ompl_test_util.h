@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -57,9 +60,36 @@ inline bool DenseFree(const CompiledScene& scene, const std::vector<Config>& pat
   return true;
 }
 
-template <class S>
-Config StateConfig(const S* state, size_t n) {
-  return ompl::ToConfig(state, n);
+/// Plans a -> b with `ss` afresh (clear, start and goal) for `seconds`.
+inline ::ompl::base::PlannerStatus Solve(::ompl::geometric::SimpleSetup& ss, const Config& a, const Config& b,
+                                         double seconds) {
+  ::ompl::base::ScopedState<> s(ss.getStateSpace()), g(ss.getStateSpace());
+  ompl::CopyToState(a, s.get());
+  ompl::CopyToState(b, g.get());
+  ss.clear();
+  ss.setStartAndGoalStates(s, g);
+  return ss.solve(seconds);
+}
+
+/// The solution path's waypoints.
+inline std::vector<Config> SolutionConfigs(::ompl::geometric::SimpleSetup& ss, size_t dof) {
+  std::vector<Config> path;
+  for (const ::ompl::base::State* st : ss.getSolutionPath().getStates()) path.push_back(ompl::ToConfig(st, dof));
+  return path;
+}
+
+/// An independent check of a returned path: certified by a fresh core checker at epsilon 0
+/// (refined, no cache, no budget) and free by static checks every 2e-3 of c-space.
+inline void ExpectCertifiedAndFree(const std::shared_ptr<const CompiledScene>& scene, const std::vector<Config>& path,
+                                   const std::string& what) {
+  DynamicChecker verify(scene);
+  CheckerWorkspace ws;
+  CheckOptions exact;
+  exact.epsilon = 0;
+  exact.use_cache = false;
+  exact.max_seconds = 0;
+  EXPECT_EQ(verify.CheckPath(path, exact, ws).verdict, Verdict::kFree) << what << ": a returned path is not certified";
+  EXPECT_TRUE(DenseFree(*scene, path, 2e-3)) << what << ": a returned path collides";
 }
 
 }  // namespace adcc::test

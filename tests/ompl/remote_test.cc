@@ -64,9 +64,6 @@ TEST(OmplRemote, ValidatorAndCertifiedPlannerAgainstADaemonEqualLocal) {
   ss.setPlanner(planner);
   DynamicChecker verify(scene);
   CheckerWorkspace ws;
-  CheckOptions exact;
-  exact.epsilon = 0;
-  exact.use_cache = false;
   std::mt19937 rng(4);
   size_t solved = 0;
   for (int q = 0; q < 4; ++q) {
@@ -75,17 +72,9 @@ TEST(OmplRemote, ValidatorAndCertifiedPlannerAgainstADaemonEqualLocal) {
     while (verify.CheckSegment(a, a, CheckOptions{}, ws).verdict != Verdict::kFree);
     do b = test::RandomConfig(*scene, rng);
     while (verify.CheckSegment(b, b, CheckOptions{}, ws).verdict != Verdict::kFree);
-    ob::ScopedState<> s(ss.getStateSpace()), g(ss.getStateSpace());
-    ompl::CopyToState(a, s.get());
-    ompl::CopyToState(b, g.get());
-    ss.clear();
-    ss.setStartAndGoalStates(s, g);
-    if (ss.solve(5.0) != ob::PlannerStatus::EXACT_SOLUTION) continue;
+    if (test::Solve(ss, a, b, 5.0) != ob::PlannerStatus::EXACT_SOLUTION) continue;
     ++solved;
-    std::vector<Config> path;
-    for (const ob::State* st : ss.getSolutionPath().getStates()) path.push_back(ompl::ToConfig(st, scene->dof()));
-    EXPECT_EQ(verify.CheckPath(path, exact, ws).verdict, Verdict::kFree);
-    EXPECT_TRUE(test::DenseFree(*scene, path, 2e-3));
+    test::ExpectCertifiedAndFree(scene, test::SolutionConfigs(ss, scene->dof()), "remote");
   }
   EXPECT_GE(solved, 3u);
   EXPECT_GT(planner->statistics().certifications.load(), 0u);
