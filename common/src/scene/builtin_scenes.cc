@@ -143,13 +143,13 @@ SceneDescription MakeFig12a() {
 }
 
 // Fig. 12b: an IRB 2400 (shared URDF, else the procedural proxy of 5,450 triangles at forearm
-// 0.64 = Table II) in a workshop of ~74,700 triangles (IRB metres, scaled by the arm's scale):
+// 0.64 = Table II) in a workshop of 75,408 triangles (IRB metres, scaled by the arm's scale):
 // a finely tessellated floor just below the base, a workbench ahead (+x) with a vise and a tray
 // of small parts (bolts, washers, bearing balls: the dense clutter), shelves on the left (+y)
 // with boxes and cans, a lathe with a perforated chip guard on the right (-y), a drill press
 // behind on the right, a pegboard wall of hanging tools behind (-x) and two pillars. Everything
-// stands at 0.8-1.6 from the base, inside the arm's reach (~1.6) but clear of it at q = 0, so
-// the arm moves in the open middle and reaches into the furniture.
+// stands 0.85-1.6 from the base (the pillars ~2.3), inside the arm's reach (~1.6) but clear of
+// it at q = 0, so the arm moves in the open middle and reaches into the furniture.
 SceneDescription MakeFig12b(const LoadOptions& options) {
   SceneDescription s;
   ArmChoice arm = IrbArm("irb2400", 0.64 / kIrbForearm, 5450, options);
@@ -224,12 +224,13 @@ SceneDescription MakeFig12b(const LoadOptions& options) {
   drill.Append(Placed(MakeTorus(0.1 * k, 0.012 * k, 48, 12), at(-1.05, -0.82, 1.5) * ZToY()));  // feed wheel
   AddObstacle(s, "drill_press", std::move(drill));
 
-  // Pegboard wall behind, with tools hanging on it: wrenches, a hammer, a hose coil, a saw.
-  TriangleMesh wall = Placed(MakePerforatedPanel(2.4 * k, 1.2 * k, 48, 24), at(-1.6, 0.2, 1.2) * ZToX());
+  // Pegboard wall behind (2.4 wide along y, 1.2 high), with tools hanging on it: wrenches, a
+  // hammer, a hose coil, a saw.
+  TriangleMesh wall = Placed(MakePerforatedPanel(1.2 * k, 2.4 * k, 24, 48), at(-1.6, 0.2, 1.2) * ZToX());
   for (int w = 0; w < 5; ++w) {
     const double y = -0.6 + 0.12 * w;
     wall.Append(MakeBar(Vec3(-1.56, y, 1.45) * k, Vec3(-1.56, y, 1.2 - 0.03 * w) * k, 0.025 * k));
-    wall.Append(Placed(MakeTorus(0.03 * k, 0.01 * k, 16, 8), at(-1.56, y, 1.45 - 0.0) * ZToX()));
+    wall.Append(Placed(MakeTorus(0.03 * k, 0.01 * k, 16, 8), at(-1.56, y, 1.45) * ZToX()));
   }
   wall.Append(box(0.04, 0.05, 0.32, -1.56, 0.1, 1.2));                    // hammer handle
   wall.Append(box(0.05, 0.14, 0.05, -1.55, 0.1, 1.38));                   // hammer head
