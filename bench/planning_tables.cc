@@ -10,7 +10,8 @@
 //
 //   build/bench/adcc_bench_planning [--envs fig11a,fig11b,fig12a,fig12b,fig12c,fig12d]
 //       [--series 50,100] [--runs 100] [--epsilons 0.01,...,0] [--delta0 0.1] [--time 60]
-// writes bench/results/planning_tables.{md,csv} and planning_tables.png.
+// writes bench/results/<out>.{md,csv} and <out>.png (default out: planning_tables), after each
+// environment.
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -131,8 +132,9 @@ int main(int argc, char** argv) {
                            {"epsilons", "0.01,0.005,0.001,0.0005,0.0001,0.00005,0.00001,0"},
                            {"delta0", "0.1"},
                            {"min-delta", "1e-5"},
-                           {"time", "60"}},
-                          "[--envs a,b] [--series 50,100] [--runs R] [--epsilons e1,e2] [--delta0 D] [--time T]");
+                           {"time", "60"},
+                           {"out", "planning_tables"}},
+                          "[--envs a,b] [--series 50,100] [--runs R] [--epsilons e1,e2] [--delta0 D] [--time T] [--out NAME]");
   std::vector<size_t> ns;
   for (const auto& s : bench::Split(args["series"])) ns.push_back(std::stoul(s));
   std::sort(ns.begin(), ns.end());
@@ -141,53 +143,54 @@ int main(int argc, char** argv) {
   const size_t runs = std::stoul(args["runs"]);
   const double max_seconds = std::stod(args["time"]);
 
-  std::ostringstream md, csv, plot;
+  std::ostringstream head, iv, v, csv, plot;
   std::ostringstream cmd;
   cmd << "build/bench/adcc_bench_planning --envs " << args["envs"] << " --series " << args["series"] << " --runs "
       << runs << " --epsilons " << args["epsilons"] << " --delta0 " << args["delta0"] << " --time " << args["time"];
-  md << "# Tables IV and V: SBL (fixed resolution) vs A-SBL (certified)\n\nMachine: " << bench::CpuName()
-     << " (2 shared cores; times are the planner thread's CPU time). Command: `" << cmd.str()
-     << "`. One query per environment (`bench/queries/<env>.yaml`, the first with a goal). Our scenes are "
-        "procedural stand-ins with the paper's triangle counts; delta is in radians of c-space, epsilon in "
-        "workspace units (metres for the IRB 2400 URDF). The paper ran a 1 GHz Pentium III.\n\n";
-  md << "## Table IV: SBL, delta cut by 1.2 until N consecutive runs return no colliding path\n\n"
+  head << "# Tables IV and V: SBL (fixed resolution) vs A-SBL (certified)\n\nMachine: " << bench::CpuName()
+       << " (2 shared cores; times are the planner thread's CPU time). Command: `" << cmd.str()
+       << "`. One query per environment (`bench/queries/<env>.yaml`, the first with a goal). Our scenes are "
+          "procedural stand-ins with the paper's triangle counts; delta is in radians of c-space, epsilon in "
+          "workspace units (metres for the IRB 2400 URDF). The paper ran a 1 GHz Pentium III.\n\n";
+  iv << "## Table IV: SBL, delta cut by 1.2 until N consecutive runs return no colliding path\n\n"
         "Each returned path tested by ADAPTIVE-BISECTION at epsilon 0. `runs` counts every SBL run of the "
         "shrinking, `unsolved` the runs of the retained series that hit the time limit (" << args["time"] << " s).\n\n"
         "| env | N | delta | SBL mean T (s) | runs | unsolved | untested (undecided) | paper delta | paper T (s) |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
+  v << "\n## Table V: A-SBL mean time (s) over " << runs << " runs by epsilon (refined checker)\n\n"
+       "Each cell: ours / the paper's. `colliding` counts A-SBL paths that ADAPTIVE-BISECTION at epsilon 0 "
+       "finds colliding over all epsilons (must be 0).\n\n| env |";
+  for (double e : epsilons) v << " " << G(e) << " |";
+  v << " solved | colliding | A-SBL(1e-3) / SBL(N=" << ns.back() << ") |\n|---|";
+  for (size_t i = 0; i < epsilons.size(); ++i) v << "---|";
+  v << "---|---|---|\n";
   csv << "table,env,n_or_epsilon,delta,mean_s,runs,solved_or_unsolved,colliding,undecided\n";
-  std::map<std::string, std::vector<Series>> table4;
+  plot << "env,epsilon,asbl_s,sbl_s\n";
+  const std::string out = args["out"];
   uint64_t seed = 1;
   std::vector<bench::PlanningEnv> envs;
   for (const std::string& name : bench::Split(args["envs"])) envs.push_back(bench::LoadPlanningEnv(name));
+  // Environment by environment, Table IV then Table V, the files rewritten after each one (a
+  // long run leaves what it has measured).
   for (const auto& env : envs) {
-    table4[env.name] = ShrinkDelta(env, ns, std::stod(args["delta0"]), max_seconds, std::stod(args["min-delta"]), seed);
-    const auto& paper = kPaperTable4.count(env.name) ? kPaperTable4.at(env.name) : std::vector<double>{};
+    const std::vector<Series> table4 =
+        ShrinkDelta(env, ns, std::stod(args["delta0"]), max_seconds, std::stod(args["min-delta"]), seed);
+    const auto& paper4 = kPaperTable4.count(env.name) ? kPaperTable4.at(env.name) : std::vector<double>{};
     for (size_t k = 0; k < ns.size(); ++k) {
-      const Series& s = table4[env.name][k];
+      const Series& s = table4[k];
       const int p = ns[k] == 50 ? 0 : ns[k] == 100 ? 2 : -1;
       char line[400];
       std::snprintf(line, sizeof line, "| %s | %zu | %s | %s | %zu | %zu | %zu | %s | %s |\n", env.name.c_str(), ns[k],
                     s.found ? G(s.delta).c_str() : "not reached", s.found ? G(s.mean_s).c_str() : "-",
                     s.runs_total, s.unsolved, s.undecided,
-                    p >= 0 && !paper.empty() ? G(paper[p]).c_str() : "",
-                    p >= 0 && !paper.empty() ? G(paper[p + 1]).c_str() : "");
-      md << line;
+                    p >= 0 && !paper4.empty() ? G(paper4[p]).c_str() : "",
+                    p >= 0 && !paper4.empty() ? G(paper4[p + 1]).c_str() : "");
+      iv << line;
       csv << "IV," << env.name << "," << ns[k] << "," << s.delta << "," << s.mean_s << "," << s.runs_total << ","
           << s.unsolved << ",0," << s.undecided << "\n";
     }
-  }
-
-  md << "\n## Table V: A-SBL mean time (s) over " << runs << " runs by epsilon (refined checker)\n\n"
-        "Each cell: ours / the paper's. `colliding` counts A-SBL paths that ADAPTIVE-BISECTION at epsilon 0 "
-        "finds colliding over all epsilons (must be 0).\n\n| env |";
-  for (double e : epsilons) md << " " << G(e) << " |";
-  md << " solved | colliding | A-SBL(1e-3) / SBL(N=" << ns.back() << ") |\n|---|";
-  for (size_t i = 0; i < epsilons.size(); ++i) md << "---|";
-  md << "---|---|---|\n";
-  plot << "env,epsilon,asbl_s,sbl_s\n";
-  for (const auto& env : envs) {
-    md << "| " << env.name << " |";
+    const Series& sbl = table4.back();
+    v << "| " << env.name << " |";
     size_t solved = 0, total = 0, colliding = 0;
     double asbl_1e3 = -1;
     for (size_t i = 0; i < epsilons.size(); ++i) {
@@ -198,25 +201,22 @@ int main(int argc, char** argv) {
       if (epsilons[i] == 1e-3) asbl_1e3 = row.mean_s;
       const auto& paper = kPaperTable5.count(env.name) ? kPaperTable5.at(env.name) : std::vector<double>{};
       const auto it = std::find(kPaperEpsilons.begin(), kPaperEpsilons.end(), epsilons[i]);
-      md << " " << G(row.mean_s)
-         << (paper.empty() || it == kPaperEpsilons.end() ? "" : " / " + G(paper[it - kPaperEpsilons.begin()]))
-         << " |";
+      v << " " << G(row.mean_s)
+        << (paper.empty() || it == kPaperEpsilons.end() ? "" : " / " + G(paper[it - kPaperEpsilons.begin()])) << " |";
       csv << "V," << env.name << "," << epsilons[i] << ",," << row.mean_s << "," << row.runs << "," << row.solved << ","
           << row.colliding << "," << row.undecided << "\n";
-      const Series& sbl = table4[env.name].back();
       plot << env.name << "," << epsilons[i] << "," << row.mean_s << "," << (sbl.found ? sbl.mean_s : -1) << "\n";
     }
-    const Series& sbl = table4[env.name].back();
-    md << " " << solved << "/" << total << " | " << colliding << " | "
-       << (sbl.found && asbl_1e3 >= 0 ? G(asbl_1e3 / sbl.mean_s) : std::string("-")) << " |\n";
+    v << " " << solved << "/" << total << " | " << colliding << " | "
+      << (sbl.found && asbl_1e3 >= 0 ? G(asbl_1e3 / sbl.mean_s) : std::string("-")) << " |\n";
+    bench::Write(out + ".md", head.str() + iv.str() + v.str());
+    bench::Write(out + ".csv", csv.str());
+    bench::Write(out + "_plot.csv", plot.str());
   }
-  bench::Write("planning_tables.md", md.str());
-  bench::Write("planning_tables.csv", csv.str());
-  bench::Write("planning_tables_plot.csv", plot.str());
   const std::string py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3 " : "python3 ";
-  const std::string cmd_plot = py + ADCC_BENCH_SOURCE_DIR + "/plot_planning.py " + bench::ResultsDir() +
-                               "/planning_tables_plot.csv " + bench::ResultsDir() + "/planning_tables.png";
+  const std::string cmd_plot = py + ADCC_BENCH_SOURCE_DIR + "/plot_planning.py " + bench::ResultsDir() + "/" + out +
+                               "_plot.csv " + bench::ResultsDir() + "/" + out + ".png";
   if (std::system(cmd_plot.c_str()) != 0) std::fprintf(stderr, "plot skipped (needs python3-matplotlib)\n");
-  std::printf("%s", md.str().c_str());
+  std::printf("%s", (head.str() + iv.str() + v.str()).c_str());
   return 0;
 }

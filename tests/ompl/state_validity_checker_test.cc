@@ -42,13 +42,19 @@ TEST(OmplStateValidityChecker, ValidStatesAreStaticallyFreeAndClearanceIsALowerB
     ompl::CopyToState(q, s.get());
     const bool ok = svc.isValid(s.get());
     const bool collides = StaticCheck(*scene, q, false).collides;
-    if (ok) EXPECT_FALSE(collides) << "a valid state collides";
-    if (collides) EXPECT_FALSE(ok);
+    if (ok) {
+      EXPECT_FALSE(collides) << "a valid state collides";
+    }
+    if (collides) {
+      EXPECT_FALSE(ok);
+    }
     const double exact = ExactClearance(*scene, q);
     const double c = svc.clearance(s.get());
     EXPECT_LE(c, exact + 1e-12) << "clearance must be a lower bound";
     EXPECT_GE(c, 0.0);
-    if (ok) EXPECT_GT(exact, o.check.epsilon);
+    if (ok) {
+      EXPECT_GT(exact, o.check.epsilon);
+    }
     if (exact > 0.05) {
       EXPECT_GT(c, exact / 1.06 - 1e-9) << "within the relative error asked for";
     }
