@@ -1,13 +1,14 @@
 # adcc_wire: the DDS edge shared by the server and the client (RAII entities, QoS, domain
 # configuration, IDL <-> core conversions). adcc_client: adcc::Client on top of it.
-add_library(adcc_wire STATIC src/wire/dds.cc src/wire/convert.cc src/wire/scene_info.cc)
+add_library(adcc_wire STATIC src/wire/dds.cc src/wire/convert.cc src/wire/scene_info.cc src/wire/fault_hook.cc)
 add_library(adcc::wire ALIAS adcc_wire)
 target_include_directories(adcc_wire PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:include>)
 target_link_libraries(adcc_wire PUBLIC adcc_core adcc_idl CycloneDDS::ddsc PRIVATE $<BUILD_INTERFACE:adcc_build_options>)
 set_target_properties(adcc_wire PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME wire)
 
-add_library(adcc_client STATIC src/client/client.cc src/client/remote_path_checker.cc)
+add_library(adcc_client STATIC src/client/client.cc src/client/connection.cc src/client/requests.cc src/client/upload.cc
+                               src/client/dispatcher.cc src/client/placement.cc src/client/remote_path_checker.cc)
 add_library(adcc::client ALIAS adcc_client)
 target_link_libraries(adcc_client PUBLIC adcc_core PRIVATE adcc_wire $<BUILD_INTERFACE:adcc_build_options>)
 target_include_directories(adcc_client PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

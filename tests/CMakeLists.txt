@@ -5,8 +5,10 @@ include(GoogleTest)
 # (tests/<area>/<concept>_test.cc) and selectable with --gtest_filter / ctest -R.
 file(GLOB_RECURSE ADCC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 add_executable(adcc_tests ${ADCC_TEST_SOURCES} test_util.cc)
-# ${PROJECT_SOURCE_DIR}/common/src: tests of the library's private BV primitives (internal/).
-target_include_directories(adcc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/common/src)
+# common/src: tests of the library's private BV primitives (internal/); server/src: of the
+# daemon's pure rooms (request_ledger.h, admission.h).
+target_include_directories(adcc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/common/src
+                                              ${PROJECT_SOURCE_DIR}/server/src)
 target_link_libraries(adcc_tests PRIVATE adcc_core adcc_client adcc_wire adcc_server adcc_build_options GTest::gtest_main fcl)
 target_compile_definitions(adcc_tests PRIVATE
   ADCC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -229,10 +229,12 @@ Pool BuildPool(const std::shared_ptr<const CompiledScene>& scene, size_t nseg, s
 
 /// Counts final (and streamed) result messages per (client, request) straight off the wire,
 /// below the client library's de-duplication. Only this process's clients (a content filter
-/// on the client id prefix), so a result addressed elsewhere never reaches it.
+/// on the client id prefix), so a result addressed elsewhere never reaches it. It reads in the
+/// answer partitions of this process's `clients` clients (ids prefix + 0, 1, ...) and the
+/// default partition, as the clients do (wire::AnswerPartition).
 class WireMonitor {
  public:
-  WireMonitor(const wire::DomainSettings& dds, std::string prefix) : prefix_(std::move(prefix)) {
+  WireMonitor(const wire::DomainSettings& dds, std::string prefix, int clients) : prefix_(std::move(prefix)) {
     participant_ = wire::CreateParticipant(dds);
     dds_topic_filter filter{};
     filter.mode = DDS_TOPIC_FILTER_SAMPLE_ARG;
@@ -240,8 +242,11 @@ class WireMonitor {
     filter.arg = &prefix_;
     topic_ = wire::CreateTopic(participant_, &adcc_wire_CheckResult_desc, wire::topics::kCheckResult, &filter);
     const wire::Qos q = wire::MakeQos(wire::QosKind::kCommand);
+    std::vector<std::string> partitions = {""};
+    for (int i = 0; i < clients; ++i) partitions.push_back(wire::AnswerPartition(prefix_ + std::to_string(i), false));
+    subscriber_ = wire::CreateSubscriber(participant_, partitions);
     reader_ = wire::Entity(
-        wire::Check(dds_create_reader(participant_.get(), topic_.get(), q.get(), nullptr), "dds_create_reader"));
+        wire::Check(dds_create_reader(subscriber_.get(), topic_.get(), q.get(), nullptr), "dds_create_reader"));
     thread_ = std::thread([this] { Loop(); });
   }
   ~WireMonitor() { Stop(); }
@@ -292,7 +297,7 @@ class WireMonitor {
     }
   }
   std::string prefix_;
-  wire::Entity participant_, topic_, reader_;
+  wire::Entity participant_, topic_, subscriber_, reader_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
   mutable std::mutex mutex_;
@@ -637,7 +642,7 @@ int Main(int argc, char** argv) {
   ClientOptions copt;
   copt.dds.domain = static_cast<uint32_t>(std::stoul(a["domain"]));
   copt.connect_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * std::stod(a["connect-timeout"])));
-  WireMonitor monitor(copt.dds, prefix);
+  WireMonitor monitor(copt.dds, prefix, cfg.threads);
   std::vector<std::unique_ptr<Client>> clients;
   for (int i = 0; i < cfg.threads; ++i) {
     ClientOptions o = copt;

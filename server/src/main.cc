@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
                "largest DDS sample accepted, in MiB (default: the largest upload or request + 16)");
   app.add_option("--max-paths", cfg.max_paths_per_request, "paths per request")->capture_default_str();
   app.add_option("--max-waypoints", cfg.max_waypoints_per_path, "waypoints per path")->capture_default_str();
-  app.add_option("--max-queued-paths", cfg.max_queued_paths, "admission limit; past it requests get 'busy'")
+  app.add_option("--max-queued-paths", cfg.max_queued_paths,
+                 "admission limit (each client may hold a share of it); past it requests get 'busy'")
       ->capture_default_str();
   app.add_option("--max-queued-values", cfg.max_queued_values,
                  "admission limit on the configuration values (doubles) of queued requests")
@@ -74,7 +75,10 @@ int main(int argc, char** argv) {
                  "DDS Security on, with the files scripts/make-test-pki.sh writes in this directory (docs/service.md)");
   app.add_option("--identity", identity, "with --security-dir: this daemon's identity in it")->capture_default_str();
   app.add_option("--max-client-partitions", cfg.max_client_partitions,
-                 "with --security-dir: client identities served at once (one partition each)")
+                 "answer partitions with writers at once (one per client; with --security-dir one per identity)")
+      ->capture_default_str();
+  app.add_option("--max-in-flight-per-client", cfg.max_in_flight_per_client,
+                 "requests one client may have in flight; past it 'busy'")
       ->capture_default_str();
   std::string level = "info";
   app.add_option("--log-level", level, "debug, info, warn or error")->capture_default_str();

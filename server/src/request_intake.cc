@@ -34,7 +34,9 @@ std::variant<DecodedRequest, RequestError> DecodeRequest(const adcc_wire_CheckRe
   if (n > limits.max_paths_per_request)
     return RequestError{ErrorCode::kTooLarge, "the request has " + std::to_string(n) + " paths, the limit is " +
                                                   std::to_string(limits.max_paths_per_request)};
-  if (m.dof != scene.dof())
+  // An empty batch names no dof (the client takes it from the paths): answered, as in
+  // process, with no results.
+  if (m.dof != scene.dof() && n > 0)
     return RequestError{ErrorCode::kInvalidArgument, "the request has dof " + std::to_string(m.dof) + ", scene '" +
                                                          std::string(scene.name()) + "' has " +
                                                          std::to_string(scene.dof())};

@@ -298,7 +298,9 @@ TEST_F(ServiceTest, RawPeerGetsVersionErrorsAndOneAnswerPerRequestId) {
   wire::Entity t_res = wire::CreateTopic(pp, &adcc_wire_CheckResult_desc, wire::topics::kCheckResult);
   const wire::Qos q = wire::MakeQos(wire::QosKind::kCommand);
   wire::Entity w(wire::Check(dds_create_writer(pp.get(), t_req.get(), q.get(), nullptr), "writer"));
-  wire::Entity rd(wire::Check(dds_create_reader(pp.get(), t_res.get(), q.get(), nullptr), "reader"));
+  // Answers come in the client's answer partition (and, for a protocol mismatch, the default).
+  wire::Entity sub = wire::CreateSubscriber(pp, std::vector<std::string>{wire::AnswerPartition("raw-peer", false), ""});
+  wire::Entity rd(wire::Check(dds_create_reader(sub.get(), t_res.get(), q.get(), nullptr), "reader"));
   ASSERT_TRUE(wire::WaitMatched(w.get(), true, 1, 10s));
   ASSERT_TRUE(wire::WaitMatched(rd.get(), false, 1, 10s));
   const auto scene = Builtin("demo");

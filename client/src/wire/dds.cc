@@ -2,6 +2,7 @@
 
 #include "adcc_service.h"
 #include "adcc/core/errors.h"
+#include "adcc/scene/scene_id.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -119,6 +120,12 @@ std::string ClientPartition(const std::string& identity) { return "adcc.c." + id
 std::string IdentityOfClient(const std::string& client_id) {
   const size_t slash = client_id.find('/');
   return slash == std::string::npos ? std::string() : client_id.substr(0, slash);
+}
+
+std::string AnswerPartition(const std::string& client_id, bool secure) {
+  if (secure) return ClientPartition(IdentityOfClient(client_id));
+  const SceneId h = SceneId::Of({reinterpret_cast<const std::byte*>(client_id.data()), client_id.size()});
+  return "adcc.r." + h.hex().substr(0, 16);
 }
 
 std::string CycloneConfigXml(const DomainSettings& s) {
@@ -265,6 +272,14 @@ Qos PartitionQos(const std::string& partition) {
 
 Entity CreateSubscriber(const Entity& participant, const std::string& partition) {
   const Qos q = PartitionQos(partition);
+  return Entity(Check(dds_create_subscriber(participant.get(), q.get(), nullptr), "dds_create_subscriber"));
+}
+
+Entity CreateSubscriber(const Entity& participant, const std::vector<std::string>& partitions) {
+  std::vector<const char*> ps;
+  for (const std::string& p : partitions) ps.push_back(p.c_str());
+  Qos q(dds_create_qos());
+  dds_qset_partition(q.get(), static_cast<uint32_t>(ps.size()), ps.data());
   return Entity(Check(dds_create_subscriber(participant.get(), q.get(), nullptr), "dds_create_subscriber"));
 }
 

@@ -94,6 +94,13 @@ inline constexpr const char* kClientPartitions = "adcc.c.*";
 std::string ClientPartition(const std::string& identity);
 /// With security on, client ids are "<identity>/<rest>": the identity part, or "" without '/'.
 std::string IdentityOfClient(const std::string& client_id);
+/// Where the server writes a client's results and scene replies: with security its identity's
+/// partition (ClientPartition); without, a partition of the client's own,
+/// "adcc.r.<16 hex of SHA-256(client id)>". Each client's answers then have writers of their
+/// own, so a client whose reader stalls or vanishes holds back no other client's answers (a
+/// reliable writer waits for its slowest matched reader). The client also reads the default
+/// partition, where the server answers peers it has no writers for (e.g. a protocol mismatch).
+std::string AnswerPartition(const std::string& client_id, bool secure);
 
 /// The QoS of each topic, chosen in one place (reasons in docs/service.md):
 ///  - kCommand: requests, cancels, uploads, results, scene replies. RELIABLE, KEEP_ALL,
@@ -129,6 +136,8 @@ Entity CreateReader(const Entity& parent, const Entity& topic, QosKind kind);
 Entity CreateWriter(const Entity& parent, const Entity& topic, QosKind kind);
 /// A subscriber / publisher in one partition (which may be a wildcard, e.g. kClientPartitions).
 Entity CreateSubscriber(const Entity& participant, const std::string& partition);
+/// A subscriber in several partitions ("" is the default partition).
+Entity CreateSubscriber(const Entity& participant, const std::vector<std::string>& partitions);
 Entity CreatePublisher(const Entity& participant, const std::string& partition);
 /// The (first) partition of the remote writer `publication` matched with `reader`, or "" for
 /// the default partition; nullopt when `publication` is not (or no longer) matched.

@@ -5,10 +5,12 @@
 //              version, server id, scene id, sizes, dof); answers errors at once; never
 //              blocks on a check
 //   scheduler  the CheckerPool's lanes, one per client: round-robin between clients;
-//              an admission limit on queued paths answers `busy` with a retry hint
+//              admission gives each client a share of the queue (busy past it, with a
+//              retry hint), so a flooding client cannot lock out the others
 //   workers    CheckerPool threads (default: one per core), sharing the QueueCache
 //   results    streams each path's result when asked, then exactly one final message per
-//              accepted request (also across cancel, deadline, client loss and shutdown)
+//              accepted request (also across cancel, deadline, client loss and shutdown),
+//              on writers of each client's own, so a stalled client delays nobody else
 //   scenes     uploads compile on their own thread into SceneStore (POSIX shm)
 #pragma once
 
@@ -34,10 +36,18 @@ struct ServerConfig {
   size_t max_values_per_request = 20'000'000;  ///< doubles over all paths of one request
   size_t max_queued_paths = 1'000'000;         ///< admission limit (busy past it)
   size_t max_queued_values = 100'000'000;      ///< ... and on their configuration values (800 MB)
+  /// Requests in flight (accepted, final not yet written) per client and in all: busy past them.
+  size_t max_in_flight_per_client = 4096;
+  size_t max_in_flight = 65'536;
+  /// The memory of answered requests (re-sends are answered from it): at most this many
+  /// requests and paths (a request with no paths counts as one).
+  size_t max_answered_requests = 20'000;
+  size_t max_answered_paths = 200'000;
   size_t max_upload_bytes = size_t{256} << 20;
   size_t max_pending_uploads = 8;
-  /// With DDS Security (dds.security): client partitions with open writers at once; a client
-  /// of a further identity cannot connect until one closes.
+  /// Answer partitions with open writers at once (one per client; with DDS Security one per
+  /// identity). Without security, further clients are answered in the default partition;
+  /// with it, a client of a further identity cannot connect until one closes.
   size_t max_client_partitions = 256;
   double max_deadline_s = 3600;        ///< cap on a request's deadline (and the default)
   std::vector<std::string> preload;    ///< scene arguments compiled at start (e.g. builtin:demo)

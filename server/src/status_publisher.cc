@@ -1,0 +1,63 @@
+// The status thread: the durable ServerStatus once a second (adcc status, the clients'
+// placement and liveness), and, without security, the closing of answer partitions whose
+// client has gone. On a thread of its own, so that neither blocks the intake.
+#include <unistd.h>
+
+#include "server_impl.h"
+
+namespace adcc::server {
+
+void Server::Impl::StatusLoop() {
+  for (;;) {
+    try {
+      PublishServerStatus();
+      if (!secure)
+        partitions->Sweep([this](const std::string& p) { return results->Pending(p); }, std::chrono::seconds(10));
+    } catch (const std::exception& e) {
+      log.Error("status_error", {{"error", e.what()}});
+    }
+    std::unique_lock<std::mutex> lock(status_mutex);
+    if (status_cv.wait_for(lock, std::chrono::seconds(1), [&] { return stop.load(); })) return;
+  }
+}
+
+void Server::Impl::PublishServerStatus() {
+  const CheckerPoolStats ps = pool->stats();
+  const QueueCacheStats cs = cache->stats();
+  adcc_wire_ServerStatus st{};
+  wire::CopyBounded(st.server_id, id);
+  st.protocol_version = wire::kProtocolVersion;
+  char host[128] = "";
+  gethostname(host, sizeof host - 1);
+  wire::CopyBounded(st.host, host);
+  st.pid = getpid();
+  st.workers = static_cast<uint32_t>(pool->threads());
+  st.queued_paths = static_cast<uint32_t>(ps.queued_paths);
+  st.running_paths = static_cast<uint32_t>(ps.running_paths);
+  st.max_queued_paths = static_cast<uint32_t>(cfg.max_queued_paths);
+  st.max_paths_per_request = static_cast<uint32_t>(cfg.max_paths_per_request);
+  st.requests_done = requests_done.load();
+  st.paths_done = paths_done.load();
+  st.cache_bytes = cs.bytes;
+  st.cache_budget = cache->byte_budget();
+  st.cache_hit_rate = cs.hits + cs.misses > 0 ? double(cs.hits) / double(cs.hits + cs.misses) : 0.0;
+  st.scene_bytes = store.total_bytes();
+  st.uptime_s = std::chrono::duration<double>(Clock::now() - started).count();
+  st.max_sample_bytes = max_sample_bytes;
+  st.requests_in_flight = static_cast<uint32_t>(ledger.in_flight());
+  std::vector<std::array<char, 65>> ids;
+  {
+    std::lock_guard<std::mutex> lock(scenes_mutex);
+    for (const auto& [sid, e] : scenes) {
+      ids.emplace_back();
+      wire::CopyBounded(ids.back().data(), 65, sid.hex());
+    }
+  }
+  st.scenes._buffer = reinterpret_cast<char(*)[65]>(ids.data());
+  st.scenes._length = st.scenes._maximum = static_cast<uint32_t>(ids.size());
+  st.scenes._release = false;
+  const dds_return_t rc = dds_write(w_server_status.get(), &st);
+  if (rc < 0) log.Error("dds_write_failed", {{"topic", wire::topics::kServerStatus}, {"rc", dds_strretcode(-rc)}});
+}
+
+}  // namespace adcc::server
