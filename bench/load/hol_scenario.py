@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Head-of-line blocking between clients (issue 17): the scenario a new user tried, as a bench.
 
-    bench/load/hol_scenario.py            # ~1 minute on 2 cores
+    bench/load/hol_scenario.py [--baseline BUILD_DIR]   # ~1 minute per build on 2 cores
+
+With --baseline (e.g. a build of main), the same rounds run against that build's adccd and
+adcc too, in the same invocation, and both tables are written.
 
 A 2-worker adccd with --max-queued-paths 3000 and builtin:fig11c preloaded (loopback, private
 DDS domain and shm prefix). First the idle wall time of a 10-path `adcc submit` (median of 5).
@@ -22,9 +25,7 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BUILD = os.environ.get("ADCC_BUILD_DIR", os.path.join(ROOT, "build"))
-ADCCD = os.path.join(BUILD, "server", "adccd")
-ADCC = os.path.join(BUILD, "cli", "adcc")
+ADCCD = ADCC = None
 DOMAIN = str(150 + os.getpid() % 50)
 PREFIX = "adcchol%d" % os.getpid()
 
@@ -68,7 +69,10 @@ def round_(kind):
     return small_s, small_rc, admitted
 
 
-def main():
+def run(build):
+    global ADCCD, ADCC
+    ADCCD = os.path.join(build, "server", "adccd")
+    ADCC = os.path.join(build, "cli", "adcc")
     daemon = subprocess.Popen([ADCCD, "--domain", DOMAIN, "--shm-prefix", PREFIX, "--threads", "2",
                                "--max-queued-paths", "3000", "--preload", "builtin:fig11c"],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -86,22 +90,38 @@ def main():
         for f in os.listdir("/dev/shm"):
             if f.startswith(PREFIX + "."):
                 os.unlink(os.path.join("/dev/shm", f))
+        time.sleep(3)  # the next daemon gets a domain free of this one's participants
     ok = all(s <= 2 * idle and rc == 0 for _, s, rc, _ in rows)
-    lines = ["# Head-of-line blocking between clients (issue 17)", "",
-             "`bench/load/hol_scenario.py`: 2-worker adccd, `--max-queued-paths 3000`, builtin:fig11c; six clients",
-             "submit 1,000 paths at once, a seventh 10 paths 0.3 s later (see the script's docstring).", "",
+    lines = ["## `%s`" % os.path.relpath(build, ROOT) if build.startswith(ROOT) else "## `%s`" % build, "",
              "Idle wall time of the 10-path `adcc submit` (median of 5): **%.3f s**." % idle, "",
              "| round | 10-path client wall s | x idle | exit | other clients (exit: wall s) |", "|---|---|---|---|---|"]
     for kind, s, rc, admitted in rows:
         lines.append("| %s | %.3f | %.2f | %d | %s |" % (kind, s, s / idle, rc,
                                                          ", ".join("%d: %.2f" % a for a in admitted)))
-    lines += ["", "Target: the 10-path client within 2x its idle wall time in every round: **%s**." %
-              ("met" if ok else "missed"), ""]
+    lines += ["", "Target (the 10-path client within 2x idle in every round): **%s**." % ("met" if ok else "missed"), ""]
+    return ok, lines
+
+
+def main():
+    builds = [os.environ.get("ADCC_BUILD_DIR", os.path.join(ROOT, "build"))]
+    if "--baseline" in sys.argv:
+        builds.append(sys.argv[sys.argv.index("--baseline") + 1])
+    load0 = os.getloadavg()[0]
+    lines = ["# Head-of-line blocking between clients (issue 17)", "",
+             "`bench/load/hol_scenario.py %s`: 2-worker adccd, `--max-queued-paths 3000`, builtin:fig11c; six" %
+             " ".join(sys.argv[1:]),
+             "clients submit 1,000 paths at once, a seventh 10 paths 0.3 s later (rounds: see the script).",
+             "Load average at start: %.1f on %d cores." % (load0, os.cpu_count()), ""]
+    ok_all = True
+    for b in builds:
+        ok, part = run(b)
+        ok_all = ok_all and ok
+        lines += part
     out = os.path.join(ROOT, "bench", "results", "hol.md")
     with open(out, "w") as f:
         f.write("\n".join(lines))
     print("\n".join(lines))
-    return 0 if ok else 1
+    return 0 if ok_all else 1
 
 
 if __name__ == "__main__":

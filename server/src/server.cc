@@ -82,11 +82,13 @@ void Server::Impl::CreateEntities() {
   waitset = std::make_unique<wire::Waitset>(participant,
                                             std::initializer_list<const wire::Entity*>{&r_request, &r_cancel, &r_upload});
   // A client's partition opens when its request writer is discovered, before its first request.
-  if (secure) waitset->AttachStatus(r_request, DDS_SUBSCRIPTION_MATCHED_STATUS);
+  waitset->AttachStatus(r_request, DDS_SUBSCRIPTION_MATCHED_STATUS);
 }
 
 /// With security: writers for exactly the partitions of the client request writers matched
-/// now (a client that left or lost its lease is no longer matched).
+/// now (a client that left or lost its lease is no longer matched). Without: the answer
+/// partition of each newly matched client request writer (its client id in USER_DATA) is
+/// opened before its first request; Sweep closes those whose client has gone.
 void Server::Impl::SyncPartitions(bool force) {
   dds_subscription_matched_status_t st;
   if (dds_get_subscription_matched_status(r_request.get(), &st) < 0) return;  // also resets the status
@@ -95,9 +97,18 @@ void Server::Impl::SyncPartitions(bool force) {
   const dds_return_t n = dds_get_matched_publications(r_request.get(), handles.data(), handles.size());
   if (n < 0) return;
   std::set<std::string> wanted;
-  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, handles.size()); ++i)
-    if (auto p = wire::PartitionOfPublication(r_request.get(), handles[i])) wanted.insert(*p);
-  partitions->Sync(wanted);
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, handles.size()); ++i) {
+    if (secure) {
+      if (auto p = wire::PartitionOfPublication(r_request.get(), handles[i])) wanted.insert(*p);
+    } else if (auto client = wire::UserDataOfPublication(r_request.get(), handles[i])) {
+      wanted.insert(wire::AnswerPartition(*client, false));
+    }
+  }
+  if (secure) {
+    partitions->Sync(wanted);
+  } else {
+    for (const std::string& p : wanted) partitions->Open(p);  // idempotent; bounded by --max-client-partitions
+  }
 }
 
 /// With security: whether `client` belongs to the identity whose partition the sample came
@@ -129,7 +140,7 @@ void Server::Impl::Run() {
                               {"workers", pool->threads()},
                               {"scenes", store.All().size()},
                               {"protocol", wire::kProtocolVersion}});
-  if (secure) SyncPartitions(true);
+  SyncPartitions(true);
   // A handler that logs instead of throwing: one bad sample must not stop the intake.
   auto guarded = [this](auto fn) {
     return [this, fn](const auto&... args) -> void {
@@ -147,7 +158,7 @@ void Server::Impl::Run() {
   while (!stop.load()) {
     try {
       waitset->Wait(DDS_MSECS(250));
-      if (secure) SyncPartitions(false);  // before the requests: a new client's partition opens first
+      SyncPartitions(false);  // before the requests: a new client's partition opens first
       wire::TakeAll<Request>(
           r_request.get(), guarded([&](const Request& m, const Info& i) { HandleRequest(m, i); }),
           guarded([&](const Request& m) { CancelLostClient(wire::FromBounded(m.client_id)); }));

@@ -478,7 +478,8 @@ TEST_F(ServiceTest, OneSegmentIsNotQueuedBehindAnotherClientsBatch) {
 }
 
 TEST_F(ServiceTest, KilledClientsWorkIsDroppedOthersAreServed) {
-  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c"});
+  daemon = std::make_unique<test::Daemon>(
+      std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c", "--log-level", "debug"});
   // The victim is another process: `adcc submit` of a long batch, killed mid-request.
   const std::string segfile = std::filesystem::temp_directory_path() / ("victim-" + std::to_string(getpid()) + ".txt");
   {
@@ -498,8 +499,9 @@ TEST_F(ServiceTest, KilledClientsWorkIsDroppedOthersAreServed) {
   int victim = 0;
   ASSERT_EQ(fscanf(p, "%d", &victim), 1);
   pclose(p);
-  ASSERT_TRUE(daemon->WaitForLog("\"event\":\"upload_known\"", 10s)) << daemon->log();
-  std::this_thread::sleep_for(500ms);
+  // Killed once its request is in (on a loaded machine that may be well after its upload).
+  ASSERT_TRUE(daemon->WaitForLog("\"event\":\"request_accepted\"", 30s)) << daemon->log();
+  std::this_thread::sleep_for(200ms);
   kill(victim, SIGKILL);
   // Its requests are cancelled once its lease (1 s, its own --lease) runs out.
   EXPECT_TRUE(daemon->WaitForLog("client_requests_cancelled", 8s)) << daemon->log();

@@ -92,7 +92,9 @@ Client::Impl::Impl(ClientOptions o) : opt(std::move(o)), id(opt.client_id.empty(
   }
   const wire::Entity& pub = sec.enabled() ? publisher : participant;
   const wire::Entity& sub = subscriber;
-  w_request = wire::CreateWriter(pub, topics.request, QosKind::kCommand);
+  // The client id in USER_DATA: the server opens this client's answer partition as soon as it
+  // discovers the writer, so the first answer need not wait for a new writer to match.
+  w_request = wire::CreateWriterWithUserData(pub, topics.request, QosKind::kCommand, id);
   w_cancel = wire::CreateWriter(pub, topics.cancel, QosKind::kCommand);
   w_upload = wire::CreateWriter(pub, topics.upload, QosKind::kUpload);
   r_result = wire::CreateReader(sub, topics.result, QosKind::kCommand);
@@ -131,6 +133,11 @@ void Client::Impl::WaitConnected() {
       !wire::WaitMatched(w_upload.get(), true, 1, left()) || !wire::WaitMatched(r_reply.get(), false, 1, left()))
     throw ClientError(ErrorCode::kUnavailable,
                       "a server is announced but its request/result endpoints did not match");
+  // Without security, the server opens writers in this client's answer partition when it
+  // discovers the request writer: waiting (briefly, never failing) for them to match here
+  // spares the first answer that wait.
+  if (!opt.dds.security.enabled())
+    wire::WaitMatched(r_result.get(), false, 2, std::min(left(), std::chrono::milliseconds(2000)));
 }
 
 bool Client::Impl::AnyAliveLocked() const {

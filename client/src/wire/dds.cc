@@ -303,6 +303,25 @@ std::optional<std::string> PartitionOfPublication(dds_entity_t reader, dds_insta
   return partition;
 }
 
+std::optional<std::string> UserDataOfPublication(dds_entity_t reader, dds_instance_handle_t publication) {
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, publication);
+  if (ep == nullptr) return std::nullopt;
+  std::optional<std::string> out;
+  void* value = nullptr;
+  size_t size = 0;
+  if (ep->qos != nullptr && dds_qget_userdata(ep->qos, &value, &size) && value != nullptr && size > 0)
+    out = std::string(static_cast<const char*>(value), std::min<size_t>(size, 64));
+  dds_free(value);
+  dds_builtintopic_free_endpoint(ep);
+  return out;
+}
+
+Entity CreateWriterWithUserData(const Entity& parent, const Entity& topic, QosKind kind, const std::string& user_data) {
+  const Qos q = MakeQos(kind);
+  dds_qset_userdata(q.get(), user_data.data(), user_data.size());
+  return Entity(Check(dds_create_writer(parent.get(), topic.get(), q.get(), nullptr), "dds_create_writer"));
+}
+
 Waitset::Waitset(const Entity& participant, std::initializer_list<const Entity*> readers) {
   waitset_ = Entity(Check(dds_create_waitset(participant.get()), "dds_create_waitset"));
   guard_ = Entity(Check(dds_create_guardcondition(participant.get()), "dds_create_guardcondition"));

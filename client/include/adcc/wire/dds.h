@@ -143,6 +143,13 @@ Entity CreatePublisher(const Entity& participant, const std::string& partition);
 /// the default partition; nullopt when `publication` is not (or no longer) matched.
 std::optional<std::string> PartitionOfPublication(dds_entity_t reader, dds_instance_handle_t publication);
 
+/// The USER_DATA of the remote writer `publication` matched with `reader` (a client puts its
+/// client id on its request writer, so the server opens its answer partition on discovery,
+/// before its first request), or nullopt; at most 64 bytes are taken.
+std::optional<std::string> UserDataOfPublication(dds_entity_t reader, dds_instance_handle_t publication);
+/// A writer of `kind` whose USER_DATA is `user_data`.
+Entity CreateWriterWithUserData(const Entity& parent, const Entity& topic, QosKind kind, const std::string& user_data);
+
 /// A waitset that wakes on samples (in any state) of its readers, or on Wake() from any thread.
 class Waitset {
  public:
