@@ -298,7 +298,9 @@ TEST_F(ServiceTest, RawPeerGetsVersionErrorsAndOneAnswerPerRequestId) {
   wire::Entity t_res = wire::CreateTopic(pp, &adcc_wire_CheckResult_desc, wire::topics::kCheckResult);
   const wire::Qos q = wire::MakeQos(wire::QosKind::kCommand);
   wire::Entity w(wire::Check(dds_create_writer(pp.get(), t_req.get(), q.get(), nullptr), "writer"));
-  wire::Entity rd(wire::Check(dds_create_reader(pp.get(), t_res.get(), q.get(), nullptr), "reader"));
+  // Answers come in the client's answer partition (and, for a protocol mismatch, the default).
+  wire::Entity sub = wire::CreateSubscriber(pp, std::vector<std::string>{wire::AnswerPartition("raw-peer", false), ""});
+  wire::Entity rd(wire::Check(dds_create_reader(sub.get(), t_res.get(), q.get(), nullptr), "reader"));
   ASSERT_TRUE(wire::WaitMatched(w.get(), true, 1, 10s));
   ASSERT_TRUE(wire::WaitMatched(rd.get(), false, 1, 10s));
   const auto scene = Builtin("demo");
@@ -476,7 +478,8 @@ TEST_F(ServiceTest, OneSegmentIsNotQueuedBehindAnotherClientsBatch) {
 }
 
 TEST_F(ServiceTest, KilledClientsWorkIsDroppedOthersAreServed) {
-  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c"});
+  daemon = std::make_unique<test::Daemon>(
+      std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c", "--log-level", "debug"});
   // The victim is another process: `adcc submit` of a long batch, killed mid-request.
   const std::string segfile = std::filesystem::temp_directory_path() / ("victim-" + std::to_string(getpid()) + ".txt");
   {
@@ -496,8 +499,9 @@ TEST_F(ServiceTest, KilledClientsWorkIsDroppedOthersAreServed) {
   int victim = 0;
   ASSERT_EQ(fscanf(p, "%d", &victim), 1);
   pclose(p);
-  ASSERT_TRUE(daemon->WaitForLog("\"event\":\"upload_known\"", 10s)) << daemon->log();
-  std::this_thread::sleep_for(500ms);
+  // Killed once its request is in (on a loaded machine that may be well after its upload).
+  ASSERT_TRUE(daemon->WaitForLog("\"event\":\"request_accepted\"", 30s)) << daemon->log();
+  std::this_thread::sleep_for(200ms);
   kill(victim, SIGKILL);
   // Its requests are cancelled once its lease (1 s, its own --lease) runs out.
   EXPECT_TRUE(daemon->WaitForLog("client_requests_cancelled", 8s)) << daemon->log();

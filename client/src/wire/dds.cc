@@ -2,6 +2,7 @@
 
 #include "adcc_service.h"
 #include "adcc/core/errors.h"
+#include "adcc/scene/scene_id.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -119,6 +120,12 @@ std::string ClientPartition(const std::string& identity) { return "adcc.c." + id
 std::string IdentityOfClient(const std::string& client_id) {
   const size_t slash = client_id.find('/');
   return slash == std::string::npos ? std::string() : client_id.substr(0, slash);
+}
+
+std::string AnswerPartition(const std::string& client_id, bool secure) {
+  if (secure) return ClientPartition(IdentityOfClient(client_id));
+  const SceneId h = SceneId::Of({reinterpret_cast<const std::byte*>(client_id.data()), client_id.size()});
+  return "adcc.r." + h.hex().substr(0, 16);
 }
 
 std::string CycloneConfigXml(const DomainSettings& s) {
@@ -268,6 +275,14 @@ Entity CreateSubscriber(const Entity& participant, const std::string& partition)
   return Entity(Check(dds_create_subscriber(participant.get(), q.get(), nullptr), "dds_create_subscriber"));
 }
 
+Entity CreateSubscriber(const Entity& participant, const std::vector<std::string>& partitions) {
+  std::vector<const char*> ps;
+  for (const std::string& p : partitions) ps.push_back(p.c_str());
+  Qos q(dds_create_qos());
+  dds_qset_partition(q.get(), static_cast<uint32_t>(ps.size()), ps.data());
+  return Entity(Check(dds_create_subscriber(participant.get(), q.get(), nullptr), "dds_create_subscriber"));
+}
+
 Entity CreatePublisher(const Entity& participant, const std::string& partition) {
   const Qos q = PartitionQos(partition);
   return Entity(Check(dds_create_publisher(participant.get(), q.get(), nullptr), "dds_create_publisher"));
@@ -286,6 +301,25 @@ std::optional<std::string> PartitionOfPublication(dds_entity_t reader, dds_insta
   }
   dds_builtintopic_free_endpoint(ep);
   return partition;
+}
+
+std::optional<std::string> UserDataOfPublication(dds_entity_t reader, dds_instance_handle_t publication) {
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, publication);
+  if (ep == nullptr) return std::nullopt;
+  std::optional<std::string> out;
+  void* value = nullptr;
+  size_t size = 0;
+  if (ep->qos != nullptr && dds_qget_userdata(ep->qos, &value, &size) && value != nullptr && size > 0)
+    out = std::string(static_cast<const char*>(value), std::min<size_t>(size, 64));
+  dds_free(value);
+  dds_builtintopic_free_endpoint(ep);
+  return out;
+}
+
+Entity CreateWriterWithUserData(const Entity& parent, const Entity& topic, QosKind kind, const std::string& user_data) {
+  const Qos q = MakeQos(kind);
+  dds_qset_userdata(q.get(), user_data.data(), user_data.size());
+  return Entity(Check(dds_create_writer(parent.get(), topic.get(), q.get(), nullptr), "dds_create_writer"));
 }
 
 Waitset::Waitset(const Entity& participant, std::initializer_list<const Entity*> readers) {
