@@ -1,10 +1,13 @@
 // adcc check (in process) and adcc submit (the same batch through an adccd daemon): both read
 // the same segment/path files and print the same JSON lines through one writer.
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "adcc/checker/checker_pool.h"
 #include "adcc/checker/segment_sampler.h"
@@ -248,7 +251,9 @@ int Check(const CheckArgs& a) {
 }
 
 int Submit(const CheckArgs& a) {
+  const auto asked = std::chrono::steady_clock::now();
   Client client(ClientOptionsOf(a.service));
+  WaitForServers(client, a.service, asked);
   // The scene goes up once (the server compiles a bundle once and remembers it).
   UploadOptions up;
   up.srdf = a.scene.srdf;
@@ -305,6 +310,9 @@ void AddServiceOptions(CLI::App* cmd, ServiceArgs& a) {
   cmd->add_option("--lease", a.dds.lease_s, "DDS lease in seconds: how soon a dead peer is noticed")
       ->capture_default_str();
   cmd->add_option("--connect-timeout", a.connect_timeout, "seconds to wait for a server")->capture_default_str();
+  cmd->add_option("--servers", a.servers, "wait (within --connect-timeout) until this many servers are live")
+      ->capture_default_str()
+      ->check(CLI::Range(size_t{1}, size_t{1000}));
   cmd->add_option("--security-dir", a.security_dir,
                   "DDS Security on, with the files scripts/make-test-pki.sh writes in this directory");
   cmd->add_option("--identity", a.identity, "with --security-dir: this client's identity (e.g. client_a)");
@@ -317,6 +325,21 @@ ClientOptions ClientOptionsOf(const ServiceArgs& a) {
     o.dds.security = wire::SecurityFromDir(a.security_dir, a.identity);
   o.connect_timeout = std::chrono::milliseconds(static_cast<int64_t>(a.connect_timeout * 1000));
   return o;
+}
+
+void WaitForServers(const Client& client, const ServiceArgs& a, std::chrono::steady_clock::time_point since) {
+  const auto until = since + std::chrono::milliseconds(static_cast<int64_t>(a.connect_timeout * 1000));
+  for (;;) {
+    const auto all = client.Servers();
+    const size_t live = std::count_if(all.begin(), all.end(), [](const ServerInfo& s) { return s.alive; });
+    if (live >= a.servers) return;
+    if (std::chrono::steady_clock::now() >= until)
+      throw ClientError(ErrorCode::kUnavailable, std::to_string(live) + " of the " + std::to_string(a.servers) +
+                                                     " servers asked for (--servers) answered on DDS domain " +
+                                                     std::to_string(a.dds.domain) + " within " +
+                                                     std::to_string(a.connect_timeout) + " s");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 void RegisterCheckCommands(CLI::App& app, Command& selected) {

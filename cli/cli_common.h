@@ -46,10 +46,17 @@ struct ServiceArgs {
   double connect_timeout = 10;  ///< seconds
   std::string security_dir;     ///< DDS Security on, with the files of scripts/make-test-pki.sh
   std::string identity;         ///< with security_dir: this client's identity
+  size_t servers = 1;           ///< live servers to wait for (within connect_timeout)
 };
-/// --domain, --interface, --peer, --multicast, --lease, --connect-timeout, --security-dir, --identity.
+/// --domain, --interface, --peer, --multicast, --lease, --connect-timeout, --servers,
+/// --security-dir, --identity.
 void AddServiceOptions(CLI::App* cmd, ServiceArgs& a);
 ClientOptions ClientOptionsOf(const ServiceArgs& a);
+/// Waits, within a.connect_timeout of `since`, until a.servers servers are live (the client's
+/// constructor waits for one); throws ClientError(kUnavailable) naming how many answered.
+/// With replicas that start together, a batch is then spread over all of them, not only
+/// over the first one discovered.
+void WaitForServers(const Client& client, const ServiceArgs& a, std::chrono::steady_clock::time_point since);
 
 void RegisterSceneCommands(CLI::App& app, Command& selected);    // scene_commands.cc
 void RegisterCheckCommands(CLI::App& app, Command& selected);    // check_commands.cc

@@ -1,7 +1,10 @@
 // adcc status (what the daemons in a DDS domain say about themselves) and
 // adcc scenes list|remove (the compiled scenes in this host's shared memory).
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <thread>
 
 #include "adcc/client/client.h"
 #include "adcc/core/errors.h"
@@ -16,12 +19,32 @@ struct StatusArgs {
   bool json = false;
 };
 
+// Current when asked: a server's first status sample can be its durable last one, written
+// any time before (it once showed a finished batch still queued), so each server's status is
+// taken only from a later sample, written after this client joined. A server publishes within
+// 20 ms of a change and at least every second; one that does not within kRenewal is printed
+// with its age and marked stale.
 int Status(const StatusArgs& a) {
+  using std::chrono::steady_clock;
+  constexpr auto kDiscovery = std::chrono::milliseconds(300);  // for servers beyond the first
+  constexpr auto kRenewal = std::chrono::milliseconds(2500);
+  const auto asked = steady_clock::now();
   Client client(ClientOptionsOf(a.service));
-  // The durable status of every server arrives within a moment of discovery.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  WaitForServers(client, a.service, asked);
+  const auto joined = steady_clock::now();
+  std::vector<ServerInfo> all;
+  for (;;) {
+    all = client.Servers();
+    const bool current =
+        std::all_of(all.begin(), all.end(), [](const ServerInfo& s) { return !s.alive || s.updates >= 2; });
+    const auto now = steady_clock::now();
+    if ((current && now - joined >= kDiscovery) || now - joined >= kRenewal) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const auto now = std::chrono::system_clock::now();
   json servers = json::array();
-  for (const ServerInfo& s : client.Servers()) {
+  for (const ServerInfo& s : all) {
+    const double age_s = std::max(0.0, std::chrono::duration<double>(now - s.published).count());
     json scenes = json::array();
     for (const SceneId& id : s.scenes) scenes.push_back(id.hex());
     servers.push_back({{"server_id", s.id},
@@ -41,7 +64,9 @@ int Status(const StatusArgs& a) {
                        {"cache_hit_rate", s.cache_hit_rate},
                        {"scene_bytes", s.scene_bytes},
                        {"scenes", scenes},
-                       {"uptime_s", s.uptime_s}});
+                       {"uptime_s", s.uptime_s},
+                       {"status_age_s", age_s},               // by the server's clock
+                       {"status_current", s.updates >= 2}});  // written after this command began
   }
   if (a.json) {
     std::cout << json{{"domain", a.service.dds.domain}, {"servers", servers}}.dump() << "\n";
@@ -50,13 +75,15 @@ int Status(const StatusArgs& a) {
   for (const auto& s : servers)
     std::printf(
         "server %s (host %s, pid %d, protocol %d): %u workers, %u queued / %u running paths, %u requests in "
-        "flight, %llu done; cache %.1f / %.0f MiB, hit rate %.2f; %zu scenes (%.1f MiB); up %.0f s\n",
+        "flight, %llu done; cache %.1f / %.0f MiB, hit rate %.2f; %zu scenes (%.1f MiB); up %.0f s; status %s%.1f s "
+        "old\n",
         s["server_id"].get<std::string>().c_str(), s["host"].get<std::string>().c_str(), s["pid"].get<int>(),
         s["protocol_version"].get<int>(), s["workers"].get<unsigned>(), s["queued_paths"].get<unsigned>(),
         s["running_paths"].get<unsigned>(), s["requests_in_flight"].get<unsigned>(),
         static_cast<unsigned long long>(s["requests_done"].get<uint64_t>()), s["cache_bytes"].get<double>() / (1 << 20),
         s["cache_budget"].get<double>() / (1 << 20), s["cache_hit_rate"].get<double>(), s["scenes"].size(),
-        s["scene_bytes"].get<double>() / (1 << 20), s["uptime_s"].get<double>());
+        s["scene_bytes"].get<double>() / (1 << 20), s["uptime_s"].get<double>(),
+        s["status_current"].get<bool>() ? "" : "NOT RENEWED, ", s["status_age_s"].get<double>());
   return kExitOk;
 }
 

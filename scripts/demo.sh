@@ -3,15 +3,25 @@
 # on loopback (127.0.0.1, DDS domain $ADCC_DEMO_DOMAIN, default 42) with the builtin demo scene,
 # then client batches against it through `adcc submit`, checked against the same batch in
 # process, then a clean shutdown of the daemon.
+# With ADCC_BIN and ADCCD_BIN set (the paths of installed adcc and adccd, as in the image of
+# docker/Dockerfile) nothing is installed or built; its files then go to $ADCC_DEMO_DIR.
 set -euo pipefail
-cd "$(dirname "$0")/.."
-scripts/install-deps.sh
-scripts/build.sh > build.log 2>&1 || { tail -40 build.log >&2; echo "build failed (build.log)" >&2; exit 1; }
-ADCC=build/cli/adcc
-ADCCD=build/server/adccd
+if [ -n "${ADCC_BIN:-}" ] && [ -n "${ADCCD_BIN:-}" ]; then
+  ADCC=$ADCC_BIN
+  ADCCD=$ADCCD_BIN
+  OUT=${ADCC_DEMO_DIR:-${TMPDIR:-/tmp}/adcc-demo}
+else
+  cd "$(dirname "$0")/.."
+  scripts/install-deps.sh
+  scripts/build.sh > build.log 2>&1 || { tail -40 build.log >&2; echo "build failed (build.log)" >&2; exit 1; }
+  ADCC=build/cli/adcc
+  ADCCD=build/server/adccd
+  OUT=build
+fi
+mkdir -p "$OUT"
 DOMAIN=${ADCC_DEMO_DOMAIN:-42}
 PREFIX=adccdemo
-LOG=build/adccd-demo.log
+LOG=$OUT/adccd-demo.log
 
 echo
 echo "== adccd --domain $DOMAIN --preload builtin:demo   (loopback only; log: $LOG)"
@@ -41,9 +51,9 @@ $ADCC submit --scene builtin:demo --random 6 --seed 7 --colliding --free-prefix 
 
 echo
 echo "== the same 200-motion batch through the daemon and in process: same verdicts?"
-$ADCC submit --scene builtin:demo --random 200 --seed 11 --free-prefix --domain "$DOMAIN" --json > build/demo-remote.jsonl
-$ADCC check --scene builtin:demo --random 200 --seed 11 --free-prefix --threads 2 --json > build/demo-local.jsonl
-python3 - build/demo-remote.jsonl build/demo-local.jsonl <<'PY'
+$ADCC submit --scene builtin:demo --random 200 --seed 11 --free-prefix --domain "$DOMAIN" --json > "$OUT/demo-remote.jsonl"
+$ADCC check --scene builtin:demo --random 200 --seed 11 --free-prefix --threads 2 --json > "$OUT/demo-local.jsonl"
+python3 - "$OUT/demo-remote.jsonl" "$OUT/demo-local.jsonl" <<'PY'
 import json, sys
 remote = [json.loads(l) for l in open(sys.argv[1])]
 local = [json.loads(l) for l in open(sys.argv[2])]

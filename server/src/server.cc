@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -104,6 +105,7 @@ struct Server::Impl {
   std::unordered_map<SceneId, SceneId, SceneIdHash> bundle_to_scene;
   std::atomic<uint64_t> requests_done{0}, paths_done{0};
   std::atomic<uint64_t> queued_values{0};  ///< configuration values of accepted, unfinished requests
+  std::atomic<bool> status_changed{false};  ///< a request admitted or answered since the last ServerStatus
 
   std::mutex upload_mutex;
   std::condition_variable upload_cv;
@@ -453,6 +455,7 @@ struct Server::Impl {
       std::lock_guard<std::mutex> lock(mutex);
       in_flight[key] = control.cancel;
     }
+    StatusChanged();
     queued_values += values;
     log.Debug("request_accepted", {{"client", client}, {"request", request}, {"paths", n}, {"scene", h.scene.hex()}});
     job->t0 = Clock::now();
@@ -475,6 +478,7 @@ struct Server::Impl {
                 std::lock_guard<std::mutex> lock(mutex);
                 in_flight.erase(key);
               }
+              StatusChanged();
               WriteFinalError(job->client, job->request, ErrorCode::kInternal,
                               std::string("cannot answer the request: ") + e.what(), 0,
                               static_cast<uint32_t>(job->results.size()));
@@ -486,6 +490,7 @@ struct Server::Impl {
         std::lock_guard<std::mutex> lock(mutex);
         in_flight.erase(key);
       }
+      StatusChanged();
       queued_values -= values;
       WriteFinalError(client, request, ErrorCode::kInternal, std::string("cannot queue the request: ") + e.what(), 0,
                       n);
@@ -548,6 +553,7 @@ struct Server::Impl {
         in_flight.erase(key);
         RememberFinishedLocked(key, job_ptr);
       }
+      StatusChanged();
       return !HasInFlight(key.first);
     });
     ++requests_done;
@@ -656,6 +662,14 @@ struct Server::Impl {
     };
   }
 
+  // A request was admitted or answered (its final written): Run publishes the ServerStatus
+  // soon (at most every kStatusGap) instead of at the next period, so that `adcc status` right
+  // after a batch does not show it still queued or in flight. Any thread.
+  void StatusChanged() {
+    status_changed.store(true);
+    waitset->Wake();
+  }
+
   void PublishServerStatus() {
     const CheckerPoolStats ps = pool->stats();
     const QueueCacheStats cs = cache->stats();
@@ -703,15 +717,22 @@ struct Server::Impl {
                                 {"workers", pool->threads()},
                                 {"scenes", store.All().size()},
                                 {"protocol", wire::kProtocolVersion}});
-    auto next_status = Clock::now();
+    // ServerStatus: every second, and within kStatusGap of a change (StatusChanged).
+    constexpr auto kStatusPeriod = std::chrono::seconds(1);
+    constexpr auto kStatusGap = std::chrono::milliseconds(20);
+    auto last_status = Clock::now() - kStatusPeriod;
     if (secure) SyncPartitions(true);
     while (!stop.load()) {
-      if (Clock::now() >= next_status) {
+      auto now = Clock::now();
+      if (now - last_status >= kStatusPeriod || (status_changed.load() && now - last_status >= kStatusGap)) {
+        status_changed.store(false);  // before: a change while publishing is published next
         PublishServerStatus();
-        next_status = Clock::now() + std::chrono::seconds(1);
+        last_status = now;
       }
+      const auto due = last_status + (status_changed.load() ? Clock::duration(kStatusGap) : Clock::duration(kStatusPeriod));
+      const auto wait_ms = std::chrono::duration_cast<std::chrono::milliseconds>(due - Clock::now()).count() + 1;
       try {
-        waitset->Wait(DDS_MSECS(250));
+        waitset->Wait(DDS_MSECS(std::clamp<int64_t>(wait_ms, 1, 250)));
       } catch (const wire::DdsError& e) {
         log.Error("waitset_failed", {{"error", e.what()}});
         break;

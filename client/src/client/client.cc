@@ -559,11 +559,16 @@ struct Client::Impl {
     up->promise.set_value(std::move(s));
   }
 
-  void OnServerStatus(const adcc_wire_ServerStatus& m, bool alive) {
+  void OnServerStatus(const adcc_wire_ServerStatus& m, bool alive, dds_time_t written = 0) {
     std::lock_guard<std::mutex> lock(mutex);
     const std::string sid = wire::FromBounded(m.server_id);
     if (alive) {
-      servers[sid] = FromWire(m);
+      ServerInfo& s = servers[sid];
+      const uint64_t updates = s.updates + 1;
+      s = FromWire(m);
+      s.updates = updates;
+      s.published = std::chrono::system_clock::time_point(
+          std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::nanoseconds(written)));
     } else if (auto it = servers.find(sid); it != servers.end()) {
       it->second.alive = false;
       // Its unanswered requests wait for a live server (the same one restarted, or another).
@@ -599,7 +604,8 @@ struct Client::Impl {
       }
       if (stop.load()) break;
       wire::TakeAll<adcc_wire_ServerStatus>(
-          r_server_status.get(), [&](const adcc_wire_ServerStatus& m) { OnServerStatus(m, true); },
+          r_server_status.get(),
+          [&](const adcc_wire_ServerStatus& m, const dds_sample_info_t& i) { OnServerStatus(m, true, i.source_timestamp); },
           [&](const adcc_wire_ServerStatus& m) { OnServerStatus(m, false); });
       wire::TakeAll<adcc_wire_SceneStatus>(
           r_scene_status.get(), [&](const adcc_wire_SceneStatus& m) { OnSceneStatus(m); },

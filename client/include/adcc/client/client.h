@@ -69,6 +69,11 @@ struct ServerInfo {
   double cache_hit_rate = 0, uptime_s = 0;
   std::vector<SceneId> scenes;
   bool alive = true;
+  /// When the server wrote this status (the DDS source timestamp: the server's clock).
+  std::chrono::system_clock::time_point published{};
+  /// Status samples received from it by this client: the first may be the server's durable
+  /// last sample, of any age; every later one was written after this client joined.
+  uint64_t updates = 0;
 };
 
 /// The answer to one request: a result per path (request order), or a request-level error.
