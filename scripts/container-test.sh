@@ -62,7 +62,7 @@ if [ "$ENGINE" = docker ]; then
 else
   command -v podman-compose > /dev/null || fail "podman-compose missing (Debian package podman-compose)"
   # podman-compose passes --podman-args to every podman call: the runtime choice goes there.
-  COMPOSE=(podman-compose)
+  COMPOSE=(podman-compose --podman-run-args "${RUN_FLAGS[*]}")
   [ ${#ENGINE_FLAGS[@]} -gt 0 ] && COMPOSE+=(--podman-args "${ENGINE_FLAGS[*]}")
   # Service names resolve through the dnsname plugin (DEPENDENCIES.md); discovery itself is
   # multicast (compose.yaml), the names are for people and for depends_on.
@@ -163,9 +163,13 @@ say "daemon: run to its first adcc status answer in $START_S s (status waits up 
 say "compose (project $PROJECT)"
 touch "$WORK/compose-up"
 if [ "$ENGINE" = podman ]; then
-  # podman-compose 1.0.3 ignores a volume's driver_opts: the scene volume is made as declared.
+  # podman-compose 1.0.3 ignores a volume's driver_opts: the scene volume is made as declared
+  # (1 GiB as tmpfs blocks: podman takes size= for a quota). Podman gives a new volume the owner
+  # and mode of the image's mount point at its first mount (root, 0755: no shm_open for uid
+  # 10001), and ignores nocopy: one throwaway mount first, later mounts keep mode 1777.
   engine volume create --label "com.docker.compose.project=$PROJECT" --label "io.podman.compose.project=$PROJECT" \
-    --opt type=tmpfs --opt device=tmpfs --opt o=size=1g,mode=1777 "${PROJECT}_scenes" > /dev/null
+    --opt type=tmpfs --opt device=tmpfs --opt o=mode=1777,nr_blocks=262144 "${PROJECT}_scenes" > /dev/null
+  engine run --rm "${RUN_FLAGS[@]}" -v "${PROJECT}_scenes:/dev/shm" "$TAG" true > /dev/null 2>&1
 fi
 ADCC_IMAGE=$TAG "${COMPOSE[@]}" -p "$PROJECT" -f docker/compose.yaml up -d --no-build > "$WORK/up.log" 2>&1 ||
   { cat "$WORK/up.log" >&2; fail "compose up"; }
