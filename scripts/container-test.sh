@@ -189,7 +189,11 @@ echo "$summary" | grep -qE "^2000 segments: [0-9]+ free, [0-9]+ colliding, 0 und
 local_summary=$(engine run --rm "${RUN_FLAGS[@]}" "$TAG" adcc check --scene builtin:fig11c --random 2000 --seed 1 --threads 2 | tail -1)
 [ "$(echo "$summary" | cut -d'(' -f1)" = "$(echo "$local_summary" | cut -d'(' -f1)" ] ||
   fail "load: daemons and in process differ: '$summary' vs '$local_summary'"
+# One segment in the shared /dev/shm, the scene every daemon serves.
+SCENE=$(engine exec "$(name_of adccd)" adcc scenes list --json | python3 -c 'import json,sys; s=[x for x in json.load(sys.stdin)["segments"] if x["valid"]]; assert len(s)==1, s; print(s[0]["scene_id"])') ||
+  fail "not exactly one valid scene segment in the shared /dev/shm"
 paths_total=0
+attached=()
 for svc in adccd replica1 replica2; do
   c=$(name_of "$svc")
   [ -n "$c" ] || fail "no $svc container"
@@ -205,9 +209,12 @@ for svc in adccd replica1 replica2; do
   say "$svc: $paths paths done, $queued queued, $inflight requests in flight (status current: $current)"
   [ "$queued" = 0 ] && [ "$inflight" = 0 ] && [ "$current" = True ] && [ "$paths" -gt 0 ] || fail "$svc: status $st"
   paths_total=$((paths_total + paths))
-  if [ "$svc" != adccd ]; then
-    engine logs "$c" 2>&1 | grep -q '"event":"scene_attached"' || fail "$svc: did not attach the compiled scene of /dev/shm"
-  fi
+  # It maps the one segment of the shared /dev/shm (attached at start, or compiled at the same
+  # time as another daemon and the loser of O_EXCL attached the winner's: podman-compose 1.0.3
+  # starts the replicas without waiting for adccd's health).
+  engine exec "$c" grep -q "/dev/shm/adcc\.$SCENE" /proc/1/maps || fail "$svc: does not map the shared scene segment"
+  engine logs "$c" 2>&1 | grep -q '"event":"scene_attached"' && attached+=("$svc")
 done
 [ "$paths_total" = 2000 ] || fail "the daemons report $paths_total paths done, not 2000"
+say "one compiled scene in the shared /dev/shm, mapped by all three daemons (attached at start: ${attached[*]:-none})"
 say "passed: image $SIZE_MB MB, build $BUILD_S s, demo $DEMO_S s, daemon start-up $START_S s"
