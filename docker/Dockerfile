@@ -6,8 +6,9 @@
 #   docker run --rm --shm-size 1g adcc adccd --preload builtin:demo   # a daemon (loopback only)
 #   docker compose -f docker/compose.yaml up                 # a daemon, two replicas, a load client
 # Exercised by scripts/container-test.sh (podman 4.3 from Debian, or docker), which builds this
-# image, runs the demo and the compose file and checks their output. Measured on the 2-core
-# reference machine (README, "Deployment"): see the figures there.
+# image, runs the demo and the compose file and checks their output. Measured on the shared
+# 2-core reference machine (README, "Deployment"): 142 MB; first build 36 min, a rebuild after a
+# source change under 1 min (the ccache mount); a daemon answers 2.3 s after `run`.
 ARG BASE=debian:bookworm-slim
 
 FROM ${BASE} AS build

@@ -26,7 +26,7 @@ SUDO=""
 [ "$(id -u)" -ne 0 ] && SUDO="sudo"
 install_podman() {
   command -v apt-get > /dev/null || return 1
-  say "no working container engine: installing podman, runc, podman-compose, the dnsname CNI plugin, debootstrap (Debian)"
+  say "installing podman, runc, podman-compose, the dnsname CNI plugin and debootstrap (Debian)"
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends podman runc podman-compose \
     golang-github-containernetworking-plugin-dnsname debootstrap > "$WORK/apt.log" 2>&1 || {
@@ -60,13 +60,15 @@ engine() { "$ENGINE" "${ENGINE_FLAGS[@]}" "$@"; }
 if [ "$ENGINE" = docker ]; then
   if docker compose version > /dev/null 2>&1; then COMPOSE=(docker compose); else COMPOSE=(docker-compose); fi
 else
-  command -v podman-compose > /dev/null || fail "podman-compose missing (Debian package podman-compose)"
+  if ! command -v podman-compose > /dev/null || ! command -v runc > /dev/null || [ ! -e /usr/lib/cni/dnsname ]; then
+    install_podman || fail "podman-compose, runc or the dnsname CNI plugin missing and not installable"
+    command -v runc > /dev/null && ENGINE_FLAGS=(--runtime runc)
+  fi
   # podman-compose passes --podman-args to every podman call: the runtime choice goes there.
   COMPOSE=(podman-compose --podman-run-args "${RUN_FLAGS[*]}")
   [ ${#ENGINE_FLAGS[@]} -gt 0 ] && COMPOSE+=(--podman-args "${ENGINE_FLAGS[*]}")
   # Service names resolve through the dnsname plugin (DEPENDENCIES.md); discovery itself is
   # multicast (compose.yaml), the names are for people and for depends_on.
-  [ -e /usr/lib/cni/dnsname ] || say "note: the dnsname CNI plugin is missing (service names will not resolve)"
 fi
 say "engine: $ENGINE ($("$ENGINE" --version | head -1))"
 
