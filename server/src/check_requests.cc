@@ -108,6 +108,7 @@ void Server::Impl::HandleRequest(const adcc_wire_CheckRequest& m, const dds_samp
   control.deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(d.deadline_s));
   log.Debug("request_accepted", {{"client", client}, {"request", request}, {"paths", n}, {"scene", h.scene.hex()}});
+  StatusChanged();
   job->t0 = Clock::now();
   try {
     pool->Submit(
@@ -184,6 +185,7 @@ void Server::Impl::FinishJob(const std::shared_ptr<Job>& job) {
   }
   PostResult(job->partition, job->client, job->request, FinalMessage(*job), true, [this, key, job](bool) {
     ledger.Settle(key, job->generation, job);
+    StatusChanged();  // answered: `adcc status` right after a batch shows it done
     return !ledger.HasInFlight(key.first);
   });
   ++requests_done;

@@ -101,6 +101,7 @@ struct Server::Impl {
 
   std::mutex status_mutex;
   std::condition_variable status_cv;
+  bool status_changed = false;  ///< under status_mutex: a request admitted or answered since the last ServerStatus
   std::thread status;
 
   std::atomic<bool> stop{false};
@@ -140,6 +141,9 @@ struct Server::Impl {
 
   // status_publisher.cc
   void StatusLoop();
+  /// A request was admitted or answered: the status thread publishes within kStatusGap
+  /// instead of at its next period. Any thread.
+  void StatusChanged();
   void PublishServerStatus();
 };
 

@@ -1,6 +1,7 @@
-// The status thread: the durable ServerStatus once a second (adcc status, the clients'
-// placement and liveness), and, without security, the closing of answer partitions whose
-// client has gone. On a thread of its own, so that neither blocks the intake.
+// The status thread: the durable ServerStatus once a second and within 20 ms of a request
+// being admitted or answered (adcc status, the clients' placement and liveness: a status
+// asked for right after a batch shows it done), and, without security, the closing of answer
+// partitions whose client has gone. On a thread of its own, so that neither blocks the intake.
 #include <unistd.h>
 
 #include "server_impl.h"
@@ -8,17 +9,37 @@
 namespace adcc::server {
 
 void Server::Impl::StatusLoop() {
+  constexpr auto kStatusPeriod = std::chrono::seconds(1);
+  constexpr auto kStatusGap = std::chrono::milliseconds(20);  // at most one change-driven sample per gap
+  auto last_sweep = Clock::now() - kStatusPeriod;
   for (;;) {
     try {
       PublishServerStatus();
-      if (!secure)
+      if (!secure && Clock::now() - last_sweep >= kStatusPeriod) {
+        last_sweep = Clock::now();
         partitions->Sweep([this](const std::string& p) { return results->Pending(p); }, std::chrono::seconds(10));
+      }
     } catch (const std::exception& e) {
       log.Error("status_error", {{"error", e.what()}});
     }
+    const auto published = Clock::now();
     std::unique_lock<std::mutex> lock(status_mutex);
-    if (status_cv.wait_for(lock, std::chrono::seconds(1), [&] { return stop.load(); })) return;
+    status_cv.wait_for(lock, kStatusPeriod, [&] { return stop.load() || status_changed; });
+    if (stop.load()) return;
+    if (status_changed) {  // a change: publish, but not more often than every kStatusGap
+      status_cv.wait_until(lock, published + kStatusGap, [&] { return stop.load(); });
+      if (stop.load()) return;
+    }
+    status_changed = false;  // before publishing: a change while publishing is published next
   }
+}
+
+void Server::Impl::StatusChanged() {
+  {
+    std::lock_guard<std::mutex> lock(status_mutex);
+    status_changed = true;
+  }
+  status_cv.notify_all();
 }
 
 void Server::Impl::PublishServerStatus() {

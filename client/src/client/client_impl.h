@@ -102,7 +102,7 @@ struct Client::Impl {
   ~Impl();
   void WaitConnected();
   bool AnyAliveLocked() const;
-  void OnServerStatus(const adcc_wire_ServerStatus& m, bool alive);
+  void OnServerStatus(const adcc_wire_ServerStatus& m, bool alive, dds_time_t written = 0);
   void OnSceneGone(const adcc_wire_SceneStatus& m);
   void OnSceneStatus(const adcc_wire_SceneStatus& m);
   void ReceiveLoop();
