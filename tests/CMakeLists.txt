@@ -4,6 +4,9 @@ include(GoogleTest)
 # One test binary keeps the build short on small machines; tests are grouped by area
 # (tests/<area>/<concept>_test.cc) and selectable with --gtest_filter / ctest -R.
 file(GLOB_RECURSE ADCC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+# The independent oracle is a binary of its own (tests/oracle/): it links only adcc_core, so the
+# mutation check can rebuild just the two of them.
+list(FILTER ADCC_TEST_SOURCES EXCLUDE REGEX "/oracle/")
 add_executable(adcc_tests ${ADCC_TEST_SOURCES} test_util.cc)
 # ${PROJECT_SOURCE_DIR}/common/src: tests of the library's private BV primitives (internal/).
 target_include_directories(adcc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/common/src)
@@ -17,6 +20,8 @@ add_dependencies(adcc_tests adcc adccd)
 # Tests whose name contains "Long" are the slow randomized sweeps: CI runs them with a bounded
 # sample (ADCC_LONG_SAMPLES), developers can run them in full.
 gtest_discover_tests(adcc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+add_subdirectory(oracle)
 
 # The installed package works for a downstream project: install into the build tree, then
 # configure, build and run tests/cmake_consumer against it.

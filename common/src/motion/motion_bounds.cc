@@ -6,6 +6,17 @@
 #include "adcc/scene/joint_type.h"
 
 namespace adcc {
+namespace {
+// Mutation check of the tests (issue 19, tests/oracle/mutation_check.cmake): a build configured
+// with -DADCC_MUTATION=lambda_half defines ADCC_MUTATION_LAMBDA_HALF for this file only and
+// halves every motion bound, which the independent oracle must catch. 1.0 in every other build;
+// there is no run-time switch.
+#ifdef ADCC_MUTATION_LAMBDA_HALF
+constexpr double kMutationScale = 0.5;
+#else
+constexpr double kMutationScale = 1.0;
+#endif
+}  // namespace
 
 double Lambda(const CompiledScene& scene, uint32_t object, int32_t measured_in, const double* travel) noexcept {
   const flat::ObjectRecord& o = scene.objects()[object];
@@ -17,7 +28,7 @@ double Lambda(const CompiledScene& scene, uint32_t object, int32_t measured_in, 
     if (t.depth <= depth) break;
     lambda += t.alpha * travel[t.dof];
   }
-  return lambda;
+  return kMutationScale * lambda;
 }
 
 double NodeLambda(const CompiledScene& scene, uint32_t object, uint32_t node, int32_t measured_in,
@@ -31,7 +42,7 @@ double NodeLambda(const CompiledScene& scene, uint32_t object, uint32_t node, in
     if (terms[m].depth <= depth) break;
     lambda += alphas[m] * travel[terms[m].dof];
   }
-  return lambda;
+  return kMutationScale * lambda;
 }
 
 void AxisDistances(const CompiledScene& scene, uint32_t object, std::span<const Pose> X_WF, double* out) noexcept {
@@ -68,7 +79,7 @@ double LocalLambda(const CompiledScene& scene, uint32_t object, int32_t measured
     }
     lambda += alpha * travel[t.dof] * scale;
   }
-  return lambda;
+  return kMutationScale * lambda;
 }
 
 }  // namespace adcc

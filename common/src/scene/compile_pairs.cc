@@ -96,6 +96,12 @@ void SelectPairs(SceneBuild& b, const SceneDescription& scene, const std::vector
       b.out.pairs.push_back({i, j, c, 0});
     }
   }
+#ifdef ADCC_MUTATION_DROP_PAIR
+  // Mutation check of the tests (issue 19, tests/oracle/mutation_check.cmake): a build with
+  // -DADCC_MUTATION=drop_pair loses the last candidate pair, as an off-by-one would; the
+  // independent oracle must catch it. Never defined otherwise.
+  if (!b.out.pairs.empty()) b.out.pairs.pop_back();
+#endif
   counts.candidates = b.out.pairs.size();
 }
 
