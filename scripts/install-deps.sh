@@ -11,6 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
   openssl  # scripts/make-test-pki.sh: the DDS Security profile's test PKI (docs/service.md)
+  ninja-build  # tests/oracle/mutation_check.cmake: one tree for both mutations (one file rebuilt)
 )
 # Optional, benchmark peers only (bench/peer_ompl.cc): ADCC_BENCH_PEERS=1 scripts/install-deps.sh.
 # OMPL 1.5 links Boost libraries whose -dev packages it does not pull in (DEPENDENCIES.md).

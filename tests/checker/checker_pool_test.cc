@@ -109,6 +109,7 @@ TEST(CheckerPool, CancelAnswersTheRestOnce) {
         done.set_value(std::move(r));
       });
   const auto results = done.get_future().get();
+  ASSERT_EQ(results.size(), 60u);
   EXPECT_EQ(done_calls.load(), 1);
   EXPECT_EQ(path_calls.load(), 60);
   size_t cancelled = 0;
@@ -124,7 +125,9 @@ TEST(CheckerPool, PastDeadlineIsUndecidedNeverFree) {
   CheckerPool pool({.threads = 2});
   JobControl c;
   c.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
-  for (const auto& r : pool.Check(DemoScene(), RandomRequest(10, 31), c)) {
+  const auto results = pool.Check(DemoScene(), RandomRequest(10, 31), c);
+  ASSERT_EQ(results.size(), 10u);
+  for (const auto& r : results) {
     EXPECT_EQ(r.verdict, Verdict::kUndecided);
     EXPECT_EQ(r.error, ErrorCode::kDeadlineExceeded);
   }
@@ -173,11 +176,15 @@ TEST(CheckerPool, WrongSceneAndNullSceneAreErrors) {
   CheckerPool pool({.threads = 1});
   CheckRequest request = RandomRequest(3, 51);
   request.scene.bytes[0] ^= 1;
-  for (const auto& r : pool.Check(DemoScene(), request)) {
+  const auto wrong = pool.Check(DemoScene(), request);
+  ASSERT_EQ(wrong.size(), 3u);
+  for (const auto& r : wrong) {
     EXPECT_EQ(r.verdict, Verdict::kInvalid);
     EXPECT_EQ(r.error, ErrorCode::kUnknownScene);
   }
-  for (const auto& r : pool.Check(nullptr, RandomRequest(2, 52))) EXPECT_EQ(r.error, ErrorCode::kUnknownScene);
+  const auto unknown = pool.Check(nullptr, RandomRequest(2, 52));
+  ASSERT_EQ(unknown.size(), 2u);
+  for (const auto& r : unknown) EXPECT_EQ(r.error, ErrorCode::kUnknownScene);
   EXPECT_TRUE(pool.Check(DemoScene(), CheckRequest{}).empty());
 }
 

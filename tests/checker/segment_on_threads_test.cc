@@ -2,11 +2,14 @@
 // verdicts as the single-threaded checker, witnesses that really collide, clean fallbacks.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
 #include "adcc/checker/dynamic_checker.h"
 #include "adcc/checker/segment_sampler.h"
+#include "adcc/geometry/shapes.h"
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
 #include "fcl_reference.h"
@@ -86,23 +89,35 @@ TEST(SegmentOnThreads, FallsBackAndRejectsBadInput) {
 }
 
 TEST(SegmentOnThreads, CancelStopsEveryPart) {
-  const auto scene = Compile(MakeBuiltinScene("fig12c"));
+  // A segment that cannot finish: a tangential graze 1e-9 from contact at epsilon 0 with no
+  // work or time budget (the queue never empties). Only the cancel can end it; a deadline
+  // 20 s away is the backstop, so a checker that ignores cancel fails (kDeadlineExceeded)
+  // instead of hanging.
+  SceneDescription d;
+  d.robots.push_back({test::MakePlanarArm(1, 1.0, 0.1), Pose::Identity(), false});
+  const double R = std::hypot(1.0, 0.05);
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::AngleAxisd(1.0 / 3.0 + std::atan2(0.05, 1.0), Vec3::UnitZ()).toRotationMatrix();
+  X.translation() = X.linear() * Vec3(R + 1e-9 + 0.5, 0, 0);
+  d.obstacles.push_back({"slab", MakeBox(Vec3(1.0, 2.0, 0.5)), X});
+  const auto scene = Compile(d);
   DynamicChecker checker(scene);
   std::vector<CheckerWorkspace> two(2);
-  SegmentSamplerOptions so;
-  so.seed = 5;
-  so.kind = SegmentKind::kFree;
-  const auto segs = SampleSegments(checker, 1, so);
-  ASSERT_EQ(segs.size(), 1u);
+  Config q_a(1), q_b(1);
+  q_a << 0.0;
+  q_b << 1.0;
+  CheckOptions o;
+  o.epsilon = 0.0;
+  o.max_bv_tests = 0;
+  o.max_seconds = 0;
+  o.use_cache = false;
   std::atomic<bool> cancel{true};
   CheckControl control;
   control.cancel = &cancel;
-  const CheckResult r = checker.CheckSegmentOnThreads(segs[0].first, segs[0].second, CheckOptions{}, two, 0, control);
-  // Cancelled before it could finish (or finished in the first 64 steps): never a wrong verdict.
-  if (r.verdict != Verdict::kFree) {
-    EXPECT_EQ(r.verdict, Verdict::kUndecided);
-    EXPECT_EQ(r.error, ErrorCode::kCancelled);
-  }
+  control.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  const CheckResult r = checker.CheckSegmentOnThreads(q_a, q_b, o, two, 0, control);
+  EXPECT_EQ(r.verdict, Verdict::kUndecided);
+  EXPECT_EQ(r.error, ErrorCode::kCancelled) << r.message;
 }
 
 }  // namespace

@@ -144,8 +144,12 @@ TEST_P(ShapeSphere, ContainsTrueSphere) {
   // The poles and the equator directions are on the surface too (worst cases for UV spheres).
   for (const Vec3& d : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)})
     for (const Plane& pl : OutwardPlanes(m)) EXPECT_LE(pl.n.dot(r * d), pl.d + 1e-12);
-  // Circumscribed but not wildly so: every face plane within 1% + a coarse-mesh allowance.
+  // Circumscribed but not wildly so: every face plane at least r from the centre, and every
+  // vertex within r / (cos(pi / segments) cos(pi / (2 stacks))), the UV polyhedron whose
+  // equatorial quads touch the sphere (1.7% for the default 24 x 12; 2.83 for the coarsest 3 x 2).
   for (const Plane& pl : OutwardPlanes(m)) EXPECT_GE(pl.d, r * (1 - 1e-12));
+  const double bound = r / (std::cos(M_PI / segments) * std::cos(M_PI / (2 * stacks))) * (1 + 1e-9);
+  for (const Vec3& v : m.vertices) EXPECT_LE(v.norm(), bound) << segments << " x " << stacks;
 }
 
 INSTANTIATE_TEST_SUITE_P(ShapeResolutions, ShapeSphere,

@@ -22,6 +22,7 @@
 #include <iostream>
 #include <random>
 #include <map>
+#include <set>
 
 #include "adcc/checker/dynamic_checker.h"
 #include "adcc/geometry/shapes.h"
@@ -335,7 +336,6 @@ void RunScene(const std::string& label, Scenario& s, uint64_t seed) {
   oracle::OracleScene& o = s.oracle;
   o.Finish(dof_names);
   ASSERT_EQ(o.dof(), scene->dof());
-
   // The segments: crossing ones round the placements, grazing ones cut from them, random ones.
   const int scale = test::SampleScale();
   const int n_crossing = 10 * scale, n_grazing = 6 * scale, n_random = 5 * scale;
@@ -408,17 +408,36 @@ void RunScene(const std::string& label, Scenario& s, uint64_t seed) {
       ++t.checker_undecided;
     }
   }
+  // After the segments (so that the dynamic findings come first): every pair of the oracle's
+  // own list is among the compiled candidates (pruned and culled ones included:
+  // CompiledScene::pairs() holds them all), matched by object name.
+  std::set<std::pair<std::string, std::string>> compiled;
+  for (const auto& p : scene->pairs()) {
+    const std::string a(scene->object_name(p.a)), b(scene->object_name(p.b));
+    compiled.insert({std::min(a, b), std::max(a, b)});
+  }
+  int lacking = 0;
+  for (const auto& [a, b] : o.pairs()) {
+    const std::string& na = o.links()[a].name;
+    const std::string& nb = o.links()[b].name;
+    if (!compiled.count({std::min(na, nb), std::max(na, nb)})) {
+      ++lacking;
+      ADD_FAILURE() << label << ": PAIR LACKING: the compiled scene never tests " << na << " / " << nb;
+    }
+  }
+
   std::cout << "[oracle] " << label << ": " << t.segments << " segments, " << t.inside
             << " colliding strictly inside (crossing " << t.crossing << ", grazing " << t.grazing << ", random "
             << t.random_colliding << "), " << t.random_free << " random swept free; checker free " << t.checker_free
             << ", colliding " << t.checker_colliding << ", undecided " << t.checker_undecided << "; prefixes swept "
             << t.prefixes_swept << "; oracle pairs " << o.pairs().size() << " (compiled candidates "
-            << scene->pairs().size() << "); misses " << t.misses << std::endl;
+            << scene->pairs().size() << ", " << lacking << " of the oracle's lacking); misses " << t.misses << std::endl;
   ::testing::Test::RecordProperty("inside", t.inside);
   ::testing::Test::RecordProperty("misses", t.misses);
   EXPECT_EQ(t.misses, 0);
   EXPECT_GE(t.inside, kMinInside * scale) << label << ": too few segments collide strictly inside";
   EXPECT_GT(t.grazing, 0) << label << ": no grazing segment";
+  EXPECT_EQ(lacking, 0);
 }
 
 // A fixed seed per scene (FNV-1a of its name): the same segments on every run and machine.

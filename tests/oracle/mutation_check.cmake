@@ -2,18 +2,32 @@
 # ADCC_MUTATION (lambda_half: every motion bound halved; drop_pair: the last candidate pair
 # lost) in one small build tree, runs the independent oracle test against it, and passes only
 # if the oracle test FAILS with a soundness finding each time. It proves the oracle can fail.
-# One tree for both: switching the mutation recompiles one source file each time.
-#   cmake -DADCC_SOURCE_DIR=... -DADCC_BINARY_DIR=... [-DLAUNCHER=ccache] [-DFILTER=...] -P mutation_check.cmake
-set(tree "${ADCC_BINARY_DIR}/mutation-check")
+# With Ninja one tree serves both (switching the mutation recompiles the one source file);
+# with Makefiles every object depends on the target's flags, so each mutation gets its own tree.
+#   cmake -DADCC_SOURCE_DIR=... -DADCC_BINARY_DIR=... [-DLAUNCHER=ccache] [-DFILTER=...] [-DJOBS=2]
+#         -P mutation_check.cmake
+find_program(NINJA ninja)
 if(NOT DEFINED FILTER)
   set(FILTER "*")
+endif()
+if(NOT DEFINED JOBS)
+  set(JOBS 2)
+endif()
+set(generator_args "")
+if(NINJA)
+  set(generator_args -G Ninja)
 endif()
 set(launcher_args "")
 if(LAUNCHER)
   set(launcher_args -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER} -DCMAKE_C_COMPILER_LAUNCHER=${LAUNCHER})
 endif()
 foreach(mutation lambda_half drop_pair)
-  execute_process(COMMAND ${CMAKE_COMMAND} -S ${ADCC_SOURCE_DIR} -B ${tree} -DCMAKE_BUILD_TYPE=Release
+  if(NINJA)
+    set(tree "${ADCC_BINARY_DIR}/mutation-check")
+  else()
+    set(tree "${ADCC_BINARY_DIR}/mutation-check-${mutation}")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} ${generator_args} -S ${ADCC_SOURCE_DIR} -B ${tree} -DCMAKE_BUILD_TYPE=Release
                           -DADCC_MUTATION=${mutation} -DADCC_BUILD_BENCH=OFF -DADCC_BUILD_EXAMPLES=OFF
                           -DCMAKE_CXX_COMPILER=${CXX} ${launcher_args}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
@@ -21,7 +35,7 @@ foreach(mutation lambda_half drop_pair)
     message(FATAL_ERROR "mutation ${mutation}: configure failed:\n${out}")
   endif()
   # Only the core and the oracle test, two jobs.
-  execute_process(COMMAND ${CMAKE_COMMAND} --build ${tree} --target adcc_oracle_tests -j 2
+  execute_process(COMMAND ${CMAKE_COMMAND} --build ${tree} --target adcc_oracle_tests -j ${JOBS}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "mutation ${mutation}: build failed:\n${out}")
@@ -34,9 +48,16 @@ foreach(mutation lambda_half drop_pair)
     message(FATAL_ERROR "mutation ${mutation} SURVIVED: the oracle tests passed against a broken core\n${counts}")
   endif()
   # The failure must be a soundness finding, not a crash or a setup error.
-  string(REGEX MATCH "(MISSED COLLISION|certified-free prefix)[^\n]*" finding "${out}")
-  if(finding STREQUAL "")
+  # (--gtest_fail_fast: the findings of the first failing scene.)
+  string(REGEX MATCHALL "(MISSED COLLISION|certified-free prefix)[^\n]*" dynamic "${out}")
+  string(REGEX MATCHALL "PAIR LACKING[^\n]*" lacking "${out}")
+  list(LENGTH dynamic n_dynamic)
+  list(LENGTH lacking n_lacking)
+  if(n_dynamic EQUAL 0 AND n_lacking EQUAL 0)
     message(FATAL_ERROR "mutation ${mutation}: the oracle test failed without a soundness finding:\n${out}")
   endif()
-  message(STATUS "mutation ${mutation} caught: ${finding}\n${counts}")
+  list(JOIN dynamic "\n  " dynamic)
+  list(JOIN lacking "\n  " lacking)
+  message(STATUS "mutation ${mutation} caught: ${n_dynamic} motion(s) called free that collide, "
+                 "${n_lacking} pair(s) lacking\n  ${dynamic}\n  ${lacking}\n${counts}")
 endforeach()

@@ -37,6 +37,9 @@ void CompareWithFcl(const CompiledScene& scene, int samples, uint32_t seed) {
     colliding_configs += r.collides;
   }
   ::testing::Test::RecordProperty("colliding_configs", colliding_configs);
+  // Both answers were compared: some configurations collide, some do not.
+  EXPECT_GT(colliding_configs, 0) << scene.name();
+  EXPECT_LT(colliding_configs, samples) << scene.name();
 }
 
 TEST(StaticCheck, KnownAnswers) {

@@ -194,11 +194,8 @@ TEST(BuiltinScenes, EveryListedSceneIsWellFormedWithThePapersCounts) {
     SCOPED_TRACE(info.name);
     EXPECT_TRUE(names.insert(info.name).second);
     EXPECT_FALSE(info.description.empty());
-    const auto t0 = std::chrono::steady_clock::now();
+    // (How long generation takes is a benchmark's business, not a test's.)
     const SceneDescription s = MakeBuiltinScene(info.name, test::SharedModelsOptions());
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(seconds, 2.0);  // aim is < 0.5 s; slack for loaded machines and debug builds
     EXPECT_EQ(s.name, info.name);
     EXPECT_EQ(s.source, "builtin:" + info.name);
     EXPECT_GT(s.reference_length, 0.0);

@@ -104,7 +104,9 @@ TEST(CompiledScene, SavedFilesLoadAndCorruptFilesNameTheFile) {
 
 TEST(CompiledScene, ConfigurationsAreValidatedWithIndexAndJoint) {
   const CompiledScene s = ArmScene();
-  EXPECT_NO_THROW(s.ParseConfig("0.1, 0.2,0.3 0.4"));
+  Config expected(4);
+  expected << 0.1, 0.2, 0.3, 0.4;
+  EXPECT_EQ(s.ParseConfig("0.1, 0.2,0.3 0.4"), expected);
   try {
     s.ParseConfig("0.1,0.2,0.3");
     FAIL();

@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/mman.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -26,9 +28,21 @@ namespace adcc::test {
 
 /// A DDS domain id no other test process uses, and a new one for each call within a process
 /// (a daemon killed by one test must not linger, for its lease, in the next test's domain).
+/// Ids 100..219, each held by an exclusive lock on /tmp/adcc-test-domain-<id>.lock for the rest
+/// of the process (the kernel drops it at exit), so tests run in parallel (ctest -j) never
+/// share one; the search starts at a pid-dependent id so that consecutive processes move on.
 inline uint32_t PrivateDomain() {
   static uint32_t calls = 0;
-  return 100 + static_cast<uint32_t>((getpid() * 13 + calls++) % 120);
+  const uint32_t start = static_cast<uint32_t>(getpid() * 13 + calls++);
+  for (uint32_t k = 0; k < 120; ++k) {
+    const uint32_t id = 100 + (start + k) % 120;
+    const std::string path = "/tmp/adcc-test-domain-" + std::to_string(id) + ".lock";
+    const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0) return id;  // fd stays open: the lock lives with us
+    close(fd);
+  }
+  throw std::runtime_error("PrivateDomain: all 120 test domain ids are in use");
 }
 inline std::string PrivatePrefix() { return "adcctest" + std::to_string(getpid()); }
 

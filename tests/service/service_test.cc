@@ -261,6 +261,7 @@ TEST_F(ServiceTest, BadInputGetsItsErrorAndTheDaemonKeepsServing) {
   bad_eps.epsilon = -1;
   r = client.Check(SegmentRequest(segs, bad_eps, scene->id()));
   ASSERT_EQ(r.error, ErrorCode::kOk);
+  ASSERT_EQ(r.paths.size(), segs.size());
   for (const auto& p : r.paths) EXPECT_EQ(p.verdict, Verdict::kInvalid);
   good();
 
@@ -427,6 +428,7 @@ TEST_F(ServiceTest, DeadlineReturnsWhatIsDecided) {
   const BatchResult r = client.Check(HeavyRequest(scene, 3000), call);
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+  ASSERT_EQ(r.paths.size(), 3000u);
   size_t decided = 0, late = 0;
   for (const auto& p : r.paths) {
     if (p.verdict == Verdict::kFree || p.verdict == Verdict::kColliding) ++decided;
@@ -528,10 +530,14 @@ TEST_F(ServiceTest, KilledAndRestartedDaemonLosesNoVerdict) {
   daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:fig11c"});
   const auto scene = Builtin("fig11c");
   Client client(daemon->client_options());
-  const CheckRequest heavy = HeavyRequest(scene, 1500);
+  const CheckRequest heavy = HeavyRequest(scene, 3000);
   auto pending = client.CheckAsync(heavy);
   std::this_thread::sleep_for(300ms);
   daemon->Stop(SIGKILL);  // mid-request: no final message was sent
+  // The kill landed mid-request (else this test would pass without any failover): the killed
+  // daemon never logged the request done.
+  const std::string killed_log = daemon->log();
+  ASSERT_EQ(killed_log.find("request_done"), std::string::npos) << "the request was done before the kill";
   daemon->Start({ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--lease",
                  "2", "--threads", "2"});
   // The client notices the lost server (its lease), re-sends the request with the same id to
@@ -543,6 +549,7 @@ TEST_F(ServiceTest, KilledAndRestartedDaemonLosesNoVerdict) {
   CheckerPool pool({.threads = 2});
   ExpectSameResults(r.paths, pool.Check(scene, heavy));
   EXPECT_NE(daemon->log().find("scene_attached"), std::string::npos);
+  EXPECT_NE(daemon->log().find("request_done", killed_log.size()), std::string::npos) << "the restarted daemon did it";
 }
 
 TEST_F(ServiceTest, SubmitRidesOverADaemonKilledAndRestarted) {
@@ -580,6 +587,9 @@ TEST_F(ServiceTest, SubmitRidesOverADaemonKilledAndRestarted) {
   ASSERT_TRUE(daemon->WaitForLog("upload_known", 15s)) << daemon->log();
   std::this_thread::sleep_for(400ms);
   daemon->Stop(SIGKILL);
+  // The kill landed mid-run: the submit had not exited (it exits once every answer is in).
+  ASSERT_EQ(waitpid(submit, nullptr, WNOHANG), 0) << "adcc submit was done before the kill: no failover tested";
+  const size_t killed_log = daemon->log().size();
   daemon->Start({ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--lease",
                  "2", "--threads", "2"});
   int status = 0;
@@ -602,6 +612,7 @@ TEST_F(ServiceTest, SubmitRidesOverADaemonKilledAndRestarted) {
   }
   EXPECT_EQ(lines, segs.size()) << "every result printed";
   EXPECT_EQ(decided, segs.size()) << "and every one decided: no verdict lost to the crash";
+  EXPECT_NE(daemon->log().find("request_done", killed_log), std::string::npos) << "the restarted daemon did work";
   std::filesystem::remove_all(dir);
 }
 
