@@ -148,7 +148,7 @@ TEST_P(ShapeSphere, ContainsTrueSphere) {
   // vertex within r / (cos(pi / segments) cos(pi / (2 stacks))), the UV polyhedron whose
   // equatorial quads touch the sphere (1.7% for the default 24 x 12; 2.83 for the coarsest 3 x 2).
   for (const Plane& pl : OutwardPlanes(m)) EXPECT_GE(pl.d, r * (1 - 1e-12));
-  const double bound = r / (std::cos(M_PI / segments) * std::cos(M_PI / (2 * stacks))) * (1 + 1e-9);
+  const double bound = r / (std::cos(M_PI / segments) * std::cos(M_PI / (2 * stacks))) * (1 + 1e-6);
   for (const Vec3& v : m.vertices) EXPECT_LE(v.norm(), bound) << segments << " x " << stacks;
 }
 

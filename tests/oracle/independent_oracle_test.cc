@@ -387,7 +387,7 @@ void RunScene(const std::string& label, Scenario& s, uint64_t seed) {
         const auto pair = o.Collision(At(g, at));
         ADD_FAILURE() << label << ": MISSED COLLISION: " << what << " segment " << i << " ("
                       << (opt.method == CheckMethod::kAdaptive ? "adaptive" : "refined") << ", epsilon " << opt.epsilon
-                      << ") called free; the oracle finds " << (pair ? o.links()[pair->first].name : "?") << " / "
+                      << ") called free, but the oracle finds " << (pair ? o.links()[pair->first].name : "?") << " / "
                       << (pair ? o.links()[pair->second].name : "?") << " in contact at t = " << at;
       }
     } else if (r.verdict == Verdict::kColliding) {
@@ -428,10 +428,10 @@ void RunScene(const std::string& label, Scenario& s, uint64_t seed) {
 
   std::cout << "[oracle] " << label << ": " << t.segments << " segments, " << t.inside
             << " colliding strictly inside (crossing " << t.crossing << ", grazing " << t.grazing << ", random "
-            << t.random_colliding << "), " << t.random_free << " random swept free; checker free " << t.checker_free
-            << ", colliding " << t.checker_colliding << ", undecided " << t.checker_undecided << "; prefixes swept "
-            << t.prefixes_swept << "; oracle pairs " << o.pairs().size() << " (compiled candidates "
-            << scene->pairs().size() << ", " << lacking << " of the oracle's lacking); misses " << t.misses << std::endl;
+            << t.random_colliding << "), " << t.random_free << " random swept free, checker free " << t.checker_free
+            << ", colliding " << t.checker_colliding << ", undecided " << t.checker_undecided << ", prefixes swept "
+            << t.prefixes_swept << ", oracle pairs " << o.pairs().size() << " (compiled candidates "
+            << scene->pairs().size() << ", " << lacking << " of the oracle's lacking), misses " << t.misses << std::endl;
   ::testing::Test::RecordProperty("inside", t.inside);
   ::testing::Test::RecordProperty("misses", t.misses);
   EXPECT_EQ(t.misses, 0);

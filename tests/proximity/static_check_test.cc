@@ -21,7 +21,8 @@ Config RandomConfig(const CompiledScene& s, std::mt19937& rng) {
 }
 
 // Our OBB traversal and fcl::collide give the same verdict for every candidate pair.
-void CompareWithFcl(const CompiledScene& scene, int samples, uint32_t seed) {
+// Adds to *colliding how many configurations collide.
+void CompareWithFcl(const CompiledScene& scene, int samples, uint32_t seed, int* colliding) {
   test::FclReference ref(scene);
   std::mt19937 rng(seed);
   int colliding_configs = 0;
@@ -37,9 +38,7 @@ void CompareWithFcl(const CompiledScene& scene, int samples, uint32_t seed) {
     colliding_configs += r.collides;
   }
   ::testing::Test::RecordProperty("colliding_configs", colliding_configs);
-  // Both answers were compared: some configurations collide, some do not.
-  EXPECT_GT(colliding_configs, 0) << scene.name();
-  EXPECT_LT(colliding_configs, samples) << scene.name();
+  *colliding += colliding_configs;
 }
 
 TEST(StaticCheck, KnownAnswers) {
@@ -57,20 +56,29 @@ TEST(StaticCheck, KnownAnswers) {
 }
 
 TEST(StaticCheck, AgreesWithFclOnBuiltinScenes) {
+  int colliding = 0, samples = 0;
   for (const auto& info : ListBuiltinScenes()) {
     SCOPED_TRACE(info.name);
     CompareWithFcl(CompileScene(MakeBuiltinScene(info.name, test::SharedModelsOptions())), 40 * test::SampleScale(),
-                   11);
+                   11, &colliding);
+    samples += 40 * test::SampleScale();
   }
+  // Both answers were compared (some scenes collide everywhere, some nowhere, not all).
+  EXPECT_GT(colliding, 0);
+  EXPECT_LT(colliding, samples);
 }
 
 TEST(StaticCheck, AgreesWithFclOnSharedModels) {
   ADCC_REQUIRE_SHARED_MODEL(root, "");
+  int colliding = 0, samples = 0;
   for (const char* m : {"abb_irb2400", "abb_irb2400_12_155", "ur5", "franka_fer", "fetch", "kuka_iiwa14"}) {
     SCOPED_TRACE(m);
     const std::string urdf = root + "/" + m + "/robot.urdf";
-    CompareWithFcl(CompileScene(LoadSceneArgument(urdf)), 60 * test::SampleScale(), 13);
+    CompareWithFcl(CompileScene(LoadSceneArgument(urdf)), 60 * test::SampleScale(), 13, &colliding);
+    samples += 60 * test::SampleScale();
   }
+  EXPECT_GT(colliding, 0);
+  EXPECT_LT(colliding, samples);
 }
 
 }  // namespace

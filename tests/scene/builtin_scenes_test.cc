@@ -207,9 +207,9 @@ TEST(BuiltinScenes, EveryListedSceneIsWellFormedWithThePapersCounts) {
     if (procedural) ExpectNear25(robot_tris, target->robot_triangles, "robot triangles");
     ExpectNear25(ObstacleTriangles(s), target->obstacle_triangles, "obstacle triangles");
     EXPECT_EQ(Dof(s), target->dof);
-    std::printf("  %-17s robots %6zu%s  obstacles %6zu  dof %3d  L_ref %.3f  %.3f s\n",
+    std::printf("  %-17s robots %6zu%s  obstacles %6zu  dof %3d  L_ref %.3f\n",
                 info.name.c_str(), robot_tris, procedural ? "" : " (URDF)", ObstacleTriangles(s),
-                Dof(s), s.reference_length, seconds);
+                Dof(s), s.reference_length);
   }
   EXPECT_LT(ObstacleTriangles(MakeBuiltinScene("demo")) + 0, 5000u);
 }
