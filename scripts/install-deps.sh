@@ -11,6 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
   openssl  # scripts/make-test-pki.sh: the DDS Security profile's test PKI (docs/service.md)
+  ninja-build  # tests/oracle/mutation_check.cmake: one tree for both mutations (one file rebuilt)
 )
 # OMPL 1.5 for the OMPL bindings (ompl/, adcc::ompl) and the OMPL benchmarks, by default;
 # ADCC_WITH_OMPL=0 skips them (the core and the service build without OMPL). OMPL 1.5 links

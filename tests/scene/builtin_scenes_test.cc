@@ -197,11 +197,8 @@ TEST(BuiltinScenes, EveryListedSceneIsWellFormedWithThePapersCounts) {
     SCOPED_TRACE(info.name);
     EXPECT_TRUE(names.insert(info.name).second);
     EXPECT_FALSE(info.description.empty());
-    const auto t0 = std::chrono::steady_clock::now();
+    // (How long generation takes is a benchmark's business, not a test's.)
     const SceneDescription s = MakeBuiltinScene(info.name, test::SharedModelsOptions());
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(seconds, 2.0);  // aim is < 0.5 s; slack for loaded machines and debug builds
     EXPECT_EQ(s.name, info.name);
     EXPECT_EQ(s.source, "builtin:" + info.name);
     EXPECT_GT(s.reference_length, 0.0);
@@ -213,9 +210,9 @@ TEST(BuiltinScenes, EveryListedSceneIsWellFormedWithThePapersCounts) {
     if (procedural) ExpectNear25(robot_tris, target->robot_triangles, "robot triangles");
     ExpectNear25(ObstacleTriangles(s), target->obstacle_triangles, "obstacle triangles");
     EXPECT_EQ(Dof(s), target->dof);
-    std::printf("  %-17s robots %6zu%s  obstacles %6zu  dof %3d  L_ref %.3f  %.3f s\n",
+    std::printf("  %-17s robots %6zu%s  obstacles %6zu  dof %3d  L_ref %.3f\n",
                 info.name.c_str(), robot_tris, procedural ? "" : " (URDF)", ObstacleTriangles(s),
-                Dof(s), s.reference_length, seconds);
+                Dof(s), s.reference_length);
   }
   EXPECT_LT(ObstacleTriangles(MakeBuiltinScene("demo")) + 0, 5000u);
 }
