@@ -57,6 +57,7 @@ add_subdirectory(idl)     # the wire types (idlc)
 add_subdirectory(client)  # the DDS edge (adcc::wire) and adcc::client
 add_subdirectory(server)  # adccd
 add_subdirectory(cli)
+add_subdirectory(python)  # the Python package adcc (ADCC_BUILD_PYTHON, on when pybind11 is found)
 
 if(ADCC_BUILD_TESTS)
   enable_testing()

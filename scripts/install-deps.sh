@@ -10,6 +10,7 @@ PACKAGES=(
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
+  python3-dev python3-numpy python3-pytest pybind11-dev python3-pybind11  # the Python package (python/)
   openssl  # scripts/make-test-pki.sh: the DDS Security profile's test PKI (docs/service.md)
 )
 # Optional, benchmark peers only (bench/peer_ompl.cc): ADCC_BENCH_PEERS=1 scripts/install-deps.sh.
