@@ -6,8 +6,8 @@ from typing import Any, Callable, Iterator, Literal, Optional, Sequence, Union, 
 import numpy as np
 import numpy.typing as npt
 
-ArrayLike = npt.ArrayLike
-MethodName = Union[Literal["refined", "adaptive", "fixed"], "Method"]
+_ArrayLike = npt.ArrayLike
+_MethodName = Union[Literal["refined", "adaptive", "fixed"], "Method"]
 
 class Verdict(enum.IntEnum):
     FREE = 0
@@ -171,8 +171,8 @@ class Scene:
     @property
     def continuous(self) -> list[bool]: ...
     def info(self) -> dict[str, Any]: ...
-    def static_check(self, q: ArrayLike, all_pairs: bool = True) -> StaticResult: ...
-    def distance(self, q: ArrayLike, method: Literal["greedy", "exact", "approx", "collide"] = "greedy",
+    def static_check(self, q: _ArrayLike, all_pairs: bool = True) -> StaticResult: ...
+    def distance(self, q: _ArrayLike, method: Literal["greedy", "exact", "approx", "collide"] = "greedy",
                  epsilon: float = 0.0) -> list[PairDistance]: ...
     def sample_segments(self, n: int, seed: int = 1, kind: Literal["any", "colliding", "free"] = "any",
                         reach: float = 0.3) -> npt.NDArray[np.float64]: ...
@@ -186,14 +186,14 @@ class Checker:
     def scene(self) -> Scene: ...
     @property
     def threads(self) -> int: ...
-    def check_segment(self, q_a: ArrayLike, q_b: ArrayLike, *, method: MethodName = ..., epsilon: float = ...,
+    def check_segment(self, q_a: _ArrayLike, q_b: _ArrayLike, *, method: _MethodName = ..., epsilon: float = ...,
                       clearance: float = ..., delta: float = ..., free_prefix: bool = ..., max_bv_tests: int = ...,
                       max_seconds: float = ..., use_cache: bool = ..., deadline: float = ...) -> CheckResult: ...
-    def check_path(self, waypoints: ArrayLike, *, method: MethodName = ..., epsilon: float = ...,
+    def check_path(self, waypoints: _ArrayLike, *, method: _MethodName = ..., epsilon: float = ...,
                    clearance: float = ..., delta: float = ..., free_prefix: bool = ..., max_bv_tests: int = ...,
                    max_seconds: float = ..., use_cache: bool = ..., deadline: float = ...) -> CheckResult: ...
-    def check_batch(self, paths: Union[ArrayLike, Sequence[ArrayLike]], *, threads: Optional[int] = ...,
-                    method: MethodName = ..., epsilon: float = ..., clearance: float = ..., delta: float = ...,
+    def check_batch(self, paths: Union[_ArrayLike, Sequence[_ArrayLike]], *, threads: Optional[int] = ...,
+                    method: _MethodName = ..., epsilon: float = ..., clearance: float = ..., delta: float = ...,
                     free_prefix: bool = ..., max_bv_tests: int = ..., max_seconds: float = ...,
                     use_cache: bool = ..., deadline: float = ...) -> BatchResult: ...
     @property
@@ -279,12 +279,12 @@ class Client:
     def id(self) -> str: ...
     def upload_scene(self, scene: Union[Scene, str], srdf: str = "", models_dir: Optional[str] = None,
                      server_id: str = "") -> RemoteScene: ...
-    def check(self, scene: RemoteScene, paths: Union[ArrayLike, Sequence[ArrayLike]], *, method: MethodName = ...,
+    def check(self, scene: RemoteScene, paths: Union[_ArrayLike, Sequence[_ArrayLike]], *, method: _MethodName = ...,
               epsilon: float = ..., clearance: float = ..., delta: float = ..., free_prefix: bool = ...,
               max_bv_tests: int = ..., max_seconds: float = ..., use_cache: bool = ..., deadline: float = ...,
               server_id: str = ...) -> BatchResult: ...
-    def check_async(self, scene: RemoteScene, paths: Union[ArrayLike, Sequence[ArrayLike]],
-                    on_path: Optional[Callable[[int, CheckResult], None]] = None, *, method: MethodName = ...,
+    def check_async(self, scene: RemoteScene, paths: Union[_ArrayLike, Sequence[_ArrayLike]],
+                    on_path: Optional[Callable[[int, CheckResult], None]] = None, *, method: _MethodName = ...,
                     epsilon: float = ..., clearance: float = ..., delta: float = ..., free_prefix: bool = ...,
                     max_bv_tests: int = ..., max_seconds: float = ..., use_cache: bool = ..., deadline: float = ...,
                     server_id: str = ...) -> PendingCheck: ...

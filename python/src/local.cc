@@ -173,20 +173,18 @@ class PyChecker {
     const int threads = KwargInt(kwargs, "threads", threads_);
     CheckRequest request{scene_->scene->id(), ToPaths(paths_obj, scene_->scene->dof(), "paths"), o};
     const JobControl control{.deadline = Deadline(kwargs)};
-    std::vector<CheckResult> results;
-    std::shared_ptr<CheckerPool> pool;
-    double started, finished;
+    PyBatchResult b;
     {
-      py::gil_scoped_release unlocked;
-      pool = Pool(threads);
-      started = MonotonicSeconds();
-      results = pool->Check(scene_->scene, std::move(request), control);
-      finished = MonotonicSeconds();
+      py::gil_scoped_release unlocked;  // the results are converted without it too (plain C++)
+      const std::shared_ptr<CheckerPool> pool = Pool(threads);
+      const double started = MonotonicSeconds();
+      std::vector<CheckResult> results = pool->Check(scene_->scene, std::move(request), control);
+      const double finished = MonotonicSeconds();
+      b = ToPy(std::move(results), scene_->object_names);
+      b.threads = pool->threads();
+      b.started = started;
+      b.finished = finished;
     }
-    PyBatchResult b = ToPy(std::move(results), scene_->object_names);
-    b.threads = pool->threads();
-    b.started = started;
-    b.finished = finished;
     return b;
   }
 
