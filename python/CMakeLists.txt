@@ -79,6 +79,7 @@ install(FILES ${_adcc_py_sources} DESTINATION ${_adcc_py_dest}/adcc COMPONENT py
 # pytest, one CTest test per file (each collects tests, so pytest's "no tests" exit 5 cannot
 # pass for success; tests/conftest.py also turns it into a failure).
 if(ADCC_BUILD_TESTS AND NOT SKBUILD)
+  enable_testing()  # the top level enables it only after this folder (its tests/ come last)
   foreach(t scene check numpy gil remote examples)
     add_test(NAME Python.${t}
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py)

@@ -129,6 +129,10 @@ struct PairDistance {
   CheckStats stats;
 };
 
+void CheckThreads(int threads) {
+  if (threads < 0 || threads > 1024) throw InputError("options", "threads", "must be in 0..1024 (0 = every core)");
+}
+
 /// A scene's checker: workspaces for calls on the calling thread (one per concurrent caller)
 /// and a CheckerPool for batches, made on the first batch and re-made when `threads` changes.
 class PyChecker {
@@ -226,7 +230,7 @@ class PyChecker {
   };
 
   std::shared_ptr<CheckerPool> Pool(int threads) {
-    if (threads < 0) throw InputError("options", "threads", "must be >= 0 (0 = every core)");
+    CheckThreads(threads);
     std::lock_guard lock(mutex_);
     const int want = threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : threads;
     if (!pool_ || pool_->threads() != want) pool_ = std::make_shared<CheckerPool>(CheckerPoolOptions{want, cache_});
@@ -411,8 +415,11 @@ at once. With cache=True, partial queues of undecided and colliding segments are
 Options are keyword arguments: method ('refined', 'adaptive', 'fixed' or adcc.Method),
 epsilon (1e-3), clearance (0), delta (0.01, fixed only), free_prefix (False), max_bv_tests
 (2e8, 0 = none), max_seconds (30, 0 = none), use_cache (True), deadline (seconds from now, 0 = none).)")
-      .def(py::init<std::shared_ptr<SceneHandle>, int, bool>(), py::arg("scene"), py::arg("threads") = 1,
-           py::arg("cache") = true)
+      .def(py::init([](std::shared_ptr<SceneHandle> scene, int threads, bool cache) {
+             CheckThreads(threads);
+             return std::make_unique<PyChecker>(std::move(scene), threads, cache);
+           }),
+           py::arg("scene").none(false), py::arg("threads") = 1, py::arg("cache") = true)
       .def_property_readonly("scene", &PyChecker::scene)
       .def_property_readonly("threads", &PyChecker::threads)
       .def("check_segment", &PyChecker::Segment, py::arg("q_a"), py::arg("q_b"),

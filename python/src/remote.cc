@@ -128,6 +128,8 @@ std::shared_ptr<PyClient> MakeClient(uint32_t domain, const std::string& interfa
                                      bool multicast, double lease, const std::string& security_dir,
                                      const std::string& identity, const std::string& client_id, double connect_timeout,
                                      double grace) {
+  // DDS domain ids map to ports: Cyclone accepts 0..232.
+  if (domain > 232) throw InputError("Client", "domain", "must be in 0..232, got " + std::to_string(domain));
   if (!(lease > 0)) throw InputError("Client", "lease", "must be > 0 seconds");
   if (!(connect_timeout >= 0)) throw InputError("Client", "connect_timeout", "must be >= 0 seconds");
   if (!(grace >= 0)) throw InputError("Client", "grace", "must be >= 0 seconds");

@@ -97,3 +97,16 @@ def test_nothing_crashes_on_garbage(demo, checker):
             checker.check_batch(junk)
         with pytest.raises((adcc.InputError, TypeError)):
             checker.check_segment(junk, junk)
+
+
+def test_bad_constructor_arguments(demo):
+    with pytest.raises(TypeError):
+        adcc.Checker(None)
+    with pytest.raises(adcc.InputError, match="threads"):
+        adcc.Checker(demo, threads=-1)
+    with pytest.raises(adcc.InputError, match="threads"):
+        adcc.Checker(demo).check_batch(np.zeros((1, 2, demo.dof)), threads=100000)
+    with pytest.raises(adcc.InputError, match="domain"):
+        adcc.Client(domain=1000, connect_timeout=0)
+    with pytest.raises(adcc.InputError, match="kind"):
+        demo.sample_segments(2, kind="weird")
