@@ -49,7 +49,7 @@ def main():
         for threads in args.threads:
             checker = adcc.Checker(scene, threads=threads, cache=False)
             checker.check_batch(segs[:10], use_cache=False)  # the pool's threads start here, untimed
-            cpp, py = [], []
+            cpp, py, outside = [], [], []
             for _ in range(args.rounds):
                 out = subprocess.run([args.baseline, name, f.name, str(threads), str(args.reps + 1)], check=True,
                                      capture_output=True, text=True).stdout
@@ -62,17 +62,23 @@ def main():
                     dt = time.perf_counter() - t0
                     if rep:
                         py.append(dt)
+                        # The call's own time outside CheckerPool::Check (numpy in, results out):
+                        # the overhead measured inside one call, immune to the load between runs.
+                        outside.append(dt - (batch.finished - batch.started))
                 if list(verdicts) != base["verdicts"]:
                     sys.exit("verdicts differ between C++ and Python on %s" % name)
             row = {"scene": name, "segments": len(segs), "threads": threads, "cpp_median_s": statistics.median(cpp),
                    "python_median_s": statistics.median(py), "cpp_min_s": min(cpp), "python_min_s": min(py),
                    "samples": len(py), "counts": batch.counts()}
             row["ratio"] = row["python_median_s"] / row["cpp_median_s"]
+            row["outside_median_s"] = statistics.median(outside)
+            row["in_call_ratio"] = 1.0 + row["outside_median_s"] / (row["python_median_s"] - row["outside_median_s"])
             row["ratio_min"] = row["python_min_s"] / row["cpp_min_s"]
             rows.append(row)
-            print("%-16s threads %d: C++ %.2f ms, Python %.2f ms, ratio %.3f (of minima %.3f)" % (
-                name, threads, row["cpp_median_s"] * 1e3, row["python_median_s"] * 1e3, row["ratio"],
-                row["ratio_min"]), flush=True)
+            print("%-16s threads %d: C++ %.2f ms, Python %.2f ms, ratio %.3f (of minima %.3f); outside the pool "
+                  "%.3f ms (%.4fx)" % (name, threads, row["cpp_median_s"] * 1e3, row["python_median_s"] * 1e3,
+                                       row["ratio"], row["ratio_min"], row["outside_median_s"] * 1e3,
+                                       row["in_call_ratio"]), flush=True)
         os.unlink(f.name)
     out = pathlib.Path(args.out)
     out.with_suffix(".json").write_text(json.dumps(rows, indent=1) + "\n")
@@ -80,14 +86,17 @@ def main():
              "`PYTHONPATH=build/python nice -n 10 python3 bench/python_overhead.py` (%d rounds x %d repetitions, "
              "no cache; the C++ side is CheckerPool::Check in adcc_bench_python_baseline, the Python side "
              "adcc.Checker.check_batch timed around the whole call, numpy in and verdict arrays out). "
-             "Target: ratio <= 1.05." % (args.rounds, args.reps), "",
-             "| scene | threads | C++ median ms | Python median ms | ratio (medians) | ratio (minima) | verdicts |",
-             "|---|---|---|---|---|---|---|"]
+             "Target: ratio <= 1.05. The last columns measure the overhead inside each Python call: its time "
+             "outside CheckerPool::Check (BatchResult.started/finished), so they do not move with the machine's "
+             "load between runs as the cross-process ratio does." % (args.rounds, args.reps), "",
+             "| scene | threads | C++ median ms | Python median ms | ratio (medians) | ratio (minima) | "
+             "outside the pool, ms | in-call ratio | verdicts |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         c = r["counts"]
-        lines.append("| %s | %d | %.2f | %.2f | %.3f | %.3f | %d free, %d colliding |" % (
+        lines.append("| %s | %d | %.2f | %.2f | %.3f | %.3f | %.3f | %.4f | %d free, %d colliding |" % (
             r["scene"], r["threads"], r["cpp_median_s"] * 1e3, r["python_median_s"] * 1e3, r["ratio"], r["ratio_min"],
-            c["free"], c["colliding"]))
+            r["outside_median_s"] * 1e3, r["in_call_ratio"], c["free"], c["colliding"]))
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     try:
         import matplotlib
@@ -95,7 +104,10 @@ def main():
         import matplotlib.pyplot as plt
         fig, ax = plt.subplots(figsize=(6, 3))
         labels = ["%s\n%d thr" % (r["scene"].replace("builtin:", ""), r["threads"]) for r in rows]
-        ax.bar(labels, [r["ratio"] for r in rows], color="tab:blue")
+        xs = np.arange(len(rows))
+        ax.bar(xs - 0.2, [r["ratio"] for r in rows], 0.4, color="tab:blue", label="C++ process vs Python (medians)")
+        ax.bar(xs + 0.2, [r["in_call_ratio"] for r in rows], 0.4, color="tab:green", label="inside one call")
+        ax.set_xticks(xs, labels)
         ax.axhline(1.0, color="k", lw=0.8)
         ax.axhline(1.05, color="tab:red", lw=0.8, ls="--", label="target 1.05")
         ax.set(ylabel="Python / C++ (median time)", ylim=(0.9, max(1.1, max(r["ratio"] for r in rows) + 0.02)),
