@@ -21,13 +21,13 @@ from ._errors import (BlobError, BusyError, CancelledError, ConfigurationError, 
                       InputError, InvalidRequestError, MeshError, RobotModelError, SceneFileError, ServiceError,
                       UnavailableError)
 from ._adcc import (BatchResult, Checker, CheckResult, Client, ErrorCode, Method, PairDistance, PendingCheck,
-                    RemoteScene, Scene, ServerInfo, StaticResult, Stats, Verdict, Witness, builtin_scenes)
+                    RemoteScene, Scene, ServerInfo, StaticResult, Stats, Verdict, Witness, builtin_scenes, plan)
 
 __version__ = "0.1.0"
 
 __all__ = [
     "BatchResult", "Checker", "CheckResult", "Client", "ErrorCode", "Method", "PairDistance", "PendingCheck",
-    "RemoteScene", "Scene", "ServerInfo", "StaticResult", "Stats", "Verdict", "Witness", "builtin_scenes",
+    "RemoteScene", "Scene", "ServerInfo", "StaticResult", "Stats", "Verdict", "Witness", "builtin_scenes", "plan",
     "Error", "InputError", "RobotModelError", "MeshError", "SceneFileError", "ConfigurationError", "BlobError",
     "ServiceError", "UnavailableError", "DeadlineExceededError", "BusyError", "InvalidRequestError",
     "CancelledError",

@@ -1,6 +1,7 @@
 """Type stubs of the extension module adcc._adcc (python/src/*.cc); docs/python.md shows it in use."""
 
 import enum
+import types
 from typing import Any, Callable, Iterator, Literal, Optional, Sequence, Union, overload
 
 import numpy as np
@@ -179,6 +180,14 @@ class Scene:
 
 def builtin_scenes() -> list[tuple[str, str]]: ...
 
+def plan(scene: Scene, start: _ArrayLike, goal: _ArrayLike, *, seed: int = ..., time_limit: float = ...,
+         max_milestones: int = ..., rho: float = ..., connect_fraction: float = ..., smooth: int = ...,
+         on_progress: Optional[Callable[[dict[str, Any]], None]] = ..., progress_period: float = ...,
+         method: _MethodName = ..., epsilon: float = ..., clearance: float = ..., delta: float = ...,
+         max_bv_tests: int = ..., max_seconds: float = ..., use_cache: bool = ...) -> types.SimpleNamespace:
+    """SBL / A-SBL: a namespace with status, solved, message, certified, path ((k, dof) or None), length,
+    progress, check_stats and smoothed."""
+
 class Checker:
     """The dynamic checker of one scene, in process (GIL released while checking)."""
     def __init__(self, scene: Scene, threads: int = 1, cache: bool = True) -> None: ...
@@ -291,6 +300,12 @@ class Client:
     def cancel(self, request: Union[PendingCheck, int]) -> None: ...
     def servers(self) -> list[ServerInfo]: ...
     def wait_for_server(self, timeout: float = 10.0) -> bool: ...
+    def plan(self, scene: RemoteScene, start: _ArrayLike, goal: _ArrayLike, *, seed: int = ...,
+             time_limit: float = ..., max_milestones: int = ..., rho: float = ..., connect_fraction: float = ...,
+             smooth: int = ..., on_progress: Optional[Callable[[dict[str, Any]], None]] = ...,
+             progress_period: float = ..., method: _MethodName = ..., epsilon: float = ..., clearance: float = ...,
+             delta: float = ..., max_bv_tests: int = ..., max_seconds: float = ...,
+             use_cache: bool = ...) -> types.SimpleNamespace: ...
     def close(self) -> None: ...
     def __enter__(self) -> "Client": ...
     def __exit__(self, *args: Any) -> None: ...

@@ -17,6 +17,11 @@
 #include "adcc/core/check_stats.h"
 #include "adcc/core/types.h"
 
+namespace adcc {
+class Client;
+struct RemoteScene;
+}  // namespace adcc
+
 namespace adcc::python {
 
 namespace py = pybind11;
@@ -75,7 +80,12 @@ CheckOptions OptionsFromKwargs(const py::kwargs& kwargs, const std::vector<std::
 double KwargDouble(const py::kwargs& kwargs, const char* name, double fallback);
 int KwargInt(const py::kwargs& kwargs, const char* name, int fallback);
 
+/// SBL / A-SBL against adccd (plan.cc); Client.plan.
+py::object PlanRemote(Client& client, const RemoteScene& scene, py::handle start, py::handle goal,
+                      const py::kwargs& kwargs);
+
 void BindCommon(py::module_& m);
+void BindPlan(py::module_& m);
 void BindLocal(py::module_& m);
 void BindRemote(py::module_& m);
 

@@ -6,4 +6,5 @@ PYBIND11_MODULE(_adcc, m) {
   adcc::python::BindCommon(m);
   adcc::python::BindLocal(m);
   adcc::python::BindRemote(m);
+  adcc::python::BindPlan(m);
 }

@@ -320,6 +320,14 @@ Thread-safe; use it as a context manager or call close() to leave the domain.)")
             return c.get().WaitForServer(std::chrono::milliseconds(static_cast<int64_t>(timeout * 1000)));
           },
           py::arg("timeout") = 10.0)
+      .def(
+          "plan",
+          [](PyClient& c, const RemoteScene& scene, py::handle start, py::handle goal, const py::kwargs& kwargs) {
+            return PlanRemote(c.get(), scene, start, goal, kwargs);
+          },
+          py::arg("scene"), py::arg("start"), py::arg("goal"),
+          "adcc.plan against the server(s): each candidate path is one request (streamed, cancelled at its first "
+          "collision); the same keyword arguments and result.")
       .def("close", &PyClient::Close, "Leaves the domain; pending calls end with UnavailableError.")
       .def("__enter__", [](const std::shared_ptr<PyClient>& c) { return c; })
       .def("__exit__", [](PyClient& c, py::args) { c.Close(); });

@@ -161,3 +161,13 @@ def test_lost_server(demo):
                 c.check(remote, demo.sample_segments(1, seed=60), deadline=1)
     finally:
         d.stop()
+
+
+def test_remote_plan_equals_local(client, remote, demo):
+    seg = demo.sample_segments(1, seed=8, kind="colliding")[0]
+    far = client.plan(remote, seg[0], seg[1], seed=3, time_limit=120)
+    near = adcc.plan(demo, seg[0], seg[1], seed=3, time_limit=120)
+    assert far.solved and far.certified, far.message
+    assert adcc.Checker(demo).check_path(far.path).verdict == adcc.Verdict.FREE
+    if near.solved:  # the same answers to the same candidates: the same roadmap and path
+        np.testing.assert_array_equal(far.path, near.path)
