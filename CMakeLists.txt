@@ -58,6 +58,7 @@ add_subdirectory(idl)     # the wire types (idlc)
 add_subdirectory(client)  # the DDS edge (adcc::wire) and adcc::client
 add_subdirectory(server)  # adccd
 add_subdirectory(cli)
+add_subdirectory(python)  # the Python package adcc (ADCC_BUILD_PYTHON, on when pybind11 is found)
 
 # The OMPL bindings (ompl/, adcc::ompl, docs/ompl.md): only when OMPL is found (scripts/
 # install-deps.sh installs it); -DCMAKE_DISABLE_FIND_PACKAGE_ompl=ON builds without them.
