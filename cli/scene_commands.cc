@@ -51,18 +51,6 @@ CompiledScene Load(const SceneArgs& a) {
 
 namespace {
 
-const char* KindName(int32_t kind) {
-  switch (static_cast<flat::ObjectKind>(kind)) {
-    case flat::ObjectKind::kRobotLink:
-      return "robot_link";
-    case flat::ObjectKind::kFixedObstacle:
-      return "fixed_obstacle";
-    case flat::ObjectKind::kMovingObstacle:
-      return "moving_obstacle";
-  }
-  return "unknown";
-}
-
 int SceneCompile(const SceneArgs& a, const std::string& output) {
   const CompiledScene scene = Load(a);
   SaveCompiledScene(scene, output);
@@ -108,7 +96,7 @@ int SceneInfo(const SceneArgs& a) {
                        {"triangles", o.triangle_count},
                        {"bvh_nodes", o.rss_count},
                        {"obb_nodes", o.obb_count},
-                       {"kind", KindName(o.kind)},
+                       {"kind", flat::ObjectKindName(o.kind)},
                        {"moving", o.motion_count > 0}});
   }
   const auto& pc = scene.pair_counts();

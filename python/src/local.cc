@@ -28,18 +28,6 @@
 namespace adcc::python {
 namespace {
 
-const char* KindName(int32_t kind) {
-  switch (static_cast<flat::ObjectKind>(kind)) {
-    case flat::ObjectKind::kRobotLink:
-      return "robot_link";
-    case flat::ObjectKind::kFixedObstacle:
-      return "fixed_obstacle";
-    case flat::ObjectKind::kMovingObstacle:
-      return "moving_obstacle";
-  }
-  return "unknown";
-}
-
 bool EndsWith(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
@@ -87,7 +75,7 @@ py::dict Info(const SceneHandle& h) {
     d["triangles"] = o.triangle_count;
     d["bvh_nodes"] = o.rss_count;
     d["obb_nodes"] = o.obb_count;
-    d["kind"] = KindName(o.kind);
+    d["kind"] = flat::ObjectKindName(o.kind);
     d["moving"] = o.motion_count > 0;
     objects.append(d);
   }

@@ -62,6 +62,16 @@ struct DofRecord {
 
 enum class ObjectKind : int32_t { kRobotLink = 0, kFixedObstacle = 1, kMovingObstacle = 2 };
 
+/// The kind's name in JSON and Python ("robot_link", "fixed_obstacle", "moving_obstacle").
+inline const char* ObjectKindName(int32_t kind) {
+  switch (static_cast<ObjectKind>(kind)) {
+    case ObjectKind::kRobotLink: return "robot_link";
+    case ObjectKind::kFixedObstacle: return "fixed_obstacle";
+    case ObjectKind::kMovingObstacle: return "moving_obstacle";
+  }
+  return "unknown";
+}
+
 /// One rigid object: a robot link's merged collision geometry, or an obstacle. Its
 /// geometry is expressed in its frame; fixed obstacles live in the world frame (0).
 struct ObjectRecord {
