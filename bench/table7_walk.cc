@@ -8,7 +8,7 @@
 // spheres, so it rises (a step that lowers it by dU is tried with probability exp(-dU/T)).
 //
 //   build/bench/adcc_bench_table7 [--envs fig1a,fig11c,fig11c_9] [--smooth 1000,500,6000]
-//       [--step 0.02] [--temperature 0.02] [--max-steps 200000] [--time 1800] [--seed 1]
+//       [--step 0.003,0.02,0.01] [--temperature 0.02] [--max-steps 200000] [--time 1800] [--seed 1]
 // writes bench/results/table7.{md,csv}.
 #include <map>
 #include <sstream>
@@ -75,11 +75,12 @@ const std::map<std::string, std::vector<double>> kPaper = {{"fig1a", {40439, 82,
 
 int main(int argc, char** argv) {
   auto args = bench::Args(argc, argv,
-                          {{"envs", "fig1a,fig11c,fig11c_9"}, {"smooth", "1000,500,6000"}, {"step", "0.02"},
+                          {{"envs", "fig1a,fig11c,fig11c_9"}, {"smooth", "1000,500,6000"}, {"step", "0.003,0.02,0.01"},
                            {"temperature", "0.02"}, {"max-steps", "200000"}, {"time", "1800"}, {"seed", "1"}},
-                          "[--envs a,b] [--smooth N1,N2] [--step S] [--temperature T] [--max-steps M] [--time T]");
+                          "[--envs a,b] [--smooth N1,N2] [--step S1,S2] [--temperature T] [--max-steps M] [--time T]");
   const auto envs = bench::Split(args["envs"]);
   const auto smooth = bench::Split(args["smooth"]);
+  const auto steps = bench::Split(args["step"]);  // one per environment (the last one repeats)
   std::ostringstream md, csv;
   md << "# Table VII: random walk and path smoothing\n\nMachine: " << bench::CpuName()
      << " (2 shared cores; CPU time of the planner thread). Command: `build/bench/adcc_bench_table7 --envs "
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
     LocalPathChecker checker(env.scene);
     RandomWalkOptions w;
     w.seed = std::stoull(args["seed"]);
-    w.step = std::stod(args["step"]);
+    w.step = std::stod(steps[std::min(e, steps.size() - 1)]);
     w.temperature = std::stod(args["temperature"]);
     w.max_steps = std::stoull(args["max-steps"]);
     w.potential = [&](const Config& q) { return heights.Potential(q); };
