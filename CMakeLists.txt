@@ -14,7 +14,7 @@ option(ADCC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ADCC_BUILD_BENCH "Build the benchmarks" ON)
 option(ADCC_BUILD_EXAMPLES "Build the example programs" ON)
 option(ADCC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
-set(ADCC_MUTATION "" CACHE STRING "Test-only: build a broken core (lambda_half|drop_pair) the oracle tests must reject")
+set(ADCC_MUTATION "" CACHE STRING "Test-only: build a broken core (lambda_half|drop_pair|cell_lie) the oracle tests must reject")
 option(ADCC_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 set(ADCC_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with the shared robot models (models/); optional")

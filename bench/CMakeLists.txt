@@ -30,6 +30,9 @@ target_link_libraries(adcc_bench_cells PRIVATE adcc_bench_cells_lib)
 # Where a certified check's work goes, per verdict, on the peer benchmark's segments.
 adcc_bench(adcc_bench_breakdown breakdown.cc)
 target_link_libraries(adcc_bench_breakdown PRIVATE adcc_bench_cells_lib)
+# Cell certificates (issue 20): the default checker with and without them, compile time and blob size.
+adcc_bench(adcc_bench_cell_certificates cell_certificates.cc)
+target_link_libraries(adcc_bench_cell_certificates PRIVATE adcc_bench_cells_lib)
 # One long segment split over threads (CheckSegmentOnThreads) against one thread.
 adcc_bench(adcc_bench_one_segment one_segment.cc)
 target_link_libraries(adcc_bench_one_segment PRIVATE adcc_bench_cells_lib)

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "adcc/motion/cell_certificate.h"
 #include "adcc/core/errors.h"
 #include "adcc/core/format.h"
 #include "adcc/core/logger.h"
@@ -109,6 +110,27 @@ int SceneInfo(const SceneArgs& a) {
                 {"pruned", pc.pruned},
                 {"prune_threshold", scene.prune_threshold()},
                 {"before_culling", pc.candidates + pc.culled}};
+  // Cell certificates (motion/cell_certificate.h): what each active pair's tree covers.
+  const flat::Header& h = scene.header();
+  json cell_pairs = json::array();
+  for (const PairCellReport& r : ReportCells(scene)) {
+    const auto& pr = scene.pairs()[r.pair];
+    cell_pairs.push_back({{"a", scene.object_name(pr.a)},
+                          {"b", scene.object_name(pr.b)},
+                          {"joints", r.dims},
+                          {"nodes", r.nodes},
+                          {"boxes", r.boxes},
+                          {"certified_fine", r.certified_volume[0]},
+                          {"certified_coarse", r.certified_volume[1]}});
+  }
+  json cells = {{"fine_threshold", h.cell_thresholds[0]},
+                {"coarse_threshold", h.cell_thresholds[1]},
+                {"margin", h.cell_margin},
+                {"max_boxes_per_pair", h.cell_max_boxes_per_pair},
+                {"max_joints", h.cell_max_dims},
+                {"max_boxes", h.cell_max_boxes},
+                {"boxes", h.cell_boxes},
+                {"pairs", cell_pairs}};
   if (a.json) {
     std::cout << json{{"name", scene.name()},
                       {"id", scene.id().hex()},
@@ -117,6 +139,7 @@ int SceneInfo(const SceneArgs& a) {
                       {"joints", joints},
                       {"objects", objects},
                       {"pairs", pairs},
+                      {"cells", cells},
                       {"triangles", triangles},
                       {"blob_bytes", scene.bytes().size()},
                       {"reference_length", scene.reference_length()}}
@@ -146,6 +169,21 @@ int SceneInfo(const SceneArgs& a) {
       static_cast<unsigned long long>(pc.candidates + pc.culled), static_cast<unsigned long long>(pc.culled),
       static_cast<unsigned long long>(pc.candidates), static_cast<unsigned long long>(pc.pruned),
       scene.prune_threshold());
+  if (cell_pairs.empty()) {
+    std::printf("\ncell certificates: none\n");
+    return 0;
+  }
+  std::printf(
+      "\ncell certificates: %zu pairs, %llu sub-boxes evaluated (budget %llu, %u per pair, pairs with <= %u joints);\n"
+      "  share of each pair's joint box certified separated by > %g (used when epsilon + clearance <= it) and > %g:\n",
+      cell_pairs.size(), static_cast<unsigned long long>(h.cell_boxes),
+      static_cast<unsigned long long>(h.cell_max_boxes), h.cell_max_boxes_per_pair, h.cell_max_dims,
+      h.cell_thresholds[0], h.cell_thresholds[1]);
+  std::printf("  %-24s %-24s %6s %7s %8s %8s\n", "object a", "object b", "joints", "boxes", "fine", "coarse");
+  for (const auto& c : cell_pairs)
+    std::printf("  %-24s %-24s %6u %7u %7.1f%% %7.1f%%\n", c["a"].get<std::string>().c_str(),
+                c["b"].get<std::string>().c_str(), c["joints"].get<uint32_t>(), c["boxes"].get<uint32_t>(),
+                100.0 * c["certified_fine"].get<double>(), 100.0 * c["certified_coarse"].get<double>());
   return 0;
 }
 
@@ -265,6 +303,7 @@ int SceneSrdf(const SceneArgs& a, double epsilon, int sampled, uint32_t max_boxe
   co.prune_max_boxes = max_boxes;
   co.prune_max_dims = std::numeric_limits<uint32_t>::max();  // one robot: try every pair
   co.prune_max_total_boxes = std::numeric_limits<uint64_t>::max();
+  co.cell_certificates = false;  // only the whole-box proofs become SRDF entries
   const CompiledScene scene = CompileScene(description, co);
   const auto frames = scene.frames();
   const auto objects = scene.objects();

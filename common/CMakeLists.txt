@@ -11,15 +11,17 @@ target_link_libraries(adcc_core
   PRIVATE $<BUILD_INTERFACE:adcc_build_options> fcl assimp::assimp urdfdom::urdfdom_model yaml-cpp
           tinyxml2::tinyxml2 OpenSSL::Crypto)
 set_target_properties(adcc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# Mutation check of the tests (issue 19): ADCC_MUTATION=lambda_half|drop_pair builds a
+# Mutation check of the tests (issue 19): ADCC_MUTATION=lambda_half|drop_pair|cell_lie builds a
 # deliberately unsound core that the independent oracle (tests/oracle/) must reject. Only the
 # one file changes (so the rest of the build is shared); empty, the default, is the product.
 if(ADCC_MUTATION STREQUAL "lambda_half")
   set_source_files_properties(src/motion/motion_bounds.cc PROPERTIES COMPILE_DEFINITIONS ADCC_MUTATION_LAMBDA_HALF)
 elseif(ADCC_MUTATION STREQUAL "drop_pair")
   set_source_files_properties(src/scene/compile_pairs.cc PROPERTIES COMPILE_DEFINITIONS ADCC_MUTATION_DROP_PAIR)
+elseif(ADCC_MUTATION STREQUAL "cell_lie")
+  set_source_files_properties(src/motion/cell_certificate.cc PROPERTIES COMPILE_DEFINITIONS ADCC_MUTATION_CELL_LIE)
 elseif(NOT ADCC_MUTATION STREQUAL "")
-  message(FATAL_ERROR "ADCC_MUTATION must be lambda_half, drop_pair or empty, not '${ADCC_MUTATION}'")
+  message(FATAL_ERROR "ADCC_MUTATION must be lambda_half, drop_pair, cell_lie or empty, not '${ADCC_MUTATION}'")
 endif()
 
 # The installable package (see tests/cmake_consumer): find_package(adcc) gives adcc::core;

@@ -4,6 +4,7 @@
 #include <deque>
 
 #include "adcc/kinematics/forward_kinematics.h"
+#include "adcc/motion/cell_certificate.h"
 #include "adcc/proximity/static_check.h"
 #include "internal/path_queue.h"
 
@@ -11,14 +12,17 @@ namespace adcc::internal {
 namespace {
 
 // All candidate pairs at q by OBB collision; the first colliding pair, or -1.
-int CollidingPair(const CompiledScene& scene, const Config& q, CheckerWorkspace& ws, std::vector<Pose>& X,
-                  CheckStats& stats) {
+// Pairs whose cell certificate holds q (motion/cell_certificate.h) are proven apart there and
+// skipped, when `use_cells`.
+int CollidingPair(const CompiledScene& scene, const Config& q, bool use_cells, CheckerWorkspace& ws,
+                  std::vector<Pose>& X, CheckStats& stats) {
   ForwardKinematics(scene, q.data(), X);
   ++stats.fk_configs;
   CheckStats c;
   int hit = -1;
   const auto pairs = scene.pairs_for(0.0);  // overlap tests: pruned pairs never overlap
   for (size_t p = 0; p < pairs.size() && hit < 0; ++p) {
+    if (use_cells && CellLevelAt(scene, static_cast<uint32_t>(p), q.data()) > 0.0) continue;
     const Pose X_AB = X[scene.objects()[pairs[p].a].frame].inverse() * X[scene.objects()[pairs[p].b].frame];
     ++stats.distance_queries;
     if (ObbCollide(scene, pairs[p].a, pairs[p].b, X_AB, c, ws.stack)) hit = static_cast<int>(p);
@@ -48,7 +52,7 @@ CheckResult FixedResolutionPath(const CompiledScene& scene, const std::vector<Co
   };
   // Endpoints first.
   for (size_t w = 0; w < waypoints.size(); ++w) {
-    const int hit = CollidingPair(scene, waypoints[w], ws, X, r.stats);
+    const int hit = CollidingPair(scene, waypoints[w], o.use_cells, ws, X, r.stats);
     if (hit >= 0) {
       const size_t seg = w == 0 ? 0 : w - 1;
       collide_at(seg, w == 0 ? 0.0 : 1.0, hit);
@@ -84,7 +88,7 @@ CheckResult FixedResolutionPath(const CompiledScene& scene, const std::vector<Co
         }
       }
       CheckerWorkspace::Interpolate(q_a, q_b, tm, q);
-      const int hit = CollidingPair(scene, q, ws, X, r.stats);
+      const int hit = CollidingPair(scene, q, o.use_cells, ws, X, r.stats);
       if (hit >= 0) {
         collide_at(seg, tm, hit);
         return r;

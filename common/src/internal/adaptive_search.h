@@ -45,6 +45,7 @@ class AdaptiveSearch : SegmentSearch {
   bool Certified(const QueueEntry& e) {
     const double lambda = SubLambda(e.pair, e.t1, e.t2);
     if (CertifiedSeparated(lambda, e.eta1, e.eta2)) return true;
+    if (CellCertified(e.pair, e.t1, e.t2)) return true;  // proven at compile time
     return lambda < kLocalBoundReach * (e.eta1 + e.eta2) &&
            CertifiedSeparated(LocalSubLambda(e.pair, e.t1, e.t2, work), e.eta1,
                               e.eta2);
@@ -88,6 +89,7 @@ class AdaptiveSearch : SegmentSearch {
     const QueueEntry e = st_.heap.back();
     st_.heap.pop_back();
     ++work.queue_pops;
+    CountPop(e.pair);
     if (Certified(e))  // inequality (1)
       return st_.heap.empty() ? StepStatus::kFree : StepStatus::kOpen;
     const double tm = 0.5 * (e.t1 + e.t2);

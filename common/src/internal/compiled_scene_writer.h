@@ -40,6 +40,16 @@ struct SceneSections {
   std::vector<double> node_alpha;  ///< per RSS node of moving objects, per motion term
   flat::PairCounts pair_counts{};
   double prune_threshold = 0.0;  ///< see flat::Header; pairs with pruned = 1 must come last
+  /// Cell certificates (motion/cell_certificate.h): empty, or one tree record per pair.
+  std::vector<flat::CellTreeRecord> cell_trees;
+  std::vector<flat::CellDim> cell_dims;
+  std::vector<flat::CellNode> cell_nodes;
+  double cell_thresholds[2] = {0.0, 0.0};
+  double cell_margin = 0.0;
+  uint32_t cell_max_boxes_per_pair = 0;
+  uint32_t cell_max_dims = 0;
+  uint64_t cell_max_boxes = 0;
+  uint64_t cell_boxes = 0;
 };
 
 /// Writes header and sections, the scene's name and source appended to the strings, and validates

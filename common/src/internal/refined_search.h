@@ -86,6 +86,10 @@ class RefinedSearch : SegmentSearch {
     const RefinedEntry e = heap.back();
     heap.pop_back();
     ++work.queue_pops;
+    CountPop(e.pair);
+    // The cell certificates prove the whole object pair separated here: no BV pair below it
+    // needs a test.
+    if (CellCertified(e.pair, e.t1, e.t2)) return heap.empty() ? StepStatus::kFree : StepStatus::kOpen;
     StepStatus status = StepStatus::kOpen;
     Descend(e, [&](int32_t x1, int32_t x2, int32_t i, int32_t j) {
       const double tm = 0.5 * (e.t1 + e.t2);
@@ -129,6 +133,7 @@ class RefinedSearch : SegmentSearch {
       const RefinedEntry e = q.back();
       q.pop_back();
       ++work.queue_pops;
+      if (CellCertified(e.pair, e.t1, e.t2)) continue;
       Descend(e, [&](int32_t x1, int32_t x2, int32_t i, int32_t j) {
         const double tm = 0.5 * (e.t1 + e.t2);
         if (!(e.t1 < tm && tm < e.t2)) {

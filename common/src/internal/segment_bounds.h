@@ -10,6 +10,7 @@
 #include "adcc/checker/check_types.h"
 #include "adcc/checker/dynamic_checker.h"
 #include "adcc/checker/segment_state.h"
+#include "adcc/motion/cell_certificate.h"
 #include "adcc/motion/motion_bounds.h"
 #include "adcc/proximity/distance_queries.h"
 #include "adcc/scene/compiled_scene.h"
@@ -67,8 +68,20 @@ struct SegmentSearch {
         st_(st),
         id_(id),
         pairs_(scene.pairs_for(o.epsilon + o.clearance)),
-        travel_(scene.dof()) {
+        travel_(scene.dof()),
+        use_cells_(o.use_cells && o.epsilon + o.clearance <= scene.cell_threshold()) {
     StraightTravel(st.q_a, st.q_b, travel_.data());
+  }
+
+  /// Cell certificates (motion/cell_certificate.h): pair p proven separated by more than
+  /// epsilon + clearance over the whole sub-segment [t1, t2], no distance query needed.
+  bool CellCertified(uint32_t p, double t1, double t2) const {
+    return use_cells_ && CellsCertifySegment(scene_, p, st_.q_a.data(), st_.q_b.data(), t1, t2, o_.epsilon + o_.clearance);
+  }
+
+  /// Observation for benchmarks (CheckerWorkspace::pops_per_pair).
+  void CountPop(uint32_t p) const {
+    if (ws_.pops_per_pair != nullptr && p < ws_.pops_per_pair->size()) ++(*ws_.pops_per_pair)[p];
   }
 
   /// Lemma 2 over sub-segment [t1, t2] of pair p with the factors taken at its start
@@ -92,6 +105,7 @@ struct SegmentSearch {
   uint32_t id_;
   std::span<const flat::PairRecord> pairs_;
   std::vector<double> travel_;  ///< |q_b - q_a| per dof
+  bool use_cells_;
 };
 
 /// LocalSubLambda is tried only where the global bound fails inequality (1) by less than this

@@ -7,6 +7,8 @@
 #include <iterator>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "adcc/core/errors.h"
 #include "adcc/core/format.h"
@@ -53,6 +55,9 @@ void CompiledScene::Validate(std::span<const std::byte> bytes) {
   CheckSection<flat::PairRecord>(h, flat::kPairs, n, "pairs");
   CheckSection<char>(h, flat::kStrings, n, "strings");
   CheckSection<double>(h, flat::kNodeAlphas, n, "node alphas");
+  CheckSection<flat::CellTreeRecord>(h, flat::kCellTrees, n, "cell trees");
+  CheckSection<flat::CellDim>(h, flat::kCellDims, n, "cell dims");
+  CheckSection<flat::CellNode>(h, flat::kCellNodes, n, "cell nodes");
 
   // Every index must stay in range, so that a corrupt or hostile blob cannot make a query
   // read out of bounds. The checksum catches accidents; this catches everything else.
@@ -117,6 +122,66 @@ void CompiledScene::Validate(std::span<const std::byte> bytes) {
   if (!(std::isfinite(h.prune_threshold) && h.prune_threshold >= 0.0)) Fail("prune threshold must be finite and >= 0");
   if (h.active_pairs == pairs.size() && h.prune_threshold != 0.0) Fail("prune threshold without pruned pairs");
   if (h.pair_counts.pruned + h.pair_counts.culled != pairs.size() - h.active_pairs) Fail("pruned pair count mismatch");
+  ValidateCells(s, h);
+}
+
+// Cell certificates: one tree per pair; every tree's dims name distinct dofs with a finite
+// root box, its nodes form a tree (children after their parent, inside the range, splits
+// inside the box) and every leaf level is -1 or one of the header's thresholds. A blob can
+// still lie about what is certified (as about pruned pairs): the id (SHA-256) says whose
+// compiler made it.
+void CompiledScene::ValidateCells(const CompiledScene& s, const flat::Header& h) {
+  const auto& sec = h.sections;
+  if (sec[flat::kCellTrees].count != sec[flat::kPairs].count) Fail("cell trees: one record per pair expected");
+  for (double t : h.cell_thresholds)
+    if (!(std::isfinite(t) && t >= 0.0)) Fail("cell thresholds must be finite and >= 0");
+  if (!(std::isfinite(h.cell_margin) && h.cell_margin >= 0.0)) Fail("cell margin must be finite and >= 0");
+  const auto dofs = s.dofs();
+  std::vector<double> lo, hi;
+  std::vector<std::pair<uint32_t, uint32_t>> stack;  // node, depth
+  for (uint32_t p = 0; p < sec[flat::kPairs].count; ++p) {
+    const flat::CellTreeRecord& t = s.cell_tree(p);
+    if (t.node_count == 0) continue;
+    if (!(t.node_begin <= sec[flat::kCellNodes].count && t.node_count <= sec[flat::kCellNodes].count - t.node_begin) ||
+        !(t.dim_begin <= sec[flat::kCellDims].count && t.dim_count <= sec[flat::kCellDims].count - t.dim_begin) ||
+        t.dim_count == 0 || t.dim_count > 64)
+      Fail("cell tree of pair " + std::to_string(p) + " out of range");
+    const auto dims = s.cell_dims(t);
+    lo.clear();
+    hi.clear();
+    for (size_t i = 0; i < dims.size(); ++i) {
+      const flat::CellDim& d = dims[i];
+      if (d.dof < 0 || static_cast<size_t>(d.dof) >= dofs.size() || !std::isfinite(d.lower) ||
+          !std::isfinite(d.upper) || !(d.lower < d.upper))
+        Fail("cell tree of pair " + std::to_string(p) + ": bad dimension " + std::to_string(i));
+      for (size_t j = 0; j < i; ++j)
+        if (dims[j].dof == d.dof) Fail("cell tree of pair " + std::to_string(p) + ": repeated dof");
+    }
+    const auto nodes = s.cell_nodes(t);
+    for (uint32_t i = 0; i < nodes.size(); ++i) {
+      const flat::CellNode& nd = nodes[i];
+      if (nd.dim >= 0) {
+        if (static_cast<uint32_t>(nd.dim) >= t.dim_count || nd.child <= static_cast<int32_t>(i) ||
+            static_cast<uint64_t>(nd.child) + 1 >= nodes.size() || !std::isfinite(nd.split))
+          Fail("cell tree of pair " + std::to_string(p) + ": bad node " + std::to_string(i));
+      } else if (!(nd.level == -1.0 || (nd.level > 0.0 && (nd.level == h.cell_thresholds[0] ||
+                                                            nd.level == h.cell_thresholds[1])))) {
+        Fail("cell tree of pair " + std::to_string(p) + ": leaf " + std::to_string(i) + " has an unknown level");
+      }
+    }
+    // Children strictly after their parents bounds every walk; each node must have exactly one
+    // parent (a DAG would certify one box twice, harmless, but it is not what we write).
+    std::vector<uint8_t> seen(nodes.size(), 0);
+    seen[0] = 1;
+    for (uint32_t i = 0; i < nodes.size(); ++i) {
+      if (!seen[i]) Fail("cell tree of pair " + std::to_string(p) + ": node " + std::to_string(i) + " unreachable");
+      if (nodes[i].dim < 0) continue;
+      for (int32_t c : {nodes[i].child, nodes[i].child + 1}) {
+        if (seen[c]) Fail("cell tree of pair " + std::to_string(p) + ": node " + std::to_string(c) + " shared");
+        seen[c] = 1;
+      }
+    }
+  }
 }
 
 CompiledScene CompiledScene::FromBytes(std::span<const std::byte> bytes) {

@@ -28,6 +28,13 @@ CompiledScene WriteCompiledScene(const SceneSections& b, std::string_view name, 
   h.active_pairs = 0;
   for (const flat::PairRecord& p : b.pairs) h.active_pairs += p.pruned == 0;
   h.reference_length = reference_length;
+  h.cell_thresholds[0] = b.cell_thresholds[0];
+  h.cell_thresholds[1] = b.cell_thresholds[1];
+  h.cell_margin = b.cell_margin;
+  h.cell_max_boxes_per_pair = b.cell_max_boxes_per_pair;
+  h.cell_max_dims = b.cell_max_dims;
+  h.cell_max_boxes = b.cell_max_boxes;
+  h.cell_boxes = b.cell_boxes;
   StringTable strings = b.strings;
   h.scene_name = strings.Add(name);
   h.scene_source = strings.Add(source);
@@ -43,6 +50,13 @@ CompiledScene WriteCompiledScene(const SceneSections& b, std::string_view name, 
   Place(blob, h, flat::kMotionTerms, b.motion);
   Place(blob, h, flat::kPairs, b.pairs);
   Place(blob, h, flat::kNodeAlphas, b.node_alpha);
+  // Without certificates every pair still gets an (empty) tree record, so that the checkers
+  // index one array by pair.
+  std::vector<flat::CellTreeRecord> trees = b.cell_trees;
+  if (trees.empty()) trees.resize(b.pairs.size(), flat::CellTreeRecord{});
+  Place(blob, h, flat::kCellTrees, trees);
+  Place(blob, h, flat::kCellDims, b.cell_dims);
+  Place(blob, h, flat::kCellNodes, b.cell_nodes);
   Place(blob, h, flat::kStrings, std::vector<char>(strings.data().begin(), strings.data().end()));
   h.total_size = blob.size();
   h.checksum = Fnv1a(std::span<const std::byte>(blob).subspan(sizeof(flat::Header)));

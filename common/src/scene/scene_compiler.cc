@@ -8,7 +8,10 @@
 #include <vector>
 
 #include "adcc/core/errors.h"
+#include "adcc/checker/check_types.h"
+#include "adcc/motion/cell_certificate.h"
 #include "adcc/motion/pair_pruning.h"
+#include "internal/pair_box_proof.h"
 #include "internal/scene_build.h"
 
 namespace adcc {
@@ -121,6 +124,54 @@ CompiledScene CompileScene(const SceneDescription& scene, const CompileOptions& 
     // or (pruning off) the smallest swept-sphere gap.
     b.out.prune_threshold = proven.empty() && culled.empty() ? 0.0 : options.prune_pairs ? threshold : culled_gap;
     compiled = internal::WriteCompiledScene(b.out, scene.name, scene.source, scene.reference_length, num_robots);
+  }
+
+  // Stage 6: cell certificates for the active pairs, on the final pair order (trees are
+  // indexed by pair). Pairs with fewer joints between them first: their boxes are small and
+  // their trees fine, and they are the self pairs that sweep close by.
+  ADCC_ASSERT(compiled.pairs().size() == b.out.pairs.size());
+  if (options.cell_certificates && compiled.header().active_pairs > 0) {
+    CellCertificateOptions co;
+    co.thresholds[0] = options.cell_fine_threshold >= 0.0 ? options.cell_fine_threshold : CheckOptions{}.epsilon;
+    co.thresholds[1] = options.cell_coarse_threshold >= 0.0 ? options.cell_coarse_threshold
+                                                            : (threshold > 0.0 ? threshold : PruneThreshold(scene, options));
+    if (co.thresholds[1] < co.thresholds[0]) std::swap(co.thresholds[0], co.thresholds[1]);
+    co.max_dims = options.cell_max_dims;
+    if (co.thresholds[0] > 0.0) {
+      const auto active = static_cast<uint32_t>(compiled.header().active_pairs);
+      std::vector<std::pair<uint32_t, uint32_t>> order;  // (dims, pair)
+      for (uint32_t p = 0; p < active; ++p)
+        order.emplace_back(internal::PairBoxProof(compiled, p).dims().size(), p);
+      std::stable_sort(order.begin(), order.end());
+      b.out.cell_trees.assign(b.out.pairs.size(), flat::CellTreeRecord{});
+      uint64_t spent = 0;
+      for (const auto& [ndims, p] : order) {
+        if (ndims == 0 || ndims > co.max_dims || spent >= options.cell_max_boxes) continue;
+        co.max_boxes = static_cast<uint32_t>(
+            std::min<uint64_t>(options.cell_max_boxes_per_pair, options.cell_max_boxes - spent));
+        CellTree t = BuildCellTree(compiled, p, co);
+        spent += t.boxes;
+        if (t.nodes.empty()) continue;
+        flat::CellTreeRecord& r = b.out.cell_trees[p];
+        r.node_begin = static_cast<uint32_t>(b.out.cell_nodes.size());
+        r.node_count = static_cast<uint32_t>(t.nodes.size());
+        r.dim_begin = static_cast<uint32_t>(b.out.cell_dims.size());
+        r.dim_count = static_cast<uint32_t>(t.dims.size());
+        r.boxes = t.boxes;
+        r.certified_volume[0] = t.certified_volume[0];
+        r.certified_volume[1] = t.certified_volume[1];
+        b.out.cell_nodes.insert(b.out.cell_nodes.end(), t.nodes.begin(), t.nodes.end());
+        b.out.cell_dims.insert(b.out.cell_dims.end(), t.dims.begin(), t.dims.end());
+      }
+      b.out.cell_thresholds[0] = co.thresholds[0];
+      b.out.cell_thresholds[1] = co.thresholds[1] > co.thresholds[0] ? co.thresholds[1] : 0.0;
+      b.out.cell_margin = co.margin;
+      b.out.cell_max_boxes_per_pair = options.cell_max_boxes_per_pair;
+      b.out.cell_max_dims = options.cell_max_dims;
+      b.out.cell_max_boxes = options.cell_max_boxes;
+      b.out.cell_boxes = spent;
+      compiled = internal::WriteCompiledScene(b.out, scene.name, scene.source, scene.reference_length, num_robots);
+    }
   }
   return compiled;
 }

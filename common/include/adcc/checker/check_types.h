@@ -54,6 +54,10 @@ struct CheckOptions {
   bool free_prefix = false;
   /// Use (and fill) the partial-queue cache.
   bool use_cache = true;
+  /// Skip a pair on sub-segments the scene's cell certificates prove it separated over
+  /// (motion/cell_certificate.h; only when epsilon + clearance is within their level). Off
+  /// only to measure what they save: the verdict is certified either way.
+  bool use_cells = true;
 };
 
 /// Why a result is not a decided verdict (or why it failed). kOk for free and colliding.

@@ -45,6 +45,9 @@ class CheckerWorkspace {
   void ClearPoses();
 
   size_t max_cached_configs = 4096;  ///< bound on the FK cache; cleared wholesale when full
+  /// Observation only (benchmarks): when set, queue pops are counted per pair index (sized by
+  /// the caller to scene.pairs().size()).
+  std::vector<uint64_t>* pops_per_pair = nullptr;
 
  private:
   struct Key {

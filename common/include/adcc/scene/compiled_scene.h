@@ -6,6 +6,7 @@
 // workspaces.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <span>
 #include <string>
@@ -81,6 +82,17 @@ class CompiledScene {
     return section<double>(flat::kNodeAlphas).subspan(o.node_alpha_begin + size_t{node} * o.motion_count, o.motion_count);
   }
 
+  /// Cell certificates (motion/cell_certificate.h): pair p's tree, its joints and its nodes.
+  const flat::CellTreeRecord& cell_tree(uint32_t p) const { return section<flat::CellTreeRecord>(flat::kCellTrees)[p]; }
+  std::span<const flat::CellDim> cell_dims(const flat::CellTreeRecord& t) const {
+    return section<flat::CellDim>(flat::kCellDims).subspan(t.dim_begin, t.dim_count);
+  }
+  std::span<const flat::CellNode> cell_nodes(const flat::CellTreeRecord& t) const {
+    return section<flat::CellNode>(flat::kCellNodes).subspan(t.node_begin, t.node_count);
+  }
+  /// The largest separation a cell leaf is certified at (0 when the scene has no certificates).
+  double cell_threshold() const { return std::max(header().cell_thresholds[0], header().cell_thresholds[1]); }
+
   std::string_view str(flat::Name n) const {
     auto s = section<char>(flat::kStrings);
     return {s.data() + n.offset, n.length};
@@ -103,6 +115,7 @@ class CompiledScene {
     return {reinterpret_cast<const T*>(data_ + r.offset), static_cast<size_t>(r.count)};
   }
   static void Validate(std::span<const std::byte> bytes);
+  static void ValidateCells(const CompiledScene& s, const flat::Header& h);
 
   std::shared_ptr<const void> keep_alive_;
   const std::byte* data_ = nullptr;

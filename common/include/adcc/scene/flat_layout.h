@@ -15,7 +15,8 @@
 namespace adcc::flat {
 
 inline constexpr char kMagic[8] = {'A', 'D', 'C', 'C', 'S', 'C', 'N', '1'};
-inline constexpr uint32_t kVersion = 4;  ///< 3: certified pair pruning; 4: culled pairs kept after the pruned ones
+inline constexpr uint32_t kVersion = 5;  ///< 3: certified pair pruning; 4: culled pairs kept after the pruned ones;
+                                         ///< 5: cell certificates
 inline constexpr size_t kSectionAlign = 64;  ///< every section starts on a cache line
 
 /// A rigid transform X = [R | t], R row-major.
@@ -149,6 +150,36 @@ struct PairRecord {
   uint32_t pruned;  ///< 1: certified never within Header::prune_threshold (such pairs come last)
 };
 
+/// Cell certificates (issue 20, motion/cell_certificate.h): per pair, a bisection tree over the box
+/// of the joints between its two objects whose leaves are certified separated or not. One
+/// record per PairRecord (same index); node_count 0: no tree.
+struct CellTreeRecord {
+  uint32_t node_begin, node_count;  ///< CellNodes section; node 0 of the range is the root box
+  uint32_t dim_begin, dim_count;    ///< CellDims section: the tree's joints and its root box
+  uint32_t boxes;                   ///< sub-boxes evaluated when it was built
+  uint32_t reserved;
+  double certified_volume[2];       ///< share of the root box certified at Header::cell_thresholds[i]
+};
+
+/// One joint of a cell tree: the dof and its range in the root box.
+struct CellDim {
+  int32_t dof;
+  int32_t reserved;
+  double lower, upper;
+};
+
+/// A node of a cell tree. Internal (`dim >= 0`): split at `split` along tree dimension `dim`;
+/// children `child` (values <= split) and `child + 1` (values >= split), relative to the
+/// tree's node_begin. Leaf (`dim < 0`): `level` is the largest of Header::cell_thresholds the
+/// pair is certified separated by over the whole box (grown by Header::cell_margin per joint),
+/// or -1 when it is not certified.
+struct CellNode {
+  double split;
+  int32_t dim;
+  int32_t child;
+  double level;
+};
+
 enum Section : uint32_t {
   kFrames = 0,
   kDofs,
@@ -161,6 +192,9 @@ enum Section : uint32_t {
   kPairs,
   kStrings,
   kNodeAlphas,  ///< per-BV Lemma 2 factors (refined checker): double
+  kCellTrees,   ///< one CellTreeRecord per PairRecord
+  kCellDims,
+  kCellNodes,
   kNumSections
 };
 
@@ -197,6 +231,15 @@ struct Header {
   /// this distance (epsilon + clearance) over the joint-limit box; 0 when there are none.
   double prune_threshold;
   uint64_t active_pairs;  ///< leading PairRecords that are not pruned
+  /// Cell certificates: the separations leaves are certified at (ascending; 0 when unused), the
+  /// margin every certified box was grown by (covers rounding of the joint values a checker
+  /// computes), and the budgets they were built with.
+  double cell_thresholds[2];
+  double cell_margin;
+  uint32_t cell_max_boxes_per_pair;
+  uint32_t cell_max_dims;
+  uint64_t cell_max_boxes;
+  uint64_t cell_boxes;  ///< sub-boxes evaluated over all pairs
 };
 
 #define ADCC_FLAT_RECORD(T) \
@@ -211,6 +254,9 @@ ADCC_FLAT_RECORD(RssNode);
 ADCC_FLAT_RECORD(ObbNode);
 ADCC_FLAT_RECORD(MotionTerm);
 ADCC_FLAT_RECORD(PairRecord);
+ADCC_FLAT_RECORD(CellTreeRecord);
+ADCC_FLAT_RECORD(CellDim);
+ADCC_FLAT_RECORD(CellNode);
 ADCC_FLAT_RECORD(Header);
 #undef ADCC_FLAT_RECORD
 

@@ -24,6 +24,19 @@ struct CompileOptions {
   /// Sub-boxes over all pairs (in pair order) before pruning stops trying: bounds compile time
   /// on scenes with many pairs; deterministic, so scene ids stay reproducible.
   uint64_t prune_max_total_boxes = 50'000;
+
+  /// Cell certificates (motion/cell_certificate.h): per active pair with at most
+  /// cell_max_dims joints between its objects, a tree of joint boxes certified separated, so
+  /// that checks skip the pair where a sub-segment stays inside certified boxes.
+  bool cell_certificates = true;
+  /// The levels leaves are certified at; < 0: the default epsilon (CheckOptions, 1e-3) and the
+  /// pruning threshold.
+  double cell_fine_threshold = -1.0;
+  double cell_coarse_threshold = -1.0;
+  uint32_t cell_max_boxes_per_pair = 4096;
+  uint32_t cell_max_dims = 3;
+  /// Sub-boxes over all pairs (fewest joints first, then pair order): bounds compile time.
+  uint64_t cell_max_boxes = 40'000;
 };
 
 /// The threshold CompileScene proves pruned pairs for, given the options (resolves "auto").

@@ -1,0 +1,110 @@
+// The proof both certified pair pruning (motion/pair_pruning.h) and cell certificates
+// (motion/cell_certificate.h) rest on: pair p is separated by more than T over a box of the
+// joints between its objects when GREEDY-DIST's lower bound d at the box centre exceeds T plus
+// Lemma 2's lambda over the half-box (every q of the box is reached from the centre by a
+// straight segment of travel <= the half-widths), compared by CertifiedSeparated's
+// rounding-safe form of inequality (1). The joints above the pair's common frame move both
+// objects alike, so they are held anywhere (at their midpoints).
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "adcc/kinematics/forward_kinematics.h"
+#include "adcc/motion/motion_bounds.h"
+#include "adcc/proximity/distance_queries.h"
+#include "adcc/scene/compiled_scene.h"
+
+namespace adcc::internal {
+
+class PairBoxProof {
+ public:
+  PairBoxProof(const CompiledScene& scene, uint32_t p) : scene_(scene), pr_(scene.pairs()[p]) {
+    const auto frames = scene.frames();
+    const auto dofs = scene.dofs();
+    const int32_t depth = frames[pr_.common_frame].depth;
+    // The box's joints: dofs of the motion terms below the common frame (Lemma 2's chain).
+    for (uint32_t obj : {pr_.a, pr_.b})
+      for (const flat::MotionTerm& t : scene.motion_terms(scene.objects()[obj])) {
+        if (t.depth <= depth) break;
+        if (std::find(dims_.begin(), dims_.end(), t.dof) == dims_.end()) dims_.push_back(t.dof);
+      }
+    q_.resize(static_cast<Eigen::Index>(dofs.size()));
+    for (size_t k = 0; k < dofs.size(); ++k) q_[k] = 0.5 * (dofs[k].lower + dofs[k].upper);
+    travel_.assign(dofs.size(), 0.0);
+    const auto& v0a = scene.vertices(scene.objects()[pr_.a])[0].p;
+    const auto& v0b = scene.vertices(scene.objects()[pr_.b])[0].p;
+    va_ = Vec3(v0a[0], v0a[1], v0a[2]);
+    vb_ = Vec3(v0b[0], v0b[1], v0b[2]);
+  }
+
+  /// The dofs of the box, in the order boxes list their bounds.
+  const std::vector<int32_t>& dims() const { return dims_; }
+
+  /// The largest i with the pair separated by more than thresholds[i] over the box [lo, hi]
+  /// grown by `margin` per joint, or -1. `thresholds` ascending. With `centre`, sets
+  /// centre_within when the pair is within thresholds[0] at the box centre (no box around it
+  /// can be certified; one more distance query).
+  int Prove(std::span<const double> lo, std::span<const double> hi, std::span<const double> thresholds,
+            double margin, bool centre = true) {
+    centre_within = false;
+    std::fill(travel_.begin(), travel_.end(), 0.0);
+    for (size_t i = 0; i < dims_.size(); ++i) {
+      const double c = 0.5 * (lo[i] + hi[i]);
+      q_[dims_[i]] = c;
+      // Rounded up so that |q_k - c_k| <= h_k over the whole grown box.
+      travel_[dims_[i]] = (std::max(hi[i] - c, c - lo[i]) + margin) * (1.0 + 1e-12);
+    }
+    ForwardKinematics(scene_, q_.data(), X_);
+    const Pose X_AB = X_[scene_.objects()[pr_.a].frame].inverse() * X_[scene_.objects()[pr_.b].frame];
+    const double lambda = PairLambda(scene_, pr_, travel_.data());
+    // A vertex pair's distance is an upper bound on the objects' distance: when it is within
+    // T + lambda no lower bound can certify T, so the GREEDY-DIST query (whose cost grows with
+    // its threshold) is skipped.
+    const double upper = (va_ - X_AB * vb_).norm();
+    for (int i = static_cast<int>(thresholds.size()) - 1; i >= 0; --i) {
+      const double T = thresholds[i];
+      if (upper <= T + lambda) continue;
+      // GREEDY-DIST with threshold T + lambda: 0 when closer, else a lower bound above it.
+      const double d = GreedyDistance(scene_, pr_.a, pr_.b, X_AB, T + lambda, stats_, ws_);
+      // Inequality (1) with eta = d - T (rounding-safe; the extra slack covers the subtraction).
+      if (d > 0.0 && CertifiedSeparated(lambda, d - T - DistanceSlack(T), 0.0)) return i;
+    }
+    if (centre) centre_within = GreedyDistance(scene_, pr_.a, pr_.b, X_AB, thresholds[0], stats_, ws_) == 0.0;
+    return -1;
+  }
+
+  /// The box dimension whose joint contributes most to lambda over [lo, hi] (alpha_k * width_k
+  /// summed over both objects): the one to split.
+  size_t WidestDim(std::span<const double> lo, std::span<const double> hi) {
+    size_t best = 0;
+    double best_w = -1.0;
+    for (size_t i = 0; i < dims_.size(); ++i) {
+      std::fill(travel_.begin(), travel_.end(), 0.0);
+      travel_[dims_[i]] = hi[i] - lo[i];
+      const double w = PairLambda(scene_, pr_, travel_.data());
+      if (w > best_w) {
+        best_w = w;
+        best = i;
+      }
+    }
+    return best;
+  }
+
+  bool centre_within = false;
+
+ private:
+  const CompiledScene& scene_;
+  const flat::PairRecord& pr_;
+  std::vector<int32_t> dims_;
+  Config q_;
+  std::vector<double> travel_;
+  std::vector<Pose> X_;
+  DistanceWorkspace ws_;
+  CheckStats stats_;
+  Vec3 va_, vb_;
+};
+
+}  // namespace adcc::internal
