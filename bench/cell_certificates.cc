@@ -46,11 +46,16 @@ std::string TopPairs(const CompiledScene& scene, const std::vector<uint64_t>& po
 }  // namespace
 
 int main(int argc, char** argv) {
-  auto args = bench::Args(argc, argv, {{"segments", "100"}, {"cells", ""}, {"seed", "1"}, {"reach", "1"}},
-                          "[--segments N] [--cells a,b,...] [--reach R]");
+  auto args = bench::Args(argc, argv, {{"segments", "100"}, {"cells", ""}, {"seed", "1"}, {"reach", "1"}, {"max-boxes", ""},
+                           {"per-pair", ""}, {"out", "cell_certificates"}},
+                          "[--segments N] [--cells a,b,...] [--reach R] [--max-boxes N] [--per-pair N] [--out NAME]");
+  CompileOptions on;  // the certificates' budgets: the defaults unless given
+  if (!args["max-boxes"].empty()) on.cell_max_boxes = std::stoull(args["max-boxes"]);
+  if (!args["per-pair"].empty()) on.cell_max_boxes_per_pair = static_cast<uint32_t>(std::stoul(args["per-pair"]));
   const std::string models = bench::ModelsDir();
-  std::vector<std::string> names = bench::Split(args["cells"]);
-  if (args["cells"].empty())
+  std::vector<std::string> names;
+  if (!args["cells"].empty()) names = bench::Split(args["cells"]);
+  else
     for (const std::string& c : bench::cells::CellNames(models))
       if (c.find("_thin") != std::string::npos && c.find("nosrdf") == std::string::npos) names.push_back(c);
   const size_t n = std::stoul(args["segments"]);
@@ -58,8 +63,9 @@ int main(int argc, char** argv) {
   md << "# Cell certificates: the default checker with and without them\n\nMachine: " << bench::CpuName()
      << " (2 cores, shared; load while running in the text below). Command: "
         "`build/bench/adcc_bench_cell_certificates --segments "
-     << n << " --reach " << args["reach"]
-     << "`. Segments of `adcc_bench_peer_ompl` (seed " << args["seed"]
+     << n << " --reach " << args["reach"] << (args["max-boxes"].empty() ? "" : " --max-boxes " + args["max-boxes"])
+     << (args["per-pair"].empty() ? "" : " --per-pair " + args["per-pair"]) << "`; budgets " << on.cell_max_boxes
+     << " sub-boxes per scene, " << on.cell_max_boxes_per_pair << " per pair. Segments of `adcc_bench_peer_ompl` (seed " << args["seed"]
      << "); default checker (refined, epsilon " << CheckOptions{}.epsilon
      << "), single thread, no cache; each segment checked without and with the certificates back to back "
         "(CheckOptions::use_cells). Compile: CPU s of CompileScene, best of 2, cells off / on "
@@ -81,7 +87,7 @@ int main(int argc, char** argv) {
     for (int rep = 0; rep < 2; ++rep)
       for (int k = 0; k < 2; ++k) {
         const double t0 = bench::CpuSeconds();
-        auto s = std::make_shared<const CompiledScene>(CompileScene(cell.scene, k ? CompileOptions{} : off));
+        auto s = std::make_shared<const CompiledScene>(CompileScene(cell.scene, k ? on : off));
         compile[k] = std::min(compile[k], bench::CpuSeconds() - t0);
         scene[k] = s;
       }
@@ -157,7 +163,7 @@ int main(int argc, char** argv) {
           LoadSceneArgument(urdf, std::filesystem::exists(srdf) ? srdf : "", bench::BuiltinOptions());
       load = std::min(load, bench::Seconds() - t0);
       for (int k = 0; k < 2; ++k) {
-        CompileOptions co;
+        CompileOptions co = on;
         co.cell_certificates = k == 1;
         t0 = bench::Seconds();
         const CompiledScene s = CompileScene(d, co);
@@ -177,7 +183,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s", line);
   }
   md << "\nVerdict mismatches: " << mismatches << ".\n";
-  bench::Write("cell_certificates.md", md.str());
-  bench::Write("cell_certificates.csv", csv.str());
+  bench::Write(args["out"] + ".md", md.str());
+  bench::Write(args["out"] + ".csv", csv.str());
   return mismatches == 0 ? 0 : 1;
 }

@@ -124,7 +124,8 @@ int main(int argc, char** argv) {
         "is what a user gets without `--method`: "
      << CheckMethodName(CheckOptions{}.method) << ", epsilon " << CheckOptions{}.epsilon
      << " (pairs closer than that count as colliding), free prefix "
-     << (CheckOptions{}.free_prefix ? "on" : "off (opt-in)") << ".\n"
+     << (CheckOptions{}.free_prefix ? "on" : "off (opt-in)")
+     << ", cell certificates on; `default, no cells` is the same without them (CheckOptions::use_cells).\n"
      << "- Ground truth: OMPL's bisection at f = 1e-4 over the same FCL checker, united with the adcc e=0 witnesses "
         "that FCL confirms. missed = called free but colliding; extra = called colliding, ground truth free.\n"
      << "- x@zero-miss: adcc time / OMPL time at the coarsest f from which on OMPL misses nothing (there and at every "
@@ -162,7 +163,7 @@ int main(int argc, char** argv) {
       std::string name;
       CheckOptions o;
     };
-    std::vector<AdccRun> runs(3);
+    std::vector<AdccRun> runs(4);
     runs[0].name = "adaptive e=0";
     runs[0].o.method = CheckMethod::kAdaptive;
     runs[1].name = "refined e=0";
@@ -173,6 +174,8 @@ int main(int argc, char** argv) {
       runs[k].o.max_seconds = 1;  // bounds the run near grazing contacts; undecided ones are counted
     }
     runs[2].name = "default";
+    runs[3].name = "default, no cells";  // the same without the cell certificates (issue 20)
+    runs[3].o.use_cells = false;
     for (auto& r : runs) r.o.use_cache = false;
     std::vector<std::vector<CheckResult>> results(runs.size());
     std::vector<Row> rows;
@@ -254,8 +257,10 @@ int main(int argc, char** argv) {
     summary << "| " << name << " | " << gt_colliding << "/" << segs.size() << " | " << Fmt("%.3f", peer[0].ms) << " ("
             << peer[0].missed << ") | " << (zero ? Fmt("%g", zero->fraction) + ": " + Fmt("%.3f", zero->ms) : "none")
             << " | " << Fmt("%.3f", rows[0].ms) << " | " << Fmt("%.3f", rows[1].ms) << " | " << Fmt("%.3f", def.ms)
-            << " (" << def.missed << ") | " << (zero ? Fmt("%.3f", rows[1].ms / zero->ms) : "-") << " | "
-            << (zero ? Fmt("%.3f", def.ms / zero->ms) : "-") << " | " << Fmt("%.3f", def.ms / peer[0].ms) << " |\n";
+            << " (" << def.missed << ") | " << Fmt("%.3f", rows[3].ms) << " | "
+            << (zero ? Fmt("%.3f", rows[1].ms / zero->ms) : "-") << " | "
+            << (zero ? Fmt("%.3f", def.ms / zero->ms) : "-") << " | " << Fmt("%.3f", def.ms / peer[0].ms) << " | "
+            << Fmt("%.3f", rows[3].ms / peer[0].ms) << " |\n";
     for (const Row& r : peer)
       csv << name << ",OMPL+FCL," << r.fraction << "," << Fmt("%.6f", r.ms) << "," << r.colliding << "," << r.missed
           << ",0," << r.extra << "," << gt_colliding << "," << segs.size() << "\n";
@@ -267,8 +272,9 @@ int main(int argc, char** argv) {
   std::ostringstream head;
   head << "## Summary\n\nms per segment; OMPL misses in parentheses.\n\n"
        << "| cell | colliding (truth) | OMPL f=0.01 | OMPL coarsest zero-miss f: ms | adaptive e=0 | refined e=0 | "
-          "default | refined / zero-miss | default / zero-miss | default / f=0.01 |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|\n"
+          "default | default, no cells | refined / zero-miss | default / zero-miss | default / f=0.01 | "
+          "no cells / f=0.01 |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|\n"
        << summary.str() << "\n";
   const std::string text = md.str();
   const size_t cut = text.find("## ");

@@ -16,7 +16,8 @@ cols = 4
 fig, axes = plt.subplots(math.ceil(len(cells) / cols), cols, figsize=(4 * cols, 3.2 * math.ceil(len(cells) / cols)),
                          squeeze=False)
 styles = {"adcc adaptive e=0": ("tab:orange", "--"), "adcc refined e=0": ("tab:green", "-"),
-          "adcc default": ("tab:red", ":")}
+          "adcc default": ("tab:red", ":"),
+          "adcc default, no cells": ("tab:gray", ":")}
 for ax, cell in zip(axes.flat, cells):
     rs = [r for r in rows if r["cell"] == cell]
     peer = sorted((float(r["fraction"]), float(r["ms_per_segment"]), int(r["missed"])) for r in rs

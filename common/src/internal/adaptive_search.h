@@ -21,6 +21,7 @@ class AdaptiveSearch : SegmentSearch {
  public:
   /// What the path driver computes once per waypoint and hands to the two segments that meet
   /// there: eta of every candidate pair (0 = contact or closer than epsilon + clearance).
+  /// Pairs whose cell certificate holds the waypoint take the certified level as their bound.
   using Seed = std::vector<double>;
   static Seed SeedAt(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& ws, const Config& q,
                      CheckStats& stats) {
@@ -28,7 +29,11 @@ class AdaptiveSearch : SegmentSearch {
     ForwardKinematics(scene, q.data(), X);
     ++stats.fk_configs;
     Seed eta(scene.pairs_for(o.epsilon + o.clearance).size());
-    for (uint32_t p = 0; p < eta.size(); ++p) eta[p] = PairEta(scene, o, X, p, ws.distance, stats);
+    for (uint32_t p = 0; p < eta.size(); ++p) {
+      // A cell certificate holding q is a distance bound already (no query).
+      const double level = SeedLevel(scene, o, q, p);
+      eta[p] = level > 0.0 ? ClearanceEta(level, o.clearance) : PairEta(scene, o, X, p, ws.distance, stats);
+    }
     return eta;
   }
 

@@ -1,9 +1,9 @@
 // The proof both certified pair pruning (motion/pair_pruning.h) and cell certificates
 // (motion/cell_certificate.h) rest on: pair p is separated by more than T over a box of the
-// joints between its objects when GREEDY-DIST's lower bound d at the box centre exceeds T plus
-// Lemma 2's lambda over the half-box (every q of the box is reached from the centre by a
-// straight segment of travel <= the half-widths), compared by CertifiedSeparated's
-// rounding-safe form of inequality (1). The joints above the pair's common frame move both
+// joints between its objects when, at the box centre, GREEDY-DIST's descent certifies every BV
+// pair against T plus its Lemma 2 lambda over the half-box (every q of the box is reached from
+// the centre by a straight segment of travel <= the half-widths; Section VI's per-BV factors),
+// compared by CertifiedSeparated's rounding-safe form of inequality (1). The joints above the pair's common frame move both
 // objects alike, so they are held anywhere (at their midpoints).
 #pragma once
 
@@ -16,6 +16,7 @@
 #include "adcc/motion/motion_bounds.h"
 #include "adcc/proximity/distance_queries.h"
 #include "adcc/scene/compiled_scene.h"
+#include "internal/pair_view.h"
 
 namespace adcc::internal {
 
@@ -59,19 +60,15 @@ class PairBoxProof {
     }
     ForwardKinematics(scene_, q_.data(), X_);
     const Pose X_AB = X_[scene_.objects()[pr_.a].frame].inverse() * X_[scene_.objects()[pr_.b].frame];
-    const double lambda = PairLambda(scene_, pr_, travel_.data());
-    // A vertex pair's distance is an upper bound on the objects' distance: when it is within
-    // T + lambda no lower bound can certify T, so the GREEDY-DIST query (whose cost grows with
-    // its threshold) is skipped.
+    // A vertex pair's distance is an upper bound on the objects' distance: within T at the
+    // centre, no bound can certify the box at T.
     const double upper = (va_ - X_AB * vb_).norm();
-    for (int i = static_cast<int>(thresholds.size()) - 1; i >= 0; --i) {
-      const double T = thresholds[i];
-      if (upper <= T + lambda) continue;
-      // GREEDY-DIST with threshold T + lambda: 0 when closer, else a lower bound above it.
-      const double d = GreedyDistance(scene_, pr_.a, pr_.b, X_AB, T + lambda, stats_, ws_);
-      // Inequality (1) with eta = d - T (rounding-safe; the extra slack covers the subtraction).
-      if (d > 0.0 && CertifiedSeparated(lambda, d - T - DistanceSlack(T), 0.0)) return i;
-    }
+    // The smallest threshold first: a box failing it (about half of those a bisection
+    // evaluates) costs one descent; only a certified box is tried at the larger ones.
+    int passed = -1;
+    for (size_t i = 0; i < thresholds.size() && upper > thresholds[i] && ProveNodes(X_AB, thresholds[i]); ++i)
+      passed = static_cast<int>(i);
+    if (passed >= 0) return passed;
     if (centre) centre_within = GreedyDistance(scene_, pr_.a, pr_.b, X_AB, thresholds[0], stats_, ws_) == 0.0;
     return -1;
   }
@@ -96,6 +93,50 @@ class PairBoxProof {
   bool centre_within = false;
 
  private:
+  // Section VI's refinement of the proof: the descent of GREEDY-DIST over the two RSS trees at
+  // the box centre, each BV pair (i, j) held to its own motion bound lambda_i + lambda_j over
+  // the half-box (NodeLambda: never above the objects' factors). A BV pair is certified when
+  // its lower bound passes inequality (1) against T + its lambda; a pair of leaves that does
+  // not fails the box. Every triangle pair lies below a certified BV pair or is a certified
+  // leaf pair, so over the whole box the objects stay farther apart than T. Bounded work: a
+  // box needing more BV tests than kMaxBvTests is not certified.
+  bool ProveNodes(const Pose& X_AB, double T) {
+    static constexpr uint64_t kMaxBvTests = 1000;
+    const PairView v(scene_, pr_.a, pr_.b, X_AB);
+    const double slack_T = DistanceSlack(T);
+    auto passes = [&](double d, double lambda) {
+      const double lower = v.Lower(d);
+      return lower > T && CertifiedSeparated(lambda, lower - T - slack_T, 0.0);
+    };
+    stack_.clear();
+    stack_.emplace_back(0, 0);
+    uint64_t tests = 0;
+    while (!stack_.empty()) {
+      const auto [i, j] = stack_.back();
+      stack_.pop_back();
+      if (++tests > kMaxBvTests) return false;
+      const flat::RssNode& n1 = v.na[i];
+      const flat::RssNode& n2 = v.nb[j];
+      const double lambda = NodeLambda(scene_, pr_.a, static_cast<uint32_t>(i), pr_.common_frame, travel_.data()) +
+                            NodeLambda(scene_, pr_.b, static_cast<uint32_t>(j), pr_.common_frame, travel_.data());
+      if (passes(v.BvDistance(n1, n2), lambda)) continue;
+      const bool leaf1 = flat::IsLeaf(n1.child), leaf2 = flat::IsLeaf(n2.child);
+      if (leaf1 && leaf2) {
+        if (passes(v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child)), lambda)) continue;
+        return false;
+      }
+      if (v.SplitFirst(n1, n2)) {
+        stack_.emplace_back(n1.child, j);
+        stack_.emplace_back(n1.child + 1, j);
+      } else {
+        stack_.emplace_back(i, n2.child);
+        stack_.emplace_back(i, n2.child + 1);
+      }
+    }
+    return true;
+  }
+
+  std::vector<std::pair<int32_t, int32_t>> stack_;
   const CompiledScene& scene_;
   const flat::PairRecord& pr_;
   std::vector<int32_t> dims_;

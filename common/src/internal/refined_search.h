@@ -27,7 +27,8 @@ namespace adcc::internal {
 class RefinedSearch : SegmentSearch {
  public:
   /// Per waypoint: the GREEDY-DIST2 tree of every candidate pair from its roots, or an empty
-  /// tree where the pair is in contact (closer than epsilon + clearance) there.
+  /// tree where the pair is in contact (closer than epsilon + clearance) there; a one-node tree
+  /// where a cell certificate holds the waypoint.
   using Seed = std::vector<GreedyTree>;
   static Seed SeedAt(const CompiledScene& scene, const CheckOptions& o, CheckerWorkspace& /*ws*/, const Config& q,
                      CheckStats& stats) {
@@ -35,8 +36,18 @@ class RefinedSearch : SegmentSearch {
     ForwardKinematics(scene, q.data(), X);
     ++stats.fk_configs;
     Seed trees(scene.pairs_for(o.epsilon + o.clearance).size());
-    for (uint32_t p = 0; p < trees.size(); ++p)
+    for (uint32_t p = 0; p < trees.size(); ++p) {
+      // A cell certificate holding q stands for the tree: one root node whose bound is the
+      // certified level (a lower bound on the distance there). Entries on it cannot descend
+      // below the root, so they are certified by the cells or inequality (1), or bisected in
+      // time, the halves getting real trees at their midpoints.
+      const double level = SeedLevel(scene, o, q, p);
+      if (level > 0.0) {
+        trees[p].nodes.assign(1, GreedyTree::Node{0, 0, -1, 0, level});
+        continue;
+      }
       if (!TreeAt(scene, o, X, p, 0, 0, stats, trees[p])) trees[p].nodes.clear();
+    }
     return trees;
   }
 

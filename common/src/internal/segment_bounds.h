@@ -116,6 +116,16 @@ inline constexpr double kLocalBoundReach = 2.0;
 /// computed with threshold epsilon + mu, minus mu. 0 means "collides, or closer than allowed".
 inline double ClearanceEta(double d, double mu) { return d > mu ? d - mu : 0.0; }
 
+/// The level pair p's cell certificate proves at configuration q when it can stand for the
+/// pair's distance bound there (certified, at or above epsilon + clearance, and above the
+/// clearance so that the eta left is positive), else -1. A lower bound on the distance: the
+/// leaf's box holds q.
+inline double SeedLevel(const CompiledScene& scene, const CheckOptions& o, const Config& q, uint32_t p) {
+  if (!o.use_cells || o.epsilon + o.clearance > scene.cell_threshold()) return -1.0;
+  const double level = CellLevelAt(scene, p, q.data());
+  return level >= o.epsilon + o.clearance && level > o.clearance ? level : -1.0;
+}
+
 /// eta of candidate pair `p` at the frame poses X (GREEDY-DIST with threshold epsilon +
 /// clearance, then ClearanceEta), counting the work into `stats`.
 inline double PairEta(const CompiledScene& scene, const CheckOptions& o, const std::vector<Pose>& X, uint32_t p,

@@ -151,7 +151,8 @@ CompiledScene CompileScene(const SceneDescription& scene, const CompileOptions& 
             std::min<uint64_t>(options.cell_max_boxes_per_pair, options.cell_max_boxes - spent));
         CellTree t = BuildCellTree(compiled, p, co);
         spent += t.boxes;
-        if (t.nodes.empty()) continue;
+        // A tree that certifies nothing only costs walks at check time.
+        if (t.nodes.empty() || t.certified_volume[0] == 0.0) continue;
         flat::CellTreeRecord& r = b.out.cell_trees[p];
         r.node_begin = static_cast<uint32_t>(b.out.cell_nodes.size());
         r.node_count = static_cast<uint32_t>(t.nodes.size());

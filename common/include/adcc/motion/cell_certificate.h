@@ -2,8 +2,8 @@
 // box of the joints between its two objects (for self pairs often 1-3 joints) is bisected as
 // pair pruning does, and the result is kept: a small tree of boxes, each leaf certified
 // separated by more than a threshold over the whole box, or not certified. The proof is pair
-// pruning's (internal/pair_box_proof.h: GREEDY-DIST at the centre against the threshold plus
-// Lemma 2's lambda over the half-box); no sampling is involved.
+// pruning's (internal/pair_box_proof.h: GREEDY-DIST's descent at the centre, each BV pair
+// against the threshold plus its Lemma 2 / Section VI lambda over the half-box); no sampling.
 //
 // At check time a pair needs no test on a sub-segment whose joint values (the pair's joints
 // only) stay inside certified leaves: a box is convex and the sub-segment is straight in those
@@ -54,7 +54,7 @@ inline constexpr double kMaxCellCoordinate = 1e4;
 /// (q(t) = q_a + t (q_b - q_a)). Walks the leaves the sub-segment crosses, at most `max_leaves`
 /// of them (then false: the caller bisects, and the halves cross fewer).
 bool CellsCertifySegment(const CompiledScene& scene, uint32_t p, const double* q_a, const double* q_b, double t1,
-                         double t2, double threshold, uint32_t max_leaves = 256);
+                         double t2, double threshold, uint32_t max_leaves = 64);
 
 /// The level of the leaf holding configuration q for pair p (-1: none, not certified, or q
 /// outside the tree's root box).

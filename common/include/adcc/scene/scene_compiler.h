@@ -33,10 +33,10 @@ struct CompileOptions {
   /// pruning threshold.
   double cell_fine_threshold = -1.0;
   double cell_coarse_threshold = -1.0;
-  uint32_t cell_max_boxes_per_pair = 4096;
+  uint32_t cell_max_boxes_per_pair = 2048;
   uint32_t cell_max_dims = 3;
   /// Sub-boxes over all pairs (fewest joints first, then pair order): bounds compile time.
-  uint64_t cell_max_boxes = 40'000;
+  uint64_t cell_max_boxes = 16'000;
 };
 
 /// The threshold CompileScene proves pruned pairs for, given the options (resolves "auto").
