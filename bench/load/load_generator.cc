@@ -327,7 +327,9 @@ struct Sample {
   double latency_ms = -1;  ///< intended send time -> final answer seen; -1 lost
   double send_lag_ms = 0;  ///< intended -> CheckAsync returned
   size_t paths = 0;
-  std::string status;  ///< ok, busy, lost, or the error code's name
+  size_t undecided = 0;  ///< paths of an ok answer that came back undecided (deadline, budget)
+  std::string status;    ///< ok, busy, lost, or the error code's name
+  std::string server;    ///< the servers that answered, '+'-separated (fault runs: who took over)
 };
 
 struct Tally {
@@ -372,6 +374,8 @@ void Finish(InFlight& f, BatchResult r, Clock::time_point done, Clock::time_poin
   }
   ++t.answered;
   s.latency_ms = std::chrono::duration<double, std::milli>(done - f.intended).count();
+  s.server = r.server_id;
+  std::replace(s.server.begin(), s.server.end(), ',', '+');
   t.last_completion_s = std::max(t.last_completion_s, std::chrono::duration<double>(done - start).count());
   if (r.request_id != f.request_id) {
     ++t.foreign;
@@ -398,6 +402,7 @@ void Finish(InFlight& f, BatchResult r, Clock::time_point done, Clock::time_poin
       t.segments_ok += is_path ? pool.waypoints - 1 : 1;
       if (!Decided(got.verdict)) {
         ++t.undecided_paths[ErrorCodeName(got.error)];
+        ++s.undecided;
         continue;
       }
       ++t.decided_paths;
@@ -565,13 +570,17 @@ int Main(int argc, char** argv) {
                         {"start-at", "0"},
                         {"samples", ""},
                         {"connect-timeout", "20"},
+                        {"interface", "127.0.0.1"},
+                        {"peers", ""},
+                        {"lease", "5"},
                         {"prepare-only", "0"},
                         {"flip-reference", "0"}},
                        "[--domain N] [--scene builtin:NAME] [--rate R (all processes)] [--processes N --process-index "
                        "I] [--threads M] [--duration S] [--requests N (all processes)] [--mix probe,path,batch] "
                        "[--batch 1000] [--pool FILE] [--pool-segments N] [--pool-paths N] [--seed S] [--cache 0|1] "
                        "[--stream 0|1] [--deadline S] [--drain S] [--start-at EPOCH_S] [--samples FILE.csv] "
-                       "[--prepare-only 1] [--flip-reference N (self-check: N wrong references)]");
+                       "[--prepare-only 1] [--flip-reference N (self-check: N wrong references)] [--interface ADDRESS] "
+                       "[--peers A,B,... (unicast discovery; default: the interface)] [--lease S]");
   Settings cfg;
   cfg.scene_arg = a["scene"];
   cfg.rate = std::stod(a["rate"]);
@@ -641,6 +650,9 @@ int Main(int argc, char** argv) {
   const std::string prefix = "load-" + std::to_string(getpid()) + "-";
   ClientOptions copt;
   copt.dds.domain = static_cast<uint32_t>(std::stoul(a["domain"]));
+  copt.dds.interface = a["interface"];  // other than loopback: the fault runs between namespaces
+  if (!a["peers"].empty()) copt.dds.peers = bench::Split(a["peers"]);
+  copt.dds.lease_s = std::stod(a["lease"]);
   copt.connect_timeout = std::chrono::milliseconds(static_cast<int64_t>(1000 * std::stod(a["connect-timeout"])));
   WireMonitor monitor(copt.dds, prefix, cfg.threads);
   std::vector<std::unique_ptr<Client>> clients;
@@ -684,16 +696,22 @@ int Main(int argc, char** argv) {
   uint64_t lost_union = 0;
   for (int i = 0; i < cfg.threads; ++i) {
     Tally& t = tallies[i];
-    // Wire counts: exactly one final per request sent, none for an id never sent.
-    for (const auto& [rid, c] : monitor.Counts(prefix + std::to_string(i))) {
+    // Wire counts: exactly one final per wire request, none for an id never sent. A batch
+    // spread over several servers goes out as several wire requests ("shares") with consecutive
+    // ids from its own (Client::Impl::Submit), and one thread sends a client's requests in id
+    // order: a wire id belongs to the greatest request id sent at or below it (at most
+    // kMaxShares above it: servers x sample-limit splits of one batch).
+    constexpr uint64_t kMaxShares = 64;
+    const auto counts = monitor.Counts(prefix + std::to_string(i));
+    for (const auto& [rid, c] : counts) {
       total.wire_finals += c.first;
-      if (!t.sent_ids.count(rid)) {
+      const auto owner = t.sent_ids.upper_bound(rid);
+      if (owner == t.sent_ids.begin() || rid - *std::prev(owner) >= kMaxShares) {
         ++total.wire_unknown;
         continue;
       }
       if (c.first > 1) total.wire_duplicated += c.first - 1;
     }
-    const auto counts = monitor.Counts(prefix + std::to_string(i));
     for (uint64_t rid : t.sent_ids) {
       auto it = counts.find(rid);
       const bool missing = it == counts.end() || it->second.first == 0;
@@ -771,10 +789,10 @@ int Main(int argc, char** argv) {
   if (!a["samples"].empty()) {
     FILE* f = std::fopen(a["samples"].c_str(), "w");
     if (f == nullptr) throw std::runtime_error("cannot write " + a["samples"]);
-    std::fprintf(f, "process,kind,intended_s,latency_ms,send_lag_ms,paths,status\n");
+    std::fprintf(f, "process,kind,intended_s,latency_ms,send_lag_ms,paths,status,undecided,server\n");
     for (const Sample& s : total.samples)
-      std::fprintf(f, "%d,%s,%.6f,%.3f,%.3f,%zu,%s\n", cfg.process_index, kKindName[s.kind], s.intended_s, s.latency_ms,
-                   s.send_lag_ms, s.paths, s.status.c_str());
+      std::fprintf(f, "%d,%s,%.6f,%.3f,%.3f,%zu,%s,%zu,%s\n", cfg.process_index, kKindName[s.kind], s.intended_s,
+                   s.latency_ms, s.send_lag_ms, s.paths, s.status.c_str(), s.undecided, s.server.c_str());
     std::fclose(f);
   }
   std::printf("%s\n", out.dump().c_str());

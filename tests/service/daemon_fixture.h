@@ -48,9 +48,11 @@ inline std::string PrivatePrefix() { return "adcctest" + std::to_string(getpid()
 
 class Daemon {
  public:
+  /// `launcher`: a command that runs the daemon and becomes it (exec), e.g. `ip netns exec NS`
+  /// for a daemon on another "host" (netns_lab.h); the pid stays the daemon's.
   explicit Daemon(std::vector<std::string> args, uint32_t domain = PrivateDomain(),
-                  std::string prefix = PrivatePrefix())
-      : domain_(domain), prefix_(std::move(prefix)) {
+                  std::string prefix = PrivatePrefix(), std::vector<std::string> launcher = {})
+      : domain_(domain), prefix_(std::move(prefix)), launcher_(std::move(launcher)) {
     log_path_ = (std::filesystem::temp_directory_path() /
                  ("adccd-" + std::to_string(getpid()) + "-" + std::to_string(counter()++) + ".log"))
                     .string();
@@ -72,13 +74,14 @@ class Daemon {
   void Start(const std::vector<std::string>& args) {
     args_ = args;
     std::vector<char*> argv;
+    for (const auto& a : launcher_) argv.push_back(const_cast<char*>(a.c_str()));
     for (const auto& a : args_) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 2, log_path_.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    const int rc = posix_spawn(&pid_, ADCCD_PATH, &fa, nullptr, argv.data(), environ);
+    const int rc = posix_spawnp(&pid_, argv[0], &fa, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) pid_ = -1;
   }
@@ -141,7 +144,7 @@ class Daemon {
   }
   uint32_t domain_;
   std::string prefix_, log_path_;
-  std::vector<std::string> args_;
+  std::vector<std::string> args_, launcher_;
   pid_t pid_ = -1;
 };
 
