@@ -18,7 +18,10 @@ each daemon the client). Each scenario has a fresh lab and fresh daemons; the lo
   pause_server       two daemons; a is stopped (SIGSTOP), then resumed (SIGCONT);
   restart_server     two daemons; a is killed (SIGKILL), then started again on the same host;
   restart_elsewhere  one daemon; a is killed, then a new daemon starts on host d (another
-                     address) with the same shm prefix: it re-attaches the scene, compiles nothing.
+                     address) with the same shm prefix: it re-attaches the scene, compiles nothing;
+  restart_fast       two daemons; a is killed and at once started again (same host, same
+                     --server-id: what a supervisor does), well within the old one's lease;
+  restart_clean      the same with SIGTERM (a clean exit) instead of SIGKILL.
 
 Every answer is checked by the generator against in-process verdicts (lost / duplicated / wrong,
 with streamed paths counted too: --stream 1). Writes bench/results/faults.{md,csv,png}; exits 1
@@ -40,7 +43,7 @@ from run_load import ensure_matplotlib, percentile, remove_segments, stop_on_sig
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENARIOS = ["partition_server", "partition_sole", "partition_client", "pause_server", "restart_server",
-             "restart_elsewhere"]
+             "restart_elsewhere", "restart_fast", "restart_clean"]
 EVENTS = ["server_started", "scene_attached", "scene_compiled", "partition_opened", "partition_closed",
           "client_requests_cancelled", "request_resumed", "request_superseded", "request_duplicate"]
 
@@ -103,7 +106,8 @@ def run_scenario(name, a, tmp, pool_args, tag):
     lab = netns_lab.Lab(tag, hosts)
     daemons, gen = {}, None
     try:
-        two = name in ("partition_server", "partition_client", "pause_server", "restart_server")
+        two = name in ("partition_server", "partition_client", "pause_server", "restart_server", "restart_fast",
+                       "restart_clean")
         for h in (["a", "b"] if two else ["a"]):
             daemons[h] = Daemon(lab, h, a, tmp, f"{name}_{h}")
         for d in daemons.values():
@@ -126,8 +130,14 @@ def run_scenario(name, a, tmp, pool_args, tag):
             lab.cut("c")
         elif name == "pause_server":
             daemons["a"].signal(signal.SIGSTOP)
+        elif name == "restart_clean":
+            daemons["a"].stop()  # SIGTERM: answers what it has, then exits
+            t_heal = time.time()
         else:
             daemons["a"].signal(signal.SIGKILL)
+            if name == "restart_fast":
+                daemons["a"].stop()
+                t_heal = time.time()
         time.sleep(max(0.0, t_heal - time.time()))
         t_heal = time.time()
         if name in ("partition_server", "partition_sole"):
@@ -136,7 +146,7 @@ def run_scenario(name, a, tmp, pool_args, tag):
             lab.heal("c")
         elif name == "pause_server":
             daemons["a"].signal(signal.SIGCONT)
-        elif name == "restart_server":
+        elif name in ("restart_server", "restart_fast", "restart_clean"):
             daemons["a"].stop()
             daemons["a2"] = Daemon(lab, "a", a, tmp, f"{name}_a2")
         else:
@@ -172,6 +182,7 @@ def summarize(name, out, rows, t_fault, t_heal, events, a):
     s["undecided_paths"] = ";".join(f"{k}={v}" for k, v in sorted(out["undecided_paths"].items())) or "-"
     for k, v in out["detail"].items():
         s[k] = v
+    s["send_blocked_max_s"] = round(out["send_lag"]["max_ms"] / 1e3, 3)  # CheckAsync returned this late
     ok = [r for r in rows if r["status"] == "ok"]
     for r in ok:
         r["done_s"] = float(r["intended_s"]) + float(r["latency_ms"]) / 1e3
@@ -252,7 +263,7 @@ def write_md(results, a, prep, seconds, path):
           f"client host `c` (one adcc_load_generator, {a.clients} clients), daemon hosts `a`, `b`, spare `d`, one "
           f"adccd each ({a.server_threads} worker{'s' if a.server_threads > 1 else ''}, `--lease {a.lease}`, "
           f"{a.scene} preloaded, one shm prefix). DDS on each namespace's veth address, unicast peers, no "
-          f"multicast. Load: open loop, {a.rate:g} requests/s, mix probe/path/batch 0.6/0.35/0.05, batch "
+          f"multicast. Load: open loop, {a.rate:g} requests/s, mix probe/path/batch {a.mix}, batch "
           f"{a.batch} segments, streamed results (`--stream 1`), deadline {a.deadline:g} s, {a.duration:g} s; the "
           f"fault starts at {a.fault_at:g} s and is healed {a.fault_for:g} s later (more than the lease). Pool "
           f"{prep['segments']} segments / {prep['paths']} paths with in-process verdicts.", "",
@@ -260,19 +271,22 @@ def write_md(results, a, prep, seconds, path):
           f"{'0 / 0 / 0' if bad == 0 else 'NONZERO (see the table)'}** (duplicated counts finals on the wire and "
           "streamed paths delivered twice to the caller; wrong counts decided verdicts different from in-process).",
           "", "| scenario | sent | ok | busy | errors | undecided paths | lost | dup | wrong | slowed | max latency s "
-          "| longest gap s (from) | normal again s | faulted daemon answers again s after heal | answered by |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "| longest gap s (from) | normal again s | faulted daemon answers again s after heal | CheckAsync blocked max s "
+          "| answered by |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for s, _, _ in results:
         md.append(f"| {s['scenario']} | {s['sent']} | {s['ok']} | {s['busy']} | {s['errors']} | {s['undecided_paths']}"
                   f" | {s['lost']} | {s['duplicated']} | {s['wrong']} | {s['slowed']} | {s['max_latency_s']:.2f} | "
                   f"{s['longest_gap_s']:.2f} ({s['longest_gap_from_s']:+.2f}) | {s['normal_again_s']:.2f} | "
-                  f"{s['faulted_answers_again_s']:.2f} | {s['servers']} |")
+                  f"{s['faulted_answers_again_s']:.2f} | {s['send_blocked_max_s']:.2f} | {s['servers']} |")
     md += ["", "Columns: *slowed* = requests answered later than 2x the pre-fault p99 of their kind + 20 ms (or "
            "not ok); *longest gap* = the longest time without any final answer reaching the client, and when it "
            "began relative to the fault; *normal again* = from the fault to the first send after which every "
            "request was answered normally; *faulted daemon answers again* = from the heal (resume, restart) to "
-           "the first answer that daemon (or its replacement on `d`) gave; times from the generator's samples "
-           "(`intended send + latency`).", "", "## Daemon events (seconds relative to the fault)", ""]
+           "the first answer that daemon (or its replacement on `d`) gave; *CheckAsync blocked* = the longest a "
+           "send lagged its intended time (at these rates: how long `CheckAsync` itself blocked in the request "
+           "write, while no server acknowledged it); *answered by* = requests per set of servers that answered "
+           "their shares; times from the generator's samples (`intended send + latency`).", "", "## Daemon events (seconds relative to the fault)", ""]
     for s, _, _ in results:
         md.append(f"- **{s['scenario']}**: {s['events'] or '-'}")
     md += ["", "![latency over time](faults.png)", ""]
@@ -288,9 +302,10 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--scene", default="builtin:fig11c")
     ap.add_argument("--only", default="", help="comma-separated scenarios (default: all)")
-    ap.add_argument("--rate", type=float, default=8, help="requests/s offered by the client host")
+    ap.add_argument("--rate", type=float, default=6, help="requests/s offered by the client host")
+    ap.add_argument("--mix", default="0.6,0.2,0.2", help="weights of probe, path (6 waypoints), batch")
     ap.add_argument("--clients", type=int, default=2, help="clients (threads) in the generator")
-    ap.add_argument("--batch", type=int, default=1000)
+    ap.add_argument("--batch", type=int, default=500)
     ap.add_argument("--server-threads", type=int, default=1)
     ap.add_argument("--lease", type=float, default=2)
     ap.add_argument("--duration", type=float, default=20)
@@ -319,7 +334,7 @@ def main():
             sys.exit(f"fault_runs.py: --only: unknown scenario {n!r} (known: {', '.join(SCENARIOS)})")
     tmp = tempfile.mkdtemp(prefix="adccfault-")
     pool = os.path.join(tmp, "pool.bin")
-    pool_args = ["--scene", a.scene, "--pool", pool, "--batch", str(a.batch), "--cache", "0"]
+    pool_args = ["--scene", a.scene, "--pool", pool, "--batch", str(a.batch), "--mix", a.mix, "--cache", "0"]
     t0 = time.time()
     results = []
     try:

@@ -56,6 +56,7 @@ Server::Impl::~Impl() {
   if (status.joinable()) status.join();
   pool.reset();     // answers what is queued ...
   results.reset();  // ... and writes it, before the DDS writers go
+  RetireServerStatus();
 }
 
 void Server::Impl::CreateEntities() {

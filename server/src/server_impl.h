@@ -145,6 +145,9 @@ struct Server::Impl {
   /// instead of at its next period. Any thread.
   void StatusChanged();
   void PublishServerStatus();
+  /// At a clean shutdown: disposes this server's status and waits briefly for the readers to
+  /// acknowledge it, so clients take it for gone now instead of after its lease.
+  void RetireServerStatus();
 };
 
 }  // namespace adcc::server

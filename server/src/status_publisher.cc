@@ -34,6 +34,21 @@ void Server::Impl::StatusLoop() {
   }
 }
 
+// Without this a clean exit looked like a crash to the clients until the lease ran out: they
+// kept the server listed as live, and a request placed on it (a restarted daemon's first,
+// typically) waited for the lease, then went to the new daemon (bench/results/faults.md,
+// "restart": +1.8 s with a 2 s lease). A kill -9 still takes the lease.
+void Server::Impl::RetireServerStatus() {
+  try {
+    adcc_wire_ServerStatus key{};
+    wire::CopyBounded(key.server_id, id);
+    if (dds_dispose(w_server_status.get(), &key) == DDS_RETCODE_OK)
+      dds_wait_for_acks(w_server_status.get(), DDS_MSECS(500));
+  } catch (const std::exception& e) {
+    log.Error("status_error", {{"error", e.what()}});
+  }
+}
+
 void Server::Impl::StatusChanged() {
   {
     std::lock_guard<std::mutex> lock(status_mutex);

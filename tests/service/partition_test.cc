@@ -85,7 +85,7 @@ TEST(PartitionTest, ADaemonCutOffMidBatchIsFailedOverAndServesAgainWhenHealed) {
     never_streamed += streamed[i].load() == 0;
     streamed_twice += streamed[i].load() > 1;
   }
-  std::printf("partition: %zu paths streamed more than once\n", streamed_twice);
+  EXPECT_EQ(streamed_twice, 0u) << "a re-sent share's paths reach on_path again";
   EXPECT_EQ(wrong, 0u);
   EXPECT_EQ(undecided, 0u);
   EXPECT_EQ(never_streamed, 0u) << "every path reaches on_path before the final";

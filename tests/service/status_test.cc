@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <thread>
 
 #include "service/daemon_fixture.h"
 #include "test_util.h"
@@ -61,6 +62,29 @@ TEST_F(StatusTest, ServersWaitsForThatManyOrNamesHowManyAnswered) {
   EXPECT_EQ(test::RunCli("status --servers 3" + Domain() + " --connect-timeout 2", &out, &err), 1);
   EXPECT_NE(err.find("2 of the 3 servers asked for (--servers) answered"), std::string::npos) << err;
   second.Stop();
+}
+
+// A clean exit disposes the server's status: clients drop it at once, not after its lease (30 s
+// here), so a request is not placed on a daemon that has gone (before: a restarted daemon's
+// first request waited for the old one's lease, bench/results/faults.md).
+TEST_F(StatusTest, ACleanlyStoppedDaemonIsGoneAtOnceNotAfterItsLease) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1"});
+  daemon->Stop();
+  daemon->Start({ADCCD_PATH, "--domain", std::to_string(daemon->domain()), "--shm-prefix", daemon->prefix(), "--lease",
+                 "30", "--threads", "1", "--server-id", "leaving"});
+  Client client(daemon->client_options());
+  auto live = [&] {
+    for (const ServerInfo& s : client.Servers())
+      if (s.id == "leaving" && s.alive) return true;
+    return false;
+  };
+  auto until = std::chrono::steady_clock::now() + 15s;
+  while (!live() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
+  ASSERT_TRUE(live());
+  ASSERT_EQ(daemon->Stop(SIGTERM), 0);
+  until = std::chrono::steady_clock::now() + 10s;  // a third of the lease
+  while (live() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(20ms);
+  EXPECT_FALSE(live()) << "the client still lists the cleanly stopped daemon as live";
 }
 
 }  // namespace

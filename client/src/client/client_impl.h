@@ -49,6 +49,9 @@ struct Client::Impl {
     std::promise<BatchResult> promise;
     std::function<void(size_t, const CheckResult&)> on_path;
     BatchResult result;  ///< paths sized to the request; filled as shares finish
+    /// Paths already given to on_path: a share re-sent after a lost server streams its paths
+    /// again from the new one, and the caller must see each path once.
+    std::vector<bool> streamed;
     size_t shares_left = 0;
     std::vector<uint64_t> shares;      ///< wire request ids
     std::vector<std::string> servers;  ///< that answered

@@ -149,22 +149,31 @@ bool Client::Impl::AnyAliveLocked() const {
 void Client::Impl::OnServerStatus(const adcc_wire_ServerStatus& m, bool alive, dds_time_t written) {
   std::lock_guard<std::mutex> lock(mutex);
   const std::string sid = wire::FromBounded(m.server_id);
-  if (alive) {
-    ServerInfo& s = servers[sid];
-    const uint64_t updates = s.updates + 1;
-    s = FromWire(m);
-    s.updates = updates;
-    // The DDS source timestamp: when the server wrote it, on the server's clock.
-    s.published = std::chrono::system_clock::time_point(
-        std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::nanoseconds(written)));
-  } else if (auto it = servers.find(sid); it != servers.end()) {
-    it->second.alive = false;
-    // Its unanswered requests wait for a live server (the same one restarted, or another).
+  // Its unanswered requests wait for a live server (the same one restarted, or another).
+  auto resend = [&] {
     for (auto& [rid, call] : calls)
       if (call->server == sid) {
         call->server.clear();
         call->sent = false;
       }
+  };
+  if (alive) {
+    ServerInfo& s = servers[sid];
+    const uint64_t updates = s.updates + 1;
+    const int32_t was_pid = s.pid;
+    const std::string was_host = s.host;
+    s = FromWire(m);
+    s.updates = updates;
+    // The DDS source timestamp: when the server wrote it, on the server's clock.
+    s.published = std::chrono::system_clock::time_point(
+        std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::nanoseconds(written)));
+    // The same server id from another process: a daemon restarted under its --server-id (as a
+    // supervisor does) within the old one's lease. That status instance never went NOT_ALIVE (a
+    // writer of it lives), and the new process never saw what was sent to the old one.
+    if (updates > 1 && (s.pid != was_pid || s.host != was_host)) resend();
+  } else if (auto it = servers.find(sid); it != servers.end()) {
+    it->second.alive = false;
+    resend();
     scenes.erase(sid);
   }
   changed.notify_all();

@@ -113,6 +113,7 @@ Client::Pending Client::Impl::Submit(const CheckRequest& request, CallOptions op
   auto batch = std::make_shared<Batch>();
   batch->on_path = options.on_path;
   batch->result.paths.resize(request.paths.size());
+  if (batch->on_path) batch->streamed.assign(request.paths.size(), false);
   const auto budget = options.deadline.count() > 0 ? std::chrono::duration_cast<Clock::duration>(options.deadline)
                                                    : std::chrono::duration_cast<Clock::duration>(opt.default_timeout);
   const auto give_up = Clock::now() + budget + opt.grace;
@@ -216,6 +217,7 @@ void Client::Impl::FinishShareLocked(Call& c) {
 void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
   wire::FaultPoint("client_receive");
   std::shared_ptr<Call> call;
+  std::vector<std::pair<size_t, uint32_t>> fresh;  // streamed: (batch path, message path) not yet seen
   {
     std::unique_lock<std::mutex> lock(mutex);
     auto it = calls.find(m.request_id);
@@ -265,15 +267,18 @@ void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
       FinishShareLocked(*call);
       return;
     }
+    if (!call->batch->on_path) return;
+    Batch& b = *call->batch;
+    for (uint32_t i = 0; i < m.paths._length; ++i) {
+      const uint32_t k = m.paths._buffer[i].index;
+      if (k >= call->index.size() || b.streamed[call->index[k]]) continue;  // streamed before a re-send
+      b.streamed[call->index[k]] = true;
+      fresh.emplace_back(call->index[k], i);
+    }
   }
   // A streamed path: the caller's callback runs on the dispatcher thread, in order.
-  if (call->batch->on_path)
-    for (uint32_t i = 0; i < m.paths._length; ++i) {
-      const auto& p = m.paths._buffer[i];
-      if (p.index >= call->index.size()) continue;
-      dispatcher.Post(
-          [batch = call->batch, index = call->index[p.index], r = wire::FromWire(p)] { batch->on_path(index, r); });
-    }
+  for (const auto& [index, i] : fresh)
+    dispatcher.Post([batch = call->batch, index, r = wire::FromWire(m.paths._buffer[i])] { batch->on_path(index, r); });
 }
 
 // Re-sends shares whose server was lost (same request id, to a live server holding the
