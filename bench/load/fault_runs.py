@@ -39,17 +39,30 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import netns_lab  # noqa: E402
+import run_load  # noqa: E402
 from run_load import ensure_matplotlib, percentile, remove_segments, stop_on_signal  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SCENARIOS = ["partition_server", "partition_sole", "partition_client", "pause_server", "restart_server",
              "restart_elsewhere", "restart_fast", "restart_clean"]
+DESCRIPTIONS = {
+    "partition_server": "two daemons, a's link cut, then restored",
+    "partition_sole": "one daemon, its link cut, then restored",
+    "partition_client": "two daemons, the client's link cut, then restored",
+    "pause_server": "two daemons, a stopped (SIGSTOP), then resumed",
+    "restart_server": "two daemons, a killed (SIGKILL), restarted on its host after the fault time",
+    "restart_elsewhere": "one daemon, killed, a new one started on host d (another address, the same shm prefix)",
+    "restart_fast": "two daemons, a killed and at once restarted under the same --server-id (a supervisor)",
+    "restart_clean": "the same with SIGTERM (a clean exit)",
+}
 EVENTS = ["server_started", "scene_attached", "scene_compiled", "partition_opened", "partition_closed",
           "client_requests_cancelled", "request_resumed", "request_superseded", "request_duplicate"]
 
 
-class Daemon:
-    def __init__(self, lab, host, a, tmp, tag):
+class Daemon(run_load.Daemon):
+    """adccd on a lab host; stop() as run_load's (SIGTERM, then SIGKILL), also when paused."""
+
+    def __init__(self, lab, host, a, tmp, tag):  # not super().__init__: this one runs on the lab host
         self.host, self.log_path = host, os.path.join(tmp, f"adccd_{tag}.log")
         self.log = open(self.log_path, "ab")
         self.started = time.time()
@@ -64,15 +77,8 @@ class Daemon:
             self.proc.send_signal(sig)
 
     def stop(self):
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGCONT)
-            self.proc.send_signal(signal.SIGTERM)
-            try:
-                self.proc.wait(timeout=15)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
-        self.log.close()
+        self.signal(signal.SIGCONT)  # a paused daemon cannot exit
+        return super().stop()
 
     def events(self, t0):
         """(seconds after t0, event, fields) of the interesting log lines."""
@@ -270,6 +276,8 @@ def write_md(results, a, prep, seconds, path):
           f"**Lost / duplicated / wrong over all scenarios: "
           f"{'0 / 0 / 0' if bad == 0 else 'NONZERO (see the table)'}** (duplicated counts finals on the wire and "
           "streamed paths delivered twice to the caller; wrong counts decided verdicts different from in-process).",
+          "", "Scenarios: " + "; ".join(f"*{k}*: {v}" for k, v in DESCRIPTIONS.items() if k in [r[0]["scenario"]
+                                                                                               for r in results]) + ".",
           "", "| scenario | sent | ok | busy | errors | undecided paths | lost | dup | wrong | slowed | max latency s "
           "| longest gap s (from) | normal again s | faulted daemon answers again s after heal | CheckAsync blocked max s "
           "| answered by |",

@@ -17,13 +17,16 @@ on the same daemon, --duration s each; the ratios flooded / quiet of the prober'
 are per round and over all rounds (target of the issue: p99 ratio <= 2, 0 busy answers to the
 prober). The daemon's resident memory (VmRSS, RssAnon from /proc) is sampled every 0.5 s
 throughout, so growth over the sustained flood shows (`--soak S` adds a final flooded phase of
-S seconds). Every answer is checked against in-process verdicts (lost / duplicated / wrong).
+S seconds), and at the end the daemon is made to call malloc_trim(0) (gdb, when installed) to
+tell free heap the allocator keeps from live memory. Every answer is checked against in-process
+verdicts (lost / duplicated / wrong).
 Writes bench/results/flood_probe.{md,csv,png} and flood_probe_rss.csv.
 """
 import argparse
 import csv
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -156,15 +159,30 @@ def main():
             rows.append(r)
         sampler.phase = "after"
         time.sleep(5)
+        trim = malloc_trim(daemon.proc.pid, sampler)
     finally:
         sampler.stop = True
         rc = daemon.stop()
         rl.remove_segments(cli, prefix)
-    write(a, rows, lat, sampler.rows, prep, capacity, loadavg, others, time.time() - t0, rc)
+    write(a, rows, lat, sampler.rows, prep, capacity, loadavg, others, time.time() - t0, rc, trim)
     return 1 if any(r["lost_dup_wrong"] for r in rows) else 0
 
 
-def write(a, rows, lat, rss, prep, capacity, loadavg, others, seconds, rc):
+def malloc_trim(pid, sampler):
+    """Leak or allocator retention? Makes the daemon call malloc_trim(0) (gdb attaches for a
+    moment) and returns (VmRSS, RssAnon) in MiB before and after; None without gdb."""
+    before = proc_status(pid)
+    r = subprocess.run(["gdb", "-p", str(pid), "-batch", "-ex", "call (int) malloc_trim(0)"], capture_output=True,
+                       text=True, timeout=60) if shutil.which("gdb") else None
+    if r is None or r.returncode != 0:
+        return None
+    sampler.phase = "after_trim"
+    time.sleep(2)
+    after = proc_status(pid)
+    return tuple(x.get(k, 0) / 1024 for x in (before, after) for k in ("VmRSS", "RssAnon"))
+
+
+def write(a, rows, lat, rss, prep, capacity, loadavg, others, seconds, rc, trim):
     os.makedirs(a.results, exist_ok=True)
     base = os.path.join(a.results, a.name)
     cols = ["round", "phase", "flooded"] + [k for k in rows[0] if k not in ("round", "phase", "flooded")]
@@ -221,6 +239,10 @@ def write(a, rows, lat, rss, prep, capacity, loadavg, others, seconds, rc):
             last[x["phase"]] = x
         for ph, x in last.items():
             md.append(f"| {ph} | {x['VmRSS_MiB']:.1f} | {x['RssAnon_MiB']:.1f} |")
+    if trim:
+        md += ["", f"Leak or retention: `malloc_trim(0)` called in the daemon after the load (gdb attached for a "
+               f"moment): VmRSS {trim[0]:.1f} -> {trim[2]:.1f} MiB, RssAnon {trim[1]:.1f} -> {trim[3]:.1f} MiB. What "
+               "it gives back was free heap the allocator kept; what stays is live (or fragmented) memory."]
     md += ["", f"![prober latency and daemon RSS]({a.name}.png)", ""]
     with open(base + ".md", "w") as f:
         f.write("\n".join(md) + "\n")
