@@ -10,8 +10,8 @@ preloaded, admission limit --max-queued-paths). Two load generators (adcc_load_g
 client each, so one lane each on the server):
   prober   single-segment requests (mix 1,0,0) at --probe-rate requests/s;
   flooder  --batch-segment batches (mix 0,0,1) offered open loop at --flood-fraction times the
-           daemon's capacity (the in-process segments/s of the pool on as many threads as the
-           daemon has workers, measured in the same run), so most of them are refused busy.
+           daemon's capacity: the segments/s it achieved in this run with the flooder alone offered
+           10x the in-process estimate (calibration phase), so many are refused busy.
 Each round runs the prober alone ("quiet") and then the prober with the flooder ("flooded"),
 on the same daemon, --duration s each; the ratios flooded / quiet of the prober's p50 and p99
 are per round and over all rounds (target of the issue: p99 ratio <= 2, 0 busy answers to the
@@ -143,6 +143,14 @@ def main():
     sampler.start()
     rows, lat = [], {}
     try:
+        # The daemon's own saturation rate: the flooder alone, offered far more than it can take
+        # (the in-process figure above is only a first guess; on a shared machine it runs low).
+        print("calibrating ...", file=sys.stderr)
+        sampler.phase = "calibrate"
+        start_at = time.time() + 3.0
+        cal = finish(generator(a, "flooder", 10 * capacity / a.batch, start_at, a.duration,
+                               os.path.join(tmp, "calibrate.csv"), pool_args), a.duration + 200)
+        a.in_process_capacity, capacity = capacity, max(cal["paths_per_s"], 1.0)
         for k in range(a.rounds):
             for flooded in (False, True):
                 tag = f"{'flooded' if flooded else 'quiet'}_{k}"
@@ -210,8 +218,9 @@ def write(a, rows, lat, rss, prep, capacity, loadavg, others, seconds, rc, trim)
           f"One adccd on loopback, `--max-queued-paths {a.max_queued_paths}`. Prober: one client, single-segment "
           f"requests at {a.probe_rate:g}/s, open loop (latency from the intended send time). Flooder: one client, "
           f"{a.batch}-segment batches offered at {a.flood_fraction:g}x the daemon's capacity "
-          f"({capacity:.0f} segments/s = in-process CheckerPool, {prep['ref_threads']} threads, same pool, same run, "
-          f"scaled to {a.server_threads} workers) = {fr['flood_offered_rps']:.2f} batches/s. Each round: the prober "
+          f"({capacity:.0f} segments/s: what it achieved in this run with the flooder alone offered 10x the "
+          f"in-process estimate of {a.in_process_capacity:.0f} segments/s, CheckerPool on {prep['ref_threads']} "
+          f"threads scaled to {a.server_threads} workers) = {fr['flood_offered_rps']:.2f} batches/s. Each round: the prober "
           f"alone (quiet), then with the flooder (flooded), {a.duration:g} s each, the same daemon. Partial-queue "
           f"cache off in the requests (every probe checked in full).", "",
           f"**Prober over all rounds: quiet p50 {q50:.2f} ms / p99 {q99:.2f} ms; flooded p50 {f50:.2f} ms / p99 "
