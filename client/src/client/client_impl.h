@@ -69,12 +69,12 @@ struct Client::Impl {
     bool sent = false;  ///< set when its write is queued (see Write), cleared when it fails or the server is lost
     int resends = 0;    ///< after a server took this client for gone (kUnavailable)
   };
-  /// A DDS write decided under `mutex` (queued on `outbox`) and made by Flush after `mutex` is
-  /// released, so a blocking dds_write never stalls the receive thread or other callers while
-  /// they hold the state. Whoever holds `write_mutex` drains `outbox` in FIFO order, so writes
-  /// leave in the order they were decided (a cancel never overtakes its request, a re-send
-  /// keeps its request id). Lock order: write_mutex, then mutex (briefly); nobody waits for
-  /// write_mutex while holding mutex.
+  /// A DDS write decided under `mutex` (queued on `outbox`) and made by the writer thread
+  /// (WriteLoop), never by the caller: a reliable write blocks while a matched server does not
+  /// acknowledge (cut off or paused, until its lease ends: ~1 s, several with this client's own
+  /// link cut, bench/results/faults.md), and neither CheckAsync nor the receive thread may
+  /// wait for that. One thread drains `outbox` in FIFO order, so writes leave in the order they
+  /// were decided (a cancel never overtakes its request, a re-send keeps its request id).
   struct Write {
     bool cancel = false;
     uint64_t rid = 0;
@@ -86,8 +86,9 @@ struct Client::Impl {
   };
 
   mutable std::mutex mutex;
-  std::mutex write_mutex;    // see Write
-  std::deque<Write> outbox;  // under mutex
+  std::deque<Write> outbox;  // under mutex; see Write
+  std::condition_variable outbox_cv;
+  bool stop_writing = false;  // under mutex: the writer drains `outbox`, then ends
   mutable std::condition_variable changed;
   std::map<uint64_t, std::shared_ptr<Call>> calls;     // by wire request id
   std::map<uint64_t, std::shared_ptr<Batch>> batches;  // by the id Pending gives the caller
@@ -96,9 +97,9 @@ struct Client::Impl {
   std::map<std::string, std::map<std::string, RemoteScene>> scenes;  // server -> scene hex -> info
   std::atomic<uint64_t> next_request{1}, next_upload{1};
   std::atomic<bool> stop{false};
-  std::atomic<uint64_t> receive_errors{0};  ///< exceptions the receive thread survived
+  std::atomic<uint64_t> receive_errors{0};  ///< exceptions the receive and writer threads survived
   client_detail::Dispatcher dispatcher;
-  std::thread receiver;
+  std::thread receiver, writer;
 
   // connection.cc
   explicit Impl(ClientOptions o);
@@ -119,7 +120,9 @@ struct Client::Impl {
   std::string TooLargeMessage(const std::string& what, uint64_t bytes, const std::string& server) const;
   bool SendLocked(uint64_t rid, const std::shared_ptr<Call>& call);
   void CancelLocked(uint64_t rid, const std::string& server);
+  /// Releases `state` and wakes the writer thread for what was queued meanwhile.
   void Flush(std::unique_lock<std::mutex>& state);
+  void WriteLoop();
   Pending Submit(const CheckRequest& request, CallOptions options);
   void FailShareLocked(Call& c, ErrorCode code, const std::string& message, double retry_after_s = 0);
   void FinishShareLocked(Call& c);

@@ -103,6 +103,7 @@ Client::Impl::Impl(ClientOptions o) : opt(std::move(o)), id(opt.client_id.empty(
   r_server_status = wire::CreateReader(participant, topics.server_status, QosKind::kDurable);
   waitset = std::make_unique<wire::Waitset>(participant, std::initializer_list<const wire::Entity*>{
                                                              &r_result, &r_reply, &r_scene_status, &r_server_status});
+  writer = std::thread([this] { WriteLoop(); });
   receiver = std::thread([this] { ReceiveLoop(); });
 }
 
@@ -110,6 +111,12 @@ Client::Impl::~Impl() {
   stop.store(true);
   waitset->Wake();
   if (receiver.joinable()) receiver.join();
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    stop_writing = true;  // what is queued (cancels too) still goes out
+  }
+  outbox_cv.notify_one();
+  if (writer.joinable()) writer.join();
   std::lock_guard<std::mutex> lock(mutex);
   for (auto& [rid, call] : calls) FailShareLocked(*call, ErrorCode::kUnavailable, "the client closed");
   for (auto& [uid, up] : upload_calls)

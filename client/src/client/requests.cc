@@ -74,35 +74,41 @@ void Client::Impl::CancelLocked(uint64_t rid, const std::string& server) { outbo
 void Client::Impl::Flush(std::unique_lock<std::mutex>& state) {
   const bool idle = outbox.empty();
   state.unlock();
-  if (idle) return;
-  std::lock_guard<std::mutex> w(write_mutex);
+  if (!idle) outbox_cv.notify_one();
+}
+
+void Client::Impl::WriteLoop() {
+  std::unique_lock<std::mutex> lock(mutex);
   for (;;) {
-    Write x;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (outbox.empty()) return;
-      x = std::move(outbox.front());
-      outbox.pop_front();
+    outbox_cv.wait(lock, [&] { return !outbox.empty() || stop_writing; });
+    if (outbox.empty()) return;  // stopping, and everything written
+    Write x = std::move(outbox.front());
+    outbox.pop_front();
+    lock.unlock();
+    bool written = true;
+    try {
+      if (x.cancel) {
+        adcc_wire_Cancel c{};
+        wire::CopyBounded(c.client_id, id);
+        c.request_id = x.rid;
+        c.protocol_version = wire::kProtocolVersion;
+        wire::CopyBounded(c.server_id, x.server);
+        dds_write(w_cancel.get(), &c);
+      } else {
+        const Call& call = *x.call;
+        // Without a deadline of its own, the server stops when this client would give up anyway.
+        const double deadline = call.options.deadline.count() != 0  // a negative one is the server's to refuse
+                                    ? call.options.deadline.count()
+                                    : std::chrono::duration<double>(opt.default_timeout).count();
+        wire::RequestMessage m(id, x.rid, x.server, call.request, deadline, static_cast<bool>(call.options.on_path));
+        written = dds_write(w_request.get(), m.get()) >= 0;
+      }
+    } catch (const std::exception&) {  // no exception ends this thread: Housekeeping tries again
+      ++receive_errors;
+      written = false;
     }
-    if (x.cancel) {
-      adcc_wire_Cancel c{};
-      wire::CopyBounded(c.client_id, id);
-      c.request_id = x.rid;
-      c.protocol_version = wire::kProtocolVersion;
-      wire::CopyBounded(c.server_id, x.server);
-      dds_write(w_cancel.get(), &c);
-      continue;
-    }
-    const Call& call = *x.call;
-    // Without a deadline of its own, the server stops when this client would give up anyway.
-    const double deadline = call.options.deadline.count() != 0  // a negative one is the server's to refuse
-                                ? call.options.deadline.count()
-                                : std::chrono::duration<double>(opt.default_timeout).count();
-    wire::RequestMessage m(id, x.rid, x.server, call.request, deadline, static_cast<bool>(call.options.on_path));
-    if (dds_write(w_request.get(), m.get()) < 0) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (x.call->server == x.server) x.call->sent = false;  // Housekeeping tries again
-    }
+    lock.lock();
+    if (!written && !x.cancel && x.call->server == x.server) x.call->sent = false;  // Housekeeping tries again
   }
 }
 
