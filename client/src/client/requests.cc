@@ -74,35 +74,41 @@ void Client::Impl::CancelLocked(uint64_t rid, const std::string& server) { outbo
 void Client::Impl::Flush(std::unique_lock<std::mutex>& state) {
   const bool idle = outbox.empty();
   state.unlock();
-  if (idle) return;
-  std::lock_guard<std::mutex> w(write_mutex);
+  if (!idle) outbox_cv.notify_one();
+}
+
+void Client::Impl::WriteLoop() {
+  std::unique_lock<std::mutex> lock(mutex);
   for (;;) {
-    Write x;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (outbox.empty()) return;
-      x = std::move(outbox.front());
-      outbox.pop_front();
+    outbox_cv.wait(lock, [&] { return !outbox.empty() || stop_writing; });
+    if (outbox.empty()) return;  // stopping, and everything written
+    Write x = std::move(outbox.front());
+    outbox.pop_front();
+    lock.unlock();
+    bool written = true;
+    try {
+      if (x.cancel) {
+        adcc_wire_Cancel c{};
+        wire::CopyBounded(c.client_id, id);
+        c.request_id = x.rid;
+        c.protocol_version = wire::kProtocolVersion;
+        wire::CopyBounded(c.server_id, x.server);
+        dds_write(w_cancel.get(), &c);
+      } else {
+        const Call& call = *x.call;
+        // Without a deadline of its own, the server stops when this client would give up anyway.
+        const double deadline = call.options.deadline.count() != 0  // a negative one is the server's to refuse
+                                    ? call.options.deadline.count()
+                                    : std::chrono::duration<double>(opt.default_timeout).count();
+        wire::RequestMessage m(id, x.rid, x.server, call.request, deadline, static_cast<bool>(call.options.on_path));
+        written = dds_write(w_request.get(), m.get()) >= 0;
+      }
+    } catch (const std::exception&) {  // no exception ends this thread: Housekeeping tries again
+      ++receive_errors;
+      written = false;
     }
-    if (x.cancel) {
-      adcc_wire_Cancel c{};
-      wire::CopyBounded(c.client_id, id);
-      c.request_id = x.rid;
-      c.protocol_version = wire::kProtocolVersion;
-      wire::CopyBounded(c.server_id, x.server);
-      dds_write(w_cancel.get(), &c);
-      continue;
-    }
-    const Call& call = *x.call;
-    // Without a deadline of its own, the server stops when this client would give up anyway.
-    const double deadline = call.options.deadline.count() != 0  // a negative one is the server's to refuse
-                                ? call.options.deadline.count()
-                                : std::chrono::duration<double>(opt.default_timeout).count();
-    wire::RequestMessage m(id, x.rid, x.server, call.request, deadline, static_cast<bool>(call.options.on_path));
-    if (dds_write(w_request.get(), m.get()) < 0) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (x.call->server == x.server) x.call->sent = false;  // Housekeeping tries again
-    }
+    lock.lock();
+    if (!written && !x.cancel && x.call->server == x.server) x.call->sent = false;  // Housekeeping tries again
   }
 }
 
@@ -113,6 +119,7 @@ Client::Pending Client::Impl::Submit(const CheckRequest& request, CallOptions op
   auto batch = std::make_shared<Batch>();
   batch->on_path = options.on_path;
   batch->result.paths.resize(request.paths.size());
+  if (batch->on_path) batch->streamed.assign(request.paths.size(), false);
   const auto budget = options.deadline.count() > 0 ? std::chrono::duration_cast<Clock::duration>(options.deadline)
                                                    : std::chrono::duration_cast<Clock::duration>(opt.default_timeout);
   const auto give_up = Clock::now() + budget + opt.grace;
@@ -216,6 +223,7 @@ void Client::Impl::FinishShareLocked(Call& c) {
 void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
   wire::FaultPoint("client_receive");
   std::shared_ptr<Call> call;
+  std::vector<std::pair<size_t, uint32_t>> fresh;  // streamed: (batch path, message path) not yet seen
   {
     std::unique_lock<std::mutex> lock(mutex);
     auto it = calls.find(m.request_id);
@@ -265,15 +273,18 @@ void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
       FinishShareLocked(*call);
       return;
     }
+    if (!call->batch->on_path) return;
+    Batch& b = *call->batch;
+    for (uint32_t i = 0; i < m.paths._length; ++i) {
+      const uint32_t k = m.paths._buffer[i].index;
+      if (k >= call->index.size() || b.streamed[call->index[k]]) continue;  // streamed before a re-send
+      b.streamed[call->index[k]] = true;
+      fresh.emplace_back(call->index[k], i);
+    }
   }
   // A streamed path: the caller's callback runs on the dispatcher thread, in order.
-  if (call->batch->on_path)
-    for (uint32_t i = 0; i < m.paths._length; ++i) {
-      const auto& p = m.paths._buffer[i];
-      if (p.index >= call->index.size()) continue;
-      dispatcher.Post(
-          [batch = call->batch, index = call->index[p.index], r = wire::FromWire(p)] { batch->on_path(index, r); });
-    }
+  for (const auto& [index, i] : fresh)
+    dispatcher.Post([batch = call->batch, index, r = wire::FromWire(m.paths._buffer[i])] { batch->on_path(index, r); });
 }
 
 // Re-sends shares whose server was lost (same request id, to a live server holding the
