@@ -11,6 +11,7 @@
 // Writes bench/results/cell_certificates.{md,csv}; bench/plot_cell_certificates.py plots it.
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <cstdio>
 #include <numeric>
 #include <sstream>
@@ -60,8 +61,13 @@ int main(int argc, char** argv) {
       if (c.find("_thin") != std::string::npos && c.find("nosrdf") == std::string::npos) names.push_back(c);
   const size_t n = std::stoul(args["segments"]);
   std::ostringstream md, csv, pops_md;
+  std::string load;
+  {
+    std::ifstream f("/proc/loadavg");
+    std::getline(f, load);
+  }
   md << "# Cell certificates: the default checker with and without them\n\nMachine: " << bench::CpuName()
-     << " (2 cores, shared; load while running in the text below). Command: "
+     << " (2 cores, shared; /proc/loadavg at the start: " << load << "). Command: "
         "`build/bench/adcc_bench_cell_certificates --segments "
      << n << " --reach " << args["reach"] << (args["max-boxes"].empty() ? "" : " --max-boxes " + args["max-boxes"])
      << (args["per-pair"].empty() ? "" : " --per-pair " + args["per-pair"]) << "`; budgets " << on.cell_max_boxes

@@ -12,9 +12,6 @@
 #include <memory>
 #include <random>
 
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/narrowphase/distance.h>
-
 #include "adcc/checker/dynamic_checker.h"
 #include "adcc/core/errors.h"
 #include "adcc/geometry/shapes.h"
@@ -22,6 +19,7 @@
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/scene_file.h"
+#include "fcl_reference.h"
 #include "internal/checksum.h"
 #include "random_configs.h"
 #include "test_util.h"
@@ -74,37 +72,6 @@ SceneDescription TwoJointScene(double gap) {
   return s;
 }
 
-// FCL models of every object of a compiled scene, from its own triangles.
-class FclObjects {
- public:
-  explicit FclObjects(const CompiledScene& s) {
-    for (const auto& o : s.objects()) {
-      auto m = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      std::vector<fcl::Vector3d> v;
-      std::vector<fcl::Triangle> t;
-      for (const auto& p : s.vertices(o)) v.emplace_back(p.p[0], p.p[1], p.p[2]);
-      for (const auto& tr : s.triangles(o)) t.emplace_back(tr.v[0], tr.v[1], tr.v[2]);
-      m->beginModel();
-      m->addSubModel(v, t);
-      m->endModel();
-      models_.push_back(m);
-    }
-  }
-  double Distance(const CompiledScene& s, uint32_t p, const std::vector<Pose>& X) const {
-    const auto& pr = s.pairs()[p];
-    const fcl::Transform3d Xa(X[s.objects()[pr.a].frame].matrix());
-    const fcl::Transform3d Xb(X[s.objects()[pr.b].frame].matrix());
-    fcl::DistanceRequestd req;
-    req.enable_signed_distance = false;
-    fcl::DistanceResultd res;
-    fcl::distance(models_[pr.a].get(), Xa, models_[pr.b].get(), Xb, req, res);
-    return res.min_distance;
-  }
-
- private:
-  std::vector<std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> models_;
-};
-
 // Walks pair p's tree; calls leaf(lo, hi, level) for every leaf with its box.
 template <typename F>
 void ForEachLeaf(const CompiledScene& s, uint32_t p, F leaf) {
@@ -139,13 +106,13 @@ void ForEachLeaf(const CompiledScene& s, uint32_t p, F leaf) {
   }
 }
 
-// Every certified leaf of every tree: `per_box` random configurations inside the box (its
-// joints; the other joints anywhere in their limits), FCL distance above the leaf's level.
+// Every certified leaf of every tree: `per_box` configurations inside the box (its corners
+// first, then random; the other joints anywhere in their limits), FCL distance above the
+// leaf's level.
 // Returns the number of certified leaves checked.
 size_t ExpectCertifiedBoxesFar(const CompiledScene& s, int per_box, uint32_t seed) {
   std::mt19937 rng(seed);
-  FclObjects fcl(s);
-  std::vector<Pose> X;
+  test::FclReference fcl(s);
   size_t checked = 0;
   for (uint32_t p = 0; p < s.pairs().size(); ++p) {
     const auto& t = s.cell_tree(p);
@@ -159,8 +126,8 @@ size_t ExpectCertifiedBoxesFar(const CompiledScene& s, int per_box, uint32_t see
         for (size_t i = 0; i < dims.size(); ++i)  // corners and faces too: k < 2^dims picks corners
           q[dims[i].dof] = k < (1 << dims.size()) ? ((k >> i) & 1 ? hi[i] : lo[i])
                                                   : std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
-        ForwardKinematics(s, q.data(), X);
-        const double d = fcl.Distance(s, p, X);
+        fcl.SetConfig(q);
+        const double d = fcl.Distance(s.pairs()[p].a, s.pairs()[p].b);
         ASSERT_GT(d, level) << s.object_name(s.pairs()[p].a) << " - " << s.object_name(s.pairs()[p].b);
       }
     });
@@ -202,9 +169,8 @@ TEST(CellCertificate, WalkCertifiesOnlyFarSubSegments) {
   o.cell_fine_threshold = 0.001;
   o.cell_coarse_threshold = 0.01;
   const CompiledScene s = CompileScene(TwoJointScene(0.005), o);
-  FclObjects fcl(s);
+  test::FclReference fcl(s);
   std::mt19937 rng(3);
-  std::vector<Pose> X;
   int certified = 0, not_certified = 0;
   for (int k = 0; k < 400; ++k) {
     const Config a = test::RandomConfig(s, rng), b = test::RandomConfig(s, rng);
@@ -217,8 +183,8 @@ TEST(CellCertificate, WalkCertifiesOnlyFarSubSegments) {
         for (int i = 0; i <= 200; ++i) {
           const double t = t1 + (t2 - t1) * i / 200.0;
           const Config q = a + t * (b - a);
-          ForwardKinematics(s, q.data(), X);
-          ASSERT_GT(fcl.Distance(s, p, X), T) << "segment " << k << " pair " << p << " t " << t;
+          fcl.SetConfig(q);
+          ASSERT_GT(fcl.Distance(s.pairs()[p].a, s.pairs()[p].b), T) << "segment " << k << " pair " << p << " t " << t;
           EXPECT_GE(CellLevelAt(s, p, q.data()), T);
         }
       }
