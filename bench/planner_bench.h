@@ -3,6 +3,8 @@
 // ADAPTIVE-BISECTION at epsilon 0 (the paper's test of SBL's paths, V-D).
 #pragma once
 
+#include <ctime>
+#include <fstream>
 #include <memory>
 #include <string>
 
@@ -15,6 +17,20 @@
 #include "checker_bench.h"
 
 namespace adcc::bench {
+
+/// "HH:MM UTC, load average 1.02 0.98 0.80": the machine is shared, so the planner tables say
+/// how busy it was around each environment's runs (their times are CPU time; wall time is not).
+inline std::string MachineLoad() {
+  std::ifstream f("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  f >> a >> b >> c;
+  const std::time_t now = std::time(nullptr);
+  char t[16];
+  std::strftime(t, sizeof t, "%H:%M", std::gmtime(&now));
+  char out[96];
+  std::snprintf(out, sizeof out, "%s UTC, load average %.2f %.2f %.2f", t, a, b, c);
+  return out;
+}
 
 /// bench/queries/<env>.yaml, its scene compiled (the IRB 2400 scenes use the shared model when
 /// present) and its queries validated against it.

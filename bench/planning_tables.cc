@@ -172,7 +172,17 @@ int main(int argc, char** argv) {
   for (const std::string& name : bench::Split(args["envs"])) envs.push_back(bench::LoadPlanningEnv(name));
   // Environment by environment, Table IV then Table V, the files rewritten after each one (a
   // long run leaves what it has measured).
+  std::ostringstream load;
+  load << "\n## Machine load (shared machine; the times above are CPU time)\n\n"
+          "| env | start | Table IV done | Table V done | wall (s) |\n|---|---|---|---|---|\n";
+  auto write = [&](const std::string& pending) {
+    bench::Write(out + ".md", head.str() + iv.str() + v.str() + pending + load.str());
+    bench::Write(out + ".csv", csv.str());
+    bench::Write(out + "_plot.csv", plot.str());
+  };
   for (const auto& env : envs) {
+    const std::string load_start = bench::MachineLoad();
+    const double wall0 = bench::Seconds();
     const std::vector<Series> table4 =
         ShrinkDelta(env, ns, std::stod(args["delta0"]), max_seconds, std::stod(args["min-delta"]), seed);
     const auto& paper4 = kPaperTable4.count(env.name) ? kPaperTable4.at(env.name) : std::vector<double>{};
@@ -189,6 +199,9 @@ int main(int argc, char** argv) {
       csv << "IV," << env.name << "," << ns[k] << "," << s.delta << "," << s.mean_s << "," << s.runs_total << ","
           << s.unsolved << ",0," << s.undecided << "\n";
     }
+    const std::string load_iv = bench::MachineLoad();
+    // Table IV is the long part: keep it even if Table V does not finish.
+    write("| " + env.name + " | Table V running |\n");
     const Series& sbl = table4.back();
     v << "| " << env.name << " |";
     size_t solved = 0, total = 0, colliding = 0;
@@ -209,14 +222,16 @@ int main(int argc, char** argv) {
     }
     v << " " << solved << "/" << total << " | " << colliding << " | "
       << (sbl.found && asbl_1e3 >= 0 ? G(asbl_1e3 / sbl.mean_s) : std::string("-")) << " |\n";
-    bench::Write(out + ".md", head.str() + iv.str() + v.str());
-    bench::Write(out + ".csv", csv.str());
-    bench::Write(out + "_plot.csv", plot.str());
+    char wall[32];
+    std::snprintf(wall, sizeof wall, "%.0f", bench::Seconds() - wall0);
+    load << "| " << env.name << " | " << load_start << " | " << load_iv << " | " << bench::MachineLoad() << " | " << wall
+         << " |\n";
+    write("");
   }
   const std::string py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3 " : "python3 ";
   const std::string cmd_plot = py + ADCC_BENCH_SOURCE_DIR + "/plot_planning.py " + bench::ResultsDir() + "/" + out +
                                "_plot.csv " + bench::ResultsDir() + "/" + out + ".png";
   if (std::system(cmd_plot.c_str()) != 0) std::fprintf(stderr, "plot skipped (needs python3-matplotlib)\n");
-  std::printf("%s", (head.str() + iv.str() + v.str()).c_str());
+  std::printf("%s", (head.str() + iv.str() + v.str() + load.str()).c_str());
   return 0;
 }

@@ -4,12 +4,24 @@
 //
 // The builtin linkages hang from a mount above their obstacles, threaded through them at q = 0
 // (bench/queries/fig1a.yaml, fig11c.yaml, fig11c_9.yaml): the walk ends when every robot vertex
-// is above every obstacle vertex. Its potential is minus the mean height of the links' enclosing
-// spheres, so it rises (a step that lowers it by dU is tried with probability exp(-dU/T)).
+// is above every obstacle vertex (the "exit" plane). A step that raises the potential by dU is
+// tried with probability exp(-dU/T). Potentials (--potential, one per environment):
+//   mean: minus the mean height of all links' enclosing spheres (the first runs' choice: it also
+//         rewards links already out for climbing further, and it stalled in 1a);
+//   robot-mean: the same per robot, summed over the robots (one robot's step is weighed on its
+//         own scale: with nine linkages the plain mean dilutes it ninefold);
+//   exit: per robot, the mean depth of its links' spheres below the exit plane, summed over the
+//         robots: 0 exactly when every sphere is out, so only the links still in the rings pull
+//         (links already out may coil anywhere above).
+// --groups robot makes a step move one robot's joints (drawn at random) and --joints-per-step K
+// only K of them: with nine linkages, a step moving all 180 joints is almost never free.
 //
 //   build/bench/adcc_bench_table7 [--envs fig1a,fig11c,fig11c_9] [--smooth 1000,500,6000]
-//       [--step 0.003,0.02,0.01] [--temperature 0.02] [--max-steps 200000] [--time 1800] [--seed 1]
-// writes bench/results/table7.{md,csv}.
+//       [--step 0.003,0.02,0.01] [--potential mean|robot-mean|exit,...] [--groups all|robot,...]
+//       [--joints-per-step 0,...] [--temperature 0.02] [--max-steps 200000] [--time 1800] [--seed 1]
+//       [--out table7]
+// writes bench/results/<out>.{md,csv}. List options take one value per environment (the last
+// one repeats).
 #include <map>
 #include <sstream>
 
@@ -36,18 +48,54 @@ struct Heights {
         obstacle_top = std::max(obstacle_top, (ObjectPose(scene, X_WF, i) * Vec3(v.p[0], v.p[1], v.p[2])).z());
     }
   }
-  /// Minus the mean height of the robot links' enclosing spheres.
-  double Potential(const Config& q) const {
+  /// Minus the mean height of the robot links' enclosing spheres; `per_robot`: of each robot's
+  /// links, summed over the robots (so that a step moving one robot of nine is weighed on that
+  /// robot's scale, not diluted ninefold against the temperature).
+  double Potential(const Config& q, bool per_robot = false) const {
     ForwardKinematics(scene, q.data(), X_WF);
-    double sum = 0;
-    int n = 0;
+    std::map<int32_t, std::pair<double, int>> sums;  // robot (or -1: all) -> sum, count
     for (size_t i = 0; i < scene.objects().size(); ++i) {
       const auto& o = scene.objects()[i];
       if (o.kind != static_cast<int32_t>(flat::ObjectKind::kRobotLink)) continue;
+      auto& [sum, n] = sums[per_robot ? o.robot : -1];
       sum += (ObjectPose(scene, X_WF, i) * Vec3(o.sphere_center[0], o.sphere_center[1], o.sphere_center[2])).z();
       ++n;
     }
-    return n ? -sum / n : 0.0;
+    double u = 0;
+    for (const auto& [robot, sn] : sums) u -= sn.first / sn.second;
+    return u;
+  }
+  /// Per robot, the mean depth of its links' spheres (their bottoms) below the exit plane,
+  /// summed over the robots: 0 exactly when every sphere is out. (A plain sum over the links
+  /// was tried too: at temperature 0.02 it is a greedy descent that jams the linkage.)
+  double ExitPotential(const Config& q) const {
+    ForwardKinematics(scene, q.data(), X_WF);
+    std::map<int32_t, std::pair<double, int>> sums;
+    for (size_t i = 0; i < scene.objects().size(); ++i) {
+      const auto& o = scene.objects()[i];
+      if (o.kind != static_cast<int32_t>(flat::ObjectKind::kRobotLink)) continue;
+      const double bottom =
+          (ObjectPose(scene, X_WF, i) * Vec3(o.sphere_center[0], o.sphere_center[1], o.sphere_center[2])).z() -
+          o.sphere_radius;
+      auto& [sum, n] = sums[o.robot];
+      sum += std::max(0.0, obstacle_top - bottom);
+      ++n;
+    }
+    double u = 0;
+    for (const auto& [robot, sn] : sums) u += sn.first / sn.second;
+    return u;
+  }
+  /// The lowest point of any link's sphere (how far the walk still has to go).
+  double Lowest(const Config& q) const {
+    ForwardKinematics(scene, q.data(), X_WF);
+    double low = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < scene.objects().size(); ++i) {
+      const auto& o = scene.objects()[i];
+      if (o.kind != static_cast<int32_t>(flat::ObjectKind::kRobotLink)) continue;
+      low = std::min(low, (ObjectPose(scene, X_WF, i) * Vec3(o.sphere_center[0], o.sphere_center[1], o.sphere_center[2])).z() -
+                              o.sphere_radius);
+    }
+    return low;
   }
   /// Every robot vertex above every obstacle vertex: out of the rings / lattice.
   bool Out(const Config& q) const {
@@ -66,6 +114,15 @@ struct Heights {
   }
 };
 
+/// Configuration entries per robot, in robot order: the walk's one-robot-a-step groups.
+std::vector<std::vector<size_t>> JointGroupsByRobot(const CompiledScene& scene) {
+  std::map<int32_t, std::vector<size_t>> by_robot;
+  for (size_t i = 0; i < scene.dofs().size(); ++i) by_robot[scene.frames()[scene.dofs()[i].frame].robot].push_back(i);
+  std::vector<std::vector<size_t>> groups;
+  for (auto& [robot, dofs] : by_robot) groups.push_back(std::move(dofs));
+  return groups;
+}
+
 // The paper's Table VII: random-walk segments, time (s), N, smoothing time (s), final / initial.
 const std::map<std::string, std::vector<double>> kPaper = {{"fig1a", {40439, 82, 1000, 152, 0.06}},
                                                            {"fig11c", {4208, 5.9, 500, 16, 0.11}},
@@ -76,48 +133,82 @@ const std::map<std::string, std::vector<double>> kPaper = {{"fig1a", {40439, 82,
 int main(int argc, char** argv) {
   auto args = bench::Args(argc, argv,
                           {{"envs", "fig1a,fig11c,fig11c_9"}, {"smooth", "1000,500,6000"}, {"step", "0.003,0.02,0.01"},
-                           {"temperature", "0.02"}, {"max-steps", "200000"}, {"time", "1800"}, {"seed", "1"}},
-                          "[--envs a,b] [--smooth N1,N2] [--step S1,S2] [--temperature T] [--max-steps M] [--time T]");
+                           {"potential", "exit"}, {"groups", "all,all,robot"}, {"joints-per-step", "0"},
+                           {"temperature", "0.02"}, {"max-steps", "200000"}, {"time", "1800"}, {"seed", "1"},
+                           {"out", "table7"}},
+                          "[--envs a,b] [--smooth N1,N2] [--step S1,S2] [--potential mean|robot-mean|exit,..] [--groups all|robot,..] "
+                          "[--joints-per-step K,..] [--temperature T] [--max-steps M] [--time T] [--out NAME]");
   const auto envs = bench::Split(args["envs"]);
-  const auto smooth = bench::Split(args["smooth"]);
-  const auto steps = bench::Split(args["step"]);  // one per environment (the last one repeats)
-  std::ostringstream md, csv;
+  // One value per environment, the last one repeating.
+  auto per_env = [&](const std::string& key, size_t e) {
+    const auto v = bench::Split(args[key]);
+    return v.empty() ? std::string() : v[std::min(e, v.size() - 1)];
+  };
+  std::ostringstream md, csv, notes;
   md << "# Table VII: random walk and path smoothing\n\nMachine: " << bench::CpuName()
      << " (2 shared cores; CPU time of the planner thread). Command: `build/bench/adcc_bench_table7 --envs "
-     << args["envs"] << " --smooth " << args["smooth"] << " --step " << args["step"] << " --temperature "
-     << args["temperature"] << "`. Refined checker at epsilon 1e-3; the paper used ADAPTIVE-BISECTION on a 1 GHz "
+     << args["envs"] << " --smooth " << args["smooth"] << " --step " << args["step"] << " --potential "
+     << args["potential"] << " --groups " << args["groups"] << " --joints-per-step " << args["joints-per-step"]
+     << " --temperature " << args["temperature"] << " --max-steps " << args["max-steps"] << " --time " << args["time"]
+     << "`. Refined checker at epsilon 1e-3; the paper used ADAPTIVE-BISECTION on a 1 GHz "
         "Pentium III. Each cell: ours / the paper's.\n\n"
         "| env | walk: segments tested | walk time (s) | segments / s | out? | N | smoothing time (s) | shortcuts | "
         "final / initial length |\n|---|---|---|---|---|---|---|---|---|\n";
+  notes << "\n| env | step | potential | groups | joints per step | accepted steps | lowest point at the end / exit "
+           "plane | start | end | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|\n";
   csv << "env,segments,walk_s,segments_per_s,reached,steps_accepted,n,smooth_s,shortcuts,final_over_initial\n";
   for (size_t e = 0; e < envs.size(); ++e) {
+    const std::string load_start = bench::MachineLoad();
+    const double wall0 = bench::Seconds();
     const bench::PlanningEnv env = bench::LoadPlanningEnv(envs[e]);
     const Heights heights(*env.scene);
     LocalPathChecker checker(env.scene);
     RandomWalkOptions w;
     w.seed = std::stoull(args["seed"]);
-    w.step = std::stod(steps[std::min(e, steps.size() - 1)]);
+    w.step = std::stod(per_env("step", e));
     w.temperature = std::stod(args["temperature"]);
     w.max_steps = std::stoull(args["max-steps"]);
-    w.potential = [&](const Config& q) { return heights.Potential(q); };
-    w.done = [&](const Config& q) { return heights.Out(q); };
+    const std::string potential = per_env("potential", e), groups = per_env("groups", e);
+    if (potential == "mean")
+      w.potential = [&](const Config& q) { return heights.Potential(q); };
+    else if (potential == "robot-mean")
+      w.potential = [&](const Config& q) { return heights.Potential(q, true); };
+    else if (potential == "exit")
+      w.potential = [&](const Config& q) { return heights.ExitPotential(q); };
+    else
+      throw InputError("<command line>", "--potential", "'" + potential + "' is not mean, robot-mean or exit");
+    if (groups == "robot")
+      w.joint_groups = JointGroupsByRobot(*env.scene);
+    else if (groups != "all")
+      throw InputError("<command line>", "--groups", "'" + groups + "' is neither all nor robot");
+    w.joints_per_step = std::stoul(per_env("joints-per-step", e));
+    // `done` sees every accepted configuration: it also keeps the walk's progress for the log.
+    double lowest = heights.Lowest(env.queries.queries.front().start), u_now = w.potential(env.queries.queries.front().start);
+    w.done = [&](const Config& q) {
+      lowest = heights.Lowest(q);
+      u_now = w.potential(q);
+      return heights.Out(q);
+    };
     PlanControl control;
     control.max_seconds = std::stod(args["time"]);
-    control.progress_period_s = 5;
+    control.progress_period_s = 10;
     control.on_progress = [&](const PlanProgress& p) {
-      std::fprintf(stderr, "  %s walk: %.0f s, %llu steps tried, %llu accepted\n", envs[e].c_str(), p.seconds,
-                   static_cast<unsigned long long>(p.iterations), static_cast<unsigned long long>(p.milestones));
+      std::fprintf(stderr, "  %s walk: %.0f s, %llu steps tried, %llu accepted, potential %.4f, lowest %.3f (exit %.3f)\n",
+                   envs[e].c_str(), p.seconds, static_cast<unsigned long long>(p.iterations),
+                   static_cast<unsigned long long>(p.milestones), u_now, lowest, heights.obstacle_top);
     };
     double c0 = bench::CpuSeconds();
     const RandomWalkResult walk = RandomWalk(checker, env.queries.queries.front().start, w, control);
     const double walk_s = bench::CpuSeconds() - c0;
+    if (walk.status == PlanStatus::kInvalidQuery) throw InputError(env.file, "start", walk.message);
+    const auto smooth = bench::Split(args["smooth"]);
     const int n = e < smooth.size() ? std::stoi(smooth[e]) : 1000;
     SmoothingOptions so;
     so.iterations = n;
     so.seed = w.seed;
     PlanControl smooth_control;
     smooth_control.max_seconds = std::stod(args["time"]);
-    smooth_control.progress_period_s = 5;
+    smooth_control.progress_period_s = 10;
     smooth_control.on_progress = [&](const PlanProgress& p) {
       std::fprintf(stderr, "  %s smoothing: %.0f s, %llu of %d iterations\n", envs[e].c_str(), p.seconds,
                    static_cast<unsigned long long>(p.iterations), n);
@@ -138,12 +229,18 @@ int main(int argc, char** argv) {
                   s.status == PlanStatus::kSolved ? "" : (" (" + s.message + ")").c_str());
     md << line;
     std::fprintf(stderr, "%s", line);
+    std::snprintf(line, sizeof line, "| %s | %g | %s | %s | %zu | %zu | %.3f / %.3f | %s | %s | %.0f |\n", envs[e].c_str(),
+                  w.step, potential.c_str(), groups.c_str(), w.joints_per_step, walk.path.size() - 1, lowest,
+                  heights.obstacle_top, load_start.c_str(), bench::MachineLoad().c_str(), bench::Seconds() - wall0);
+    notes << line;
     csv << envs[e] << "," << walk.segments_tested << "," << walk_s << "," << walk.segments_tested / std::max(walk_s, 1e-9)
         << "," << reached << "," << walk.path.size() - 1 << "," << n << "," << smooth_s << "," << s.shortcuts << ","
         << ratio << "\n";
+    // After each environment: a long run leaves what it has measured.
+    bench::Write(args["out"] + ".md", md.str() + "\n## The walks and the machine (shared; times above are CPU time)\n" +
+                                          notes.str());
+    bench::Write(args["out"] + ".csv", csv.str());
   }
-  bench::Write("table7.md", md.str());
-  bench::Write("table7.csv", csv.str());
-  std::printf("%s", md.str().c_str());
+  std::printf("%s%s", md.str().c_str(), notes.str().c_str());
   return 0;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
 #include <string>
 
@@ -145,6 +146,22 @@ RandomWalkResult RandomWalk(PathChecker& checker, const Config& start, const Ran
   } catch (const InputError& e) {
     return finish(PlanStatus::kInvalidQuery, e.what());
   }
+  // The joint groups a step draws from (one of every joint by default), validated here so that
+  // a bad index is an error naming it rather than an out-of-range write.
+  std::vector<std::vector<size_t>> groups = options.joint_groups;
+  if (groups.empty()) {
+    groups.emplace_back(space.dof());
+    std::iota(groups.front().begin(), groups.front().end(), size_t{0});
+  }
+  for (size_t g = 0; g < groups.size(); ++g) {
+    if (groups[g].empty())
+      return finish(PlanStatus::kInvalidQuery, "joint_groups[" + std::to_string(g) + "] is empty");
+    for (size_t k = 0; k < groups[g].size(); ++k)
+      if (groups[g][k] >= space.dof())
+        return finish(PlanStatus::kInvalidQuery, "joint_groups[" + std::to_string(g) + "][" + std::to_string(k) +
+                                                     "] = " + std::to_string(groups[g][k]) + " is not a joint (" +
+                                                     std::to_string(space.dof()) + " joints)");
+  }
   CheckOptions check = options.check;
   check.use_cache = false;  // each step is checked once
   check.free_prefix = false;
@@ -166,8 +183,18 @@ RandomWalkResult RandomWalk(PathChecker& checker, const Config& start, const Ran
     clock.Report(result.progress, false);
     ++result.progress.iterations;
     Config next = q;
-    for (Eigen::Index j = 0; j < q.size(); ++j)
+    std::vector<size_t>& group = groups[groups.size() == 1 ? 0 : std::uniform_int_distribution<size_t>(0, groups.size() - 1)(rng)];
+    size_t moved = group.size();
+    if (options.joints_per_step > 0 && options.joints_per_step < group.size()) {
+      // A partial Fisher-Yates shuffle: the group's first `moved` entries become the sample.
+      moved = options.joints_per_step;
+      for (size_t k = 0; k < moved; ++k)
+        std::swap(group[k], group[std::uniform_int_distribution<size_t>(k, group.size() - 1)(rng)]);
+    }
+    for (size_t k = 0; k < moved; ++k) {
+      const auto j = static_cast<Eigen::Index>(group[k]);
       next[j] = std::clamp(q[j] + options.step * range[j] * unit(rng), space.lower[j], space.upper[j]);
+    }
     double u_next = 0;
     if (options.potential) {
       u_next = options.potential(next);

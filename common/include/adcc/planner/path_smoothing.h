@@ -49,8 +49,16 @@ SmoothingResult ShortcutSmoothing(PathChecker& checker, const std::vector<Config
 struct RandomWalkOptions {
   CheckOptions check;
   uint64_t seed = 1;
-  /// A step moves every joint by up to this fraction of its range (uniform in the box).
+  /// A step moves each of its joints by up to this fraction of the joint's range (uniform).
   double step = 0.02;
+  /// Which joints a step may move: a step picks one group uniformly at random (e.g. one robot
+  /// of a multi-robot scene: Table VII's nine linkages, one at a time). Empty: one group of
+  /// every joint. Indices are configuration entries; a group must be non-empty.
+  std::vector<std::vector<size_t>> joint_groups;
+  /// How many joints of the picked group a step moves, chosen uniformly without replacement;
+  /// the others keep their values. 0 (or more than the group has): all of them. A step that
+  /// moves 180 joints at once is almost never free in a lattice; one that moves a few is.
+  size_t joints_per_step = 0;
   uint64_t max_steps = 100000;  ///< attempted steps
   /// Optional potential: a step that raises it by dU is tried only with probability
   /// exp(-dU / temperature) (it is not checked otherwise), which steers the walk down.
