@@ -17,8 +17,8 @@
 // only K of them: with nine linkages, a step moving all 180 joints is almost never free.
 //
 //   build/bench/adcc_bench_table7 [--envs fig1a,fig11c,fig11c_9] [--smooth 1000,500,6000]
-//       [--step 0.003,0.02,0.01] [--potential mean|robot-mean|exit,...] [--groups all|robot,...]
-//       [--joints-per-step 0,...] [--temperature 0.02] [--max-steps 200000] [--time 1800] [--seed 1]
+//       [--step 0.003,0.02,0.02] [--potential exit,mean,robot-mean] [--groups all|robot,...]
+//       [--joints-per-step 0,0,3] [--temperature 0.02,...] [--max-steps 200000] [--time 1800] [--seed 1]
 //       [--out table7]
 // writes bench/results/<out>.{md,csv}. List options take one value per environment (the last
 // one repeats).
@@ -132,12 +132,12 @@ const std::map<std::string, std::vector<double>> kPaper = {{"fig1a", {40439, 82,
 
 int main(int argc, char** argv) {
   auto args = bench::Args(argc, argv,
-                          {{"envs", "fig1a,fig11c,fig11c_9"}, {"smooth", "1000,500,6000"}, {"step", "0.003,0.02,0.01"},
-                           {"potential", "exit"}, {"groups", "all,all,robot"}, {"joints-per-step", "0"},
-                           {"temperature", "0.02"}, {"max-steps", "200000"}, {"time", "1800"}, {"seed", "1"},
+                          {{"envs", "fig1a,fig11c,fig11c_9"}, {"smooth", "1000,500,6000"}, {"step", "0.003,0.02,0.02"},
+                           {"potential", "exit,mean,robot-mean"}, {"groups", "all,all,robot"},
+                           {"joints-per-step", "0,0,3"}, {"temperature", "0.02"}, {"max-steps", "200000"}, {"time", "1800"}, {"seed", "1"},
                            {"out", "table7"}},
                           "[--envs a,b] [--smooth N1,N2] [--step S1,S2] [--potential mean|robot-mean|exit,..] [--groups all|robot,..] "
-                          "[--joints-per-step K,..] [--temperature T] [--max-steps M] [--time T] [--out NAME]");
+                          "[--joints-per-step K,..] [--temperature T,..] [--max-steps M] [--time T] [--out NAME]");
   const auto envs = bench::Split(args["envs"]);
   // One value per environment, the last one repeating.
   auto per_env = [&](const std::string& key, size_t e) {
@@ -154,8 +154,8 @@ int main(int argc, char** argv) {
         "Pentium III. Each cell: ours / the paper's.\n\n"
         "| env | walk: segments tested | walk time (s) | segments / s | out? | N | smoothing time (s) | shortcuts | "
         "final / initial length |\n|---|---|---|---|---|---|---|---|---|\n";
-  notes << "\n| env | step | potential | groups | joints per step | accepted steps | lowest point at the end / exit "
-           "plane | start | end | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  notes << "\n| env | step | potential | temperature | groups | joints per step | accepted steps | lowest point at the end / exit "
+           "plane | start | end | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   csv << "env,segments,walk_s,segments_per_s,reached,steps_accepted,n,smooth_s,shortcuts,final_over_initial\n";
   for (size_t e = 0; e < envs.size(); ++e) {
     const std::string load_start = bench::MachineLoad();
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
     RandomWalkOptions w;
     w.seed = std::stoull(args["seed"]);
     w.step = std::stod(per_env("step", e));
-    w.temperature = std::stod(args["temperature"]);
+    w.temperature = std::stod(per_env("temperature", e));
     w.max_steps = std::stoull(args["max-steps"]);
     const std::string potential = per_env("potential", e), groups = per_env("groups", e);
     if (potential == "mean")
@@ -229,8 +229,8 @@ int main(int argc, char** argv) {
                   s.status == PlanStatus::kSolved ? "" : (" (" + s.message + ")").c_str());
     md << line;
     std::fprintf(stderr, "%s", line);
-    std::snprintf(line, sizeof line, "| %s | %g | %s | %s | %zu | %zu | %.3f / %.3f | %s | %s | %.0f |\n", envs[e].c_str(),
-                  w.step, potential.c_str(), groups.c_str(), w.joints_per_step, walk.path.size() - 1, lowest,
+    std::snprintf(line, sizeof line, "| %s | %g | %s | %g | %s | %zu | %zu | %.3f / %.3f | %s | %s | %.0f |\n", envs[e].c_str(),
+                  w.step, potential.c_str(), w.temperature, groups.c_str(), w.joints_per_step, walk.path.size() - 1, lowest,
                   heights.obstacle_top, load_start.c_str(), bench::MachineLoad().c_str(), bench::Seconds() - wall0);
     notes << line;
     csv << envs[e] << "," << walk.segments_tested << "," << walk_s << "," << walk.segments_tested / std::max(walk_s, 1e-9)
