@@ -133,8 +133,14 @@ int main(int argc, char** argv) {
                            {"delta0", "0.1"},
                            {"min-delta", "1e-5"},
                            {"time", "60"},
+                           {"tables", "IV,V"},
                            {"out", "planning_tables"}},
-                          "[--envs a,b] [--series 50,100] [--runs R] [--epsilons e1,e2] [--delta0 D] [--time T] [--out NAME]");
+                          "[--envs a,b] [--series 50,100] [--runs R] [--epsilons e1,e2] [--delta0 D] [--time T] [--tables IV,V] [--out NAME]");
+  // --tables V runs Table V alone (e.g. beside a Table IV run of the same environment, on the
+  // other core; bench/merge_planning.py joins them and computes the ratio).
+  const auto tables = bench::Split(args["tables"]);
+  const bool do4 = std::find(tables.begin(), tables.end(), "IV") != tables.end();
+  const bool do5 = std::find(tables.begin(), tables.end(), "V") != tables.end();
   std::vector<size_t> ns;
   for (const auto& s : bench::Split(args["series"])) ns.push_back(std::stoul(s));
   std::sort(ns.begin(), ns.end());
@@ -146,7 +152,8 @@ int main(int argc, char** argv) {
   std::ostringstream head, iv, v, csv, plot;
   std::ostringstream cmd;
   cmd << "build/bench/adcc_bench_planning --envs " << args["envs"] << " --series " << args["series"] << " --runs "
-      << runs << " --epsilons " << args["epsilons"] << " --delta0 " << args["delta0"] << " --time " << args["time"];
+      << runs << " --epsilons " << args["epsilons"] << " --delta0 " << args["delta0"] << " --time " << args["time"]
+      << (do4 && do5 ? "" : " --tables " + args["tables"]);
   head << "# Tables IV and V: SBL (fixed resolution) vs A-SBL (certified)\n\nMachine: " << bench::CpuName()
        << " (2 shared cores; times are the planner thread's CPU time). Command: `" << cmd.str()
        << "`. One query per environment (`bench/queries/<env>.yaml`, the first with a goal). Our scenes are "
@@ -184,9 +191,10 @@ int main(int argc, char** argv) {
     const std::string load_start = bench::MachineLoad();
     const double wall0 = bench::Seconds();
     const std::vector<Series> table4 =
-        ShrinkDelta(env, ns, std::stod(args["delta0"]), max_seconds, std::stod(args["min-delta"]), seed);
+        do4 ? ShrinkDelta(env, ns, std::stod(args["delta0"]), max_seconds, std::stod(args["min-delta"]), seed)
+            : std::vector<Series>(ns.size());
     const auto& paper4 = kPaperTable4.count(env.name) ? kPaperTable4.at(env.name) : std::vector<double>{};
-    for (size_t k = 0; k < ns.size(); ++k) {
+    for (size_t k = 0; do4 && k < ns.size(); ++k) {
       const Series& s = table4[k];
       const int p = ns[k] == 50 ? 0 : ns[k] == 100 ? 2 : -1;
       char line[400];
@@ -201,12 +209,12 @@ int main(int argc, char** argv) {
     }
     const std::string load_iv = bench::MachineLoad();
     // Table IV is the long part: keep it even if Table V does not finish.
-    write("| " + env.name + " | Table V running |\n");
+    if (do4) write(do5 ? "| " + env.name + " | Table V running |\n" : "");
     const Series& sbl = table4.back();
-    v << "| " << env.name << " |";
+    if (do5) v << "| " << env.name << " |";
     size_t solved = 0, total = 0, colliding = 0;
     double asbl_1e3 = -1;
-    for (size_t i = 0; i < epsilons.size(); ++i) {
+    for (size_t i = 0; do5 && i < epsilons.size(); ++i) {
       const AsblRow row = RunAsbl(env, epsilons[i], runs, max_seconds, 1000);
       solved += row.solved;
       total += row.runs;
@@ -220,8 +228,9 @@ int main(int argc, char** argv) {
           << row.colliding << "," << row.undecided << "\n";
       plot << env.name << "," << epsilons[i] << "," << row.mean_s << "," << (sbl.found ? sbl.mean_s : -1) << "\n";
     }
-    v << " " << solved << "/" << total << " | " << colliding << " | "
-      << (sbl.found && asbl_1e3 >= 0 ? G(asbl_1e3 / sbl.mean_s) : std::string("-")) << " |\n";
+    if (do5)
+      v << " " << solved << "/" << total << " | " << colliding << " | "
+        << (sbl.found && asbl_1e3 >= 0 ? G(asbl_1e3 / sbl.mean_s) : std::string("-")) << " |\n";
     char wall[32];
     std::snprintf(wall, sizeof wall, "%.0f", bench::Seconds() - wall0);
     load << "| " << env.name << " | " << load_start << " | " << load_iv << " | " << bench::MachineLoad() << " | " << wall
