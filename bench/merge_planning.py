@@ -56,7 +56,7 @@ def main():
     a = ap.parse_args()
 
     iv, v = {}, {}  # (env, n) -> row; (env, epsilon) -> row
-    commands, load_rows = [], {}
+    commands, load_rows = [], []  # every run's load row (an environment may have several runs)
     for name in a.inputs:
         base = path_of(name)
         for r in csv.DictReader(open(base + ".csv")):
@@ -68,8 +68,8 @@ def main():
                 commands.append(cmd.strip())
         for line in md.splitlines():
             m = re.match(r"\| (fig\w+) \| (\d\d:\d\d UTC.*)", line)
-            if m:
-                load_rows[m.group(1)] = line
+            if m and (m.group(1), line) not in load_rows:
+                load_rows.append((m.group(1), line))
     envs = [e for e in ORDER if any(k[0] == e for k in v)] + sorted(
         {k[0] for k in v} - set(ORDER))
     epsilons = sorted({k[1] for k in v}, reverse=True)
@@ -140,7 +140,7 @@ def main():
     if load_rows:
         out.append("\n## Machine load (shared machine; the times above are CPU time)\n")
         out.append("| env | start | Table IV done | Table V done | wall (s) |\n|---|---|---|---|---|")
-        out.extend(load_rows[e] for e in envs if e in load_rows)
+        out.extend(line for e in envs for env, line in load_rows if env == e)
 
     dest = path_of(a.dest)
     rows = ["table,env,n_or_epsilon,delta,mean_s,runs,solved_or_unsolved,colliding,undecided"]
