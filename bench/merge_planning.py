@@ -110,7 +110,8 @@ def main():
     out.append("\n## Table V: A-SBL mean time (s) by epsilon (refined checker)\n")
     out.append(
         "Each cell: ours / the paper's (the paper: 100 runs). `colliding` counts A-SBL paths that "
-        "ADAPTIVE-BISECTION at epsilon 0 finds colliding over all epsilons (must be 0). The last "
+        "ADAPTIVE-BISECTION at epsilon 0 finds colliding over all epsilons (must be 0; `undecided`: "
+        "paths that test could not decide within its budget, neither free nor colliding). The last "
         "column is the target: A-SBL at epsilon 1e-3 over SBL at its 100-consecutive delta (< 1: "
         "A-SBL faster).\n")
     out.append("| env | runs per epsilon | " + " | ".join(g(x) for x in epsilons) +
@@ -118,7 +119,7 @@ def main():
     out.append("|---|---|" + "---|" * len(epsilons) + "---|---|---|")
     plot = ["env,epsilon,asbl_s,sbl_s"]
     for e in envs:
-        cells, solved, total, colliding, runs, a3 = [], 0, 0, 0, set(), None
+        cells, solved, total, colliding, undecided, runs, a3 = [], 0, 0, 0, 0, set(), None
         for x in epsilons:
             r = v.get((e, x))
             if r is None:
@@ -129,6 +130,7 @@ def main():
             solved += int(r["solved_or_unsolved"])
             total += int(r["runs"])
             colliding += int(r["colliding"])
+            undecided += int(r["undecided"])
             if x == 1e-3:
                 a3 = t
             paper = PAPER_V.get(e)
@@ -136,7 +138,8 @@ def main():
             plot.append(f"{e},{x},{t},{sbl_ref[e][1] if e in sbl_ref else -1}")
         ratio = g(a3 / sbl_ref[e][1]) if a3 is not None and e in sbl_ref else "-"
         out.append(f"| {e} | {'/'.join(sorted(runs))} | " + " | ".join(cells) +
-                   f" | {solved}/{total} | {colliding} | {ratio} |")
+                   f" | {solved}/{total} | {colliding}" + (f" ({undecided} undecided)" if undecided else "") +
+                   f" | {ratio} |")
     if load_rows:
         out.append("\n## Machine load (shared machine; the times above are CPU time)\n")
         out.append("| env | start | Table IV done | Table V done | wall (s) |\n|---|---|---|---|---|")
