@@ -133,8 +133,14 @@ int main(int argc, char** argv) {
                            {"delta0", "0.1"},
                            {"min-delta", "1e-5"},
                            {"time", "60"},
+                           {"tables", "IV,V"},
                            {"out", "planning_tables"}},
-                          "[--envs a,b] [--series 50,100] [--runs R] [--epsilons e1,e2] [--delta0 D] [--time T] [--out NAME]");
+                          "[--envs a,b] [--series 50,100] [--runs R] [--epsilons e1,e2] [--delta0 D] [--time T] [--tables IV,V] [--out NAME]");
+  // --tables V runs Table V alone (e.g. beside a Table IV run of the same environment, on the
+  // other core; bench/merge_planning.py joins them and computes the ratio).
+  const auto tables = bench::Split(args["tables"]);
+  const bool do4 = std::find(tables.begin(), tables.end(), "IV") != tables.end();
+  const bool do5 = std::find(tables.begin(), tables.end(), "V") != tables.end();
   std::vector<size_t> ns;
   for (const auto& s : bench::Split(args["series"])) ns.push_back(std::stoul(s));
   std::sort(ns.begin(), ns.end());
@@ -146,7 +152,8 @@ int main(int argc, char** argv) {
   std::ostringstream head, iv, v, csv, plot;
   std::ostringstream cmd;
   cmd << "build/bench/adcc_bench_planning --envs " << args["envs"] << " --series " << args["series"] << " --runs "
-      << runs << " --epsilons " << args["epsilons"] << " --delta0 " << args["delta0"] << " --time " << args["time"];
+      << runs << " --epsilons " << args["epsilons"] << " --delta0 " << args["delta0"] << " --time " << args["time"]
+      << (do4 && do5 ? "" : " --tables " + args["tables"]);
   head << "# Tables IV and V: SBL (fixed resolution) vs A-SBL (certified)\n\nMachine: " << bench::CpuName()
        << " (2 shared cores; times are the planner thread's CPU time). Command: `" << cmd.str()
        << "`. One query per environment (`bench/queries/<env>.yaml`, the first with a goal). Our scenes are "
@@ -172,11 +179,22 @@ int main(int argc, char** argv) {
   for (const std::string& name : bench::Split(args["envs"])) envs.push_back(bench::LoadPlanningEnv(name));
   // Environment by environment, Table IV then Table V, the files rewritten after each one (a
   // long run leaves what it has measured).
+  std::ostringstream load;
+  load << "\n## Machine load (shared machine; the times above are CPU time)\n\n"
+          "| env | start | Table IV done | Table V done | wall (s) |\n|---|---|---|---|---|\n";
+  auto write = [&](const std::string& pending) {
+    bench::Write(out + ".md", head.str() + iv.str() + v.str() + pending + load.str());
+    bench::Write(out + ".csv", csv.str());
+    bench::Write(out + "_plot.csv", plot.str());
+  };
   for (const auto& env : envs) {
+    const std::string load_start = bench::MachineLoad();
+    const double wall0 = bench::Seconds();
     const std::vector<Series> table4 =
-        ShrinkDelta(env, ns, std::stod(args["delta0"]), max_seconds, std::stod(args["min-delta"]), seed);
+        do4 ? ShrinkDelta(env, ns, std::stod(args["delta0"]), max_seconds, std::stod(args["min-delta"]), seed)
+            : std::vector<Series>(ns.size());
     const auto& paper4 = kPaperTable4.count(env.name) ? kPaperTable4.at(env.name) : std::vector<double>{};
-    for (size_t k = 0; k < ns.size(); ++k) {
+    for (size_t k = 0; do4 && k < ns.size(); ++k) {
       const Series& s = table4[k];
       const int p = ns[k] == 50 ? 0 : ns[k] == 100 ? 2 : -1;
       char line[400];
@@ -189,11 +207,14 @@ int main(int argc, char** argv) {
       csv << "IV," << env.name << "," << ns[k] << "," << s.delta << "," << s.mean_s << "," << s.runs_total << ","
           << s.unsolved << ",0," << s.undecided << "\n";
     }
+    const std::string load_iv = bench::MachineLoad();
+    // Table IV is the long part: keep it even if Table V does not finish.
+    if (do4) write(do5 ? "| " + env.name + " | Table V running |\n" : "");
     const Series& sbl = table4.back();
-    v << "| " << env.name << " |";
+    if (do5) v << "| " << env.name << " |";
     size_t solved = 0, total = 0, colliding = 0;
     double asbl_1e3 = -1;
-    for (size_t i = 0; i < epsilons.size(); ++i) {
+    for (size_t i = 0; do5 && i < epsilons.size(); ++i) {
       const AsblRow row = RunAsbl(env, epsilons[i], runs, max_seconds, 1000);
       solved += row.solved;
       total += row.runs;
@@ -207,16 +228,19 @@ int main(int argc, char** argv) {
           << row.colliding << "," << row.undecided << "\n";
       plot << env.name << "," << epsilons[i] << "," << row.mean_s << "," << (sbl.found ? sbl.mean_s : -1) << "\n";
     }
-    v << " " << solved << "/" << total << " | " << colliding << " | "
-      << (sbl.found && asbl_1e3 >= 0 ? G(asbl_1e3 / sbl.mean_s) : std::string("-")) << " |\n";
-    bench::Write(out + ".md", head.str() + iv.str() + v.str());
-    bench::Write(out + ".csv", csv.str());
-    bench::Write(out + "_plot.csv", plot.str());
+    if (do5)
+      v << " " << solved << "/" << total << " | " << colliding << " | "
+        << (sbl.found && asbl_1e3 >= 0 ? G(asbl_1e3 / sbl.mean_s) : std::string("-")) << " |\n";
+    char wall[32];
+    std::snprintf(wall, sizeof wall, "%.0f", bench::Seconds() - wall0);
+    load << "| " << env.name << " | " << load_start << " | " << load_iv << " | " << bench::MachineLoad() << " | " << wall
+         << " |\n";
+    write("");
   }
   const std::string py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3 " : "python3 ";
   const std::string cmd_plot = py + ADCC_BENCH_SOURCE_DIR + "/plot_planning.py " + bench::ResultsDir() + "/" + out +
                                "_plot.csv " + bench::ResultsDir() + "/" + out + ".png";
   if (std::system(cmd_plot.c_str()) != 0) std::fprintf(stderr, "plot skipped (needs python3-matplotlib)\n");
-  std::printf("%s", (head.str() + iv.str() + v.str()).c_str());
+  std::printf("%s", (head.str() + iv.str() + v.str() + load.str()).c_str());
   return 0;
 }
