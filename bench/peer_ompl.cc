@@ -90,8 +90,9 @@ std::string Fmt(const char* f, double v) {
 
 int main(int argc, char** argv) {
   auto args =
-      bench::Args(argc, argv, {{"segments", "150"}, {"cells", ""}, {"quick", "0"}, {"seed", "1"}, {"reach", "1"}},
-                  "[--segments N] [--cells a,b,...] [--quick 1] [--seed S] [--reach R]");
+      bench::Args(argc, argv, {{"segments", "150"}, {"cells", ""}, {"quick", "0"}, {"seed", "1"}, {"reach", "1"},
+                                {"out", "peer_ompl"}},
+                  "[--segments N] [--cells a,b,...] [--quick 1] [--seed S] [--reach R] [--out NAME]");
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const bool quick = args["quick"] == "1";
   const size_t n = quick ? 4 : std::stoul(args["segments"]);
@@ -109,7 +110,8 @@ int main(int argc, char** argv) {
   md << "# Peer benchmark, segment level: adcc vs OMPL DiscreteMotionValidator + FCL\n\n"
      << "Machine: " << bench::CpuName() << " (2 cores shared with other jobs; every figure of a cell is "
      << "measured in the same run, ratios are what count). Command: `build/bench/adcc_bench_peer_ompl --segments " << n
-     << " --reach " << args["reach"] << "`. " << n
+     << " --reach " << args["reach"] << (args["cells"].empty() ? "" : " --cells " + args["cells"])
+     << (args["out"] == "peer_ompl" ? "" : " --out " + args["out"]) << "`. " << n
      << " seeded segments per cell with free endpoints (bench/cells/README.md; "
      << "q_b = q_a + f (q_c - q_a), f uniform in (0, " << args["reach"]
      << "]: at reach 1 they average 0.2 of the extent, "
@@ -125,7 +127,7 @@ int main(int argc, char** argv) {
      << CheckMethodName(CheckOptions{}.method) << ", epsilon " << CheckOptions{}.epsilon
      << " (pairs closer than that count as colliding), free prefix "
      << (CheckOptions{}.free_prefix ? "on" : "off (opt-in)")
-     << ", cell certificates on; `default, no cells` is the same without them (CheckOptions::use_cells).\n"
+     << ", cell certificates on; `default without cells` is the same without them (CheckOptions::use_cells).\n"
      << "- Ground truth: OMPL's bisection at f = 1e-4 over the same FCL checker, united with the adcc e=0 witnesses "
         "that FCL confirms. missed = called free but colliding; extra = called colliding, ground truth free.\n"
      << "- x@zero-miss: adcc time / OMPL time at the coarsest f from which on OMPL misses nothing (there and at every "
@@ -174,7 +176,7 @@ int main(int argc, char** argv) {
       runs[k].o.max_seconds = 1;  // bounds the run near grazing contacts; undecided ones are counted
     }
     runs[2].name = "default";
-    runs[3].name = "default, no cells";  // the same without the cell certificates (issue 20)
+    runs[3].name = "default without cells";  // the same without the cell certificates (issue 20)
     runs[3].o.use_cells = false;
     for (auto& r : runs) r.o.use_cache = false;
     std::vector<std::vector<CheckResult>> results(runs.size());
@@ -272,20 +274,20 @@ int main(int argc, char** argv) {
   std::ostringstream head;
   head << "## Summary\n\nms per segment; OMPL misses in parentheses.\n\n"
        << "| cell | colliding (truth) | OMPL f=0.01 | OMPL coarsest zero-miss f: ms | adaptive e=0 | refined e=0 | "
-          "default | default, no cells | refined / zero-miss | default / zero-miss | default / f=0.01 | "
+          "default | default without cells | refined / zero-miss | default / zero-miss | default / f=0.01 | "
           "no cells / f=0.01 |\n"
        << "|---|---|---|---|---|---|---|---|---|---|---|---|\n"
        << summary.str() << "\n";
   const std::string text = md.str();
   const size_t cut = text.find("## ");
   const std::string out = text.substr(0, cut) + head.str() + text.substr(cut);
-  const std::string suffix = quick ? "_quick" : "";
-  bench::Write("peer_ompl" + suffix + ".md", out);
-  bench::Write("peer_ompl" + suffix + ".csv", csv.str());
+  const std::string base = args["out"] + (quick ? "_quick" : "");
+  bench::Write(base + ".md", out);
+  bench::Write(base + ".csv", csv.str());
   if (!quick) {
     const std::string py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3 " : "python3 ";
     const std::string cmd = py + std::string(ADCC_BENCH_SOURCE_DIR) + "/plot_peer_ompl.py " + bench::ResultsDir() +
-                            "/peer_ompl.csv " + bench::ResultsDir() + "/peer_ompl.png";
+                            "/" + base + ".csv " + bench::ResultsDir() + "/" + base + ".png";
     if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "plot failed: %s\n", cmd.c_str());
   }
   std::fprintf(stderr, "total %.0f s\n", bench::Seconds() - t_start);

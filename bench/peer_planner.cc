@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
                          {"OMPL+FCL f=0.001", 0.001, {}},
                          {"adcc default", 0, {}},
                          {"adcc refined e=0", 0, {}},
-                         {"adcc default, no cells", 0, {}}};
+                         {"adcc default without cells", 0, {}}};
     vs[3].o.method = CheckMethod::kRefined;
     vs[3].o.epsilon = 0;
     vs[4].o.use_cells = false;  // issue 20: the default without the cell certificates

@@ -17,7 +17,7 @@ fig, axes = plt.subplots(math.ceil(len(cells) / cols), cols, figsize=(4 * cols, 
                          squeeze=False)
 styles = {"adcc adaptive e=0": ("tab:orange", "--"), "adcc refined e=0": ("tab:green", "-"),
           "adcc default": ("tab:red", ":"),
-          "adcc default, no cells": ("tab:gray", ":")}
+          "adcc default without cells": ("tab:gray", ":")}
 for ax, cell in zip(axes.flat, cells):
     rs = [r for r in rows if r["cell"] == cell]
     peer = sorted((float(r["fraction"]), float(r["ms_per_segment"]), int(r["missed"])) for r in rs

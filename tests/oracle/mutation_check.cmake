@@ -5,7 +5,7 @@
 # With Ninja one tree serves both (switching the mutation recompiles the one source file);
 # with Makefiles every object depends on the target's flags, so each mutation gets its own tree.
 #   cmake -DADCC_SOURCE_DIR=... -DADCC_BINARY_DIR=... [-DLAUNCHER=ccache] [-DFILTER=...] [-DJOBS=2]
-#         -P mutation_check.cmake
+#         [-DMUTATIONS=cell_lie] -P mutation_check.cmake
 find_program(NINJA ninja)
 if(NOT DEFINED FILTER)
   set(FILTER "*")
@@ -21,7 +21,10 @@ set(launcher_args "")
 if(LAUNCHER)
   set(launcher_args -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER} -DCMAKE_C_COMPILER_LAUNCHER=${LAUNCHER})
 endif()
-foreach(mutation lambda_half drop_pair cell_lie)
+if(NOT DEFINED MUTATIONS)
+  set(MUTATIONS lambda_half drop_pair cell_lie)
+endif()
+foreach(mutation ${MUTATIONS})
   if(NINJA)
     set(tree "${ADCC_BINARY_DIR}/mutation-check")
   else()
