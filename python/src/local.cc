@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 
+#include "adcc/motion/cell_certificate.h"
 #include "adcc/checker/checker_pool.h"
 #include "adcc/checker/dynamic_checker.h"
 #include "adcc/checker/queue_cache.h"
@@ -90,6 +91,30 @@ py::dict Info(const SceneHandle& h) {
   pairs["pruned"] = pc.pruned;
   pairs["prune_threshold"] = scene.prune_threshold();
   pairs["before_culling"] = pc.candidates + pc.culled;
+  // Cell certificates, as `adcc scene info --json` gives them (cli/scene_commands.cc).
+  const flat::Header& hd = scene.header();
+  py::list cell_pairs;
+  for (const PairCellReport& r : ReportCells(scene)) {
+    const auto& pr = scene.pairs()[r.pair];
+    py::dict c;
+    c["a"] = std::string(scene.object_name(pr.a));
+    c["b"] = std::string(scene.object_name(pr.b));
+    c["joints"] = r.dims;
+    c["nodes"] = r.nodes;
+    c["boxes"] = r.boxes;
+    c["certified_fine"] = r.certified_volume[0];
+    c["certified_coarse"] = r.certified_volume[1];
+    cell_pairs.append(c);
+  }
+  py::dict cells;
+  cells["fine_threshold"] = hd.cell_thresholds[0];
+  cells["coarse_threshold"] = hd.cell_thresholds[1];
+  cells["margin"] = hd.cell_margin;
+  cells["max_boxes_per_pair"] = hd.cell_max_boxes_per_pair;
+  cells["max_joints"] = hd.cell_max_dims;
+  cells["max_boxes"] = hd.cell_max_boxes;
+  cells["boxes"] = hd.cell_boxes;
+  cells["pairs"] = cell_pairs;
   py::dict info;
   info["name"] = std::string(scene.name());
   info["id"] = scene.id().hex();
@@ -98,6 +123,7 @@ py::dict Info(const SceneHandle& h) {
   info["joints"] = joints;
   info["objects"] = objects;
   info["pairs"] = pairs;
+  info["cells"] = cells;
   info["triangles"] = triangles;
   info["blob_bytes"] = scene.bytes().size();
   info["reference_length"] = scene.reference_length();
