@@ -1,22 +1,36 @@
 #!/usr/bin/env bash
 # Long fuzzing run (issue 8, hostile input): builds the libFuzzer targets of tests/fuzz with clang,
-# ASan and UBSan in build-fuzz/ and runs each target for SECONDS_PER_TARGET (default 60), one
-# after another, starting from its checked-in corpus, JOBS libFuzzer processes at once per target
-# (default 1: the machine's cores are shared). Prints inputs tried (libFuzzer's executed units,
-# summed over the jobs) and crashes per target, and writes bench/results/fuzz.md and fuzz.csv.
+# ASan and UBSan in build-fuzz/ and runs each target, one after another, starting from its
+# checked-in corpus, JOBS libFuzzer processes at once per target (default 1: the machine's cores
+# are shared). Prints inputs tried (libFuzzer's executed units, summed over the jobs) and crashes
+# per target, and writes bench/results/fuzz.md and fuzz.csv.
+# Two ways to stop a target:
+#   by time:   SECONDS_PER_TARGET (default 60) of wall time;
+#   by inputs: --runs N: N inputs per target, split over the jobs (each job -runs=ceil(N/JOBS),
+#              so the sum reaches N); SECONDS_PER_TARGET is then a time cap (default 0: none).
+# ADCC_FUZZ_UNTIL=EPOCH_SECONDS (e.g. $(date -d 04:20 +%s)) caps every target further at an equal
+# share of the time left before then, so a long run ends by a deadline; a target stopped by it
+# shows fewer inputs than asked (the table gives what each reached). ADCC_FUZZ_TARGETS="urdf bundle"
+# runs a subset.
 # Needs clang: ADCC_FUZZ_TOOLS=1 scripts/install-deps.sh; uses ccache when it is installed.
 # The known leak inside urdfdom's parseURDF is suppressed (tests/fuzz/lsan.supp) so that the
 # urdf and bundle targets run their full time; each suppressed report is counted in fuzz.md.
 # CTest replays the corpora with g++ (Fuzz.*_replay); crashers found here go to
 # tests/fuzz/corpus/<target>/crash-* after the fix.
-#   usage: scripts/fuzz.sh [SECONDS_PER_TARGET] [JOBS]
-#   long run (issue 19): nice -n 19 scripts/fuzz.sh 3600 2
+#   usage: scripts/fuzz.sh [--runs N] [SECONDS_PER_TARGET] [JOBS]
+#   long run (issue 19): nice -n 19 scripts/fuzz.sh --runs 1000000 0 2
 set -euo pipefail
-SECS="${1:-60}"
+RUNS=0
+if [ "${1:-}" = "--runs" ]; then
+  RUNS="${2:?--runs needs a number of inputs}"
+  shift 2
+fi
+if [ "$RUNS" -gt 0 ]; then SECS="${1:-0}"; else SECS="${1:-60}"; fi
 JOBS="${2:-1}"
+UNTIL="${ADCC_FUZZ_UNTIL:-0}"
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="$ROOT/build-fuzz"
-TARGETS=(scene_file urdf bundle request)
+read -r -a TARGETS <<< "${ADCC_FUZZ_TARGETS:-scene_file urdf bundle request}"
 declare -A MAX_LEN=([scene_file]=8192 [urdf]=8192 [bundle]=16384 [request]=4096)
 
 mkdir -p "$BUILD"
@@ -36,42 +50,55 @@ CCACHE_BASEDIR="$(dirname "$ROOT")" cmake --build "$BUILD" -j2 --target "${TARGE
 RESULTS="$ROOT/bench/results"
 mkdir -p "$RESULTS"
 CSV="$RESULTS/fuzz.csv"
-echo "target,seconds,jobs,inputs_tried,inputs_per_s,seed_files,corpus_after,coverage_edges,crashes,suppressed_urdfdom_leaks" > "$CSV"
+echo "target,seconds,jobs,runs_asked,inputs_tried,inputs_per_s,seed_files,corpus_after,coverage_edges,crashes,suppressed_urdfdom_leaks" > "$CSV"
 export LSAN_OPTIONS="suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=1"
 total_inputs=0
 total_crashes=0
+left=${#TARGETS[@]}
 for t in "${TARGETS[@]}"; do
+  # This target's time cap (0: none): SECONDS_PER_TARGET, and its share of the time to UNTIL.
+  cap="$SECS"
+  if [ "$UNTIL" -gt 0 ]; then
+    share=$(( (UNTIL - $(date +%s)) / left ))
+    [ "$share" -lt 1 ] && share=1
+    if [ "$cap" -eq 0 ] || [ "$share" -lt "$cap" ]; then cap="$share"; fi
+  fi
+  left=$((left - 1))
+  STOP=(-max_total_time="$cap")
+  [ "$RUNS" -gt 0 ] && STOP+=(-runs=$(( (RUNS + JOBS - 1) / JOBS )))
   RUN="$BUILD/run/$t"
   rm -rf "$RUN"
   mkdir -p "$RUN/corpus" "$RUN/artifacts"
   seeds=$(find "$ROOT/tests/fuzz/corpus/$t" -type f | wc -l)
   # New inputs go to the scratch corpus (first folder), never into the checked-in one.
   # -jobs=J -workers=J: J processes at once sharing the scratch corpus; logs fuzz-0.log ...
-  (cd "$RUN" && "$BUILD/tests/fuzz/fuzz_$t" -max_total_time="$SECS" -max_len="${MAX_LEN[$t]}" -timeout=10 \
+  t0=$(date +%s.%N)
+  (cd "$RUN" && "$BUILD/tests/fuzz/fuzz_$t" "${STOP[@]}" -max_len="${MAX_LEN[$t]}" -timeout=10 \
      -rss_limit_mb=2048 -jobs="$JOBS" -workers="$JOBS" -print_final_stats=1 -artifact_prefix="$RUN/artifacts/" \
      "$RUN/corpus" "$ROOT/tests/fuzz/corpus/$t" > "$RUN/driver.log" 2>&1) || true
+  took=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN{printf "%.0f", b-a}')
   execs=0
   cov=0
   leaks=0
   for LOG in "$RUN"/fuzz-*.log; do
     [ -f "$LOG" ] || continue
-    e=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$LOG" | awk '{print $2}' | tail -1)
+    e=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$LOG" | awk '{print $2}' | tail -1 || true)
     if [ -z "$e" ]; then  # stopped by a crash before the final stats: the last status line
-      e=$(grep -o '^#[0-9]*' "$LOG" | tr -d '#' | tail -1)
+      e=$(grep -o '^#[0-9]*' "$LOG" | tr -d '#' | tail -1 || true)
     fi
     execs=$((execs + ${e:-0}))
-    c=$(grep -o 'cov: [0-9]*' "$LOG" | awk '{print $2}' | tail -1)
+    c=$(grep -o 'cov: [0-9]*' "$LOG" | awk '{print $2}' | tail -1 || true)
     [ "${c:-0}" -gt "$cov" ] && cov=${c:-0}
     # print_suppressions: "<count> <bytes> urdf::parseURDF" lines under "Suppressions used:"
-    l=$(grep -A4 'Suppressions used:' "$LOG" | grep 'parseURDF' | awk '{s+=$1} END {print s+0}')
+    l=$(grep -A4 'Suppressions used:' "$LOG" | grep 'parseURDF' | awk '{s+=$1} END {print s+0}' || true)
     leaks=$((leaks + ${l:-0}))
   done
   crashes=$(find "$RUN/artifacts" -type f | wc -l)
   after=$(find "$RUN/corpus" -type f | wc -l)
-  rate=$(awk -v e="$execs" -v s="$SECS" 'BEGIN{printf "%.0f", e/s}')
-  echo "$t,$SECS,$JOBS,$execs,$rate,$seeds,$((seeds + after)),${cov:-0},$crashes,$leaks" >> "$CSV"
+  rate=$(awk -v e="$execs" -v s="$took" 'BEGIN{printf "%.0f", (s > 0 ? e / s : 0)}')
+  echo "$t,$took,$JOBS,$RUNS,$execs,$rate,$seeds,$((seeds + after)),${cov:-0},$crashes,$leaks" >> "$CSV"
   printf 'fuzz %-10s %6ss x%s  %10s inputs tried (%s/s)  cov %s  crashes %s  suppressed urdfdom leaks %s\n' \
-    "$t" "$SECS" "$JOBS" "$execs" "$rate" "${cov:-0}" "$crashes" "$leaks"
+    "$t" "$took" "$JOBS" "$execs" "$rate" "${cov:-0}" "$crashes" "$leaks"
   [ "$crashes" -gt 0 ] && find "$RUN/artifacts" -type f -printf '  crasher: %p\n'
   total_inputs=$((total_inputs + execs))
   total_crashes=$((total_crashes + crashes))
@@ -80,15 +107,21 @@ done
 {
   echo "# Fuzzing (libFuzzer + ASan + UBSan, clang $(clang --version | head -1 | grep -o '[0-9][0-9.]*' | head -1))"
   echo
-  echo "\`scripts/fuzz.sh $SECS $JOBS\`: each target ${SECS} s with $JOBS libFuzzer process(es) at once, one target"
-  echo "after another, from its checked-in corpus (tests/fuzz/corpus/<target>/). Inputs tried = libFuzzer"
-  echo "executed units, summed over the processes; inputs/s = inputs tried / seconds."
+  if [ "$RUNS" -gt 0 ]; then
+    echo "\`scripts/fuzz.sh --runs $RUNS $SECS $JOBS\`: each target until $RUNS inputs (each of its $JOBS libFuzzer"
+    echo "process(es) -runs=$(( (RUNS + JOBS - 1) / JOBS ))), time cap per target ${SECS} s (0: none)$([ "$UNTIL" -gt 0 ] && echo ", all done by $(date -u -d @"$UNTIL" +%H:%M) UTC"),"
+  else
+    echo "\`scripts/fuzz.sh $SECS $JOBS\`: each target ${SECS} s with $JOBS libFuzzer process(es) at once,"
+  fi
+  echo "one target after another, from its checked-in corpus (tests/fuzz/corpus/<target>/). Inputs tried ="
+  echo "libFuzzer executed units, summed over the processes; seconds = wall time the target took;"
+  echo "inputs/s = inputs tried / seconds. Machine: $(nproc) cores; load average at the end $(cut -d' ' -f1-3 /proc/loadavg)."
   echo "A crash is any sanitizer report, uncaught exception, failed invariant (e.g. an error message"
   echo "that is not valid UTF-8, scene info that does not serialise as JSON), timeout (10 s) or OOM."
   echo
-  echo "| target | seconds | jobs | inputs tried | inputs/s | seed files | corpus after | coverage (edges) | crashes | suppressed urdfdom leaks |"
-  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-  tail -n +2 "$CSV" | awk -F, '{printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1,$2,$3,$4,$5,$6,$7,$8,$9,$10}'
+  echo "| target | seconds | jobs | inputs asked | inputs tried | inputs/s | seed files | corpus after | coverage (edges) | crashes | suppressed urdfdom leaks |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+  tail -n +2 "$CSV" | awk -F, '{printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1,$2,$3,($4>0?$4:"-"),$5,$6,$7,$8,$9,$10,$11}'
   echo
   echo "Total: $total_inputs inputs tried, $total_crashes crashes."
   echo

@@ -53,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const SceneBundle bundle = Parse(std::string(reinterpret_cast<const char*>(data), size));
   try {
     const SceneDescription d = LoadSceneBundle(bundle);
-    fuzz::CheckCompiled(CompileScene(d));
+    fuzz::CheckCompiled(CompileScene(d, fuzz::FuzzCompileOptions()));
   } catch (const InputError& e) {
     fuzz::CheckError(e);
   }

@@ -11,14 +11,17 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "adcc/core/errors.h"
 #include "adcc/core/utf8.h"
 #include "adcc/scene/compiled_scene.h"
 #include "adcc/scene/file_source.h"
+#include "adcc/scene/scene_compiler.h"
 
 /// An invariant of the target: print it and abort, so both drivers count it as a crash.
 #define FUZZ_CHECK(cond, what)                                                                    \
@@ -50,6 +53,38 @@ inline const MemoryFileSource& TestData() {
     return m;
   }();
   return files;
+}
+
+/// TestData() with the fuzzed files laid over it: lookups try the input's own files first, then
+/// the shared test data, as a copy of TestData() with the input added would answer. Built per
+/// input in place of that copy (issue 19: the copy of every test file per input was setup, not
+/// code under test).
+class OverlayFileSource final : public FileSource {
+ public:
+  explicit OverlayFileSource(const FileSource& base = TestData()) : base_(base) {}
+  void Add(const std::string& path, std::string bytes) { top_.Add(path, std::move(bytes)); }
+  std::optional<std::string> Read(const std::string& path) const override {
+    if (auto bytes = top_.Read(path)) return bytes;
+    return base_.Read(path);
+  }
+  bool Exists(const std::string& path) const override { return top_.Exists(path) || base_.Exists(path); }
+
+ private:
+  const FileSource& base_;
+  MemoryFileSource top_;
+};
+
+/// How the scene targets compile: the daemon's defaults except the budget of certified pair
+/// pruning (motion/pair_pruning.h), which by default may bisect 256 sub-boxes per pair and
+/// 50,000 per scene. That search is numeric work, the same code at every depth, and was 65-75%
+/// of each input's time (perf, issue 19); 16 boxes per pair and 128 per scene still run both of
+/// its outcomes (pairs certified, pairs given up on when the budget runs out) and every bound
+/// it evaluates on every fuzzed scene. Pruning itself is tested in tests/motion/.
+inline CompileOptions FuzzCompileOptions() {
+  CompileOptions o;
+  o.prune_max_boxes = 16;
+  o.prune_max_total_boxes = 128;
+  return o;
 }
 
 /// A typed error escaped: its text reaches JSON replies and the wire, so it must be valid

@@ -10,7 +10,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace adcc;
-  MemoryFileSource files = fuzz::TestData();
+  fuzz::OverlayFileSource files;
   // JSON is YAML 1.2 (one parser), but the extension picks the entry point: vary it.
   const bool json = size > 0 && data[0] == '{';
   const std::string path = json ? "data/scenes/fuzz.json" : "data/scenes/fuzz.yaml";
@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   options.files = &files;
   try {
     const SceneDescription d = LoadSceneArgument(path, "", options);
-    fuzz::CheckCompiled(CompileScene(d));
+    fuzz::CheckCompiled(CompileScene(d, fuzz::FuzzCompileOptions()));
   } catch (const InputError& e) {
     fuzz::CheckError(e);
   }

@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string input(reinterpret_cast<const char*>(data), size);
   static const std::string kSeparator = "<!--SRDF-->";
   const size_t cut = input.find(kSeparator);
-  MemoryFileSource files = fuzz::TestData();
+  fuzz::OverlayFileSource files;
   files.Add("data/urdf/fuzz.urdf", input.substr(0, cut));
   std::string srdf;
   if (cut != std::string::npos) {
@@ -26,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   options.package_paths = {"data/pkgs"};
   try {
     const SceneDescription d = LoadSceneArgument("data/urdf/fuzz.urdf", srdf, options);
-    fuzz::CheckCompiled(CompileScene(d));
+    fuzz::CheckCompiled(CompileScene(d, fuzz::FuzzCompileOptions()));
   } catch (const InputError& e) {
     fuzz::CheckError(e);
   }
