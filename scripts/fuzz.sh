@@ -11,7 +11,8 @@
 # ADCC_FUZZ_UNTIL=EPOCH_SECONDS (e.g. $(date -d 04:20 +%s)) caps every target further at an equal
 # share of the time left before then, so a long run ends by a deadline; a target stopped by it
 # shows fewer inputs than asked (the table gives what each reached). ADCC_FUZZ_TARGETS="urdf bundle"
-# runs a subset.
+# runs a subset. ADCC_FUZZ_TIMEOUT (default 10) is libFuzzer's -timeout in wall seconds: raise it
+# when the run is niced on a loaded machine, where a starved process can exceed it on any input.
 # Needs clang: ADCC_FUZZ_TOOLS=1 scripts/install-deps.sh; uses ccache when it is installed.
 # The known leak inside urdfdom's parseURDF is suppressed (tests/fuzz/lsan.supp) so that the
 # urdf and bundle targets run their full time; each suppressed report is counted in fuzz.md.
@@ -28,6 +29,7 @@ fi
 if [ "$RUNS" -gt 0 ]; then SECS="${1:-0}"; else SECS="${1:-60}"; fi
 JOBS="${2:-1}"
 UNTIL="${ADCC_FUZZ_UNTIL:-0}"
+TIMEOUT="${ADCC_FUZZ_TIMEOUT:-10}"
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="$ROOT/build-fuzz"
 read -r -a TARGETS <<< "${ADCC_FUZZ_TARGETS:-scene_file urdf bundle request}"
@@ -50,7 +52,7 @@ CCACHE_BASEDIR="$(dirname "$ROOT")" cmake --build "$BUILD" -j2 --target "${TARGE
 RESULTS="$ROOT/bench/results"
 mkdir -p "$RESULTS"
 CSV="$RESULTS/fuzz.csv"
-echo "target,seconds,jobs,runs_asked,inputs_tried,inputs_per_s,seed_files,corpus_after,coverage_edges,crashes,suppressed_urdfdom_leaks" > "$CSV"
+echo "target,seconds,jobs,runs_asked,inputs_tried,inputs_per_s,seed_files,corpus_after,coverage_edges,crashes,suppressed_urdfdom_leaks,slow_units" > "$CSV"
 export LSAN_OPTIONS="suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=1"
 total_inputs=0
 total_crashes=0
@@ -73,7 +75,7 @@ for t in "${TARGETS[@]}"; do
   # New inputs go to the scratch corpus (first folder), never into the checked-in one.
   # -jobs=J -workers=J: J processes at once sharing the scratch corpus; logs fuzz-0.log ...
   t0=$(date +%s.%N)
-  (cd "$RUN" && "$BUILD/tests/fuzz/fuzz_$t" "${STOP[@]}" -max_len="${MAX_LEN[$t]}" -timeout=10 \
+  (cd "$RUN" && "$BUILD/tests/fuzz/fuzz_$t" "${STOP[@]}" -max_len="${MAX_LEN[$t]}" -timeout="$TIMEOUT" \
      -rss_limit_mb=2048 -jobs="$JOBS" -workers="$JOBS" -print_final_stats=1 -artifact_prefix="$RUN/artifacts/" \
      "$RUN/corpus" "$ROOT/tests/fuzz/corpus/$t" > "$RUN/driver.log" 2>&1) || true
   took=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN{printf "%.0f", b-a}')
@@ -93,13 +95,16 @@ for t in "${TARGETS[@]}"; do
     l=$(grep -A4 'Suppressions used:' "$LOG" | grep 'parseURDF' | awk '{s+=$1} END {print s+0}' || true)
     leaks=$((leaks + ${l:-0}))
   done
-  crashes=$(find "$RUN/artifacts" -type f | wc -l)
+  # Findings: crash-, leak-, timeout-, oom- files. slow-unit- files only record an input that
+  # took >= TIMEOUT s of wall time without being stopped (counted apart; replay it to judge).
+  crashes=$(find "$RUN/artifacts" -type f ! -name 'slow-unit-*' | wc -l)
+  slow=$(find "$RUN/artifacts" -type f -name 'slow-unit-*' | wc -l)
   after=$(find "$RUN/corpus" -type f | wc -l)
   rate=$(awk -v e="$execs" -v s="$took" 'BEGIN{printf "%.0f", (s > 0 ? e / s : 0)}')
-  echo "$t,$took,$JOBS,$RUNS,$execs,$rate,$seeds,$((seeds + after)),${cov:-0},$crashes,$leaks" >> "$CSV"
-  printf 'fuzz %-10s %6ss x%s  %10s inputs tried (%s/s)  cov %s  crashes %s  suppressed urdfdom leaks %s\n' \
-    "$t" "$took" "$JOBS" "$execs" "$rate" "${cov:-0}" "$crashes" "$leaks"
-  [ "$crashes" -gt 0 ] && find "$RUN/artifacts" -type f -printf '  crasher: %p\n'
+  echo "$t,$took,$JOBS,$RUNS,$execs,$rate,$seeds,$((seeds + after)),${cov:-0},$crashes,$leaks,$slow" >> "$CSV"
+  printf 'fuzz %-10s %6ss x%s  %10s inputs tried (%s/s)  cov %s  crashes %s  suppressed urdfdom leaks %s  slow units %s\n' \
+    "$t" "$took" "$JOBS" "$execs" "$rate" "${cov:-0}" "$crashes" "$leaks" "$slow"
+  [ "$crashes" -gt 0 ] && find "$RUN/artifacts" -type f ! -name 'slow-unit-*' -printf '  crasher: %p\n'
   total_inputs=$((total_inputs + execs))
   total_crashes=$((total_crashes + crashes))
 done
@@ -117,11 +122,13 @@ done
   echo "libFuzzer executed units, summed over the processes; seconds = wall time the target took;"
   echo "inputs/s = inputs tried / seconds. Machine: $(nproc) cores; load average at the end $(cut -d' ' -f1-3 /proc/loadavg)."
   echo "A crash is any sanitizer report, uncaught exception, failed invariant (e.g. an error message"
-  echo "that is not valid UTF-8, scene info that does not serialise as JSON), timeout (10 s) or OOM."
+  echo "that is not valid UTF-8, scene info that does not serialise as JSON), timeout ($TIMEOUT s) or OOM."
+  echo "Slow units: inputs that took >= $TIMEOUT s of wall time yet finished (libFuzzer's slow-unit-* files): not"
+  echo "findings by themselves; a niced run on a loaded machine records scheduling stalls this way."
   echo
-  echo "| target | seconds | jobs | inputs asked | inputs tried | inputs/s | seed files | corpus after | coverage (edges) | crashes | suppressed urdfdom leaks |"
-  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-  tail -n +2 "$CSV" | awk -F, '{printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1,$2,$3,($4>0?$4:"-"),$5,$6,$7,$8,$9,$10,$11}'
+  echo "| target | seconds | jobs | inputs asked | inputs tried | inputs/s | seed files | corpus after | coverage (edges) | crashes | suppressed urdfdom leaks | slow units |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+  tail -n +2 "$CSV" | awk -F, '{printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1,$2,$3,($4>0?$4:"-"),$5,$6,$7,$8,$9,$10,$11,$12}'
   echo
   echo "Total: $total_inputs inputs tried, $total_crashes crashes."
   echo
