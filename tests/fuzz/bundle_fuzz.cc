@@ -4,6 +4,9 @@
 //   then files, each "@@file PATH\n" followed by its bytes up to the next "\n@@file " or the end.
 // LoadSceneBundle must load and compile it or throw a typed error whose text is valid UTF-8;
 // the daemon does the same with every upload (server.cc LoadUpload).
+// The scene compiles with fuzz::FuzzCompileOptions() (issue 19): the daemon's options with a
+// pair-pruning budget of 16/128 sub-boxes instead of 256/50,000; that bisection was ~76% of
+// each input's time (perf) and both of its outcomes still run: about 10x the inputs/s.
 #include <cstddef>
 #include <cstdint>
 

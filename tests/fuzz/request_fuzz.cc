@@ -10,6 +10,10 @@
 //   then paths until the input ends: u16 value count, that many f64.
 // Invariants: a message becomes a request-level error (never kOk, valid UTF-8 text) or one
 // well-formed result per path, and the answer encodes.
+// Cost (issue 19, perf): the builtin scene and the pool are built once (static); per input the
+// time is the checker (~60%) and libFuzzer. The work cap of 20,000 BV tests per path is kept: on
+// the corpus a checked path needs 564 on average (p90 3,931, max 12,914), so a smaller cap would
+// mostly turn free and colliding verdicts into undecided ones and stop exercising them.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

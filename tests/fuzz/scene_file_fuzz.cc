@@ -1,6 +1,10 @@
 // Fuzz target: a scene file (docs/scene-format.md, YAML or JSON) as a user would write it,
 // beside tests/data so its references (../urdf/arm3r.urdf, ../meshes/cube.obj, package paths)
 // resolve. It must load and compile, or fail with a typed error whose text is valid UTF-8.
+// Per input (issue 19): the input is laid over the shared test data (fuzz::OverlayFileSource)
+// instead of copying all of it, and the scene compiles with fuzz::FuzzCompileOptions(), the
+// daemon's options with a pair-pruning budget of 16/128 sub-boxes instead of 256/50,000 (that
+// bisection was ~70% of each input's time; both of its outcomes still run): about 5x the inputs/s.
 #include <cstddef>
 #include <cstdint>
 

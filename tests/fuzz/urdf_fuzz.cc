@@ -2,6 +2,11 @@
 // as a bare-URDF scene (`adcc scene info robot.urdf --srdf robot.srdf`) beside tests/data, so
 // relative and package:// meshes resolve (package path data/pkgs). It must load and compile,
 // or fail with a typed error whose text is valid UTF-8.
+// Per input (issue 19): the input is laid over the shared test data (fuzz::OverlayFileSource)
+// instead of copying all of it, and the scene compiles with fuzz::FuzzCompileOptions() (a
+// pair-pruning budget of 16/128 sub-boxes, see fuzz_support.h). Most of this target's time is
+// the code under test itself (mesh BV hierarchies and swept spheres of the links), so its rate
+// hardly changed.
 #include <cstddef>
 #include <cstdint>
 
