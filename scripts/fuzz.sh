@@ -96,7 +96,7 @@ for t in "${TARGETS[@]}"; do
     leaks=$((leaks + ${l:-0}))
   done
   # Findings: crash-, leak-, timeout-, oom- files. slow-unit- files only record an input that
-  # took >= TIMEOUT s of wall time without being stopped (counted apart; replay it to judge).
+  # took >= 10 s of wall time (-report_slow_units) and finished (counted apart; replay it to judge).
   crashes=$(find "$RUN/artifacts" -type f ! -name 'slow-unit-*' | wc -l)
   slow=$(find "$RUN/artifacts" -type f -name 'slow-unit-*' | wc -l)
   after=$(find "$RUN/corpus" -type f | wc -l)
@@ -123,7 +123,7 @@ done
   echo "inputs/s = inputs tried / seconds. Machine: $(nproc) cores; load average at the end $(cut -d' ' -f1-3 /proc/loadavg)."
   echo "A crash is any sanitizer report, uncaught exception, failed invariant (e.g. an error message"
   echo "that is not valid UTF-8, scene info that does not serialise as JSON), timeout ($TIMEOUT s) or OOM."
-  echo "Slow units: inputs that took >= $TIMEOUT s of wall time yet finished (libFuzzer's slow-unit-* files): not"
+  echo "Slow units: inputs that took >= 10 s of wall time yet finished (libFuzzer's -report_slow_units, slow-unit-* files): not"
   echo "findings by themselves; a niced run on a loaded machine records scheduling stalls this way."
   echo
   echo "| target | seconds | jobs | inputs asked | inputs tried | inputs/s | seed files | corpus after | coverage (edges) | crashes | suppressed urdfdom leaks | slow units |"
