@@ -2,6 +2,11 @@
 // as a bare-URDF scene (`adcc scene info robot.urdf --srdf robot.srdf`) beside tests/data, so
 // relative and package:// meshes resolve (package path data/pkgs). It must load and compile,
 // or fail with a typed error whose text is valid UTF-8.
+// Per input (issue 19): the input is laid over the shared test data (fuzz::OverlayFileSource)
+// instead of copying all of it, and the scene compiles with fuzz::FuzzCompileOptions() (a
+// pair-pruning budget of 16/128 sub-boxes, see fuzz_support.h). Most of this target's time is
+// the code under test itself (mesh BV hierarchies and swept spheres of the links), so its rate
+// hardly changed.
 #include <cstddef>
 #include <cstdint>
 
@@ -14,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string input(reinterpret_cast<const char*>(data), size);
   static const std::string kSeparator = "<!--SRDF-->";
   const size_t cut = input.find(kSeparator);
-  MemoryFileSource files = fuzz::TestData();
+  fuzz::OverlayFileSource files;
   files.Add("data/urdf/fuzz.urdf", input.substr(0, cut));
   std::string srdf;
   if (cut != std::string::npos) {
@@ -26,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   options.package_paths = {"data/pkgs"};
   try {
     const SceneDescription d = LoadSceneArgument("data/urdf/fuzz.urdf", srdf, options);
-    fuzz::CheckCompiled(CompileScene(d));
+    fuzz::CheckCompiled(CompileScene(d, fuzz::FuzzCompileOptions()));
   } catch (const InputError& e) {
     fuzz::CheckError(e);
   }
