@@ -84,6 +84,10 @@ inline CompileOptions FuzzCompileOptions() {
   CompileOptions o;
   o.prune_max_boxes = 16;
   o.prune_max_total_boxes = 128;
+  // Cell certificates (issue 20) run the same proof per sub-box: the same small budget keeps
+  // trees (certified and not) in the blobs the targets build, at a fraction of the default cost.
+  o.cell_max_boxes_per_pair = 16;
+  o.cell_max_boxes = 128;
   return o;
 }
 
