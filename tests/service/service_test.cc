@@ -744,8 +744,9 @@ TEST_F(ServiceTest, ReadsItsOptionsFromAConfigFile) {
 }
 
 TEST_F(ServiceTest, ScenesOverTheByteLimitsAreRefused) {
+  // 1.5 MB: the demo scene (1.2 MB with its cell certificates) fits, fig1a (11 MB) does not.
   daemon = std::make_unique<test::Daemon>(
-      std::vector<std::string>{"--threads", "1", "--max-scene-mb", "1", "--max-upload-mb", "0.001"});
+      std::vector<std::string>{"--threads", "1", "--max-scene-mb", "1.5", "--max-upload-mb", "0.001"});
   Client client(daemon->client_options());
   try {
     client.UploadScene("builtin:fig1a");  // a compiled blob of several MB
