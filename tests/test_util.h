@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "adcc/core/logger.h"
+#include "adcc/core/types.h"
 #include "adcc/scene/load_options.h"
 
 namespace adcc::test {
@@ -30,6 +31,13 @@ class RecordingLogger final : public Logger {
   mutable std::mutex mutex_;
   mutable std::vector<std::string> lines_;
 };
+
+/// A pure translation, for placing test geometry.
+inline Pose Translation(double x, double y, double z) {
+  Pose X = Pose::Identity();
+  X.translation() = Vec3(x, y, z);
+  return X;
+}
 
 inline std::string DataPath(const std::string& name) { return std::string(ADCC_TEST_DATA_DIR) + "/" + name; }
 

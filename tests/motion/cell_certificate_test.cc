@@ -27,12 +27,6 @@
 namespace adcc {
 namespace {
 
-Pose At(double x, double y, double z) {
-  Pose X = Pose::Identity();
-  X.translation() = Vec3(x, y, z);
-  return X;
-}
-
 // Two joints: a cube at the end of a 1 m arm (joint j1 about z, then j2 about z 0.9 out), and a fixed post the tip passes `gap` away from at j1 = 0, plus a wall it goes through
 // near j1 = 0.8. The pair tip-post is a candidate with 2 joints; tip-wall collides in part.
 SceneDescription TwoJointScene(double gap) {
@@ -46,7 +40,7 @@ SceneDescription TwoJointScene(double gap) {
   r.links.push_back({"base", TriangleMesh{}});
   r.links.push_back({"mid", TriangleMesh{}});
   TriangleMesh cube = MakeBox(Vec3(0.1, 0.1, 0.1));
-  cube.Transform(At(0.1, 0, 0));
+  cube.Transform(test::Translation(0.1, 0, 0));
   r.links.push_back({"tip", cube});
   JointDescription j1;
   j1.name = "j1";
@@ -60,14 +54,14 @@ SceneDescription TwoJointScene(double gap) {
   j2.name = "j2";
   j2.parent_link = "mid";
   j2.child_link = "tip";
-  j2.X_PJ = At(0.9, 0, 0);
+  j2.X_PJ = test::Translation(0.9, 0, 0);
   j2.lower = -0.05;  // the tip's corners reach x = 1.0523 at most: never within 0.0027 of the post
   j2.upper = 0.05;
   r.joints.push_back(j2);
   s.robots.push_back({r, Pose::Identity(), false});
   // At q = 0 the tip cube spans x in [0.95, 1.05]; the post's near face is at 1.05 + gap.
-  s.obstacles.push_back({"post", MakeBox(Vec3(0.1, 0.1, 0.1)), At(1.05 + gap + 0.05, 0, 0)});
-  Pose wall = At(0.7, 0.72, 0);
+  s.obstacles.push_back({"post", MakeBox(Vec3(0.1, 0.1, 0.1)), test::Translation(1.05 + gap + 0.05, 0, 0)});
+  Pose wall = test::Translation(0.7, 0.72, 0);
   s.obstacles.push_back({"wall", MakeBox(Vec3(0.6, 0.02, 0.3)), wall});
   return s;
 }

@@ -22,12 +22,6 @@
 namespace adcc {
 namespace {
 
-Pose At(double x, double y, double z) {
-  Pose X = Pose::Identity();
-  X.translation() = Vec3(x, y, z);
-  return X;
-}
-
 // A one-joint arm: a small cube at radius 1 from a vertical axis, and a fixed cube whose
 // nearest approach to it over the joint range is exactly `gap` (cubes 0.1 wide, same height).
 SceneDescription RingScene(double gap) {
@@ -40,7 +34,7 @@ SceneDescription RingScene(double gap) {
   r.root_link = "base";
   r.links.push_back({"base", TriangleMesh{}});
   TriangleMesh cube = MakeBox(Vec3(0.1, 0.1, 0.1));
-  cube.Transform(At(1.0, 0, 0));
+  cube.Transform(test::Translation(1.0, 0, 0));
   r.links.push_back({"tip", cube});
   JointDescription j;
   j.name = "j";
@@ -54,7 +48,7 @@ SceneDescription RingScene(double gap) {
   // The post sits inside the ring swept by the tip (so the swept spheres overlap and the pair
   // is a candidate), facing the tip's inner face (x = 0.95) at q = 0, where they are closest:
   // turning the joint only moves the tip away.
-  s.obstacles.push_back({"post", MakeBox(Vec3(0.1, 0.1, 0.1)), At(0.95 - gap - 0.05, 0, 0)});
+  s.obstacles.push_back({"post", MakeBox(Vec3(0.1, 0.1, 0.1)), test::Translation(0.95 - gap - 0.05, 0, 0)});
   return s;
 }
 
