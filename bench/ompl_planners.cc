@@ -14,11 +14,6 @@
 //       [--planners rrtconnect,lazyprm,sbl,rrtstar] [--time 2] [--remote 1] [--domain 97]
 //
 // Writes bench/results/ompl_planners.{md,csv}; plot_ompl_planners.py draws ompl_planners.png.
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -43,12 +38,11 @@
 #include "adcc/proximity/static_check.h"
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/scene_file.h"
+#include "bench_daemon.h"
 #include "bench_util.h"
 #include "cells/cells.h"
 #include "checker_bench.h"
 #include "ompl/fcl_checker.h"
-
-extern char** environ;
 
 namespace {
 
@@ -57,41 +51,18 @@ namespace ob = ::ompl::base;
 namespace og = ::ompl::geometric;
 using adcc::bench::FclChecker;
 
-// adccd as a child process on a private domain, stopped (SIGTERM, then SIGKILL) at the end.
-class Daemon {
- public:
-  Daemon(uint32_t domain, const std::string& prefix, const std::string& log) : prefix_(prefix) {
-    std::vector<std::string> args = {ADCC_BENCH_ADCCD, "--domain", std::to_string(domain), "--shm-prefix", prefix,
-                                     "--threads", "1", "--lease", "2"};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    if (posix_spawn(&pid_, ADCC_BENCH_ADCCD, &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&fa);
-    if (pid_ <= 0) throw std::runtime_error("could not start " ADCC_BENCH_ADCCD);
+// adccd for the remote variants (bench_daemon.h: SIGTERM then SIGKILL, and taken along when
+// this driver dies), its scene segments (/dev/shm/<prefix>.<scene id>) removed once it stopped.
+struct RemoteDaemon {
+  RemoteDaemon(uint32_t domain, const std::string& prefix, const std::string& log)
+      : daemon({"--domain", std::to_string(domain), "--shm-prefix", prefix, "--threads", "1", "--lease", "2"}, log),
+        prefix(prefix) {}
+  ~RemoteDaemon() {
+    daemon.Stop();
+    bench::RemoveSegments(prefix);
   }
-  ~Daemon() {
-    kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 200 && waitpid(pid_, &status, WNOHANG) != pid_; ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (waitpid(pid_, &status, WNOHANG) == 0) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, &status, 0);
-    }
-    // Its scene segments (POSIX shm, /dev/shm/<prefix>.<scene id>): this run's only.
-    std::error_code ec;
-    for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec))
-      if (e.path().filename().string().rfind(prefix_ + ".", 0) == 0) shm_unlink(("/" + e.path().filename().string()).c_str());
-  }
-
- private:
-  pid_t pid_ = -1;
-  std::string prefix_;
+  bench::Daemon daemon;
+  std::string prefix;
 };
 
 enum class Kind { kSampled, kValidator, kCertified };
@@ -197,11 +168,11 @@ int main(int argc, char** argv) {
   // (same SHA-256 id) as this process: RemotePathChecker then checks milestones locally.
   const std::string tmp = (std::filesystem::temp_directory_path() / ("adcc_ompl_planners." + std::to_string(getpid())))
                               .string();
-  std::unique_ptr<Daemon> daemon;
+  std::unique_ptr<RemoteDaemon> daemon;
   std::unique_ptr<Client> client;
   const uint32_t domain = static_cast<uint32_t>(std::stoul(args["domain"]));
   if (remote) {
-    daemon = std::make_unique<Daemon>(domain, "adccomplbench" + std::to_string(getpid()), tmp + ".adccd.log");
+    daemon = std::make_unique<RemoteDaemon>(domain, "adccomplbench" + std::to_string(getpid()), tmp + ".adccd.log");
     ClientOptions o;
     o.dds.domain = domain;
     o.dds.lease_s = 2;

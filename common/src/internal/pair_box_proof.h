@@ -22,16 +22,22 @@ namespace adcc::internal {
 
 class PairBoxProof {
  public:
-  PairBoxProof(const CompiledScene& scene, uint32_t p) : scene_(scene), pr_(scene.pairs()[p]) {
-    const auto frames = scene.frames();
-    const auto dofs = scene.dofs();
-    const int32_t depth = frames[pr_.common_frame].depth;
-    // The box's joints: dofs of the motion terms below the common frame (Lemma 2's chain).
-    for (uint32_t obj : {pr_.a, pr_.b})
+  /// The dofs of pair p's box: those of the motion terms below the common frame (Lemma 2's
+  /// chain), in the order boxes list their bounds.
+  static std::vector<int32_t> Dims(const CompiledScene& scene, uint32_t p) {
+    const flat::PairRecord& pr = scene.pairs()[p];
+    const int32_t depth = scene.frames()[pr.common_frame].depth;
+    std::vector<int32_t> dims;
+    for (uint32_t obj : {pr.a, pr.b})
       for (const flat::MotionTerm& t : scene.motion_terms(scene.objects()[obj])) {
         if (t.depth <= depth) break;
-        if (std::find(dims_.begin(), dims_.end(), t.dof) == dims_.end()) dims_.push_back(t.dof);
+        if (std::find(dims.begin(), dims.end(), t.dof) == dims.end()) dims.push_back(t.dof);
       }
+    return dims;
+  }
+
+  PairBoxProof(const CompiledScene& scene, uint32_t p) : scene_(scene), pr_(scene.pairs()[p]), dims_(Dims(scene, p)) {
+    const auto dofs = scene.dofs();
     q_.resize(static_cast<Eigen::Index>(dofs.size()));
     for (size_t k = 0; k < dofs.size(); ++k) q_[k] = 0.5 * (dofs[k].lower + dofs[k].upper);
     travel_.assign(dofs.size(), 0.0);

@@ -141,7 +141,7 @@ CompiledScene CompileScene(const SceneDescription& scene, const CompileOptions& 
       const auto active = static_cast<uint32_t>(compiled.header().active_pairs);
       std::vector<std::pair<uint32_t, uint32_t>> order;  // (dims, pair)
       for (uint32_t p = 0; p < active; ++p)
-        order.emplace_back(internal::PairBoxProof(compiled, p).dims().size(), p);
+        order.emplace_back(internal::PairBoxProof::Dims(compiled, p).size(), p);
       std::stable_sort(order.begin(), order.end());
       b.out.cell_trees.assign(b.out.pairs.size(), flat::CellTreeRecord{});
       uint64_t spent = 0;
