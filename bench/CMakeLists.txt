@@ -36,6 +36,9 @@ target_link_libraries(adcc_bench_cell_certificates PRIVATE adcc_bench_cells_lib)
 # One long segment split over threads (CheckSegmentOnThreads) against one thread.
 adcc_bench(adcc_bench_one_segment one_segment.cc)
 target_link_libraries(adcc_bench_one_segment PRIVATE adcc_bench_cells_lib)
+# The tail of a batch on the pool (issue 20): idle-worker time and what a tail split could win.
+adcc_bench(adcc_bench_pool_tail pool_tail.cc)
+target_link_libraries(adcc_bench_pool_tail PRIVATE adcc_bench_cells_lib)
 # Grazing contacts on the cells (issue 9): segments ending just short of / past a first contact.
 adcc_bench(adcc_bench_grazing grazing.cc)
 target_link_libraries(adcc_bench_grazing PRIVATE adcc_bench_cells_lib)

@@ -12,7 +12,13 @@
 //         own scale: with nine linkages the plain mean dilutes it ninefold);
 //   exit: per robot, the mean depth of its links' spheres below the exit plane, summed over the
 //         robots: 0 exactly when every sphere is out, so only the links still in the rings pull
-//         (links already out may coil anywhere above).
+//         (links already out may coil anywhere above);
+//   exit-lowest: exit plus the depth of the lowest sphere below the plane (per robot, summed):
+//         with one or two of 40 links left in the rings, exit's pull is their depth / 40, a
+//         fraction of the temperature, and 1a's walk hovered just under the top ring;
+//   exit-log: log(exit + C) (C: --log-offset, default 1): Metropolis on it is Metropolis on
+//         exit at a temperature that falls with the potential (T (exit + C) for small steps),
+//         warm while the linkages are deep in the rings and colder for the last links.
 // --groups robot makes a step move one robot's joints (drawn at random) and --joints-per-step K
 // only K of them: with nine linkages, a step moving all 180 joints is almost never free.
 //
@@ -22,6 +28,7 @@
 //       [--out table7]
 // writes bench/results/<out>.{md,csv}. List options take one value per environment (the last
 // one repeats).
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -68,9 +75,10 @@ struct Heights {
   /// Per robot, the mean depth of its links' spheres (their bottoms) below the exit plane,
   /// summed over the robots: 0 exactly when every sphere is out. (A plain sum over the links
   /// was tried too: at temperature 0.02 it is a greedy descent that jams the linkage.)
-  double ExitPotential(const Config& q) const {
+  double ExitPotential(const Config& q, bool add_lowest = false) const {
     ForwardKinematics(scene, q.data(), X_WF);
     std::map<int32_t, std::pair<double, int>> sums;
+    std::map<int32_t, double> deepest;
     for (size_t i = 0; i < scene.objects().size(); ++i) {
       const auto& o = scene.objects()[i];
       if (o.kind != static_cast<int32_t>(flat::ObjectKind::kRobotLink)) continue;
@@ -78,11 +86,13 @@ struct Heights {
           (ObjectPose(scene, X_WF, i) * Vec3(o.sphere_center[0], o.sphere_center[1], o.sphere_center[2])).z() -
           o.sphere_radius;
       auto& [sum, n] = sums[o.robot];
-      sum += std::max(0.0, obstacle_top - bottom);
+      const double depth = std::max(0.0, obstacle_top - bottom);
+      sum += depth;
       ++n;
+      deepest[o.robot] = std::max(deepest[o.robot], depth);
     }
     double u = 0;
-    for (const auto& [robot, sn] : sums) u += sn.first / sn.second;
+    for (const auto& [robot, sn] : sums) u += sn.first / sn.second + (add_lowest ? deepest[robot] : 0.0);
     return u;
   }
   /// The lowest point of any link's sphere (how far the walk still has to go).
@@ -134,10 +144,10 @@ int main(int argc, char** argv) {
   auto args = bench::Args(argc, argv,
                           {{"envs", "fig1a,fig11c,fig11c_9"}, {"smooth", "1000,500,6000"}, {"step", "0.003,0.02,0.02"},
                            {"potential", "exit,mean,robot-mean"}, {"groups", "all,all,robot"},
-                           {"joints-per-step", "0,0,3"}, {"temperature", "0.02"}, {"max-steps", "200000"}, {"time", "1800"}, {"seed", "1"},
+                           {"joints-per-step", "0,0,3"}, {"temperature", "0.02"}, {"log-offset", "1"}, {"max-steps", "200000"}, {"time", "1800"}, {"seed", "1"},
                            {"out", "table7"}},
-                          "[--envs a,b] [--smooth N1,N2] [--step S1,S2] [--potential mean|robot-mean|exit,..] [--groups all|robot,..] "
-                          "[--joints-per-step K,..] [--temperature T,..] [--max-steps M] [--time T] [--out NAME]");
+                          "[--envs a,b] [--smooth N1,N2] [--step S1,S2] [--potential mean|robot-mean|exit|exit-lowest|exit-log,..] [--groups all|robot,..] "
+                          "[--joints-per-step K,..] [--temperature T,..] [--log-offset C] [--max-steps M] [--time T] [--out NAME]");
   const auto envs = bench::Split(args["envs"]);
   // One value per environment, the last one repeating.
   auto per_env = [&](const std::string& key, size_t e) {
@@ -149,7 +159,7 @@ int main(int argc, char** argv) {
      << " (2 shared cores; CPU time of the planner thread). Command: `build/bench/adcc_bench_table7 --envs "
      << args["envs"] << " --smooth " << args["smooth"] << " --step " << args["step"] << " --potential "
      << args["potential"] << " --groups " << args["groups"] << " --joints-per-step " << args["joints-per-step"]
-     << " --temperature " << args["temperature"] << " --max-steps " << args["max-steps"] << " --time " << args["time"]
+     << " --temperature " << args["temperature"] << " --log-offset " << args["log-offset"] << " --max-steps " << args["max-steps"] << " --time " << args["time"]
      << "`. Refined checker at epsilon 1e-3; the paper used ADAPTIVE-BISECTION on a 1 GHz "
         "Pentium III. Each cell: ours / the paper's.\n\n"
         "| env | walk: segments tested | walk time (s) | segments / s | out? | N | smoothing time (s) | shortcuts | "
@@ -175,8 +185,15 @@ int main(int argc, char** argv) {
       w.potential = [&](const Config& q) { return heights.Potential(q, true); };
     else if (potential == "exit")
       w.potential = [&](const Config& q) { return heights.ExitPotential(q); };
+    else if (potential == "exit-lowest")
+      w.potential = [&](const Config& q) { return heights.ExitPotential(q, true); };
+    else if (potential == "exit-log")
+      w.potential = [&, c = std::stod(args["log-offset"])](const Config& q) {
+        return std::log(heights.ExitPotential(q) + c);
+      };
     else
-      throw InputError("<command line>", "--potential", "'" + potential + "' is not mean, robot-mean or exit");
+      throw InputError("<command line>", "--potential",
+                       "'" + potential + "' is not mean, robot-mean, exit, exit-lowest or exit-log");
     if (groups == "robot")
       w.joint_groups = JointGroupsByRobot(*env.scene);
     else if (groups != "all")
