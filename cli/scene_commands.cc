@@ -288,9 +288,10 @@ std::string XmlEscape(const std::string& s) {
 
 // MoveIt setup-assistant style <disable_collisions> for the robot links of a one-robot scene:
 // Adjacent (a joint chain with nothing moving between them, or parent and child), Never
-// (certified: swept spheres farther apart than epsilon, or pruned by a proof over the
-// joint-limit box, pair_pruning.h) and, only with --sampled, Never (sampled), flagged in a
-// comment as not certified.
+// (certified: swept spheres farther apart than epsilon, pruned by a proof over the joint-limit
+// box, pair_pruning.h, or a cell tree every leaf of which is certified at epsilon,
+// cell_certificate.h: the same proof on finer boxes) and, only with --sampled, Never
+// (sampled), flagged in a comment as not certified.
 int SceneSrdf(const SceneArgs& a, double epsilon, int sampled, uint32_t max_boxes, const std::string& output) {
   if (!(std::isfinite(epsilon) && epsilon >= 0.0)) throw InputError("--epsilon", "", "expected a finite number >= 0");
   if (sampled < 0) throw InputError("--sampled", "", "expected a number of configurations >= 0");
@@ -303,8 +304,19 @@ int SceneSrdf(const SceneArgs& a, double epsilon, int sampled, uint32_t max_boxe
   co.prune_max_boxes = max_boxes;
   co.prune_max_dims = std::numeric_limits<uint32_t>::max();  // one robot: try every pair
   co.prune_max_total_boxes = std::numeric_limits<uint64_t>::max();
-  co.cell_certificates = false;  // only the whole-box proofs become SRDF entries
+  // Cell trees at epsilon (both levels): a pair whose every leaf is certified is certified
+  // over its whole joint box, a Never entry the whole-box proof missed for lack of sub-boxes.
+  co.cell_fine_threshold = epsilon;
+  co.cell_coarse_threshold = epsilon;
   const CompiledScene scene = CompileScene(description, co);
+  auto cells_cover = [&](size_t p) {
+    const flat::CellTreeRecord& t = scene.cell_tree(static_cast<uint32_t>(p));
+    if (t.node_count == 0 || !(epsilon > 0.0)) return false;
+    for (const flat::CellNode& n : scene.cell_nodes(t))
+      if (n.dim < 0 && !(n.level >= epsilon)) return false;
+    return true;
+  };
+  size_t never_cells = 0;
   const auto frames = scene.frames();
   const auto objects = scene.objects();
   std::map<std::pair<uint32_t, uint32_t>, size_t> candidate;
@@ -341,8 +353,14 @@ int SceneSrdf(const SceneArgs& a, double epsilon, int sampled, uint32_t max_boxe
       const int32_t fi = objects[i].frame, fj = objects[j].frame, c = ancestor(fi, fj);
       const auto it = candidate.find({i, j});
       if (it != candidate.end()) {
-        if (it->second >= active) never.push_back({i, j, "Never"});
-        else to_sample.emplace_back(i, j);
+        if (it->second >= active) {
+          never.push_back({i, j, "Never"});
+        } else if (cells_cover(it->second)) {
+          never.push_back({i, j, "Never"});
+          ++never_cells;
+        } else {
+          to_sample.emplace_back(i, j);
+        }
         continue;
       }
       if ((!moves_below(fi, c) && !moves_below(fj, c)) || geometric_parent(fi) == fj || geometric_parent(fj) == fi) {
@@ -385,7 +403,8 @@ int SceneSrdf(const SceneArgs& a, double epsilon, int sampled, uint32_t max_boxe
       << "     Adjacent: no joint moves the links relative to each other, or parent and child.\n"
       << "     Never: certified never within " << FormatNumber(epsilon)
       << " over the joint-limit box (swept spheres, or a\n"
-      << "     proof by subdivision with adcc's distance and motion bounds).\n"
+      << "     proof by subdivision with adcc's distance and motion bounds, over the whole box or\n"
+      << "     as a cell tree every box of which is certified).\n"
       << "     Pairs disabled by the input SRDF are not repeated. -->\n"
       << "<robot name=\"" << XmlEscape(robot_name) << "\">\n";
   auto line = [&](const Entry& e) {
@@ -409,12 +428,14 @@ int SceneSrdf(const SceneArgs& a, double epsilon, int sampled, uint32_t max_boxe
                       {"epsilon", epsilon},
                       {"adjacent", adjacent.size()},
                       {"never", never.size()},
+                      {"never_cells", never_cells},
                       {"never_sampled", sampled_never.size()}}
                      .dump()
               << "\n";
   } else {
-    std::printf("wrote %s: %zu Adjacent, %zu Never (certified), %zu Never (sampled, not certified)\n", output.c_str(),
-                adjacent.size(), never.size(), sampled_never.size());
+    std::printf("wrote %s: %zu Adjacent, %zu Never (certified; %zu of them by cell trees), %zu Never (sampled, not "
+                "certified)\n",
+                output.c_str(), adjacent.size(), never.size(), never_cells, sampled_never.size());
   }
   return 0;
 }

@@ -7,10 +7,15 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
+#include <regex>
+#include <set>
 #include <sstream>
 
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/urdf_loader.h"
+#include "fcl_reference.h"
+#include "random_configs.h"
 #include "test_util.h"
 
 namespace adcc {
@@ -222,6 +227,50 @@ TEST(Cli, SceneSrdfParsesWithTheSrdfLoader) {
   no_prune.prune_pairs = false;
   const CompiledScene a = CompileScene(bare, no_prune), b = CompileScene(with_srdf, no_prune);
   EXPECT_EQ(b.pairs().size() + j["never"].get<size_t>() + j["never_sampled"].get<size_t>(), a.pairs().size());
+  std::filesystem::remove(out_path);
+}
+
+// With whole-box proofs given one sub-box (--max-boxes 1), the Never pairs come from cell
+// trees certified everywhere; each of them stays farther than epsilon at random configurations
+// (FCL on the compiled triangles), and the default budget lists at least as many.
+TEST(Cli, SceneSrdfNeverFromCellTreesStaysFar) {
+  ADCC_REQUIRE_SHARED_MODEL(dir, "kuka_iiwa14");
+  const std::string urdf = dir + "/robot.urdf";
+  const std::string out_path = TempFile("iiwa_cells.srdf", "");
+  std::string out;
+  ASSERT_EQ(test::RunCli("scene srdf --scene " + urdf + " --epsilon 0.01 --max-boxes 1 --json -o " + out_path, &out), 0)
+      << out;
+  const json j = JsonLines(out).back();
+  EXPECT_GT(j["never_cells"].get<size_t>(), 0u);
+  std::ifstream in(out_path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::set<std::pair<std::string, std::string>> never;
+  const std::regex entry("link1=\"([^\"]+)\" link2=\"([^\"]+)\" reason=\"Never\"");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), entry); it != std::sregex_iterator(); ++it)
+    never.insert({(*it)[1].str(), (*it)[2].str()});
+  EXPECT_EQ(never.size(), j["never"].get<size_t>());
+
+  SceneDescription bare;
+  bare.robots.push_back({LoadUrdfFile(urdf, test::SharedModelsOptions()), Pose::Identity(), false});
+  CompileOptions plain;
+  plain.prune_pairs = false;
+  plain.cell_certificates = false;
+  const CompiledScene s = CompileScene(bare, plain);
+  auto link = [&](uint32_t o) { return std::string(s.str(s.frames()[s.objects()[o].frame].link_name)); };
+  test::FclReference fcl(s);
+  std::mt19937 rng(11);
+  std::vector<Config> qs;
+  for (int k = 0; k < 400; ++k) qs.push_back(test::RandomConfig(s, rng));
+  size_t checked = 0;
+  for (const auto& pr : s.pairs()) {
+    if (!never.count({link(pr.a), link(pr.b)}) && !never.count({link(pr.b), link(pr.a)})) continue;
+    ++checked;
+    for (const Config& q : qs) {
+      fcl.SetConfig(q);
+      ASSERT_GT(fcl.Distance(pr.a, pr.b), 0.01) << link(pr.a) << " - " << link(pr.b);
+    }
+  }
+  EXPECT_GE(checked, j["never_cells"].get<size_t>());
   std::filesystem::remove(out_path);
 }
 
