@@ -44,13 +44,9 @@ int main(int argc, char** argv) {
   csv << "cell,segment,queue_pops,one_thread_ms,threads_ms,ratio\n";
   std::vector<double> all;
   for (const std::string& name : bench::Split(args["cells"])) {
-    bench::cells::Cell cell;
-    try {
-      cell = bench::cells::MakeCell(name, models, 1);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "skipping %s: %s\n", name.c_str(), e.what());
-      continue;
-    }
+    const auto found = bench::cells::MakeCellOrSkip(name, models, 1);
+    if (!found) continue;
+    const bench::cells::Cell& cell = *found;
     auto scene = std::make_shared<const CompiledScene>(CompileScene(cell.scene));
     bench::cells::SegmentOptions so;
     const auto segs = bench::cells::MakeSegments(*scene, std::stoul(args["segments"]), so);

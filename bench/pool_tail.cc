@@ -99,13 +99,9 @@ int main(int argc, char** argv) {
         "| cell | B | batches | batch wall ms (mean) | tail share | r (median) | gain bound |\n|---|---|---|---|---|---|---|\n";
   csv << "cell,batch,batches,wall_ms_mean,tail_share,r_median,gain_bound\n";
   for (const std::string& name : bench::Split(args["cells"])) {
-    bench::cells::Cell cell;
-    try {
-      cell = bench::cells::MakeCell(name, models, 1);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "skipping %s: %s\n", name.c_str(), e.what());
-      continue;
-    }
+    const auto found = bench::cells::MakeCellOrSkip(name, models, 1);
+    if (!found) continue;
+    const bench::cells::Cell& cell = *found;
     auto scene = std::make_shared<const CompiledScene>(CompileScene(cell.scene));
     const auto segs = bench::cells::MakeSegments(*scene, nseg, bench::cells::SegmentOptions{});
     DynamicChecker checker(scene);

@@ -344,6 +344,15 @@ std::vector<std::string> CellNames(const std::string& models_dir) {
   return out;
 }
 
+std::optional<Cell> MakeCellOrSkip(const std::string& name, const std::string& models_dir, uint64_t seed) {
+  try {
+    return MakeCell(name, models_dir, seed);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skipping %s: %s\n", name.c_str(), e.what());
+    return std::nullopt;
+  }
+}
+
 Cell MakeCell(const std::string& name, const std::string& models_dir, uint64_t seed) {
   Cell c;
   c.name = name;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,6 +37,8 @@ std::vector<std::string> CellNames(const std::string& models_dir);
 /// Builds cell `name`; the obstacles of thin cells are placed from `seed`. Throws InputError for
 /// an unknown name or a missing model.
 Cell MakeCell(const std::string& name, const std::string& models_dir, uint64_t seed = 1);
+/// MakeCell, or (unknown name, missing model) a "skipping NAME: why" line on stderr and nullopt.
+std::optional<Cell> MakeCellOrSkip(const std::string& name, const std::string& models_dir, uint64_t seed = 1);
 
 struct SegmentOptions {
   uint64_t seed = 1;
