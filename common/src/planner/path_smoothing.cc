@@ -97,8 +97,19 @@ SmoothingResult ShortcutSmoothing(PathChecker& checker, const std::vector<Config
       const PathPoint a = by_length.At(s_a), b = by_length.At(s_b);
       if (a.seg == b.seg) break;  // already one straight piece between them
       ++result.progress.candidates;
-      ++result.progress.segments_checked;
-      const CheckResult r = checker.CheckPath({a.q, b.q}, options.check, clock.check_control());
+      // The replacement whole: the pieces of the two cut segments that stay ([w, a] and
+      // [b, w']) are certified with the shortcut. They lie on certified segments, but a and b
+      // are rounded points of them, and a checker with a clearance threshold may call a piece
+      // "colliding" that its whole segment passed (epsilon is conservative: a bisection point
+      // of the piece can fall where the whole segment's never did). Checked here, every
+      // segment of the smoothed path has been certified as it stands.
+      std::vector<Config> replacement;
+      if (a.t > 0) replacement.push_back(result.path[a.seg]);
+      replacement.push_back(a.q);
+      replacement.push_back(b.q);
+      if (b.t < 1) replacement.push_back(result.path[b.seg + 1]);
+      result.progress.segments_checked += replacement.size() - 1;
+      const CheckResult r = checker.CheckPath(replacement, options.check, clock.check_control());
       result.check_stats += r.stats;
       if (r.verdict == Verdict::kFree) {
         result.path = Shortcut(result.path, a, b);
@@ -115,7 +126,8 @@ SmoothingResult ShortcutSmoothing(PathChecker& checker, const std::vector<Config
     }
   }
 
-  // The cut points a and b are rounded points of certified segments: certify the result whole.
+  // Every segment was certified as it stands when it was made; the whole is checked once more
+  // (the same segments, so it passes unless the checker is not deterministic).
   if (options.certify_result && result.shortcuts > 0 && status == PlanStatus::kSolved) {
     const CheckResult r = checker.CheckPath(result.path, options.check, clock.check_control());
     result.check_stats += r.stats;

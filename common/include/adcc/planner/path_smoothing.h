@@ -6,9 +6,11 @@
 // if the straight segment a -> b passes the checker, it replaces the path between them;
 // otherwise a and b move to the midpoints between themselves and p, and the attempt recurses.
 // A shortcut is never longer than the section it replaces (triangle inequality), so the path
-// never gets longer, and every shortcut is checked: with a certifying method the smoothed
-// path is certified as well (and re-certified whole at the end, so that the cut points, which
-// are rounded points of certified segments, are proven too).
+// never gets longer, and every shortcut is checked together with the pieces of the two cut
+// segments that stay (the cut points are rounded points of certified segments, and with a
+// clearance threshold a piece can fail where its segment passed): with a certifying method
+// every segment of the smoothed path is certified as it stands (and the whole is checked once
+// more at the end).
 #pragma once
 
 #include <cstdint>
