@@ -16,9 +16,12 @@
 //   exit-lowest: exit plus the depth of the lowest sphere below the plane (per robot, summed):
 //         with one or two of 40 links left in the rings, exit's pull is their depth / 40, a
 //         fraction of the temperature, and 1a's walk hovered just under the top ring;
-//   exit-log: log(exit + C) (C: --log-offset, default 1): Metropolis on it is Metropolis on
-//         exit at a temperature that falls with the potential (T (exit + C) for small steps),
-//         warm while the linkages are deep in the rings and colder for the last links.
+//   exit-log: log(exit' + C) (C: --log-offset, default 1), exit' being exit with each link's
+//         lowest vertex in place of its sphere's bottom (0 exactly when the walk is out: a
+//         sphere sticks out below a link lying flat just above the plane). Metropolis on it is
+//         Metropolis on exit' at a temperature that falls with the potential (T (exit' + C)
+//         for small steps): warm while the linkages are deep in the rings, colder for the last
+//         links.
 // --groups robot makes a step move one robot's joints (drawn at random) and --joints-per-step K
 // only K of them: with nine linkages, a step moving all 180 joints is almost never free.
 //
@@ -75,16 +78,19 @@ struct Heights {
   /// Per robot, the mean depth of its links' spheres (their bottoms) below the exit plane,
   /// summed over the robots: 0 exactly when every sphere is out. (A plain sum over the links
   /// was tried too: at temperature 0.02 it is a greedy descent that jams the linkage.)
-  double ExitPotential(const Config& q, bool add_lowest = false) const {
+  double ExitPotential(const Config& q, bool add_lowest = false, bool by_vertices = false) const {
     ForwardKinematics(scene, q.data(), X_WF);
     std::map<int32_t, std::pair<double, int>> sums;
     std::map<int32_t, double> deepest;
     for (size_t i = 0; i < scene.objects().size(); ++i) {
       const auto& o = scene.objects()[i];
       if (o.kind != static_cast<int32_t>(flat::ObjectKind::kRobotLink)) continue;
-      const double bottom =
-          (ObjectPose(scene, X_WF, i) * Vec3(o.sphere_center[0], o.sphere_center[1], o.sphere_center[2])).z() -
-          o.sphere_radius;
+      const Pose& X = ObjectPose(scene, X_WF, i);
+      double bottom = (X * Vec3(o.sphere_center[0], o.sphere_center[1], o.sphere_center[2])).z() - o.sphere_radius;
+      if (by_vertices && bottom <= obstacle_top) {  // the lowest vertex: 0 exactly when Out() sees the link out
+        bottom = std::numeric_limits<double>::infinity();
+        for (const auto& v : scene.vertices(o)) bottom = std::min(bottom, (X * Vec3(v.p[0], v.p[1], v.p[2])).z());
+      }
       auto& [sum, n] = sums[o.robot];
       const double depth = std::max(0.0, obstacle_top - bottom);
       sum += depth;
@@ -189,7 +195,7 @@ int main(int argc, char** argv) {
       w.potential = [&](const Config& q) { return heights.ExitPotential(q, true); };
     else if (potential == "exit-log")
       w.potential = [&, c = std::stod(args["log-offset"])](const Config& q) {
-        return std::log(heights.ExitPotential(q) + c);
+        return std::log(heights.ExitPotential(q, false, true) + c);
       };
     else
       throw InputError("<command line>", "--potential",
