@@ -18,10 +18,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <future>
 #include <map>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "adcc/checker/checker_pool.h"
 #include "adcc/scene/scene_compiler.h"
@@ -49,6 +49,10 @@ BatchRun RunBatch(CheckerPool& pool, const std::shared_ptr<const CompiledScene>&
                         segs.begin() + static_cast<std::ptrdiff_t>(from + count));
   std::mutex m;
   std::vector<std::pair<double, size_t>> done;  // (seconds since submit, path)
+  // on_done wakes the main thread (which sleeps meanwhile: the two workers have the cores). The
+  // promise is shared with the callback, which may still be inside set_value when wait returns.
+  auto finished = std::make_shared<std::promise<void>>();
+  auto all_done = finished->get_future();
   const auto t0 = Clock::now();
   pool.Submit(scene, SegmentRequest(batch, o), {},
               [&](size_t path, const CheckResult&) {
@@ -56,15 +60,8 @@ BatchRun RunBatch(CheckerPool& pool, const std::shared_ptr<const CompiledScene>&
                 std::lock_guard<std::mutex> lock(m);
                 done.emplace_back(t, path);
               },
-              nullptr);
-  // Check() would be simpler but hides the per-path times; wait for the callbacks instead.
-  for (;;) {
-    {
-      std::lock_guard<std::mutex> lock(m);
-      if (done.size() == count) break;
-    }
-    std::this_thread::sleep_for(std::chrono::microseconds(50));
-  }
+              [finished](std::vector<CheckResult>) { finished->set_value(); });
+  all_done.wait();
   std::sort(done.begin(), done.end());
   BatchRun r;
   r.wall = done.back().first;
