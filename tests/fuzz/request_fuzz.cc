@@ -10,7 +10,7 @@
 //   then paths until the input ends: u16 value count, that many f64.
 // Invariants: a message becomes a request-level error (never kOk, valid UTF-8 text) or one
 // well-formed result per path, and the answer encodes.
-// Cost (issue 19, perf): the builtin scene and the pool are built once (static); per input the
+// Cost (issue 19, perf): the builtin scene and the pool are built once (Fixture); per input the
 // time is the checker (~60%) and libFuzzer. The work cap of 20,000 BV tests per path is kept: on
 // the corpus a checked path needs 564 on average (p90 3,931, max 12,914), so a smaller cap would
 // mostly turn free and colliding verdicts into undecided ones and stop exercising them.
@@ -49,17 +49,38 @@ class Reader {
   size_t size_, at_ = 0;
 };
 
-}  // namespace
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace adcc;
-  static const auto scene = std::make_shared<const CompiledScene>(CompileScene(MakeBuiltinScene("demo")));
-  static CheckerPool pool({.threads = 1});
-  static const std::vector<std::string> names = [] {
+// The daemon's builtin scene, compiled with its defaults once. With cell certificates (issue 20)
+// that compile takes over 10 s under ASan, so libFuzzer builds it in LLVMFuzzerInitialize,
+// before any input runs against -timeout (the replay driver builds it at its first input).
+struct Fixture {
+  std::shared_ptr<const adcc::CompiledScene> scene =
+      std::make_shared<const adcc::CompiledScene>(adcc::CompileScene(adcc::MakeBuiltinScene("demo")));
+  adcc::CheckerPool pool{{.threads = 1}};
+  std::vector<std::string> names = [this] {
     std::vector<std::string> n;
     for (size_t i = 0; i < scene->objects().size(); ++i) n.emplace_back(scene->object_name(i));
     return n;
   }();
+};
+
+Fixture& TheFixture() {
+  static Fixture f;
+  return f;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  TheFixture();
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace adcc;
+  Fixture& fixture = TheFixture();
+  const std::shared_ptr<const CompiledScene>& scene = fixture.scene;
+  CheckerPool& pool = fixture.pool;
+  const std::vector<std::string>& names = fixture.names;
   server::IntakeLimits limits;  // small, so the limits are reached by short inputs
   limits.max_paths_per_request = 8;
   limits.max_waypoints_per_path = 16;
