@@ -3,7 +3,10 @@
 # ASan and UBSan in build-fuzz/ and runs each target, one after another, starting from its
 # checked-in corpus, JOBS libFuzzer processes at once per target (default 1: the machine's cores
 # are shared). Prints inputs tried (libFuzzer's executed units, summed over the jobs) and crashes
-# per target, and writes bench/results/fuzz.md and fuzz.csv.
+# per target, and writes bench/results/fuzz.md and fuzz.csv. A run of a subset of the targets
+# (ADCC_FUZZ_TARGETS) replaces those targets' rows and keeps the others' from the last run of
+# each (every row says when it finished and at which commit), so a long campaign can be run one
+# target per sitting; bench/results/fuzz_notes.md, when present, is appended to fuzz.md.
 # Two ways to stop a target:
 #   by time:   SECONDS_PER_TARGET (default 60) of wall time;
 #   by inputs: --runs N: N inputs per target, split over the jobs (each job -runs=ceil(N/JOBS),
@@ -40,9 +43,12 @@ LAUNCHER=()
 if command -v ccache > /dev/null; then
   LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
-# -O1 with assertions on (no NDEBUG): ADCC_ASSERT invariants count as crashes too.
-CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -gline-tables-only" \
-  -DCMAKE_C_FLAGS_FUZZ="-O1 -gline-tables-only" -DADCC_FUZZ=ON \
+# Assertions on (no NDEBUG): ADCC_ASSERT invariants count as crashes too. -O2 rather than
+# libFuzzer's usual -O1: Eigen needs the inlining, and the corpus of a scene_file run replays in
+# 78 s instead of 101 s (issue 19); ASan and UBSan check the same code either way.
+OPT="-O2 -gline-tables-only"
+CC=clang CXX=clang++ cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="$OPT" \
+  -DCMAKE_C_FLAGS_FUZZ="$OPT" -DADCC_FUZZ=ON \
   -DADCC_BUILD_TESTS=OFF -DADCC_BUILD_BENCH=OFF -DADCC_BUILD_EXAMPLES=OFF \
   "${LAUNCHER[@]}" > "$BUILD/fuzz-configure.log" 2>&1 ||
   { tail -20 "$BUILD/fuzz-configure.log"; exit 1; }
@@ -52,7 +58,12 @@ CCACHE_BASEDIR="$(dirname "$ROOT")" cmake --build "$BUILD" -j2 --target "${TARGE
 RESULTS="$ROOT/bench/results"
 mkdir -p "$RESULTS"
 CSV="$RESULTS/fuzz.csv"
-echo "target,seconds,jobs,runs_asked,inputs_tried,inputs_per_s,seed_files,corpus_after,coverage_edges,crashes,suppressed_urdfdom_leaks,slow_units" > "$CSV"
+HEADER="target,seconds,jobs,runs_asked,inputs_tried,inputs_per_s,seed_files,corpus_after,coverage_edges,crashes,suppressed_urdfdom_leaks,slow_units,finished_utc,commit"
+COMMIT="$(git -C "$ROOT" rev-parse --short HEAD 2> /dev/null || echo unknown)"
+git -C "$ROOT" diff --quiet HEAD -- common server wire tests/fuzz 2> /dev/null || COMMIT="$COMMIT+changes"
+STARTED="$(date -u +%Y-%m-%dT%H:%MZ)"
+NEW="$(mktemp)"
+trap 'rm -f "$NEW"' EXIT
 export LSAN_OPTIONS="suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=1"
 total_inputs=0
 total_crashes=0
@@ -101,7 +112,7 @@ for t in "${TARGETS[@]}"; do
   slow=$(find "$RUN/artifacts" -type f -name 'slow-unit-*' | wc -l)
   after=$(find "$RUN/corpus" -type f | wc -l)
   rate=$(awk -v e="$execs" -v s="$took" 'BEGIN{printf "%.0f", (s > 0 ? e / s : 0)}')
-  echo "$t,$took,$JOBS,$RUNS,$execs,$rate,$seeds,$((seeds + after)),${cov:-0},$crashes,$leaks,$slow" >> "$CSV"
+  echo "$t,$took,$JOBS,$RUNS,$execs,$rate,$seeds,$((seeds + after)),${cov:-0},$crashes,$leaks,$slow,$(date -u +%Y-%m-%dT%H:%MZ),$COMMIT" >> "$NEW"
   printf 'fuzz %-10s %6ss x%s  %10s inputs tried (%s/s)  cov %s  crashes %s  suppressed urdfdom leaks %s  slow units %s\n' \
     "$t" "$took" "$JOBS" "$execs" "$rate" "${cov:-0}" "$crashes" "$leaks" "$slow"
   [ "$crashes" -gt 0 ] && find "$RUN/artifacts" -type f ! -name 'slow-unit-*' -printf '  crasher: %p\n'
@@ -109,8 +120,23 @@ for t in "${TARGETS[@]}"; do
   total_crashes=$((total_crashes + crashes))
 done
 
+# Rows of the targets not run now stay as their last run left them (same columns only).
 {
-  echo "# Fuzzing (libFuzzer + ASan + UBSan, clang $(clang --version | head -1 | grep -o '[0-9][0-9.]*' | head -1))"
+  echo "$HEADER"
+  for t in scene_file urdf bundle request; do
+    if grep -q "^$t," "$NEW"; then
+      grep "^$t," "$NEW"
+    elif [ -f "$CSV" ] && [ "$(head -1 "$CSV")" = "$HEADER" ]; then
+      grep "^$t," "$CSV" || true
+    fi
+  done
+} > "$CSV.tmp"
+mv "$CSV.tmp" "$CSV"
+all_inputs=$(tail -n +2 "$CSV" | awk -F, '{s+=$5} END {print s+0}')
+all_crashes=$(tail -n +2 "$CSV" | awk -F, '{s+=$10} END {print s+0}')
+
+{
+  echo "# Fuzzing (libFuzzer + ASan + UBSan, $OPT, clang $(clang --version | head -1 | grep -o '[0-9][0-9.]*' | head -1))"
   echo
   if [ "$RUNS" -gt 0 ]; then
     echo "\`scripts/fuzz.sh --runs $RUNS $SECS $JOBS\`: each target until $RUNS inputs (each of its $JOBS libFuzzer"
@@ -126,14 +152,21 @@ done
   echo "Slow units: inputs that took >= 10 s of wall time yet finished (libFuzzer's -report_slow_units, slow-unit-* files): not"
   echo "findings by themselves; a niced run on a loaded machine records scheduling stalls this way."
   echo
-  echo "| target | seconds | jobs | inputs asked | inputs tried | inputs/s | seed files | corpus after | coverage (edges) | crashes | suppressed urdfdom leaks | slow units |"
-  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-  tail -n +2 "$CSV" | awk -F, '{printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1,$2,$3,($4>0?$4:"-"),$5,$6,$7,$8,$9,$10,$11,$12}'
+  echo "The command above (started $STARTED) made the rows of: ${TARGETS[*]}. Any other row is the last run of that target,"
+  echo "by the same script with ADCC_FUZZ_TARGETS naming it (see the notes below). Commit: the code fuzzed (+changes: uncommitted edits)."
   echo
-  echo "Total: $total_inputs inputs tried, $total_crashes crashes."
+  echo "| target | seconds | jobs | inputs asked | inputs tried | inputs/s | seed files | corpus after | coverage (edges) | crashes | suppressed urdfdom leaks | slow units | finished (UTC) | commit |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|"
+  tail -n +2 "$CSV" | awk -F, '{printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1,$2,$3,($4>0?$4:"-"),$5,$6,$7,$8,$9,$10,$11,$12,$13,$14}'
+  echo
+  echo "This run: $total_inputs inputs tried, $total_crashes crashes. All rows: $all_inputs inputs tried, $all_crashes crashes."
   echo
   echo "Suppressed: LeakSanitizer reports whose allocations are all inside urdfdom's urdf::parseURDF"
   echo "(tests/fuzz/lsan.supp; reproducer tests/fuzz/leaks/bundle-urdfdom-leak). urdfdom leaks them for"
   echo "some malformed URDFs; it is not adcc's memory. Any other leak still counts as a crash."
+  if [ -f "$RESULTS/fuzz_notes.md" ]; then
+    echo
+    cat "$RESULTS/fuzz_notes.md"
+  fi
 } > "$RESULTS/fuzz.md"
 echo "fuzz: $total_inputs inputs tried, $total_crashes crashes (bench/results/fuzz.md)"
