@@ -59,9 +59,9 @@ inline Clock::time_point g_last_stop;  // when the last daemon exited
 class Daemon {
  public:
   Daemon(const std::vector<std::string>& args, std::string log_path) : log_(std::move(log_path)) {
-    // Workaround: a daemon started within a lease or so of the previous one's exit on the same
-    // domain took ~1.8 s to accept its first large request (seen in its log: accepted 1.8 s
-    // after the client sent it). Keep restarts apart by more than the 2 s lease.
+    // Keep restarts apart by more than the 2 s lease: a client lists a daemon killed outright as
+    // live until its lease ends and routes requests to it (a clean exit disposes its status at
+    // once; before it did, the first request after a restart waited ~1.8 s).
     const auto since = Clock::now() - g_last_stop;
     if (since < kRestartGap) std::this_thread::sleep_for(kRestartGap - since);
     std::vector<std::string> all = {ADCC_BENCH_ADCCD};

@@ -807,10 +807,12 @@ int main(int argc, char** argv) {
        << "The batch's segments take " << Fmt("%.3f", seg_sum / std::max<size_t>(1, seg_ms.size()))
        << " ms each on average, the longest " << ms(seg_max) << " ms (daemon compute time): with one path per "
        << "worker at a time, 2 workers can at best reach " << Fmt("%.2f", ideal) << "x.\n\n"
-       << "Note: without the gap between daemon restarts, a daemon started right after the previous one exited "
-       << "(same domain, same host) accepted its first large request about 1.8 s after the client had sent it "
-       << "(its log: request_done minus ms), which made --threads 2 look slower than --threads 1 (0.6x). The gap must "
-       << "exceed the lease of the daemon that exited: every daemon here runs with --lease " << kDaemonLease
+       << "Note: daemons here are restarted at least " << kRestartGap.count() / 1000.0 << " s apart, longer than the "
+       << "lease of the daemon that exited. Before a cleanly stopped daemon disposed of its status instance "
+       << "(docs/service.md, \"A clean exit no longer does\"), a restart with no gap routed the first large "
+       << "request to the old daemon, still listed as live, for about 1.8 s, which made --threads 2 look "
+       << "slower than --threads 1 (0.6x). The gap is kept so that a daemon killed outright cannot do the same: "
+       << "every daemon here runs with --lease " << kDaemonLease
        << " (adccd's default is 5 s) and every client with a " << kClientLease << " s lease.\n\n"
        << scale_md.str() << "## Partial-queue cache through the daemon (lazy planner: " << lazy.paths.size()
        << " paths of 6 waypoints over sliding windows of a waypoint chain)\n\n"
