@@ -224,7 +224,9 @@ void ExpectSameVerdicts(std::shared_ptr<const CompiledScene> s, int segments, ui
   std::printf("[cells] %s: %d segments, %d colliding, refined pops %llu without cells, %llu with\n",
               std::string(s->name()).c_str(), segments, colliding, static_cast<unsigned long long>(pops[0]),
               static_cast<unsigned long long>(pops[1]));
-  if (expect_saving) EXPECT_LT(pops[1], pops[0]);
+  if (expect_saving) {
+    EXPECT_LT(pops[1], pops[0]);
+  }
   EXPECT_LE(pops[1], pops[0]);
 }
 
@@ -295,6 +297,46 @@ TEST(CellCertificate, MalformedTreesAreRejected) {
   rejected([](flat::CellNode* n, flat::CellTreeRecord*) { n[0].dim = 7; }, "dimension out of range");
   rejected([](flat::CellNode* n, flat::CellTreeRecord*) { n[2].dim = -1, n[2].level = 0.5; }, "unknown level");
   rejected([](flat::CellNode*, flat::CellTreeRecord* t) { t[0].node_count = 1u << 30; }, "tree out of range");
+}
+
+// A joint fixed by its limits (lower == upper, as some URDFs fix a joint) is a zero-width box
+// dimension: the scene compiles, its trees validate when the bytes are loaded again, and the
+// certificates change no verdict. (It used to fail the compile: "bad dimension".)
+TEST(CellCertificate, JointFixedByItsLimitsIsAZeroWidthDimension) {
+  SceneDescription d = TwoJointScene(0.005);
+  JointDescription& j2 = d.robots[0].robot.joints[1];
+  j2.lower = j2.upper = 0.03;
+  CompileOptions o;
+  o.cell_fine_threshold = 0.001;
+  o.cell_coarse_threshold = 0.01;
+  const CompiledScene compiled = CompileScene(d, o);
+  bool zero_width = false;
+  for (uint32_t p = 0; p < compiled.pairs().size(); ++p)
+    for (const flat::CellDim& dim : compiled.cell_dims(compiled.cell_tree(p))) zero_width |= dim.lower == dim.upper;
+  EXPECT_TRUE(zero_width) << "no tree has the fixed joint as a dimension: the test no longer tests it";
+  std::vector<std::byte> copy(compiled.bytes().begin(), compiled.bytes().end());
+  const auto loaded = std::make_shared<const CompiledScene>(CompiledScene::FromBytes(copy));
+  ExpectSameVerdicts(loaded, 200, 8, false);
+}
+
+// Bounds over a continuous joint cover one turn: a mimic follower whose pose does not repeat
+// every turn of its leader is refused with the joints named; an integer multiplier compiles.
+TEST(CellCertificate, MimicOfAContinuousJointMustRepeatEveryTurn) {
+  auto scene = [](double multiplier, JointType follower) {
+    SceneDescription d = TwoJointScene(0.005);
+    d.robots[0].robot.joints[0].type = JointType::kContinuous;
+    JointDescription& j2 = d.robots[0].robot.joints[1];
+    j2.type = follower;
+    j2.mimic = MimicDescription{"j1", multiplier, 0.0};
+    return d;
+  };
+  test::ExpectThrowWith<RobotModelError>([&] { CompileScene(scene(0.5, JointType::kRevolute)); },
+                                         {"joint 'j2' mimic", "follows continuous joint 'j1'", "multiplier 0.5"});
+  test::ExpectThrowWith<RobotModelError>([&] { CompileScene(scene(1.0, JointType::kPrismatic)); },
+                                         {"joint 'j2' mimic", "as a prismatic joint"});
+  // The follower adds no dof: one joint value drives both.
+  EXPECT_EQ(CompileScene(scene(-2.0, JointType::kRevolute)).dof(), 1u);
+  EXPECT_EQ(CompileScene(scene(3.0, JointType::kContinuous)).dof(), 1u);
 }
 
 }  // namespace

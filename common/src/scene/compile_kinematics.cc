@@ -126,6 +126,19 @@ FrameIndex AddRobot(SceneBuild& b, const RobotInstance& inst, int32_t robot_inde
                                              : "mimics unknown joint '" + j->mimic->joint + "'");
     if (!std::isfinite(j->mimic->multiplier) || !std::isfinite(j->mimic->offset))
       fail(el, "multiplier and offset must be finite");
+    // A continuous joint takes any value, and every bound over its range (pair pruning, cell
+    // certificates, swept spheres) covers one turn, [-pi, pi]: sound only when the follower's
+    // pose repeats every turn of its leader too, i.e. a rotating follower with an integer
+    // multiplier. Anything else (a prismatic follower, multiplier 0.5) would reach, past one
+    // turn, poses no bound covered.
+    const flat::DofRecord& leader = b.out.dofs[it->second];
+    const double m = j->mimic->multiplier;
+    if (leader.continuous && (j->type == JointType::kPrismatic || m != std::round(m)))
+      fail(el, "follows continuous joint '" + j->mimic->joint + "' " +
+                   (j->type == JointType::kPrismatic ? std::string("as a prismatic joint")
+                                                     : "with multiplier " + FormatNumber(m)) +
+                   ": its pose would not repeat every turn of the leader; give '" + j->mimic->joint +
+                   "' limits (type revolute) or make the follower revolute with an integer multiplier");
     b.out.frames[frame].dof = it->second;
     b.out.frames[frame].multiplier = j->mimic->multiplier;
     b.out.frames[frame].offset = j->mimic->offset;

@@ -152,7 +152,7 @@ void CompiledScene::ValidateCells(const CompiledScene& s, const flat::Header& h)
     for (size_t i = 0; i < dims.size(); ++i) {
       const flat::CellDim& d = dims[i];
       if (d.dof < 0 || static_cast<size_t>(d.dof) >= dofs.size() || !std::isfinite(d.lower) ||
-          !std::isfinite(d.upper) || !(d.lower < d.upper))
+          !std::isfinite(d.upper) || !(d.lower <= d.upper))  // lower == upper: a joint fixed by its limits
         Fail("cell tree of pair " + std::to_string(p) + ": bad dimension " + std::to_string(i));
       for (size_t j = 0; j < i; ++j)
         if (dims[j].dof == d.dof) Fail("cell tree of pair " + std::to_string(p) + ": repeated dof");
