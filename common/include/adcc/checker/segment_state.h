@@ -70,8 +70,10 @@ struct SegmentState {
   /// Drops the queue (a decided segment needs it no more).
   void ReleaseQueue();
   /// The same state for the segment traversed the other way (q_b -> q_a): t -> 1 - t, the
-  /// ends of every entry swapped. Exact: bisection times are dyadic, so 1 - t is exact, and
-  /// the rounding allowance covers configurations computed from either end. A colliding
+  /// ends of every entry swapped. Bisection times are dyadic, so 1 - t is exact down to
+  /// t = 2^-53; below, it rounds by <= 2^-53 of the segment, far inside the rounding allowance
+  /// of inequality (1), and an entry rounded to zero width stays unsplittable (undecided,
+  /// never free). The allowance covers configurations computed from either end. A colliding
   /// state's witness is flipped and its free prefix and suffix swap.
   void Reverse();
   size_t bytes() const;
