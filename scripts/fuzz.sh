@@ -35,7 +35,8 @@ UNTIL="${ADCC_FUZZ_UNTIL:-0}"
 TIMEOUT="${ADCC_FUZZ_TIMEOUT:-10}"
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="$ROOT/build-fuzz"
-read -r -a TARGETS <<< "${ADCC_FUZZ_TARGETS:-scene_file urdf bundle request}"
+ALL_TARGETS="scene_file urdf bundle request"  # also the row order of fuzz.csv
+read -r -a TARGETS <<< "${ADCC_FUZZ_TARGETS:-$ALL_TARGETS}"
 declare -A MAX_LEN=([scene_file]=8192 [urdf]=8192 [bundle]=16384 [request]=4096)
 
 mkdir -p "$BUILD"
@@ -60,7 +61,7 @@ mkdir -p "$RESULTS"
 CSV="$RESULTS/fuzz.csv"
 HEADER="target,seconds,jobs,runs_asked,inputs_tried,inputs_per_s,seed_files,corpus_after,coverage_edges,crashes,suppressed_urdfdom_leaks,slow_units,finished_utc,commit"
 COMMIT="$(git -C "$ROOT" rev-parse --short HEAD 2> /dev/null || echo unknown)"
-git -C "$ROOT" diff --quiet HEAD -- common server wire tests/fuzz 2> /dev/null || COMMIT="$COMMIT+changes"
+git -C "$ROOT" diff --quiet HEAD -- common server client idl tests/fuzz 2> /dev/null || COMMIT="$COMMIT+changes"
 STARTED="$(date -u +%Y-%m-%dT%H:%MZ)"
 NEW="$(mktemp)"
 trap 'rm -f "$NEW"' EXIT
@@ -123,7 +124,7 @@ done
 # Rows of the targets not run now stay as their last run left them (same columns only).
 {
   echo "$HEADER"
-  for t in scene_file urdf bundle request; do
+  for t in $ALL_TARGETS; do
     if grep -q "^$t," "$NEW"; then
       grep "^$t," "$NEW"
     elif [ -f "$CSV" ] && [ "$(head -1 "$CSV")" = "$HEADER" ]; then
