@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "adcc/core/errors.h"
+#include "adcc/scene/file_source.h"
 #include "test_util.h"
 
 namespace adcc {
@@ -63,6 +64,16 @@ TEST(MeshLoad, ColladaKeepsZUpAndAppliesUnit) {
 TEST(MeshLoad, MissingFileThrowsNamingIt) {
   ExpectMeshError([] { LoadMesh(DataPath("meshes/does_not_exist.stl")); },
                   {"does_not_exist.stl", "not found"});
+}
+
+// A memory source (a bundle, an upload) finds "cube.obj/" as "cube.obj"; the name must still
+// be refused before assimp, whose OBJ importer aborts the process on an empty model name.
+TEST(MeshLoad, APathWithoutAFileNameThrowsNamingIt) {
+  MemoryFileSource files;
+  ASSERT_TRUE(files.Add("meshes/cube.obj", *DiskFileSource().Read(DataPath("meshes/cube.obj"))));
+  EXPECT_EQ(LoadMesh(files, "meshes/cube.obj").triangles.size(), 12u);
+  for (const std::string bad : {"meshes/cube.obj/", "meshes/cube.obj/.", "meshes/cube.obj/x/.."})
+    ExpectMeshError([&] { LoadMesh(files, bad); }, {bad, "directory"});
 }
 
 TEST(MeshLoad, NoTrianglesThrows) {

@@ -187,7 +187,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadUrdf{"bad_missing_mesh.urdf",
                 true,
                 {"link 'link_3' collision 1", "mesh 'package://x/y.stl' not found (searched: "}},
-        BadUrdf{"bad_empty_mesh.urdf", true, {"link 'hollow' collision 0", "no_triangles.obj"}}),
+        BadUrdf{"bad_empty_mesh.urdf", true, {"link 'hollow' collision 0", "no_triangles.obj"}},
+        BadUrdf{"bad_mesh_no_file_name.urdf", true, {"link 'body' collision 0", "cube.obj/"}}),
     [](const auto& info) { return info.param.file.substr(0, info.param.file.find('.')); });
 
 TEST(UrdfLoader, MissingFileThrows) {

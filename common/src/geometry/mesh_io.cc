@@ -37,6 +37,11 @@ void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& X_pare
 TriangleMesh LoadMesh(const std::string& path, const Vec3& scale) { return LoadMesh(DiskFileSource(), path, scale); }
 
 TriangleMesh LoadMesh(const FileSource& files, const std::string& path, const Vec3& scale) {
+  // A path with no file name ("meshes/arm.obj/", "meshes/.."): a memory source normalises it
+  // to a file, but assimp takes the model name from after the last '/' and its OBJ importer
+  // aborts on an empty one (Debian's build keeps ai_assert; found by fuzz_urdf).
+  const std::string name = std::filesystem::path(path).filename().string();
+  if (name.empty() || name == "." || name == "..") throw MeshError(path, "", "names a directory, not a mesh file");
   if (!files.Exists(path)) throw MeshError(path, "", "mesh file not found");
   if (!scale.allFinite() || (scale.array() == 0.0).any())
     throw MeshError(path, "scale", "mesh scale must be finite and non-zero");
