@@ -37,11 +37,11 @@ struct PyWitness {
 
 /// One path's answer, as CheckResult says (check_types.h).
 struct PyCheckResult {
-  Verdict verdict = Verdict::kFree;
-  ErrorCode error = ErrorCode::kOk;
+  Verdict verdict = Verdict::kUndecided;  // as CheckResult: never free unless a checker said so
+  ErrorCode error = ErrorCode::kInternal;
   std::string message;
   std::optional<PyWitness> witness;
-  double free_prefix = 1.0;
+  double free_prefix = 0.0;
   CheckStats stats;
 };
 

@@ -133,6 +133,41 @@ TEST(CheckerPool, PastDeadlineIsUndecidedNeverFree) {
   }
 }
 
+// A result nobody filled in reads undecided, never free; every checker that decides a path
+// says so in both fields (verdict and kOk), on every method and on one thread or several.
+TEST(CheckerPool, OnlyACheckerMakesAResultFree) {
+  const CheckResult blank;
+  EXPECT_EQ(blank.verdict, Verdict::kUndecided);
+  EXPECT_EQ(blank.error, ErrorCode::kInternal);
+  EXPECT_EQ(blank.free_prefix, 0.0);
+  DynamicChecker checker(DemoScene());
+  CheckerWorkspace ws;
+  std::vector<CheckerWorkspace> four(4);
+  size_t verdicts[4] = {0, 0, 0, 0};
+  for (CheckMethod method : {CheckMethod::kAdaptive, CheckMethod::kRefined, CheckMethod::kFixed}) {
+    CheckOptions o;
+    o.method = method;
+    o.use_cache = false;
+    const CheckRequest request = RandomRequest(40, 77, o);
+    std::vector<CheckResult> all = CheckerPool({.threads = 2}).Check(DemoScene(), request);
+    ASSERT_EQ(all.size(), request.paths.size());
+    for (const auto& path : request.paths) all.push_back(checker.CheckPath(path, o, ws));
+    for (const auto& path : request.paths) all.push_back(checker.CheckSegmentOnThreads(path[0], path[1], o, four, 8));
+    // A path of several segments (the path driver), and one invalid path.
+    all.push_back(checker.CheckPath({request.paths[0][0], request.paths[1][1], request.paths[2][1]}, o, ws));
+    all.push_back(checker.CheckPath({request.paths[0][0]}, o, ws));
+    for (const CheckResult& r : all) {
+      ++verdicts[static_cast<int>(r.verdict)];
+      const bool decided = r.verdict == Verdict::kFree || r.verdict == Verdict::kColliding;
+      EXPECT_EQ(r.error == ErrorCode::kOk, decided) << VerdictName(r.verdict) << " " << ErrorCodeName(r.error);
+      EXPECT_EQ(r.witness.has_value(), r.verdict == Verdict::kColliding);
+    }
+  }
+  EXPECT_GT(verdicts[static_cast<int>(Verdict::kFree)], 0u);
+  EXPECT_GT(verdicts[static_cast<int>(Verdict::kColliding)], 0u);
+  EXPECT_GT(verdicts[static_cast<int>(Verdict::kInvalid)], 0u);
+}
+
 TEST(CheckerPool, CancelAndDeadlineStopALongQueryInsideTheChecker) {
   // A near-grazing contact (gap 1e-9) at epsilon 0 with no work or time budget runs until
   // stopped: cancel and deadline must reach inside the path queue, not only between items.

@@ -116,7 +116,7 @@ bool InvalidRequest(const CompiledScene& scene, const std::vector<Config>& waypo
     r.message = e.what();
     return true;
   }
-  r.verdict = Verdict::kFree;
+  r.verdict = Verdict::kUndecided;  // valid: the checker decides
   return false;
 }
 
@@ -234,6 +234,7 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
   if (colliding >= 0) {
     SegmentState& st = *states[colliding];
     result.verdict = Verdict::kColliding;
+    result.error = ErrorCode::kOk;
     result.witness = st.witness;
     result.witness->segment = colliding;
     if (o.free_prefix) {
@@ -274,6 +275,7 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
     internal::SetUndecided(run, control, result);
   } else {
     result.verdict = Verdict::kFree;
+    result.error = ErrorCode::kOk;
     result.free_prefix = static_cast<double>(nseg);
   }
   if (nseg == 1 && result.verdict != Verdict::kFree) result.free_prefix = std::min(result.free_prefix, 1.0);
@@ -330,6 +332,7 @@ CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, cons
     result.stats += first.work;
     if (!open) {
       result.verdict = Verdict::kColliding;
+      result.error = ErrorCode::kOk;
       result.witness = root->witness;
       result.witness->segment = 0;
       return result;
@@ -478,6 +481,7 @@ CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, cons
   for (const CheckStats& w : work) result.stats += w;
   if (hit) {
     result.verdict = Verdict::kColliding;
+    result.error = ErrorCode::kOk;
     result.witness = *hit;
     result.witness->segment = 0;
     return result;
@@ -487,6 +491,7 @@ CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, cons
     return result;
   }
   result.verdict = Verdict::kFree;
+  result.error = ErrorCode::kOk;
   result.free_prefix = 1.0;
   return result;
 }

@@ -42,6 +42,7 @@ CheckResult FixedResolutionPath(const CompiledScene& scene, const std::vector<Co
   Config q;
   auto collide_at = [&](size_t seg, double t, int pair) {
     r.verdict = Verdict::kColliding;
+    r.error = ErrorCode::kOk;
     Witness& w = r.witness.emplace();
     w.segment = static_cast<int32_t>(seg);
     w.t = t;
@@ -98,6 +99,7 @@ CheckResult FixedResolutionPath(const CompiledScene& scene, const std::vector<Co
     }
   }
   r.verdict = Verdict::kFree;  // at resolution delta only: not a certificate
+  r.error = ErrorCode::kOk;
   r.free_prefix = static_cast<double>(waypoints.size() - 1);
   if (waypoints.size() == 2) r.free_prefix = 1.0;
   return r;

@@ -86,16 +86,17 @@ struct Witness {
   uint32_t a = 0, b = 0;  ///< object indices of the pair (CompiledScene::object_name)
 };
 
-/// The answer for one path (a segment is a two-waypoint path).
+/// The answer for one path (a segment is a two-waypoint path). A result nobody filled in is
+/// undecided (kInternal), never free: a checker states kFree, and kOk with it, when it certifies.
 struct CheckResult {
-  Verdict verdict = Verdict::kFree;
-  ErrorCode error = ErrorCode::kOk;  ///< set for undecided and invalid results
+  Verdict verdict = Verdict::kUndecided;
+  ErrorCode error = ErrorCode::kInternal;  ///< kOk for free and colliding; why, otherwise
   std::string message;               ///< human-readable reason for undecided / invalid
   std::optional<Witness> witness;    ///< set iff verdict == kColliding
   /// Certified-free prefix of the path, in segment units: s in [0, segments], where
   /// s = k + f means segments 0..k-1 and fraction f of segment k (from its first waypoint)
   /// are certified free. `segments` for free results; 0 for undecided and invalid ones.
-  double free_prefix = 1.0;
+  double free_prefix = 0.0;
   CheckStats stats;
 };
 
