@@ -8,7 +8,7 @@ target_link_libraries(adcc_wire PUBLIC adcc_core adcc_idl CycloneDDS::ddsc PRIVA
 set_target_properties(adcc_wire PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME wire)
 
 add_library(adcc_client STATIC src/client/client.cc src/client/connection.cc src/client/requests.cc src/client/upload.cc
-                               src/client/dispatcher.cc src/client/placement.cc src/client/remote_path_checker.cc)
+                               src/client/dispatcher.cc src/client/placement.cc src/client/answer_check.cc src/client/remote_path_checker.cc)
 add_library(adcc::client ALIAS adcc_client)
 target_link_libraries(adcc_client PUBLIC adcc_core PRIVATE adcc_wire $<BUILD_INTERFACE:adcc_build_options>)
 target_include_directories(adcc_client PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -12,6 +12,7 @@
 
 #include <atomic>
 #include <limits>
+#include <map>
 #include <random>
 #include <thread>
 
@@ -364,6 +365,110 @@ TEST_F(ServiceTest, RawPeerGetsVersionErrorsAndOneAnswerPerRequestId) {
   for (size_t at = log.find("\"request_done\""); at != std::string::npos; at = log.find("\"request_done\"", at + 1))
     done_43 += log.compare(log.find("\"request\":", at) + 10, 3, "43,") == 0 ? 1 : 0;
   EXPECT_EQ(done_43, 1u) << "checked once";
+}
+
+// Answers come from peers, which are not trusted. A peer that is not the server a share went
+// to is not heard at all; the server's own final must account for every path it was sent, and
+// one that answers "ok" while leaving paths out leaves them undecided, never free.
+TEST_F(ServiceTest, AnswersFromOtherPeersOrLeavingPathsOutAreNeverFree) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:demo"});
+  Client client(daemon->client_options());
+  ASSERT_EQ(client.Servers().size(), 1u);
+  const std::string server_id = client.Servers()[0].id;
+  // A raw peer that reads requests (the default partition: no security) and forges finals.
+  wire::Entity pp = wire::CreateParticipant(daemon->client_options().dds);
+  wire::Entity t_req = wire::CreateTopic(pp, &adcc_wire_CheckRequest_desc, wire::topics::kCheckRequest);
+  wire::Entity t_res = wire::CreateTopic(pp, &adcc_wire_CheckResult_desc, wire::topics::kCheckResult);
+  const wire::Qos q = wire::MakeQos(wire::QosKind::kCommand);
+  wire::Entity rd(wire::Check(dds_create_reader(pp.get(), t_req.get(), q.get(), nullptr), "reader"));
+  std::atomic<bool> stop{false};
+  std::atomic<int> forged{0};
+  std::thread forger([&] {
+    std::unique_ptr<wire::Entity> pub, w;  // in the client's answer partition
+    while (!stop) {
+      void* buf[4] = {nullptr};
+      dds_sample_info_t info[4];
+      const int n = dds_take(rd.get(), buf, info, 4, 4);
+      for (int i = 0; i < n; ++i) {
+        const auto* r = static_cast<const adcc_wire_CheckRequest*>(buf[i]);
+        if (!info[i].valid_data || r->paths._length < 2) continue;
+        const std::string client_id = wire::FromBounded(r->client_id);
+        if (!w) {
+          pub = std::make_unique<wire::Entity>(wire::CreatePublisher(pp, wire::AnswerPartition(client_id, false)));
+          w = std::make_unique<wire::Entity>(
+              wire::Check(dds_create_writer(pub->get(), t_res.get(), q.get(), nullptr), "writer"));
+          wire::WaitMatched(w->get(), true, 1, 10s);
+        }
+        // First a peer that was not asked answers every path free ...
+        CheckResult free;
+        free.verdict = Verdict::kFree;
+        free.error = ErrorCode::kOk;
+        free.free_prefix = 1.0;
+        free.message = "forged by a peer that was not asked";
+        wire::ResultMessage impostor(client_id, r->request_id, "impostor", true);
+        for (uint32_t k = 0; k < r->paths._length; ++k) impostor.AddPath(k, free, nullptr);
+        impostor.SetTotals(r->paths._length, {});
+        // ... then one posing as the server answers path 0 (colliding, so that it is recognisably
+        // this peer's) and leaves the rest out.
+        CheckResult hit;
+        hit.verdict = Verdict::kColliding;
+        hit.error = ErrorCode::kOk;
+        hit.message = "forged";
+        hit.witness = Witness{0.5, 0, Config::Zero(r->dof), 0, 1};
+        wire::ResultMessage partial(client_id, r->request_id, server_id, true);
+        partial.AddPath(0, hit, nullptr);
+        partial.SetTotals(r->paths._length, {});
+        if (dds_write(w->get(), impostor.Finish()) >= 0 && dds_write(w->get(), partial.Finish()) >= 0) ++forged;
+      }
+      if (n > 0) dds_return_loan(rd.get(), buf, n);
+      std::this_thread::sleep_for(2ms);
+    }
+  });
+  ASSERT_TRUE(wire::WaitMatched(rd.get(), false, 1, 10s));
+  const auto scene = Builtin("demo");
+  // Slow for the daemon (one thread, a fine fixed resolution), so that the forged finals come first.
+  CheckOptions slow;
+  slow.method = CheckMethod::kFixed;
+  slow.delta = 1e-7;
+  const BatchResult got = client.Check(SegmentRequest(Segments(scene, 6, 14), slow, scene->id()), {.deadline = 60s});
+  stop = true;
+  forger.join();
+  ASSERT_EQ(forged.load(), 1);
+  ASSERT_EQ(got.paths.size(), 6u);
+  EXPECT_EQ(got.paths[0].verdict, Verdict::kColliding);
+  EXPECT_EQ(got.paths[0].message, "forged") << "the daemon answered first: the test proves nothing";
+  for (size_t i = 1; i < got.paths.size(); ++i) {
+    EXPECT_EQ(got.paths[i].verdict, Verdict::kUndecided) << "path " << i << ": " << got.paths[i].message;
+    EXPECT_EQ(got.paths[i].error, ErrorCode::kInternal) << "path " << i;
+    EXPECT_NE(got.paths[i].message.find("left out"), std::string::npos) << got.paths[i].message;
+    EXPECT_EQ(got.paths[i].free_prefix, 0.0);
+  }
+}
+
+// The server remembers answered (client id, request id) pairs past a client's life: a process
+// restarted under the same client id must get answers to its own requests, not its predecessor's.
+TEST_F(ServiceTest, AClientRestartedUnderItsIdGetsItsOwnAnswers) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "2", "--preload", "builtin:demo"});
+  const auto scene = Builtin("demo");
+  DynamicChecker local(scene);
+  std::vector<CheckRequest> batches;
+  std::vector<std::vector<Verdict>> expected;
+  for (uint64_t seed : {21, 22}) {
+    batches.push_back(SegmentRequest(Segments(scene, 24, seed), {}, scene->id()));
+    expected.emplace_back();
+    CheckerWorkspace ws;
+    for (const auto& p : batches.back().paths) expected.back().push_back(local.CheckPath(p, {}, ws).verdict);
+  }
+  ASSERT_NE(expected[0], expected[1]) << "the two batches must tell their answers apart";
+  ClientOptions o = daemon->client_options();
+  o.client_id = "planner-with-a-fixed-id";
+  for (size_t life = 0; life < 2; ++life) {
+    Client client(o);
+    const BatchResult got = client.Check(batches[life]);
+    ASSERT_EQ(got.paths.size(), expected[life].size());
+    for (size_t i = 0; i < got.paths.size(); ++i)
+      EXPECT_EQ(got.paths[i].verdict, expected[life][i]) << "life " << life << ", path " << i;
+  }
 }
 
 TEST_F(ServiceTest, ConcurrentClientsGetOnlyTheirOwnResults) {

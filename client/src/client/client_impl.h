@@ -68,6 +68,7 @@ struct Client::Impl {
     uint64_t sample_bytes = client_detail::kFixedSampleBytes;  ///< bound of its serialised size
     bool sent = false;  ///< set when its write is queued (see Write), cleared when it fails or the server is lost
     int resends = 0;    ///< after a server took this client for gone (kUnavailable)
+    std::vector<std::string> sent_to;  ///< servers it was written to: answers from others are dropped
   };
   /// A DDS write decided under `mutex` (queued on `outbox`) and made by the writer thread
   /// (WriteLoop), never by the caller: a reliable write blocks while a matched server does not
@@ -95,7 +96,10 @@ struct Client::Impl {
   std::map<uint64_t, std::shared_ptr<UploadCall>> upload_calls;
   std::map<std::string, ServerInfo> servers;
   std::map<std::string, std::map<std::string, RemoteScene>> scenes;  // server -> scene hex -> info
-  std::atomic<uint64_t> next_request{1}, next_upload{1};
+  /// Wire ids start at a random value in each process: the server remembers answered
+  /// (client id, request id) pairs past a client's life, and a process restarted under the
+  /// same client id must not be handed its predecessor's answers for ids it reuses.
+  std::atomic<uint64_t> next_request{0}, next_upload{0};
   std::atomic<bool> stop{false};
   std::atomic<uint64_t> receive_errors{0};  ///< exceptions the receive and writer threads survived
   client_detail::Dispatcher dispatcher;

@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "adcc/core/errors.h"
 #include "adcc/wire/convert.h"
 #include "adcc/wire/scene_info.h"
 #include "client_impl.h"
@@ -70,6 +71,12 @@ Client::Impl::Impl(ClientOptions o) : opt(std::move(o)), id(opt.client_id.empty(
     id = id.substr(0, 64);
   }
   if (id.size() > 64) throw ClientError(ErrorCode::kInvalidArgument, "client id longer than 64 characters");
+  {
+    std::random_device rd;  // below 2^52: ids stay exact as JSON and Python numbers
+    auto first = [&rd] { return ((uint64_t{rd()} << 32 | rd()) & ((uint64_t{1} << 52) - 1)) | 1; };
+    next_request = first();
+    next_upload = first();
+  }
   participant = wire::CreateParticipant(opt.dds);
   dds_topic_filter result_filter{}, reply_filter{};
   result_filter.mode = DDS_TOPIC_FILTER_SAMPLE_ARG;
@@ -101,8 +108,8 @@ Client::Impl::Impl(ClientOptions o) : opt(std::move(o)), id(opt.client_id.empty(
   r_reply = wire::CreateReader(sub, topics.reply, QosKind::kCommand);
   r_scene_status = wire::CreateReader(participant, topics.scene_status, QosKind::kDurable);
   r_server_status = wire::CreateReader(participant, topics.server_status, QosKind::kDurable);
-  waitset = std::make_unique<wire::Waitset>(participant, std::initializer_list<const wire::Entity*>{
-                                                             &r_result, &r_reply, &r_scene_status, &r_server_status});
+  waitset = std::make_unique<wire::Waitset>(
+      participant, std::initializer_list<const wire::Entity*>{&r_result, &r_reply, &r_scene_status, &r_server_status});
   writer = std::thread([this] { WriteLoop(); });
   receiver = std::thread([this] { ReceiveLoop(); });
 }
@@ -138,8 +145,7 @@ void Client::Impl::WaitConnected() {
   };
   if (!wire::WaitMatched(w_request.get(), true, 1, left()) || !wire::WaitMatched(r_result.get(), false, 1, left()) ||
       !wire::WaitMatched(w_upload.get(), true, 1, left()) || !wire::WaitMatched(r_reply.get(), false, 1, left()))
-    throw ClientError(ErrorCode::kUnavailable,
-                      "a server is announced but its request/result endpoints did not match");
+    throw ClientError(ErrorCode::kUnavailable, "a server is announced but its request/result endpoints did not match");
   // Without security, the server opens writers in this client's answer partition when it
   // discovers the request writer: waiting (briefly, never failing) for them to match here
   // spares the first answer that wait.
@@ -193,7 +199,13 @@ void Client::Impl::OnSceneGone(const adcc_wire_SceneStatus& m) {
 }
 
 void Client::Impl::OnSceneStatus(const adcc_wire_SceneStatus& m) {
-  RemoteScene s = wire::FromWire(m.info, wire::FromBounded(m.server_id));
+  RemoteScene s;
+  try {
+    s = wire::FromWire(m.info, wire::FromBounded(m.server_id));
+  } catch (const InputError&) {  // malformed: not a scene any request goes to
+    ++receive_errors;
+    return;
+  }
   std::lock_guard<std::mutex> lock(mutex);
   scenes[s.server_id][s.id.hex()] = std::move(s);
   changed.notify_all();
@@ -212,7 +224,9 @@ void Client::Impl::ReceiveLoop() {
     try {
       wire::TakeAll<adcc_wire_ServerStatus>(
           r_server_status.get(),
-          [&](const adcc_wire_ServerStatus& m, const dds_sample_info_t& i) { OnServerStatus(m, true, i.source_timestamp); },
+          [&](const adcc_wire_ServerStatus& m, const dds_sample_info_t& i) {
+            OnServerStatus(m, true, i.source_timestamp);
+          },
           [&](const adcc_wire_ServerStatus& m) { OnServerStatus(m, false); });
       wire::TakeAll<adcc_wire_SceneStatus>(
           r_scene_status.get(), [&](const adcc_wire_SceneStatus& m) { OnSceneStatus(m); },

@@ -9,8 +9,9 @@ std::vector<std::pair<std::string, double>> Candidates(const std::vector<ServerL
   std::vector<std::pair<std::string, double>> holders, live;
   for (const ServerLoad& s : servers) {
     if (!s.alive || std::find(refused.begin(), refused.end(), s.id) != refused.end()) continue;
-    const double w = std::max(1u, s.workers);
-    const double capacity = w / (1.0 + double(s.queued_paths + s.running_paths) / w);
+    // Announced by the peer: capped, so that one status sample cannot draw every batch.
+    const double w = std::clamp(s.workers, 1u, kMaxWorkers);
+    const double capacity = w / (1.0 + (double(s.queued_paths) + double(s.running_paths)) / w);
     live.emplace_back(s.id, capacity);
     if (s.holds_scene) holders.emplace_back(s.id, capacity);
   }

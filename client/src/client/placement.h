@@ -10,6 +10,11 @@
 
 namespace adcc::client_detail {
 
+/// Peers announce their capacity and sample limit; past these bounds an announcement is not
+/// believed (a real adccd is far inside them).
+inline constexpr uint32_t kMaxWorkers = 4096;
+inline constexpr uint64_t kMinSampleBytes = 64 * 1024;
+
 struct ServerLoad {
   std::string id;
   bool alive = true;

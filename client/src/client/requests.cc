@@ -7,6 +7,7 @@
 #include "adcc/wire/fault_hook.h"
 #include "client_impl.h"
 #include "placement.h"
+#include "answer_check.h"
 
 namespace adcc {
 
@@ -18,6 +19,7 @@ uint64_t PathSampleBytes(const std::vector<Config>& path) {
   for (const Config& q : path) values += static_cast<uint64_t>(q.size());
   return 8 + 8 * values;
 }
+
 }  // namespace
 
 /// Live servers that hold `scene` (all live servers when none does), with their free
@@ -47,7 +49,7 @@ std::string Client::Impl::PickServerLocked(const std::string& wanted, const Scen
 uint64_t Client::Impl::SampleLimitLocked(const std::string& server) const {
   uint64_t limit = opt.dds.max_sample_bytes;  // Cyclone drops larger samples in either direction
   auto it = servers.find(server);
-  if (it != servers.end() && it->second.max_sample_bytes > 0)
+  if (it != servers.end() && it->second.max_sample_bytes >= client_detail::kMinSampleBytes)
     limit = limit == 0 ? it->second.max_sample_bytes : std::min(limit, it->second.max_sample_bytes);
   return limit;
 }
@@ -64,11 +66,15 @@ bool Client::Impl::SendLocked(uint64_t rid, const std::shared_ptr<Call>& call) {
   const uint64_t limit = SampleLimitLocked(call->server);
   if (limit > 0 && call->sample_bytes > limit) return false;
   call->sent = true;  // now, so that nothing re-sends it meanwhile; Flush undoes it if the write fails
+  if (std::find(call->sent_to.begin(), call->sent_to.end(), call->server) == call->sent_to.end())
+    call->sent_to.push_back(call->server);
   outbox.push_back({false, rid, call, call->server});
   return true;
 }
 
-void Client::Impl::CancelLocked(uint64_t rid, const std::string& server) { outbox.push_back({true, rid, nullptr, server}); }
+void Client::Impl::CancelLocked(uint64_t rid, const std::string& server) {
+  outbox.push_back({true, rid, nullptr, server});
+}
 
 /// Releases `state` (a lock of `mutex`), then makes the queued writes (see Write).
 void Client::Impl::Flush(std::unique_lock<std::mutex>& state) {
@@ -168,9 +174,9 @@ Client::Pending Client::Impl::Submit(const CheckRequest& request, CallOptions op
   uint64_t batch_id = 0;
   for (const auto& share : shares) {
     const uint64_t rid = next_request++;
-    if (batch_id == 0) batch_id = rid;  // the caller's id is its first share's wire id
+    if (batch_id == 0) batch_id = rid;                   // the caller's id is its first share's wire id
     if (!share->server.empty()) SendLocked(rid, share);  // fits: split by this server's limit
-    calls.emplace(rid, share);  // unsent shares go out when a server appears (or time out)
+    calls.emplace(rid, share);                           // unsent shares go out when a server appears (or time out)
     batch->shares.push_back(rid);
     ++batch->shares_left;
   }
@@ -223,15 +229,18 @@ void Client::Impl::FinishShareLocked(Call& c) {
 void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
   wire::FaultPoint("client_receive");
   std::shared_ptr<Call> call;
-  std::vector<std::pair<size_t, uint32_t>> fresh;  // streamed: (batch path, message path) not yet seen
+  std::vector<std::pair<size_t, uint32_t>> fresh;  // streamed: (share path, message path) not yet seen
   {
     std::unique_lock<std::mutex> lock(mutex);
     auto it = calls.find(m.request_id);
     if (it == calls.end()) return;  // a late duplicate, or another life of this id
     call = it->second;
+    // Only a server this share was written to answers it (a peer posing as another server
+    // still can: DDS Security's identities are what stop that, docs/service.md).
+    const std::string server = wire::FromBounded(m.server_id);
+    if (std::find(call->sent_to.begin(), call->sent_to.end(), server) == call->sent_to.end()) return;
     if (m.final) {
       const ErrorCode code = wire::ErrorFromWire(m.error);
-      const std::string server = wire::FromBounded(m.server_id);
       const std::string message = m.message != nullptr ? m.message : "";
       if (code == ErrorCode::kUnavailable && call->resends < 3) {
         // The server took this client for gone (a pause or a partition outlasted a lease) and
@@ -263,11 +272,31 @@ void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
         FailShareLocked(*call, code, message, m.retry_after_s);
         return;
       }
+      if (m.paths_total != call->index.size()) {  // not an answer to this share
+        FailShareLocked(*call, ErrorCode::kInternal,
+                        "server " + server + " answered with " + std::to_string(m.paths_total) + " paths, " +
+                            std::to_string(call->index.size()) + " were sent");
+        return;
+      }
       Batch& b = *call->batch;
+      std::vector<char> answered(call->index.size(), 0);
       for (uint32_t i = 0; i < m.paths._length; ++i) {
         const auto& p = m.paths._buffer[i];
-        if (p.index < call->index.size()) b.result.paths[call->index[p.index]] = wire::FromWire(p);
+        if (p.index >= call->index.size()) continue;
+        b.result.paths[call->index[p.index]] =
+            client_detail::CheckedAnswer(wire::FromWire(p), call->request.paths[p.index], server);
+        answered[p.index] = 1;
       }
+      // A final answer that leaves a path out (a faulty or hostile server) must not leave that
+      // path as it was built: it reads undecided, never free.
+      for (size_t k = 0; k < answered.size(); ++k)
+        if (!answered[k]) {
+          CheckResult& r = b.result.paths[call->index[k]];
+          r = CheckResult{};
+          r.verdict = Verdict::kUndecided;
+          r.error = ErrorCode::kInternal;
+          r.message = "server " + server + "'s final answer left out this path";
+        }
       b.result.stats += wire::FromWire(m.stats);
       call->server = server;
       FinishShareLocked(*call);
@@ -279,12 +308,15 @@ void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
       const uint32_t k = m.paths._buffer[i].index;
       if (k >= call->index.size() || b.streamed[call->index[k]]) continue;  // streamed before a re-send
       b.streamed[call->index[k]] = true;
-      fresh.emplace_back(call->index[k], i);
+      fresh.emplace_back(k, i);
     }
   }
   // A streamed path: the caller's callback runs on the dispatcher thread, in order.
-  for (const auto& [index, i] : fresh)
-    dispatcher.Post([batch = call->batch, index, r = wire::FromWire(m.paths._buffer[i])] { batch->on_path(index, r); });
+  const std::string server = wire::FromBounded(m.server_id);
+  for (const auto& [k, i] : fresh)
+    dispatcher.Post([batch = call->batch, index = call->index[k],
+                     r = client_detail::CheckedAnswer(wire::FromWire(m.paths._buffer[i]), call->request.paths[k],
+                                                      server)] { batch->on_path(index, r); });
 }
 
 // Re-sends shares whose server was lost (same request id, to a live server holding the
@@ -310,8 +342,7 @@ void Client::Impl::Housekeeping() {
         // Split for another server's (or no known) limit; this one takes less.
         auto call = it->second;
         it = calls.erase(it);
-        FailShareLocked(*call, ErrorCode::kTooLarge,
-                        TooLargeMessage("the request", call->sample_bytes, call->server));
+        FailShareLocked(*call, ErrorCode::kTooLarge, TooLargeMessage("the request", call->sample_bytes, call->server));
         continue;
       }
     }

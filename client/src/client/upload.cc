@@ -1,5 +1,6 @@
 // Scene uploads: one sample with the whole bundle, answered by one scene reply (or the
 // server's loss, or the upload timeout).
+#include "adcc/core/errors.h"
 #include "adcc/wire/convert.h"
 #include "adcc/wire/scene_info.h"
 #include "client_impl.h"
@@ -92,7 +93,13 @@ void Client::Impl::OnReply(const adcc_wire_SceneReply& m) {
                               " rejected the scene: " + (m.message != nullptr ? m.message : ""))));
     return;
   }
-  RemoteScene s = wire::FromWire(m.info, wire::FromBounded(m.server_id));
+  RemoteScene s;
+  try {
+    s = wire::FromWire(m.info, wire::FromBounded(m.server_id));
+  } catch (const InputError& e) {
+    up->promise.set_exception(std::make_exception_ptr(ClientError(ErrorCode::kInternal, e.what())));
+    return;
+  }
   {
     std::lock_guard<std::mutex> lock(mutex);
     scenes[s.server_id][s.id.hex()] = s;

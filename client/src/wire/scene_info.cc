@@ -2,6 +2,7 @@
 
 #include <limits>
 
+#include "adcc/core/errors.h"
 #include "adcc/wire/dds.h"
 
 namespace adcc::wire {
@@ -40,8 +41,20 @@ SceneInfoMessage::SceneInfoMessage(const CompiledScene& scene, int state) {
 }
 
 RemoteScene FromWire(const adcc_wire_SceneInfo& w, const std::string& server_id) {
+  // Peers are not trusted: the planners index limits by joint, so the lengths must agree.
+  const std::string source = "scene info from server " + server_id;
+  auto bad = [&](const std::string& field, const std::string& why) { return InputError(source, field, why); };
+  const auto id = SceneId::FromHex(FromBounded(w.scene_id));
+  if (!id) throw bad("scene_id", "not 64 hex digits");
+  for (const auto& [field, n] : {std::pair<const char*, uint32_t>{"joint_names", w.joint_names._length},
+                                 {"lower", w.lower._length},
+                                 {"upper", w.upper._length}})
+    if (n != w.dof) throw bad(field, std::to_string(n) + " entries, dof is " + std::to_string(w.dof));
+  for (uint32_t i = 0; i < w.dof; ++i)
+    if (!(w.lower._buffer[i] <= w.upper._buffer[i]))  // false for NaN too
+      throw bad("lower/upper " + std::to_string(i), "not an interval");
   RemoteScene r;
-  if (auto id = SceneId::FromHex(FromBounded(w.scene_id))) r.id = *id;
+  r.id = *id;
   r.server_id = server_id;
   r.state = w.state;
   r.name = FromBounded(w.name);

@@ -30,6 +30,8 @@ class SceneInfoMessage {
   std::vector<double> lower_, upper_;
 };
 
+/// Throws InputError (naming the field) when the lengths disagree with dof, a limit is NaN or
+/// lower > upper, or the scene id is not 64 hex digits: peers are not trusted.
 RemoteScene FromWire(const adcc_wire_SceneInfo& w, const std::string& server_id);
 
 }  // namespace wire
