@@ -21,8 +21,7 @@ void ExpectMeshError(Fn fn, const std::vector<std::string>& parts) {
     fn();
     ADD_FAILURE() << "expected MeshError";
   } catch (const MeshError& e) {
-    for (const std::string& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    for (const std::string& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
   }
 }
 
@@ -62,8 +61,7 @@ TEST(MeshLoad, ColladaKeepsZUpAndAppliesUnit) {
 }
 
 TEST(MeshLoad, MissingFileThrowsNamingIt) {
-  ExpectMeshError([] { LoadMesh(DataPath("meshes/does_not_exist.stl")); },
-                  {"does_not_exist.stl", "not found"});
+  ExpectMeshError([] { LoadMesh(DataPath("meshes/does_not_exist.stl")); }, {"does_not_exist.stl", "not found"});
 }
 
 // A memory source (a bundle, an upload) finds "cube.obj/" as "cube.obj"; the name must still
@@ -76,22 +74,32 @@ TEST(MeshLoad, APathWithoutAFileNameThrowsNamingIt) {
     ExpectMeshError([&] { LoadMesh(files, bad); }, {bad, "directory"});
 }
 
+// Only the formats robot descriptions use reach assimp (an upload's meshes are parsed in the
+// daemon); the extension decides, in any case.
+TEST(MeshLoad, OnlyRobotMeshFormatsAreRead) {
+  MemoryFileSource files;
+  const std::string cube = *DiskFileSource().Read(DataPath("meshes/cube.obj"));
+  for (const std::string name : {"m/cube.OBJ", "m/cube.3ds", "m/cube.x", "m/cube", "m/cube.obj.txt"})
+    ASSERT_TRUE(files.Add(name, cube));
+  EXPECT_EQ(LoadMesh(files, "m/cube.OBJ").triangles.size(), 12u);
+  for (const std::string bad : {"m/cube.3ds", "m/cube.x", "m/cube", "m/cube.obj.txt"})
+    ExpectMeshError([&] { LoadMesh(files, bad); }, {bad, "is not read", ".stl, .obj, .dae, .ply, .gltf, .glb"});
+}
+
 TEST(MeshLoad, NoTrianglesThrows) {
   ExpectMeshError([] { LoadMesh(DataPath("meshes/no_triangles.obj")); }, {"no_triangles.obj"});
 }
 
 TEST(MeshLoad, ZeroScaleThrows) {
-  ExpectMeshError([] { LoadMesh(DataPath("meshes/cube.obj"), Vec3(1, 0, 1)); },
-                  {"cube.obj", "scale"});
+  ExpectMeshError([] { LoadMesh(DataPath("meshes/cube.obj"), Vec3(1, 0, 1)); }, {"cube.obj", "scale"});
 }
 
 TEST(MeshExport, ObjRoundTrip) {
   const TriangleMesh cube = LoadMesh(DataPath("meshes/cube.obj"));
   TriangleMesh moved = cube;
   moved.Transform(PoseFromXyzRpy(Vec3(3, 0, 0), Vec3::Zero()));
-  const std::string out = (std::filesystem::temp_directory_path() /
-                           ("adcc_mesh_io_test_" + std::to_string(::getpid()) + ".obj"))
-                              .string();
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("adcc_mesh_io_test_" + std::to_string(::getpid()) + ".obj")).string();
   ExportMeshes({{"a", &cube}, {"b", &moved}}, out);
   const TriangleMesh back = LoadMesh(out);
   std::filesystem::remove(out);

@@ -5,7 +5,10 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
+#include <string_view>
 
 #include "adcc/core/errors.h"
 #include "adcc/scene/file_source.h"
@@ -32,6 +35,14 @@ void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& X_pare
   for (unsigned c = 0; c < node->mNumChildren; ++c) Collect(scene, node->mChildren[c], X, out);
 }
 
+constexpr std::string_view kMeshFormats[] = {".stl", ".obj", ".dae", ".ply", ".gltf", ".glb"};
+
+std::string MeshFormatList() {
+  std::string list;
+  for (std::string_view f : kMeshFormats) list += (list.empty() ? "" : ", ") + std::string(f);
+  return list;
+}
+
 }  // namespace
 
 TriangleMesh LoadMesh(const std::string& path, const Vec3& scale) { return LoadMesh(DiskFileSource(), path, scale); }
@@ -42,6 +53,14 @@ TriangleMesh LoadMesh(const FileSource& files, const std::string& path, const Ve
   // aborts on an empty one (Debian's build keeps ai_assert; found by fuzz_urdf).
   const std::string name = std::filesystem::path(path).filename().string();
   if (name.empty() || name == "." || name == "..") throw MeshError(path, "", "names a directory, not a mesh file");
+  // Only the formats robot descriptions use reach assimp, chosen by extension: an upload's
+  // meshes are parsed inside adccd, and each of assimp's ~50 importers is code a hostile file
+  // can reach (Debian's build aborts on its internal asserts). Naming a supported format
+  // also keeps assimp from sniffing the bytes for any other.
+  std::string ext = std::filesystem::path(name).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (std::find(std::begin(kMeshFormats), std::end(kMeshFormats), ext) == std::end(kMeshFormats))
+    throw MeshError(path, "", "mesh format '" + ext + "' is not read (supported: " + MeshFormatList() + ")");
   if (!files.Exists(path)) throw MeshError(path, "", "mesh file not found");
   if (!scale.allFinite() || (scale.array() == 0.0).any())
     throw MeshError(path, "scale", "mesh scale must be finite and non-zero");
@@ -81,7 +100,7 @@ void ExportMeshes(const std::vector<ExportPart>& parts, const std::string& path)
   aiScene scene;
   scene.mRootNode = new aiNode("scene");
   scene.mNumMaterials = 1;
-  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
   scene.mNumMeshes = static_cast<unsigned>(parts.size());
   scene.mMeshes = new aiMesh*[parts.size()];
   scene.mRootNode->mNumChildren = static_cast<unsigned>(parts.size());
