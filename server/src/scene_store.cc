@@ -212,12 +212,24 @@ StoredScene SceneStore::Publish(const CompiledScene& compiled) {
     if (fd < 0) throw std::runtime_error(ErrnoText(("shm_open " + temp).c_str()));
     fchmod(fd, 0600);  // whatever the umask
     const size_t size = kHeaderBytes + blob;
-    void* base = ftruncate(fd, static_cast<off_t>(size)) == 0
-                     ? mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0)
-                     : MAP_FAILED;
+    // tmpfs takes ftruncate without reserving pages: writing the mapping of a segment /dev/shm
+    // has no room for would be SIGBUS. posix_fallocate reserves them first, or says ENOSPC.
+    const int reserved = posix_fallocate(fd, 0, static_cast<off_t>(size));
+    if (reserved != 0) {
+      close(fd);
+      shm_unlink(temp.c_str());
+      const std::string why = "cannot reserve " + std::to_string(size) +
+                              " bytes of shared memory for the scene: " + std::strerror(reserved);
+      if (reserved == ENOSPC)
+        throw SceneTooLarge(why +
+                            " (/dev/shm is full: remove unused scenes, lower --max-scenes-mb, or give the "
+                            "host or container more shared memory, e.g. docker run --shm-size)");
+      throw std::runtime_error(why);
+    }
+    void* base = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
     close(fd);
     if (base == MAP_FAILED) {
-      const std::string err = ErrnoText("ftruncate/mmap");
+      const std::string err = ErrnoText("mmap");
       shm_unlink(temp.c_str());
       throw std::runtime_error(err);
     }
