@@ -196,6 +196,27 @@ TEST(UrdfLoader, MissingFileThrows) {
                                    {"nope.urdf", "not found"});
 }
 
+// A chain of tens of thousands of links would overflow the stack of the loading thread (urdfdom
+// frees its tree by recursion; in adccd that thread loads uploads): refused from the XML, first.
+TEST(UrdfLoader, TreesPastTheLimitsAreRefusedBeforeUrdfdom) {
+  auto chain = [](size_t joints, bool branch) {
+    std::string xml = "<robot name='long'><link name='l0'/>";
+    for (size_t i = 1; i <= joints; ++i) {
+      const std::string parent = branch ? "l0" : "l" + std::to_string(i - 1);
+      xml += "<link name='l" + std::to_string(i) + "'/><joint name='j" + std::to_string(i) +
+             "' type='revolute'><parent link='" + parent + "'/><child link='l" + std::to_string(i) +
+             "'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint>";
+    }
+    return xml + "</robot>";
+  };
+  EXPECT_EQ(LoadUrdfString(chain(1024, false), "<chain>", ".").links.size(), 1025u);
+  ExpectThrowWith<RobotModelError>([&] { LoadUrdfString(chain(1025, false), "<chain>", "."); },
+                                   {"<chain>", "link 'l1025'", "more than 1024 joints above it"});
+  ExpectThrowWith<RobotModelError>([&] { LoadUrdfString(chain(4096, true), "<star>", "."); },
+                                   {"<star>", "4097 links; at most 4096"});
+  ExpectThrowWith<RobotModelError>([&] { LoadUrdfString(chain(30000, false), "<deep>", "."); }, {"<deep>"});
+}
+
 TEST(UrdfLoader, StringNotARobot) {
   ExpectThrowWith<RobotModelError>([] { LoadUrdfString("<model/>", "<string>", "."); },
                                    {"<string>", "expected root element <robot>, got <model>"});

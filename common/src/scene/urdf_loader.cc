@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -221,6 +222,41 @@ TriangleMesh CollisionMesh(const urdf::Collision& collision, const std::string& 
 
 // Joint types adcc handles, by URDF name. The pre-check on the raw XML gives a precise
 // message for planar/floating joints instead of urdfdom's silence about them.
+// Limits on the tree, checked on the XML before urdfdom sees it: urdfdom frees its tree by
+// recursion (one stack frame chain per level), as the compiler walks it, so a chain of tens of
+// thousands of links would overflow the stack of the thread loading it (in adccd, an upload).
+// Real robots are far inside both: tens of links, chains of under 20.
+constexpr size_t kMaxLinks = 4096;
+constexpr size_t kMaxChainDepth = 1024;
+
+void CheckTreeSize(const tinyxml2::XMLElement& root, size_t links, const std::string& source) {
+  if (links > kMaxLinks)
+    throw RobotModelError(source, "",
+                          std::to_string(links) + " links; at most " + std::to_string(kMaxLinks) + " are loaded");
+  std::map<std::string, std::string> parent_of;  // child link -> parent link (the first joint naming it)
+  for (const auto* e = root.FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    const auto* p = e->FirstChildElement("parent");
+    const auto* c = e->FirstChildElement("child");
+    if (p && c && p->Attribute("link") && c->Attribute("link"))
+      parent_of.emplace(c->Attribute("link"), p->Attribute("link"));
+  }
+  std::map<std::string, size_t> depth;  // memo: links above each link
+  for (const auto& [leaf, unused] : parent_of) {
+    std::vector<std::string> up;  // from `leaf` up to a link of known depth or the root
+    std::string at = leaf;
+    while (!depth.count(at) && parent_of.count(at) && up.size() <= parent_of.size()) {  // a cycle stops too
+      up.push_back(at);
+      at = parent_of.at(at);
+    }
+    size_t d = depth.count(at) ? depth.at(at) : 0;
+    for (auto it = up.rbegin(); it != up.rend(); ++it) depth[*it] = ++d;
+    if (d > kMaxChainDepth)
+      throw RobotModelError(source, "link " + Quote(leaf),
+                            "kinematic chain of more than " + std::to_string(kMaxChainDepth) +
+                                " joints above it; deeper chains are not loaded");
+  }
+}
+
 void CheckJointType(const tinyxml2::XMLElement& joint, const std::string& source) {
   const char* name = joint.Attribute("name");
   const char* type = joint.Attribute("type");
@@ -264,6 +300,7 @@ RobotDescription LoadUrdfString(const std::string& xml, const std::string& sourc
     CheckJointType(*e, source);
     joint_order.push_back(e->Attribute("name") ? e->Attribute("name") : "");
   }
+  CheckTreeSize(*root, link_order.size(), source);
 
   std::string urdfdom_errors;
   const urdf::ModelInterfaceSharedPtr model = ParseWithUrdfdom(xml, source, options.logger, &urdfdom_errors);
