@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
+#include <stdexcept>
+#include <string>
 
 #include "adcc/core/errors.h"
 
@@ -19,9 +22,21 @@ std::shared_ptr<fcl::BVHModel<BV>> Build(const TriangleMesh& mesh) {
   triangles.reserve(mesh.triangles.size());
   for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
   auto model = std::make_shared<fcl::BVHModel<BV>>();
-  ADCC_DEMAND(model->beginModel() == fcl::BVH_OK);
-  ADCC_DEMAND(model->addSubModel(vertices, triangles) == fcl::BVH_OK);
-  ADCC_DEMAND(model->endModel() == fcl::BVH_OK);
+  // FCL allocates with new(std::nothrow) and reports a failure as a return code: that is an
+  // input too large for memory (an upload, in adccd), answered as out of memory, not an
+  // invariant to abort on. Any other failure is ours.
+  auto step = [](int rc) {
+    if (rc == fcl::BVH_ERR_MODEL_OUT_OF_MEMORY) throw std::bad_alloc();
+    ADCC_DEMAND(rc == fcl::BVH_OK);
+  };
+  // FCL counts in int (and doubles its arrays as they fill).
+  constexpr size_t kMaxCount = size_t{1} << 29;
+  if (triangles.size() > kMaxCount || vertices.size() > kMaxCount)
+    throw std::length_error("a mesh of " + std::to_string(triangles.size()) + " triangles and " +
+                            std::to_string(vertices.size()) + " vertices is past FCL's int counts");
+  step(model->beginModel());
+  step(model->addSubModel(vertices, triangles));
+  step(model->endModel());
   return model;
 }
 
