@@ -292,9 +292,7 @@ void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
       for (size_t k = 0; k < answered.size(); ++k)
         if (!answered[k]) {
           CheckResult& r = b.result.paths[call->index[k]];
-          r = CheckResult{};
-          r.verdict = Verdict::kUndecided;
-          r.error = ErrorCode::kInternal;
+          r = CheckResult{};  // undecided, kInternal
           r.message = "server " + server + "'s final answer left out this path";
         }
       b.result.stats += wire::FromWire(m.stats);

@@ -35,6 +35,13 @@ void Collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& X_pare
   for (unsigned c = 0; c < node->mNumChildren; ++c) Collect(scene, node->mChildren[c], X, out);
 }
 
+// ".STL" -> ".stl": file extensions are matched in any case.
+std::string LowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
 constexpr std::string_view kMeshFormats[] = {".stl", ".obj", ".dae", ".ply", ".gltf", ".glb"};
 
 std::string MeshFormatList() {
@@ -57,8 +64,7 @@ TriangleMesh LoadMesh(const FileSource& files, const std::string& path, const Ve
   // meshes are parsed inside adccd, and each of assimp's ~50 importers is code a hostile file
   // can reach (Debian's build aborts on its internal asserts). Naming a supported format
   // also keeps assimp from sniffing the bytes for any other.
-  std::string ext = std::filesystem::path(name).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = LowerExtension(name);
   if (std::find(std::begin(kMeshFormats), std::end(kMeshFormats), ext) == std::end(kMeshFormats))
     throw MeshError(path, "", "mesh format '" + ext + "' is not read (supported: " + MeshFormatList() + ")");
   if (!files.Exists(path)) throw MeshError(path, "", "mesh file not found");
@@ -86,9 +92,8 @@ TriangleMesh LoadMesh(const FileSource& files, const std::string& path, const Ve
 }
 
 void ExportMeshes(const std::vector<ExportPart>& parts, const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
+  std::string ext = LowerExtension(path);
   if (!ext.empty()) ext = ext.substr(1);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const std::string format = ext == "gltf" ? "gltf2" : ext == "glb" ? "glb2" : ext == "stl" ? "stlb" : ext;
   Assimp::Exporter exporter;
   bool known = false;
