@@ -3,13 +3,19 @@
 // as they are consistent, and never read free by accident.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstring>
 #include <limits>
+#include <vector>
 
 #include "../../client/src/client/answer_check.h"
 #include "../../client/src/client/placement.h"
 #include "adcc/core/errors.h"
+#include "adcc/core/utf8.h"
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
+#include "adcc/wire/convert.h"
+#include "adcc/wire/dds.h"
 #include "adcc/wire/scene_info.h"
 
 namespace adcc {
@@ -133,6 +139,39 @@ TEST(AnswerCheck, SceneInfoWhoseLengthsDisagreeIsRefusedNamingTheField) {
       },
       "lower/upper 1");
   refused([](adcc_wire_SceneInfo& w) { w.scene_id[0] = 'z'; }, "scene_id");
+}
+
+// A peer's text reaches Python's str (UnicodeDecodeError on invalid bytes) and JSON writers:
+// it is made valid UTF-8 where the client reads it, and a valid text is kept as sent.
+TEST(AnswerCheck, APeersTextIsReadAsValidUtf8) {
+  std::string message = "bad \xff\xfe bytes, caf\xc3\xa9";
+  adcc_wire_PathResult w{};
+  w.verdict = static_cast<int32_t>(Verdict::kUndecided);
+  w.error = static_cast<int32_t>(ErrorCode::kInternal);
+  w.message = message.data();
+  const CheckResult r = wire::FromWire(w);
+  EXPECT_TRUE(IsValidUtf8(r.message)) << r.message;
+  EXPECT_EQ(r.message.rfind("bad ", 0), 0u) << r.message;
+  EXPECT_NE(r.message.find(" bytes, caf\xc3\xa9"), std::string::npos) << r.message;
+  w.message = nullptr;
+  EXPECT_EQ(wire::FromWire(w).message, "");
+  const char bounded[8] = {'o', 'k', '\x80', '\0', 'x', 'x', 'x', 'x'};
+  EXPECT_EQ(wire::PeerText(bounded), "ok\xef\xbf\xbd");  // U+FFFD, up to the NUL
+  EXPECT_EQ(wire::PeerText(static_cast<const char*>(nullptr)), "");
+
+  const CompiledScene scene = CompileScene(MakeBuiltinScene("demo"));
+  const wire::SceneInfoMessage good(scene, 0);
+  adcc_wire_SceneInfo info = *good.get();  // shallow; only fixed-size arrays are changed below
+  std::vector<std::array<char, sizeof(info.joint_names._buffer[0])>> joints(info.joint_names._length);
+  std::memcpy(joints.data(), info.joint_names._buffer, joints.size() * joints[0].size());
+  info.joint_names._buffer = reinterpret_cast<decltype(info.joint_names._buffer)>(joints.data());
+  joints[0][0] = '\xc0';  // an overlong lead byte: never valid
+  info.name[1] = '\xff';
+  const RemoteScene remote = wire::FromWire(info, "s1");
+  EXPECT_TRUE(IsValidUtf8(remote.name)) << remote.name;
+  ASSERT_EQ(remote.joint_names.size(), static_cast<size_t>(scene.dof()));
+  for (const std::string& n : remote.joint_names) EXPECT_TRUE(IsValidUtf8(n)) << n;
+  EXPECT_EQ(remote.joint_names[1], scene.dof_name(1));  // valid names stay as they are
 }
 
 }  // namespace

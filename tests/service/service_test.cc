@@ -19,12 +19,14 @@
 #include "adcc/checker/checker_pool.h"
 #include "adcc/checker/segment_sampler.h"
 #include "adcc/core/errors.h"
+#include "adcc/core/utf8.h"
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/scene_file.h"
 #include "test_util.h"
 #include "adcc/wire/convert.h"
 #include "adcc/wire/dds.h"
+#include "adcc/wire/scene_info.h"
 #include "service/daemon_fixture.h"
 
 namespace adcc {
@@ -443,6 +445,49 @@ TEST_F(ServiceTest, AnswersFromOtherPeersOrLeavingPathsOutAreNeverFree) {
     EXPECT_NE(got.paths[i].message.find("left out"), std::string::npos) << got.paths[i].message;
     EXPECT_EQ(got.paths[i].free_prefix, 0.0);
   }
+}
+
+// A scene status from a peer is believed only as far as it is consistent: its key must name the
+// scene it describes (else its disposal, which is by key, would never remove it), a key in upper
+// case is the same scene, and its text reaches the caller as valid UTF-8 (Python's str).
+TEST_F(ServiceTest, ScenesAPeerAnnouncesAreKeyedByWhatTheyDescribe) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1"});
+  Client client(daemon->client_options());
+  wire::Entity pp = wire::CreateParticipant(daemon->client_options().dds);
+  wire::Entity topic = wire::CreateTopic(pp, &adcc_wire_SceneStatus_desc, wire::topics::kSceneStatus);
+  wire::Entity w = wire::CreateWriter(pp, topic, wire::QosKind::kDurable);
+  ASSERT_TRUE(wire::WaitMatched(w.get(), true, 1, 10s));
+  const wire::SceneInfoMessage demo(*Builtin("demo"), 0);
+  auto status = [&](const std::string& key, const std::string& described) {
+    adcc_wire_SceneStatus st{};
+    wire::CopyBounded(st.server_id, std::string("peer \xff"));
+    wire::CopyBounded(st.scene_id, key);
+    st.info = *demo.get();  // shallow: its sequences point into `demo`
+    wire::CopyBounded(st.info.scene_id, described);
+    wire::CopyBounded(st.info.name, std::string("named \xc0 badly"));
+    return st;
+  };
+  const SceneId other = *SceneId::FromHex(std::string(64, '2'));
+  const SceneId announced = *SceneId::FromHex(std::string(64, 'a'));
+  adcc_wire_SceneStatus mismatched = status(std::string(64, '1'), other.hex());
+  adcc_wire_SceneStatus upper = status(std::string(64, 'A'), announced.hex());
+  ASSERT_GE(dds_write(w.get(), &mismatched), 0);
+  ASSERT_GE(dds_write(w.get(), &upper), 0);
+  auto wait_for = [&](bool present) {
+    const auto until = std::chrono::steady_clock::now() + 10s;
+    while (client.FindScene(announced).has_value() != present && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(10ms);
+    return client.FindScene(announced);
+  };
+  const std::optional<RemoteScene> got = wait_for(true);
+  ASSERT_TRUE(got.has_value()) << "the consistent status never arrived";
+  EXPECT_EQ(got->server_id, "peer \xef\xbf\xbd");  // U+FFFD for the invalid byte
+  EXPECT_TRUE(IsValidUtf8(got->name)) << got->name;
+  EXPECT_EQ(got->dof(), Builtin("demo")->dof());
+  // One writer's samples arrive in order: the mismatched one was read, and refused.
+  EXPECT_FALSE(client.FindScene(other).has_value()) << "a status whose key names another scene was kept";
+  ASSERT_GE(dds_dispose(w.get(), &upper), 0);
+  EXPECT_FALSE(wait_for(false).has_value()) << "disposed under its upper-case key, the scene stayed";
 }
 
 // The server remembers answered (client id, request id) pairs past a client's life: a process

@@ -35,8 +35,8 @@ bool IsMyReply(const void* sample, void* arg) {
 
 ServerInfo FromWire(const adcc_wire_ServerStatus& s) {
   ServerInfo i;
-  i.id = wire::FromBounded(s.server_id);
-  i.host = wire::FromBounded(s.host);
+  i.id = wire::PeerText(s.server_id);
+  i.host = wire::PeerText(s.host);
   i.pid = s.pid;
   i.protocol_version = s.protocol_version;
   i.workers = s.workers;
@@ -161,7 +161,7 @@ bool Client::Impl::AnyAliveLocked() const {
 
 void Client::Impl::OnServerStatus(const adcc_wire_ServerStatus& m, bool alive, dds_time_t written) {
   std::lock_guard<std::mutex> lock(mutex);
-  const std::string sid = wire::FromBounded(m.server_id);
+  const std::string sid = wire::PeerText(m.server_id);
   // Its unanswered requests wait for a live server (the same one restarted, or another).
   auto resend = [&] {
     for (auto& [rid, call] : calls)
@@ -194,15 +194,24 @@ void Client::Impl::OnServerStatus(const adcc_wire_ServerStatus& m, bool alive, d
 
 void Client::Impl::OnSceneGone(const adcc_wire_SceneStatus& m) {
   std::lock_guard<std::mutex> lock(mutex);
-  auto it = scenes.find(wire::FromBounded(m.server_id));
-  if (it != scenes.end()) it->second.erase(wire::FromBounded(m.scene_id));
+  // Keyed as OnSceneStatus stores it: the id parsed (any hex case reads as one scene).
+  const auto id = SceneId::FromHex(wire::FromBounded(m.scene_id));
+  auto it = scenes.find(wire::PeerText(m.server_id));
+  if (id && it != scenes.end()) it->second.erase(id->hex());
 }
 
 void Client::Impl::OnSceneStatus(const adcc_wire_SceneStatus& m) {
   RemoteScene s;
   try {
-    s = wire::FromWire(m.info, wire::FromBounded(m.server_id));
+    s = wire::FromWire(m.info, wire::PeerText(m.server_id));
   } catch (const InputError&) {  // malformed: not a scene any request goes to
+    ++receive_errors;
+    return;
+  }
+  // The sample's key must name the scene it describes, or its disposal (OnSceneGone, by key)
+  // would never remove it.
+  const auto key = SceneId::FromHex(wire::FromBounded(m.scene_id));
+  if (!key || *key != s.id) {
     ++receive_errors;
     return;
   }

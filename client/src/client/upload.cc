@@ -89,13 +89,13 @@ void Client::Impl::OnReply(const adcc_wire_SceneReply& m) {
   const ErrorCode code = wire::ErrorFromWire(m.error);
   if (code != ErrorCode::kOk) {
     up->promise.set_exception(std::make_exception_ptr(
-        ClientError(code, std::string("server ") + wire::FromBounded(m.server_id) +
-                              " rejected the scene: " + (m.message != nullptr ? m.message : ""))));
+        ClientError(code, std::string("server ") + wire::PeerText(m.server_id) +
+                              " rejected the scene: " + wire::PeerText(m.message))));
     return;
   }
   RemoteScene s;
   try {
-    s = wire::FromWire(m.info, wire::FromBounded(m.server_id));
+    s = wire::FromWire(m.info, wire::PeerText(m.server_id));
   } catch (const InputError& e) {
     up->promise.set_exception(std::make_exception_ptr(ClientError(ErrorCode::kInternal, e.what())));
     return;

@@ -162,7 +162,7 @@ CheckResult FromWire(const adcc_wire_PathResult& w, std::string* name_a, std::st
   CheckResult r;
   r.verdict = VerdictFromWire(w.verdict);
   r.error = ErrorFromWire(w.error);
-  r.message = w.message != nullptr ? w.message : "";
+  r.message = PeerText(w.message);
   if (r.verdict != static_cast<Verdict>(w.verdict) || r.error != static_cast<ErrorCode>(w.error))
     r.message += " (unknown verdict/error code " + std::to_string(w.verdict) + "/" + std::to_string(w.error) + ")";
   r.free_prefix = w.free_prefix;
@@ -175,8 +175,8 @@ CheckResult FromWire(const adcc_wire_PathResult& w, std::string* name_a, std::st
     out.a = x.a;
     out.b = x.b;
     out.q = Eigen::Map<const VecX>(x.q._buffer, x.q._length);
-    if (name_a) *name_a = FromBounded(x.object_a);
-    if (name_b) *name_b = FromBounded(x.object_b);
+    if (name_a) *name_a = PeerText(x.object_a);
+    if (name_b) *name_b = PeerText(x.object_b);
   }
   return r;
 }

@@ -57,10 +57,10 @@ RemoteScene FromWire(const adcc_wire_SceneInfo& w, const std::string& server_id)
   r.id = *id;
   r.server_id = server_id;
   r.state = w.state;
-  r.name = FromBounded(w.name);
-  for (uint32_t i = 0; i < w.joint_names._length; ++i) r.joint_names.push_back(FromBounded(w.joint_names._buffer[i]));
+  r.name = PeerText(w.name);
+  for (uint32_t i = 0; i < w.joint_names._length; ++i) r.joint_names.push_back(PeerText(w.joint_names._buffer[i]));
   for (uint32_t i = 0; i < w.object_names._length; ++i)
-    r.object_names.push_back(FromBounded(w.object_names._buffer[i]));
+    r.object_names.push_back(PeerText(w.object_names._buffer[i]));
   r.lower = Eigen::Map<const VecX>(w.lower._buffer, w.lower._length);
   r.upper = Eigen::Map<const VecX>(w.upper._buffer, w.upper._length);
   r.pairs = w.pairs;

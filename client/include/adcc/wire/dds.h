@@ -14,6 +14,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "adcc/core/utf8.h"
 #include "adcc/wire/domain.h"
 
 namespace adcc::wire {
@@ -210,6 +211,15 @@ std::string FromBounded(const char (&src)[N]) {
   while (n < N && src[n] != '\0') ++n;
   return std::string(src, n);
 }
+/// Text a peer sent (messages, names, server ids), made valid UTF-8 (adcc/core/utf8.h): a
+/// faulty or hostile server's bytes reach Python's str, which raises UnicodeDecodeError on
+/// invalid ones, and JSON writers, which throw. A peer's valid text comes back unchanged.
+template <size_t N>
+std::string PeerText(const char (&src)[N]) {
+  return ValidUtf8(FromBounded(src));
+}
+/// The same for an unbounded string, which may be null (read as empty).
+std::string PeerText(const char* src);
 
 /// Waits until `entity`'s matched count (publication_matched for a writer,
 /// subscription_matched for a reader) is at least `count`, or the timeout passes.
