@@ -18,7 +18,7 @@
 # when the run is niced on a loaded machine, where a starved process can exceed it on any input.
 # Needs clang: ADCC_FUZZ_TOOLS=1 scripts/install-deps.sh; uses ccache when it is installed.
 # The known leaks inside urdfdom's parseURDF and inside libassimp are suppressed (tests/fuzz/lsan.supp)
-# so that the urdf and bundle targets run their full time; each suppressed report is counted in fuzz.md.
+# so that the urdf and bundle targets run their full time; what they leaked is counted in fuzz.md.
 # CTest replays the corpora with g++ (Fuzz.*_replay); crashers found here go to
 # tests/fuzz/corpus/<target>/crash-* after the fix.
 #   usage: scripts/fuzz.sh [--runs N] [SECONDS_PER_TARGET] [JOBS]
@@ -59,13 +59,21 @@ CCACHE_BASEDIR="$(dirname "$ROOT")" cmake --build "$BUILD" -j2 --target "${TARGE
 RESULTS="$ROOT/bench/results"
 mkdir -p "$RESULTS"
 CSV="$RESULTS/fuzz.csv"
-HEADER="target,seconds,jobs,runs_asked,inputs_tried,inputs_per_s,seed_files,corpus_after,coverage_edges,crashes,suppressed_urdfdom_leaks,suppressed_assimp_leaks,slow_units,finished_utc,commit"
+HEADER="target,seconds,jobs,runs_asked,inputs_tried,inputs_per_s,seed_files,corpus_after,coverage_edges,crashes,urdfdom_leaked_objects,urdfdom_leaked_bytes,assimp_leaked_objects,assimp_leaked_bytes,slow_units,finished_utc,commit"
 COMMIT="$(git -C "$ROOT" rev-parse --short HEAD 2> /dev/null || echo unknown)"
 git -C "$ROOT" diff --quiet HEAD -- common server client idl tests/fuzz 2> /dev/null || COMMIT="$COMMIT+changes"
 STARTED="$(date -u +%Y-%m-%dT%H:%MZ)"
 NEW="$(mktemp)"
 trap 'rm -f "$NEW"' EXIT
 export LSAN_OPTIONS="suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=1"
+# What a process leaked inside one suppressed library: "<objects> <bytes>". LeakSanitizer's
+# "Suppressions used:" summary is cumulative over the process and printed again at every leak
+# check (libFuzzer checks after each input whose mallocs and frees differ), so only a log's last
+# summary counts: summing every summary counted one leak hundreds of times (rows before
+# 2026-12-22 did).
+suppressed() {
+  grep -A4 'Suppressions used:' "$1" | grep -F "$2" | tail -1 | awk '{print $1 + 0, $2 + 0}' || true
+}
 total_inputs=0
 total_crashes=0
 left=${#TARGETS[@]}
@@ -93,8 +101,7 @@ for t in "${TARGETS[@]}"; do
   took=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN{printf "%.0f", b-a}')
   execs=0
   cov=0
-  leaks=0
-  aleaks=0
+  u_objects=0 u_bytes=0 a_objects=0 a_bytes=0
   for LOG in "$RUN"/fuzz-*.log; do
     [ -f "$LOG" ] || continue
     e=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$LOG" | awk '{print $2}' | tail -1 || true)
@@ -104,11 +111,10 @@ for t in "${TARGETS[@]}"; do
     execs=$((execs + ${e:-0}))
     c=$(grep -o 'cov: [0-9]*' "$LOG" | awk '{print $2}' | tail -1 || true)
     [ "${c:-0}" -gt "$cov" ] && cov=${c:-0}
-    # print_suppressions: "<count> <bytes> urdf::parseURDF" lines under "Suppressions used:"
-    l=$(grep -A4 'Suppressions used:' "$LOG" | grep 'parseURDF' | awk '{s+=$1} END {print s+0}' || true)
-    leaks=$((leaks + ${l:-0}))
-    l=$(grep -A4 'Suppressions used:' "$LOG" | grep 'libassimp' | awk '{s+=$1} END {print s+0}' || true)
-    aleaks=$((aleaks + ${l:-0}))
+    read -r o b <<< "$(suppressed "$LOG" urdf::parseURDF)"
+    u_objects=$((u_objects + ${o:-0})) u_bytes=$((u_bytes + ${b:-0}))
+    read -r o b <<< "$(suppressed "$LOG" libassimp.so.5)"
+    a_objects=$((a_objects + ${o:-0})) a_bytes=$((a_bytes + ${b:-0}))
   done
   # Findings: crash-, leak-, timeout-, oom- files. slow-unit- files only record an input that
   # took >= 10 s of wall time (-report_slow_units) and finished (counted apart; replay it to judge).
@@ -116,9 +122,9 @@ for t in "${TARGETS[@]}"; do
   slow=$(find "$RUN/artifacts" -type f -name 'slow-unit-*' | wc -l)
   after=$(find "$RUN/corpus" -type f | wc -l)
   rate=$(awk -v e="$execs" -v s="$took" 'BEGIN{printf "%.0f", (s > 0 ? e / s : 0)}')
-  echo "$t,$took,$JOBS,$RUNS,$execs,$rate,$seeds,$((seeds + after)),${cov:-0},$crashes,$leaks,$aleaks,$slow,$(date -u +%Y-%m-%dT%H:%MZ),$COMMIT" >> "$NEW"
-  printf 'fuzz %-10s %6ss x%s  %10s inputs tried (%s/s)  cov %s  crashes %s  suppressed leaks: urdfdom %s assimp %s  slow units %s\n' \
-    "$t" "$took" "$JOBS" "$execs" "$rate" "${cov:-0}" "$crashes" "$leaks" "$aleaks" "$slow"
+  echo "$t,$took,$JOBS,$RUNS,$execs,$rate,$seeds,$((seeds + after)),${cov:-0},$crashes,$u_objects,$u_bytes,$a_objects,$a_bytes,$slow,$(date -u +%Y-%m-%dT%H:%MZ),$COMMIT" >> "$NEW"
+  printf 'fuzz %-10s %6ss x%s  %10s inputs tried (%s/s)  cov %s  crashes %s  leaked (suppressed): urdfdom %s objects %s B, assimp %s objects %s B  slow units %s\n' \
+    "$t" "$took" "$JOBS" "$execs" "$rate" "${cov:-0}" "$crashes" "$u_objects" "$u_bytes" "$a_objects" "$a_bytes" "$slow"
   [ "$crashes" -gt 0 ] && find "$RUN/artifacts" -type f ! -name 'slow-unit-*' -printf '  crasher: %p\n'
   total_inputs=$((total_inputs + execs))
   total_crashes=$((total_crashes + crashes))
@@ -159,13 +165,15 @@ all_crashes=$(tail -n +2 "$CSV" | awk -F, '{s+=$10} END {print s+0}')
   echo "The command above (started $STARTED) made the rows of: ${TARGETS[*]}. Any other row is the last run of that target,"
   echo "by the same script with ADCC_FUZZ_TARGETS naming it (see the notes below). Commit: the code fuzzed (+changes: uncommitted edits)."
   echo
-  echo "| target | seconds | jobs | inputs asked | inputs tried | inputs/s | seed files | corpus after | coverage (edges) | crashes | suppressed urdfdom leaks | suppressed assimp leaks | slow units | finished (UTC) | commit |"
+  echo "| target | seconds | jobs | inputs asked | inputs tried | inputs/s | seed files | corpus after | coverage (edges) | crashes | urdfdom leaked (suppressed) | assimp leaked (suppressed) | slow units | finished (UTC) | commit |"
   echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|"
-  tail -n +2 "$CSV" | awk -F, '{printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1,$2,$3,($4>0?$4:"-"),$5,$6,$7,$8,$9,$10,$11,$12,$13,$14,$15}'
+  tail -n +2 "$CSV" | awk -F, '{printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1,$2,$3,($4>0?$4:"-"),$5,$6,$7,$8,$9,$10,
+    ($11=="n/a"?"n/a":$11" objects, "$12" B"),($13=="n/a"?"n/a":$13" objects, "$14" B"),$15,$16,$17}'
   echo
   echo "This run: $total_inputs inputs tried, $total_crashes crashes. All rows: $all_inputs inputs tried, $all_crashes crashes."
   echo
-  echo "Suppressed (tests/fuzz/lsan.supp), each report counted above: LeakSanitizer reports whose allocation"
+  echo "Suppressed (tests/fuzz/lsan.supp), and counted above as the objects and bytes they leaked (summed over"
+  echo "the processes; n/a: not counted by that row's run, see the notes): LeakSanitizer reports whose allocation"
   echo "stack passes through urdfdom's urdf::parseURDF (reproducer tests/fuzz/leaks/bundle-urdfdom-leak) or"
   echo "through libassimp.so.5. Both libraries leak for some malformed inputs; it is not adcc's memory and"
   echo "adcc cannot free it. Any other leak still counts as a crash."
