@@ -2,7 +2,10 @@
 // that hands each command to its handler, and the orderly shutdown.
 #include <unistd.h>
 
+#include <cctype>
+
 #include "adcc/core/errors.h"
+#include "adcc/core/utf8.h"
 #include "adcc/wire/fault_hook.h"
 #include "server_impl.h"
 
@@ -13,7 +16,11 @@ namespace {
 std::string DefaultServerId() {
   char host[128] = "host";
   gethostname(host, sizeof host - 1);
-  return std::string(host).substr(0, 40) + "-" + std::to_string(getpid());
+  std::string id = std::string(host).substr(0, 40);
+  // An id is a key the clients compare byte for byte, and they drop one that is not valid UTF-8.
+  for (char& c : id)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '.' && c != '_') c = '_';
+  return id + "-" + std::to_string(getpid());
 }
 
 }  // namespace
@@ -29,6 +36,7 @@ Server::Impl::Impl(ServerConfig c)
                           cfg.max_answered_paths}),
       admission(AdmissionLimits{cfg.max_queued_paths, cfg.max_queued_values}) {
   if (id.size() > 64) throw InputError("--server-id", "", "at most 64 characters, got " + std::to_string(id.size()));
+  if (!IsValidUtf8(id)) throw InputError("--server-id", "", "not valid UTF-8 (clients drop such ids)");
   cache = std::make_shared<QueueCache>(cfg.cache_bytes);
   pool = std::make_unique<CheckerPool>(CheckerPoolOptions{cfg.threads, cache});
   CreateEntities();

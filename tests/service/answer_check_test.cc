@@ -6,6 +6,7 @@
 #include <array>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "../../client/src/client/answer_check.h"
@@ -155,9 +156,15 @@ TEST(AnswerCheck, APeersTextIsReadAsValidUtf8) {
   EXPECT_NE(r.message.find(" bytes, caf\xc3\xa9"), std::string::npos) << r.message;
   w.message = nullptr;
   EXPECT_EQ(wire::FromWire(w).message, "");
-  const char bounded[8] = {'o', 'k', '\x80', '\0', 'x', 'x', 'x', 'x'};
-  EXPECT_EQ(wire::PeerText(bounded), "ok\xef\xbf\xbd");  // U+FFFD, up to the NUL
-  EXPECT_EQ(wire::PeerText(static_cast<const char*>(nullptr)), "");
+  EXPECT_EQ(wire::PeerString(nullptr), "");
+  const char with_nul[8] = {'o', 'k', '\x80', '\0', 'x', 'x', 'x', 'x'};
+  EXPECT_EQ(wire::PeerText(with_nul), "ok\xef\xbf\xbd");  // U+FFFD, up to the NUL
+  const char full[4] = {'a', 'b', '\xff', 'c'};              // no NUL: read up to the bound
+  EXPECT_EQ(wire::PeerText(full), "ab\xef\xbf\xbd" "c");
+  // Ids are keys sent back byte for byte: kept exactly, or refused, never rewritten.
+  const char id[6] = "s1-42";
+  EXPECT_EQ(wire::PeerId(id), std::optional<std::string>("s1-42"));
+  EXPECT_EQ(wire::PeerId(full), std::nullopt);
 
   const CompiledScene scene = CompileScene(MakeBuiltinScene("demo"));
   const wire::SceneInfoMessage good(scene, 0);

@@ -449,7 +449,9 @@ TEST_F(ServiceTest, AnswersFromOtherPeersOrLeavingPathsOutAreNeverFree) {
 
 // A scene status from a peer is believed only as far as it is consistent: its key must name the
 // scene it describes (else its disposal, which is by key, would never remove it), a key in upper
-// case is the same scene, and its text reaches the caller as valid UTF-8 (Python's str).
+// case is the same scene, a server id that is not valid UTF-8 is no server's (adccd refuses such
+// ids; the client would send it back rewritten), and the text reaches the caller as valid UTF-8
+// (Python's str).
 TEST_F(ServiceTest, ScenesAPeerAnnouncesAreKeyedByWhatTheyDescribe) {
   daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1"});
   Client client(daemon->client_options());
@@ -458,19 +460,22 @@ TEST_F(ServiceTest, ScenesAPeerAnnouncesAreKeyedByWhatTheyDescribe) {
   wire::Entity w = wire::CreateWriter(pp, topic, wire::QosKind::kDurable);
   ASSERT_TRUE(wire::WaitMatched(w.get(), true, 1, 10s));
   const wire::SceneInfoMessage demo(*Builtin("demo"), 0);
-  auto status = [&](const std::string& key, const std::string& described) {
+  auto status = [&](const std::string& server, const std::string& key, const std::string& described) {
     adcc_wire_SceneStatus st{};
-    wire::CopyBounded(st.server_id, std::string("peer \xff"));
+    wire::CopyBounded(st.server_id, server);
     wire::CopyBounded(st.scene_id, key);
     st.info = *demo.get();  // shallow: its sequences point into `demo`
     wire::CopyBounded(st.info.scene_id, described);
     wire::CopyBounded(st.info.name, std::string("named \xc0 badly"));
     return st;
   };
+  const SceneId bad_server = *SceneId::FromHex(std::string(64, '3'));
   const SceneId other = *SceneId::FromHex(std::string(64, '2'));
   const SceneId announced = *SceneId::FromHex(std::string(64, 'a'));
-  adcc_wire_SceneStatus mismatched = status(std::string(64, '1'), other.hex());
-  adcc_wire_SceneStatus upper = status(std::string(64, 'A'), announced.hex());
+  adcc_wire_SceneStatus from_bad_id = status("peer \xff", bad_server.hex(), bad_server.hex());
+  adcc_wire_SceneStatus mismatched = status("peer", std::string(64, '1'), other.hex());
+  adcc_wire_SceneStatus upper = status("peer", std::string(64, 'A'), announced.hex());
+  ASSERT_GE(dds_write(w.get(), &from_bad_id), 0);
   ASSERT_GE(dds_write(w.get(), &mismatched), 0);
   ASSERT_GE(dds_write(w.get(), &upper), 0);
   auto wait_for = [&](bool present) {
@@ -481,13 +486,24 @@ TEST_F(ServiceTest, ScenesAPeerAnnouncesAreKeyedByWhatTheyDescribe) {
   };
   const std::optional<RemoteScene> got = wait_for(true);
   ASSERT_TRUE(got.has_value()) << "the consistent status never arrived";
-  EXPECT_EQ(got->server_id, "peer \xef\xbf\xbd");  // U+FFFD for the invalid byte
+  EXPECT_EQ(got->server_id, "peer");
   EXPECT_TRUE(IsValidUtf8(got->name)) << got->name;
   EXPECT_EQ(got->dof(), Builtin("demo")->dof());
-  // One writer's samples arrive in order: the mismatched one was read, and refused.
-  EXPECT_FALSE(client.FindScene(other).has_value()) << "a status whose key names another scene was kept";
   ASSERT_GE(dds_dispose(w.get(), &upper), 0);
   EXPECT_FALSE(wait_for(false).has_value()) << "disposed under its upper-case key, the scene stayed";
+  // Written before the disposal, one writer's samples long read by now: refused, not late.
+  EXPECT_FALSE(client.FindScene(other).has_value()) << "a status whose key names another scene was kept";
+  EXPECT_FALSE(client.FindScene(bad_server).has_value()) << "a server id that is not UTF-8 was kept";
+}
+
+// Server ids are keys the clients compare byte for byte and drop when they are not valid UTF-8:
+// adccd refuses to start under such an id, naming the option.
+TEST(ServiceStartup, AServerIdThatIsNotUtf8IsRefusedNamingTheOption) {
+  test::Daemon daemon({"--server-id", "adccd-\xff"});
+  ASSERT_TRUE(daemon.WaitForLog("startup_failed", 10s)) << daemon.log();
+  EXPECT_NE(daemon.log().find("--server-id: not valid UTF-8"), std::string::npos) << daemon.log();
+  const int status = daemon.Stop(0);  // signal 0: none, it exits by itself; its status
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << status;
 }
 
 // The server remembers answered (client id, request id) pairs past a client's life: a process

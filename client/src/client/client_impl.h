@@ -101,7 +101,7 @@ struct Client::Impl {
   /// same client id must not be handed its predecessor's answers for ids it reuses.
   std::atomic<uint64_t> next_request{0}, next_upload{0};
   std::atomic<bool> stop{false};
-  std::atomic<uint64_t> receive_errors{0};  ///< exceptions the receive and writer threads survived
+  std::atomic<uint64_t> receive_errors{0};  ///< malformed samples dropped, and exceptions the receive and writer threads survived
   client_detail::Dispatcher dispatcher;
   std::thread receiver, writer;
 

@@ -35,7 +35,7 @@ bool IsMyReply(const void* sample, void* arg) {
 
 ServerInfo FromWire(const adcc_wire_ServerStatus& s) {
   ServerInfo i;
-  i.id = wire::PeerText(s.server_id);
+  i.id = wire::FromBounded(s.server_id);  // valid UTF-8: OnServerStatus checked
   i.host = wire::PeerText(s.host);
   i.pid = s.pid;
   i.protocol_version = s.protocol_version;
@@ -161,7 +161,12 @@ bool Client::Impl::AnyAliveLocked() const {
 
 void Client::Impl::OnServerStatus(const adcc_wire_ServerStatus& m, bool alive, dds_time_t written) {
   std::lock_guard<std::mutex> lock(mutex);
-  const std::string sid = wire::PeerText(m.server_id);
+  const std::optional<std::string> id = wire::PeerId(m.server_id);
+  if (!id) {
+    ++receive_errors;
+    return;
+  }
+  const std::string& sid = *id;
   // Its unanswered requests wait for a live server (the same one restarted, or another).
   auto resend = [&] {
     for (auto& [rid, call] : calls)
@@ -196,14 +201,21 @@ void Client::Impl::OnSceneGone(const adcc_wire_SceneStatus& m) {
   std::lock_guard<std::mutex> lock(mutex);
   // Keyed as OnSceneStatus stores it: the id parsed (any hex case reads as one scene).
   const auto id = SceneId::FromHex(wire::FromBounded(m.scene_id));
-  auto it = scenes.find(wire::PeerText(m.server_id));
-  if (id && it != scenes.end()) it->second.erase(id->hex());
+  const auto server = wire::PeerId(m.server_id);
+  if (!id || !server) return;
+  auto it = scenes.find(*server);
+  if (it != scenes.end()) it->second.erase(id->hex());
 }
 
 void Client::Impl::OnSceneStatus(const adcc_wire_SceneStatus& m) {
+  const auto server = wire::PeerId(m.server_id);
+  if (!server) {
+    ++receive_errors;
+    return;
+  }
   RemoteScene s;
   try {
-    s = wire::FromWire(m.info, wire::PeerText(m.server_id));
+    s = wire::FromWire(m.info, *server);
   } catch (const InputError&) {  // malformed: not a scene any request goes to
     ++receive_errors;
     return;

@@ -237,11 +237,11 @@ void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
     call = it->second;
     // Only a server this share was written to answers it (a peer posing as another server
     // still can: DDS Security's identities are what stop that, docs/service.md).
-    const std::string server = wire::PeerText(m.server_id);
+    const std::string server = wire::FromBounded(m.server_id);  // compared byte for byte
     if (std::find(call->sent_to.begin(), call->sent_to.end(), server) == call->sent_to.end()) return;
     if (m.final) {
       const ErrorCode code = wire::ErrorFromWire(m.error);
-      const std::string message = wire::PeerText(m.message);
+      const std::string message = wire::PeerString(m.message);
       if (code == ErrorCode::kUnavailable && call->resends < 3) {
         // The server took this client for gone (a pause or a partition outlasted a lease) and
         // dropped the request unanswered: Housekeeping re-sends it (same request id) once a
@@ -310,7 +310,7 @@ void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
     }
   }
   // A streamed path: the caller's callback runs on the dispatcher thread, in order.
-  const std::string server = wire::PeerText(m.server_id);
+  const std::string server = wire::FromBounded(m.server_id);  // one of sent_to: checked above
   for (const auto& [k, i] : fresh)
     dispatcher.Post([batch = call->batch, index = call->index[k],
                      r = client_detail::CheckedAnswer(wire::FromWire(m.paths._buffer[i]), call->request.paths[k],

@@ -78,6 +78,12 @@ RemoteScene Client::Impl::Upload(const SceneBundle& bundle, const std::string& s
 }
 
 void Client::Impl::OnReply(const adcc_wire_SceneReply& m) {
+  // Not a server's: adccd refuses such ids, and this one's scenes would be keyed by it.
+  const auto server = wire::PeerId(m.server_id);
+  if (!server) {
+    ++receive_errors;
+    return;
+  }
   std::shared_ptr<UploadCall> up;
   {
     std::lock_guard<std::mutex> lock(mutex);
@@ -89,13 +95,12 @@ void Client::Impl::OnReply(const adcc_wire_SceneReply& m) {
   const ErrorCode code = wire::ErrorFromWire(m.error);
   if (code != ErrorCode::kOk) {
     up->promise.set_exception(std::make_exception_ptr(
-        ClientError(code, std::string("server ") + wire::PeerText(m.server_id) +
-                              " rejected the scene: " + wire::PeerText(m.message))));
+        ClientError(code, "server " + *server + " rejected the scene: " + wire::PeerString(m.message))));
     return;
   }
   RemoteScene s;
   try {
-    s = wire::FromWire(m.info, wire::PeerText(m.server_id));
+    s = wire::FromWire(m.info, *server);
   } catch (const InputError& e) {
     up->promise.set_exception(std::make_exception_ptr(ClientError(ErrorCode::kInternal, e.what())));
     return;

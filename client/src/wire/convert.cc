@@ -162,7 +162,7 @@ CheckResult FromWire(const adcc_wire_PathResult& w, std::string* name_a, std::st
   CheckResult r;
   r.verdict = VerdictFromWire(w.verdict);
   r.error = ErrorFromWire(w.error);
-  r.message = PeerText(w.message);
+  r.message = PeerString(w.message);
   if (r.verdict != static_cast<Verdict>(w.verdict) || r.error != static_cast<ErrorCode>(w.error))
     r.message += " (unknown verdict/error code " + std::to_string(w.verdict) + "/" + std::to_string(w.error) + ")";
   r.free_prefix = w.free_prefix;

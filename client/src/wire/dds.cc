@@ -355,7 +355,7 @@ void CopyBounded(char* dst, size_t n, const std::string& s) {
   dst[len] = '\0';
 }
 
-std::string PeerText(const char* src) { return src != nullptr ? ValidUtf8(src) : std::string(); }
+std::string PeerString(const char* src) { return src != nullptr ? ValidUtf8(src) : std::string(); }
 
 bool WaitMatched(dds_entity_t entity, bool writer, uint32_t count, std::chrono::milliseconds timeout) {
   const auto until = std::chrono::steady_clock::now() + timeout;

@@ -211,15 +211,24 @@ std::string FromBounded(const char (&src)[N]) {
   while (n < N && src[n] != '\0') ++n;
   return std::string(src, n);
 }
-/// Text a peer sent (messages, names, server ids), made valid UTF-8 (adcc/core/utf8.h): a
-/// faulty or hostile server's bytes reach Python's str, which raises UnicodeDecodeError on
+/// Text a peer sent for people (messages, names, hosts), made valid UTF-8 (adcc/core/utf8.h):
+/// a faulty or hostile server's bytes reach Python's str, which raises UnicodeDecodeError on
 /// invalid ones, and JSON writers, which throw. A peer's valid text comes back unchanged.
 template <size_t N>
 std::string PeerText(const char (&src)[N]) {
   return ValidUtf8(FromBounded(src));
 }
 /// The same for an unbounded string, which may be null (read as empty).
-std::string PeerText(const char* src);
+std::string PeerString(const char* src);
+/// An id a peer sent (a server id): a key, sent back on the wire and compared byte for byte, so
+/// it is never rewritten; nullopt when it is not valid UTF-8 (the sample is then dropped:
+/// adccd refuses such ids for itself).
+template <size_t N>
+std::optional<std::string> PeerId(const char (&src)[N]) {
+  std::string id = FromBounded(src);
+  if (!IsValidUtf8(id)) return std::nullopt;
+  return id;
+}
 
 /// Waits until `entity`'s matched count (publication_matched for a writer,
 /// subscription_matched for a reader) is at least `count`, or the timeout passes.
