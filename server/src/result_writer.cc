@@ -135,6 +135,10 @@ bool ResultWriter::TryOne(const std::string& partition, Item& item, Clock::time_
       retry_at = now + std::chrono::milliseconds(kWriteBlockMs);  // the others first
       return false;
     }
+    if (rc < 0 && !a.final) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++shed_;  // a streamed path not delivered: its final still carries it
+    }
     if (rc < 0)
       log_.Error(a.final ? "final_dropped" : "dds_write_failed",
                  {{"topic", a.reply ? wire::topics::kSceneReply : wire::topics::kCheckResult},

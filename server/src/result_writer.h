@@ -62,6 +62,8 @@ class ResultWriter {
   /// Whether answers for `partition` are queued (PartitionWriters::Sweep keeps it open).
   bool Pending(const std::string& partition) const;
   size_t backlog() const;
+  /// Answers not delivered on purpose: streamed paths shed from a full queue or whose write
+  /// timed out (their finals carry them), and finals dropped from an overfull queue (logged).
   uint64_t shed() const;
 
  private:

@@ -137,6 +137,32 @@ TEST_F(ServiceTest, StreamsEachPathThenOneFinalMessage) {
   for (size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], 1) << "path " << i;
 }
 
+// A share that nothing streams (here: refused, the scene unknown to the server; under load: paths
+// the daemon shed) still reaches on_path once per path, from its final, before the result.
+TEST_F(ServiceTest, OnPathSeesEveryPathOnceEvenWhenNothingWasStreamed) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1"});
+  Client client(daemon->client_options());
+  const auto scene = Builtin("demo");  // compiled here only: the daemon does not hold it
+  const CheckRequest request = SegmentRequest(Segments(scene, 12, 7), {}, scene->id());
+  std::mutex m;
+  std::vector<int> seen(12, 0);
+  std::vector<Verdict> verdicts(12, Verdict::kFree);
+  CallOptions call;
+  call.on_path = [&](size_t i, const CheckResult& r) {
+    std::lock_guard<std::mutex> lock(m);
+    if (i >= seen.size()) return;
+    ++seen[i];
+    verdicts[i] = r.verdict;
+  };
+  const BatchResult r = client.Check(request, call);
+  EXPECT_EQ(r.error, ErrorCode::kUnknownScene) << r.message;
+  std::lock_guard<std::mutex> lock(m);
+  for (size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i], 1) << "path " << i;
+    EXPECT_EQ(verdicts[i], Verdict::kUndecided) << "path " << i;
+  }
+}
+
 TEST_F(ServiceTest, RestartedDaemonReattachesScenesWithoutCompiling) {
   daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1", "--preload", "builtin:demo"});
   const auto scene = Builtin("demo");

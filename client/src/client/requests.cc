@@ -213,6 +213,15 @@ void Client::Impl::FailShareLocked(Call& c, ErrorCode code, const std::string& m
 
 void Client::Impl::FinishShareLocked(Call& c) {
   Batch& b = *c.batch;
+  // Each path reaches on_path once: one the server did not stream (it sheds streamed paths it
+  // cannot deliver, a failed share streams none) is reported from the final answer, before the
+  // batch's result (PostFinal runs after these).
+  if (b.on_path)
+    for (const size_t index : c.index)
+      if (!b.streamed[index]) {
+        b.streamed[index] = true;
+        dispatcher.Post([batch = c.batch, index, r = b.result.paths[index]] { batch->on_path(index, r); });
+      }
   if (!c.server.empty() && std::find(b.servers.begin(), b.servers.end(), c.server) == b.servers.end())
     b.servers.push_back(c.server);
   if (--b.shares_left > 0) return;

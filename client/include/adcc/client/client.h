@@ -99,7 +99,10 @@ struct CallOptions {
   std::chrono::duration<double> deadline{0};
   /// Each path's result as soon as it is decided (streamed), in order on the client's callback
   /// thread (not the receive thread: a slow callback delays only this client's callbacks).
-  /// After a lost server's share is re-sent, a path may be reported twice.
+  /// Every path is reported exactly once, before the batch's result is ready: a path the server
+  /// did not stream (it sheds streamed paths under load; a failed share streams none) is
+  /// reported from the final answer, and a share re-sent after a lost server does not report
+  /// its paths again.
   std::function<void(size_t path, const CheckResult& result)> on_path;
   /// A specific server; "" = spread the batch over the live servers that hold its scene, in
   /// proportion to their free capacity (and fail over between them).
