@@ -55,12 +55,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace adcc;
   const SceneBundle bundle = Parse(std::string(reinterpret_cast<const char*>(data), size));
   try {
-    const SceneDescription d = LoadSceneBundle(bundle);
-    // A builtin entry's scene is generated here, not read from the input: compiling the paper's
-    // large environments measures nothing about hostile bytes, and builtin:fig14_floor takes
-    // 35-41 s under ASan (the 2026-12-22 long run's two timeouts and 7 slow units were all that
-    // entry, mutated from builtin:demo). tests/scene compiles every builtin; demo still compiles here.
+    // A builtin entry's scene is generated here, not read from the input: generating and
+    // compiling the paper's large environments measures nothing about hostile bytes, and
+    // builtin:fig14_floor takes 35-41 s under ASan (the 2026-12-22 long run's two timeouts and 7
+    // slow units were all that entry, mutated from builtin:demo); even generating it made the
+    // CTest replay's mutations of that seed overrun. tests/scene builds every builtin; demo
+    // still loads and compiles here.
     if (bundle.entry.rfind("builtin:", 0) == 0 && bundle.entry != "builtin:demo") return 0;
+    const SceneDescription d = LoadSceneBundle(bundle);
     fuzz::CheckCompiled(CompileScene(d, fuzz::FuzzCompileOptions()));
   } catch (const InputError& e) {
     fuzz::CheckError(e);
