@@ -187,11 +187,10 @@ void Server::Impl::Run() {
   const size_t cancelled = ledger.CancelAll();
   PublishServerStatus();
   pool.reset();
-  // Streamed paths (and finals, logged one by one) dropped from full answer queues
-  // (result_writer.h): a warning once, at the end; the load generator's test holds its missing
-  // streamed paths to this count.
+  // Streamed paths (and finals, logged one by one) not delivered (result_writer.h): a warning
+  // once, at the end. The client reports such streamed paths from their finals.
   if (const uint64_t shed = results ? results->shed() : 0; shed > 0)
-    log.Warn("answers_shed", {{"server", id}, {"count", shed}, {"reason", "answer queue full"}});
+    log.Warn("answers_shed", {{"server", id}, {"count", shed}, {"reason", "answer queue full or write timed out"}});
   log.Info("server_stopped", {{"server", id}, {"cancelled_requests", cancelled}, {"requests_done", requests_done.load()}});
 }
 

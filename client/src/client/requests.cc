@@ -239,6 +239,7 @@ void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
   wire::FaultPoint("client_receive");
   std::shared_ptr<Call> call;
   std::vector<std::pair<size_t, uint32_t>> fresh;  // streamed: (share path, message path) not yet seen
+  const std::string server = wire::FromBounded(m.server_id);  // compared byte for byte
   {
     std::unique_lock<std::mutex> lock(mutex);
     auto it = calls.find(m.request_id);
@@ -246,7 +247,6 @@ void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
     call = it->second;
     // Only a server this share was written to answers it (a peer posing as another server
     // still can: DDS Security's identities are what stop that, docs/service.md).
-    const std::string server = wire::FromBounded(m.server_id);  // compared byte for byte
     if (std::find(call->sent_to.begin(), call->sent_to.end(), server) == call->sent_to.end()) return;
     if (m.final) {
       const ErrorCode code = wire::ErrorFromWire(m.error);
@@ -319,7 +319,6 @@ void Client::Impl::OnResult(const adcc_wire_CheckResult& m) {
     }
   }
   // A streamed path: the caller's callback runs on the dispatcher thread, in order.
-  const std::string server = wire::FromBounded(m.server_id);  // one of sent_to: checked above
   for (const auto& [k, i] : fresh)
     dispatcher.Post([batch = call->batch, index = call->index[k],
                      r = client_detail::CheckedAnswer(wire::FromWire(m.paths._buffer[i]), call->request.paths[k],
