@@ -282,6 +282,40 @@ TEST(DynamicChecker, FreePrefixIsOptInAndComputedWhenAskedLater) {
   }
 }
 
+// The free prefix's work counts against the query's work budget (issue 19: the request fuzz
+// target found it ignored): a budget that the search stays within but the prefix would exceed
+// cuts the prefix short, says so, and leaves what it reports certified.
+TEST(DynamicChecker, FreePrefixKeepsToTheQuerysWorkBudget) {
+  const auto scene = Compile(test::MakeArmAndBox(2, Vec3(1.5, 0, 0), Vec3(0.2, 0.2, 0.2)));
+  DynamicChecker checker(scene);
+  CheckerWorkspace ws;
+  Config hit = Config::Zero(2), away(2);
+  away << M_PI / 2, 0;
+  for (CheckMethod m : {CheckMethod::kRefined, CheckMethod::kAdaptive}) {
+    SCOPED_TRACE(CheckMethodName(m));
+    CheckOptions o;
+    o.method = m;
+    o.use_cache = false;
+    o.epsilon = 1e-6;  // a long climb to the contact
+    o.max_bv_tests = 0;
+    const CheckResult bare = checker.CheckSegment(away, hit, o, ws);
+    ASSERT_EQ(bare.verdict, Verdict::kColliding);
+    o.free_prefix = true;
+    const CheckResult full = checker.CheckSegment(away, hit, o, ws);
+    ASSERT_EQ(full.verdict, Verdict::kColliding);
+    ASSERT_GT(full.stats.bv_tests, 4 * bare.stats.bv_tests) << "the prefix must cost more than the search here";
+    EXPECT_TRUE(full.message.empty()) << full.message;
+    o.max_bv_tests = bare.stats.bv_tests + (full.stats.bv_tests - bare.stats.bv_tests) / 4;
+    const CheckResult cut = checker.CheckSegment(away, hit, o, ws);
+    ASSERT_EQ(cut.verdict, Verdict::kColliding);
+    EXPECT_LT(cut.stats.bv_tests, bare.stats.bv_tests + (full.stats.bv_tests - bare.stats.bv_tests) / 2);
+    EXPECT_FALSE(cut.message.empty());
+    EXPECT_GE(cut.free_prefix, 0.0);
+    EXPECT_LE(cut.free_prefix, full.free_prefix);
+    EXPECT_LT(DenseOracle(*scene, away, away + cut.free_prefix * (hit - away), 3000, nullptr), 0);
+  }
+}
+
 // A tangential graze: the tip corner of a turning link touches a plane at one isolated,
 // non-dyadic instant. With epsilon = 0 that never resolves: the budget ends it as undecided
 // (or the rounding slack reports contact), never free. With epsilon > 0 it is a collision.

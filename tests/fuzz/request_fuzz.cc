@@ -11,9 +11,11 @@
 // Invariants: a message becomes a request-level error (never kOk, valid UTF-8 text) or one
 // well-formed result per path, and the answer encodes.
 // Cost (issue 19, perf): the builtin scene and the pool are built once (Fixture); per input the
-// time is the checker (~60%) and libFuzzer. The work cap of 20,000 BV tests per path is kept: on
-// the corpus a checked path needs 564 on average (p90 3,931, max 12,914), so a smaller cap would
-// mostly turn free and colliding verdicts into undecided ones and stop exercising them.
+// time is the checker and libFuzzer. Work is capped at 4,000 BV tests per path (kMaxBvTests): on
+// an earlier corpus a checked path needed 564 on average and 3,931 at p90, so nine paths in
+// ten still reach a free or colliding verdict. The earlier cap of 20,000 let the corpus fill with
+// paths that ran to it, and the target ran at ~26 inputs/s, too slow for a 10^6 run; a path past
+// the cap is answered undecided, which exercises that branch instead.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -103,8 +105,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   m.options.max_seconds = in.Get<double>();
   m.deadline_s = in.Get<double>();
   // Bounded work per input (this target is about input handling, not long checks).
+  constexpr uint32_t kMaxBvTests = 4'000;
   const uint32_t bv = in.Get<uint32_t>();
-  m.options.max_bv_tests = bv == 0 || bv > 20'000 ? 20'000 : bv;
+  m.options.max_bv_tests = bv == 0 || bv > kMaxBvTests ? kMaxBvTests : bv;
   std::string hex = scene->id().hex();
   if (flags & 8) {
     hex.clear();

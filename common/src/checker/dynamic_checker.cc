@@ -204,6 +204,11 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
   }
   seed_at.clear();
 
+  auto spent_bv = [&] {
+    uint64_t b = result.stats.bv_tests;
+    for (const auto& s : search) b += s.work.bv_tests;
+    return b;
+  };
   // The path queue (II-D) over the segments still open.
   internal::PathRun run;
   if (colliding < 0) {
@@ -217,11 +222,6 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
           open[s] = 1;
         }
       }
-    auto spent_bv = [&] {
-      uint64_t b = result.stats.bv_tests;
-      for (const auto& s : search) b += s.work.bv_tests;
-      return b;
-    };
     auto on_free = [&](uint32_t s) {
       states[s]->verdict = Verdict::kFree;
       states[s]->free_prefix = 1.0;
@@ -239,8 +239,17 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
     result.witness->segment = colliding;
     if (o.free_prefix) {
       // Certified prefix in segment units: segments before the colliding one are worked in
-      // order (bounded) until one is not certified in full.
+      // order (bounded) until one is not certified in full. Its work counts against the query's
+      // budgets and it ends at a cancel or deadline, like the search: cut short, the prefix is
+      // only smaller (what is left queued bounds it), never past what is certified.
       const uint64_t budget = std::max<uint64_t>(4096, 4 * (result.stats.queue_pops + 1));
+      bool cut = false;
+      uint32_t polls = 0;
+      auto stop = [&] {
+        if (!cut && (++polls & 15) == 0)
+          cut = internal::BudgetSpent(o, t0, spent_bv()) || control.stop_requested();
+        return cut;
+      };
       double prefix = 0.0;
       for (int s = 0; s <= colliding; ++s) {
         SegmentState& ss = *states[s];
@@ -252,7 +261,7 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
         bool proved_free = false;
         const double cap = s == colliding ? ss.witness.t : 1.0;
         const double p = s == colliding && known_collision ? ss.free_prefix  // the cached answer
-                                                           : search[s].FreePrefix(cap, budget, &proved_free);
+                                                           : search[s].FreePrefix(cap, budget, stop, &proved_free);
         if (s == colliding) ss.free_prefix = p;
         if (s < colliding && proved_free) {
           ss.verdict = Verdict::kFree;
@@ -265,6 +274,9 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
         break;
       }
       result.free_prefix = prefix;
+      if (cut)
+        result.message = "the free prefix stopped at the work or time budget, a cancel or the deadline: "
+                         "the stretch before the contact may be longer";
     } else {
       result.free_prefix = 0.0;
       if (!known_collision) st.free_prefix = -1.0;  // not computed: a later query asking for it works it afresh
@@ -383,11 +395,9 @@ CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, cons
       }
       spent_bv += search.work.bv_tests - counted.bv_tests;
       counted = search.work;
-      const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
       internal::PathRun run;
       run.stopped = c.stop_requested();
-      run.out_of_budget = (o.max_bv_tests > 0 && spent_bv.load() > o.max_bv_tests) ||
-                          (o.max_seconds > 0 && elapsed > o.max_seconds);
+      run.out_of_budget = internal::BudgetSpent(o, t0, spent_bv.load());
       if (run.stopped || run.out_of_budget) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!open && !decided.load()) open = run;

@@ -117,13 +117,15 @@ class AdaptiveSearch : SegmentSearch {
 
   // The certified-free prefix (METHOD.md 8): every sub-segment not in the queue is certified
   // for every pair, so the prefix is the smallest t1 left in the queue. To extend it, the
-  // entries are worked in order of t1 for at most `budget` pops; a collision caps it.
+  // entries are worked in order of t1 for at most `budget` pops or until `stop()` (the query's
+  // budgets; it is called before each pop, with the queue not empty); a collision caps it.
   // Works on a copy of the queue: the cached state keeps the priority order.
-  double FreePrefix(double cap, uint64_t budget, bool* proved_free) {
+  template <typename Stop>
+  double FreePrefix(double cap, uint64_t budget, Stop stop, bool* proved_free) {
     std::vector<QueueEntry> q = st_.heap;
     auto later = [](const QueueEntry& a, const QueueEntry& b) { return a.t1 > b.t1; };
     std::make_heap(q.begin(), q.end(), later);
-    for (uint64_t n = 0; n < budget && !q.empty() && q.front().t1 < cap; ++n) {
+    for (uint64_t n = 0; n < budget && !q.empty() && q.front().t1 < cap && !stop(); ++n) {
       std::pop_heap(q.begin(), q.end(), later);
       const QueueEntry e = q.back();
       q.pop_back();

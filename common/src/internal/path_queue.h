@@ -39,6 +39,14 @@ inline void SetUndecided(const PathRun& run, const CheckControl& control, CheckR
 
 enum class StepStatus { kOpen, kFree, kColliding, kStuck };
 
+/// Whether a query that started at `t0` and has spent `spent_bv` BV tests is past its work or
+/// time budget (CheckOptions::max_bv_tests, max_seconds; 0 = none).
+inline bool BudgetSpent(const CheckOptions& o, std::chrono::steady_clock::time_point t0, uint64_t spent_bv) {
+  if (o.max_bv_tests > 0 && spent_bv > o.max_bv_tests) return true;
+  return o.max_seconds > 0 &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.max_seconds;
+}
+
 /// Works the open segments (`open[s]`) of `search` until one collides, all are decided, or
 /// the budget runs out or `control` asks to stop. `Search` has `StepStatus Step()` and `double TopPriority()`;
 /// `spent_bv()` returns the BV tests spent so far; `on_free(s)` marks segment s free.
@@ -54,8 +62,7 @@ PathRun RunPathQueue(std::vector<Search>& search, const std::vector<char>& open,
   uint64_t steps = 0;
   while (!queue.empty()) {
     if ((++steps & 255) == 0) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if ((o.max_bv_tests > 0 && spent_bv() > o.max_bv_tests) || (o.max_seconds > 0 && elapsed > o.max_seconds)) {
+      if (BudgetSpent(o, t0, spent_bv())) {
         run.out_of_budget = true;
         return run;
       }

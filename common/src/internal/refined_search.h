@@ -128,8 +128,9 @@ class RefinedSearch : SegmentSearch {
 
   // The certified-free prefix, as the adaptive search does it: entries worked in order of t1
   // (on a copy of the queue; trees it makes are appended to the arena and dropped after) for
-  // at most `budget` pops, a contact capping it.
-  double FreePrefix(double cap, uint64_t budget, bool* proved_free) {
+  // at most `budget` pops or until `stop()`, a contact capping it.
+  template <typename Stop>
+  double FreePrefix(double cap, uint64_t budget, Stop stop, bool* proved_free) {
     const size_t arena = st_.nodes.size();
     std::vector<RefinedEntry> q = st_.refined_heap;
     auto later = [](const RefinedEntry& a, const RefinedEntry& b) { return a.t1 > b.t1; };
@@ -139,7 +140,7 @@ class RefinedSearch : SegmentSearch {
     };
     std::make_heap(q.begin(), q.end(), later);
     bool stuck = false;
-    for (uint64_t n = 0; n < budget && !stuck && !q.empty() && q.front().t1 < cap; ++n) {
+    for (uint64_t n = 0; n < budget && !stuck && !q.empty() && q.front().t1 < cap && !stop(); ++n) {
       std::pop_heap(q.begin(), q.end(), later);
       const RefinedEntry e = q.back();
       q.pop_back();

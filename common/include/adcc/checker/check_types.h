@@ -50,7 +50,8 @@ struct CheckOptions {
   /// Compute the certified-free prefix of colliding segments (CheckResult::free_prefix).
   /// Opt-in: certifying the stretch before a collision costs 6-13x the time of finding the
   /// collision on the robot cells (bench/results/breakdown.md); without it a colliding
-  /// result's free_prefix is 0.
+  /// result's free_prefix is 0. Its work counts against max_bv_tests and max_seconds: cut short
+  /// by them, the prefix is smaller (still certified) and the result's message says so.
   bool free_prefix = false;
   /// Use (and fill) the partial-queue cache.
   bool use_cache = true;
