@@ -73,8 +73,7 @@ CheckResult FixedResolutionPath(const CompiledScene& scene, const std::vector<Co
       const double tm = 0.5 * (t1 + t2);
       if (!(t1 < tm && tm < t2)) continue;
       if ((++steps & 255) == 0) {
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if ((o.max_bv_tests > 0 && r.stats.bv_tests > o.max_bv_tests) || (o.max_seconds > 0 && elapsed > o.max_seconds)) {
+        if (BudgetSpent(o, t0, r.stats.bv_tests)) {
           r.verdict = Verdict::kUndecided;
           r.error = ErrorCode::kBudgetExhausted;
           r.message = "work or time budget exhausted before the resolution was reached";
