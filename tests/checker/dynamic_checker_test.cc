@@ -214,12 +214,20 @@ TEST(DynamicChecker, RefinedAgreesWithAdaptive) {
   }
 }
 
+// A 2-link arm whose zero configuration is inside a box and whose quarter turn is clear of it:
+// the motion from `away` to `hit` is free most of the way, then collides.
+struct ArmIntoBox {
+  std::shared_ptr<const CompiledScene> scene =
+      Compile(test::MakeArmAndBox(2, Vec3(1.5, 0, 0), Vec3(0.2, 0.2, 0.2)));
+  Config hit = Config::Zero(2);
+  Config away = (Config(2) << M_PI / 2, 0).finished();
+};
+
 TEST(DynamicChecker, OmplStyleCheckMotionWithLastValid) {
-  const auto scene = Compile(test::MakeArmAndBox(2, Vec3(1.5, 0, 0), Vec3(0.2, 0.2, 0.2)));
+  const auto [scene, hit, away] = ArmIntoBox();
   DynamicChecker checker(scene);
   CheckerWorkspace ws;
-  Config away(2), hit = Config::Zero(2), last;
-  away << M_PI / 2, 0;
+  Config last;
   double fraction = -1;
   CheckOptions o;
   EXPECT_FALSE(checker.CheckMotion(away, hit, o, ws, last, fraction));
@@ -235,11 +243,9 @@ TEST(DynamicChecker, OmplStyleCheckMotionWithLastValid) {
 }
 
 TEST(DynamicChecker, EndpointsAreCheckedFirst) {
-  const auto scene = Compile(test::MakeArmAndBox(2, Vec3(1.5, 0, 0), Vec3(0.2, 0.2, 0.2)));
+  const auto [scene, hit, away] = ArmIntoBox();
   DynamicChecker checker(scene);
   CheckerWorkspace ws;
-  Config hit = Config::Zero(2), away(2);
-  away << M_PI / 2, 0;
   CheckOptions o;
   o.free_prefix = true;
   CheckResult r = checker.CheckSegment(hit, away, o, ws);
@@ -255,11 +261,9 @@ TEST(DynamicChecker, EndpointsAreCheckedFirst) {
 // The prefix is opt-in: without it a collision reports 0, and a cached collision whose prefix
 // was not computed is worked afresh when a later query asks for it (never answered with 0).
 TEST(DynamicChecker, FreePrefixIsOptInAndComputedWhenAskedLater) {
-  const auto scene = Compile(test::MakeArmAndBox(2, Vec3(1.5, 0, 0), Vec3(0.2, 0.2, 0.2)));
+  const auto [scene, hit, away] = ArmIntoBox();
   DynamicChecker checker(scene, std::make_shared<QueueCache>());
   CheckerWorkspace ws;
-  Config hit = Config::Zero(2), away(2);
-  away << M_PI / 2, 0;
   for (CheckMethod m : {CheckMethod::kRefined, CheckMethod::kAdaptive}) {
     SCOPED_TRACE(CheckMethodName(m));
     checker.cache()->Clear();
@@ -286,11 +290,9 @@ TEST(DynamicChecker, FreePrefixIsOptInAndComputedWhenAskedLater) {
 // target found it ignored): a budget that the search stays within but the prefix would exceed
 // cuts the prefix short, says so, and leaves what it reports certified.
 TEST(DynamicChecker, FreePrefixKeepsToTheQuerysWorkBudget) {
-  const auto scene = Compile(test::MakeArmAndBox(2, Vec3(1.5, 0, 0), Vec3(0.2, 0.2, 0.2)));
+  const auto [scene, hit, away] = ArmIntoBox();
   DynamicChecker checker(scene);
   CheckerWorkspace ws;
-  Config hit = Config::Zero(2), away(2);
-  away << M_PI / 2, 0;
   for (CheckMethod m : {CheckMethod::kRefined, CheckMethod::kAdaptive}) {
     SCOPED_TRACE(CheckMethodName(m));
     CheckOptions o;
