@@ -315,6 +315,19 @@ TEST(DynamicChecker, FreePrefixKeepsToTheQuerysWorkBudget) {
     EXPECT_GE(cut.free_prefix, 0.0);
     EXPECT_LE(cut.free_prefix, full.free_prefix);
     EXPECT_LT(DenseOracle(*scene, away, away + cut.free_prefix * (hit - away), 3000, nullptr), 0);
+
+    // Through the cache: the cut prefix is not remembered as the answer, so a later query with
+    // the budget for it gets the whole prefix.
+    DynamicChecker cached(scene, std::make_shared<QueueCache>());
+    o.use_cache = true;
+    const CheckResult first = cached.CheckSegment(away, hit, o, ws);
+    ASSERT_EQ(first.verdict, Verdict::kColliding);
+    EXPECT_FALSE(first.message.empty());
+    o.max_bv_tests = 0;
+    const CheckResult later = cached.CheckSegment(away, hit, o, ws);
+    ASSERT_EQ(later.verdict, Verdict::kColliding);
+    EXPECT_TRUE(later.message.empty()) << later.message;
+    EXPECT_EQ(later.free_prefix, full.free_prefix);
   }
 }
 

@@ -262,7 +262,8 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
         const double cap = s == colliding ? ss.witness.t : 1.0;
         const double p = s == colliding && known_collision ? ss.free_prefix  // the cached answer
                                                            : search[s].FreePrefix(cap, budget, stop, &proved_free);
-        if (s == colliding) ss.free_prefix = p;
+        // A prefix cut short is not cached: a later query with more budget works it afresh.
+        if (s == colliding) ss.free_prefix = cut ? -1.0 : p;
         if (s < colliding && proved_free) {
           ss.verdict = Verdict::kFree;
           ss.free_prefix = 1.0;

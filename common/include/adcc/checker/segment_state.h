@@ -43,7 +43,7 @@ struct SegmentState {
   Verdict verdict = Verdict::kUndecided;  ///< kUndecided while the queue is open
   Witness witness;
   /// Colliding segments: the certified-free stretch from q_a, or -1 when it was not computed
-  /// (CheckOptions::free_prefix off).
+  /// (CheckOptions::free_prefix off, or cut short by the query's budgets).
   double free_prefix = 0.0;
   /// Colliding segments: the certified-free stretch measured from q_b (the free prefix of the
   /// segment traversed the other way), or -1 when not known.
