@@ -135,16 +135,17 @@ bool ResultWriter::TryOne(const std::string& partition, Item& item, Clock::time_
       retry_at = now + std::chrono::milliseconds(kWriteBlockMs);  // the others first
       return false;
     }
-    if (rc < 0 && !a.final) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      ++shed_;  // a streamed path not delivered: its final still carries it
-    }
-    if (rc < 0)
+    if (rc < 0) {
+      if (!a.final) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++shed_;  // a streamed path not delivered: its final still carries it
+      }
       log_.Error(a.final ? "final_dropped" : "dds_write_failed",
                  {{"topic", a.reply ? wire::topics::kSceneReply : wire::topics::kCheckResult},
                   {"client", a.client},
                   {"id", a.id},
                   {"rc", dds_strretcode(-rc)}});
+    }
     if (a.final) Done(item, rc >= 0, writer, sample);
     return true;
   } catch (const std::exception& e) {
