@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "adcc/core/errors.h"
@@ -70,6 +71,18 @@ TEST(Utf8, InputErrorHoldsValidUtf8) {
             "file_" + kFffd + ".urdf: link 'bras_" + kFffd + "': mesh 'mod" + kFffd + "le.stl' not found");
   const MeshError derived("a\xFF", "", "b");
   EXPECT_TRUE(IsValidUtf8(derived.what()));
+}
+
+// what() is a C string: a NUL in any part would cut the message short, and one at the start
+// left it empty (the bundle fuzz target, 2026-12-22: a bundle whose source label was
+// "\0\x9b..."; regression seed tests/fuzz/corpus/bundle/nul-source-empty-message).
+TEST(Utf8, InputErrorHasNoNulToCutItsMessageShort) {
+  const InputError e(std::string("\0\x9bo_arm3", 8), std::string("na\0me", 5), std::string("bad\0", 4));
+  EXPECT_EQ(std::string(e.what()), kFffd + kFffd + "o_arm3: na" + kFffd + "me: bad" + kFffd);
+  EXPECT_EQ(std::strlen(e.what()), std::string(e.what()).size());
+  EXPECT_EQ(e.source(), kFffd + kFffd + "o_arm3");
+  EXPECT_EQ(ValidUtf8WithoutNul(std::string("\0\0", 2)), kFffd + kFffd);
+  EXPECT_EQ(ValidUtf8WithoutNul("plain"), "plain");
 }
 
 TEST(FormatNumber, ShortestRoundTrip) {

@@ -67,4 +67,11 @@ std::string ValidUtf8(std::string_view text) {
   return out;
 }
 
+std::string ValidUtf8WithoutNul(std::string_view text) {
+  std::string out = ValidUtf8(text);
+  for (size_t at = out.find('\0'); at != std::string::npos; at = out.find('\0', at + 3))
+    out.replace(at, 1, "\xEF\xBF\xBD");
+  return out;
+}
+
 }  // namespace adcc

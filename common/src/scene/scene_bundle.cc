@@ -134,7 +134,7 @@ SceneDescription LoadSceneBundle(const SceneBundle& bundle, const LoadOptions& o
       throw SceneFileError(kBundleSource, "srdf", "'" + bundle.srdf + "' is not among the bundle's files");
   }
   SceneDescription scene = LoadSceneArgument(bundle.entry, bundle.srdf, o);
-  if (!bundle.source.empty()) scene.source = ValidUtf8(bundle.source);
+  if (!bundle.source.empty()) scene.source = ValidUtf8WithoutNul(bundle.source);  // a label the wire carries
   return scene;
 }
 

@@ -14,12 +14,14 @@ namespace adcc {
 
 /// Base of every error caused by user input. `source()` is the file (or "<config>",
 /// "<request>", "builtin:NAME"), `element()` the XML element, YAML field or index. All three
-/// parts are made valid UTF-8 (invalid bytes become U+FFFD): they often quote the input file,
-/// and they end up in JSON replies.
+/// parts are made valid UTF-8 without NUL (invalid bytes and NULs become U+FFFD): they often
+/// quote the input file, they end up in JSON replies, and what() is a C string, which a NUL
+/// would cut short (a bundle whose source label began with one gave an empty message).
 class InputError : public std::runtime_error {
  public:
   InputError(const std::string& source, const std::string& element, const std::string& message)
-      : InputError(ValidUtf8(source), ValidUtf8(element), ValidUtf8(message), Valid{}) {}
+      : InputError(ValidUtf8WithoutNul(source), ValidUtf8WithoutNul(element), ValidUtf8WithoutNul(message),
+                   Valid{}) {}
   const std::string& source() const noexcept { return source_; }
   const std::string& element() const noexcept { return element_; }
 

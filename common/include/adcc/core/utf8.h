@@ -17,4 +17,8 @@ bool IsValidUtf8(std::string_view text) noexcept;
 /// name stays recognisable and distinct bytes stay distinct where they can.
 std::string ValidUtf8(std::string_view text);
 
+/// ValidUtf8(text) with every NUL replaced by U+FFFD too: for text read through a `const char*`
+/// (an exception's what(), a DDS string), which a NUL would silently cut short.
+std::string ValidUtf8WithoutNul(std::string_view text);
+
 }  // namespace adcc
