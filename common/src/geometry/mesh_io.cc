@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <new>
 #include <string_view>
 
 #include "adcc/core/errors.h"
@@ -79,8 +80,12 @@ TriangleMesh LoadMesh(const FileSource& files, const std::string& path, const Ve
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene =
       importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
-  if (scene == nullptr || scene->mRootNode == nullptr)
+  if (scene == nullptr || scene->mRootNode == nullptr) {
+    // assimp turns every exception of an import into its error string, std::bad_alloc too; an
+    // allocation that failed (the compile worker's memory limit) is not the mesh's fault.
+    if (std::string_view(importer.GetErrorString()) == std::bad_alloc().what()) throw std::bad_alloc();
     throw MeshError(path, "", std::string("assimp cannot read the mesh: ") + importer.GetErrorString());
+  }
   TriangleMesh mesh;
   Collect(scene, scene->mRootNode, aiMatrix4x4(), mesh);
   if (mesh.triangles.empty()) throw MeshError(path, "", "mesh has no triangles");
