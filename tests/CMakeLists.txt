@@ -10,17 +10,19 @@ list(FILTER ADCC_TEST_SOURCES EXCLUDE REGEX "/tests/ompl/")  # adcc_ompl_tests, 
 list(FILTER ADCC_TEST_SOURCES EXCLUDE REGEX "/oracle/")
 add_executable(adcc_tests ${ADCC_TEST_SOURCES} test_util.cc planner/planner_test_util.cc)
 # common/src: tests of the library's private BV primitives (internal/); server/src: of the
-# daemon's pure rooms (request_ledger.h, admission.h).
+# daemon's pure rooms (request_ledger.h, admission.h, compile_sandbox.h).
 target_include_directories(adcc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/common/src
                                               ${PROJECT_SOURCE_DIR}/server/src)
-target_link_libraries(adcc_tests PRIVATE adcc_core adcc_client adcc_wire adcc_server adcc_build_options GTest::gtest_main fcl)
+target_link_libraries(adcc_tests PRIVATE adcc_core adcc_client adcc_wire adcc_server adcc_compile_sandbox
+                                         adcc_build_options GTest::gtest_main fcl)
 target_compile_definitions(adcc_tests PRIVATE
   ADCC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   ADCC_QUERIES_DIR="${PROJECT_SOURCE_DIR}/bench/queries"
   ADCC_SHARED_DIR="${ADCC_SHARED_DIR}"
   ADCC_CLI_PATH="$<TARGET_FILE:adcc>"
-  ADCCD_PATH="$<TARGET_FILE:adccd>")
-add_dependencies(adcc_tests adcc adccd)
+  ADCCD_PATH="$<TARGET_FILE:adccd>"
+  ADCC_COMPILE_WORKER_PATH="$<TARGET_FILE:adcc-compile-worker>")
+add_dependencies(adcc_tests adcc adccd adcc-compile-worker)
 # Tests whose name contains "Long" are the slow randomized sweeps: CI runs them with a bounded
 # sample (ADCC_LONG_SAMPLES), developers can run them in full.
 gtest_discover_tests(adcc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

@@ -1,10 +1,13 @@
 // adccd: the adcc batch checking daemon. See `adccd --help` and docs/service.md.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <cstdio>
+#include <filesystem>
 #include <thread>
 
 #include "adcc/server/server.h"
@@ -33,6 +36,15 @@ void AddMebibytes(CLI::App& app, const std::string& name, size_t& bytes, const s
         return true;
       },
       description);
+}
+
+// adcc-compile-worker beside this executable (as the build and the install put it), or "".
+std::string WorkerBesideUs() {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "";
+  const auto worker = self.parent_path() / "adcc-compile-worker";
+  return std::filesystem::exists(worker, ec) ? worker.string() : "";
 }
 
 }  // namespace
@@ -80,12 +92,28 @@ int main(int argc, char** argv) {
   app.add_option("--max-in-flight-per-client", cfg.max_in_flight_per_client,
                  "requests one client may have in flight; past it 'busy'")
       ->capture_default_str();
+  cfg.compile_worker = WorkerBesideUs();
+  CLI::Option* worker_option = app.add_option("--compile-worker", cfg.compile_worker,
+                 "the adcc-compile-worker executable each upload compiles in ('' = inside the daemon, no limits; "
+                 "default: beside adccd)")
+      ->capture_default_str();
+  app.add_option("--compile-seconds", cfg.compile_seconds, "time limit of one upload's compile, seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  AddMebibytes(app, "--compile-memory-mb", cfg.compile_memory_bytes,
+               "memory (address space) limit of one upload's compile, in MiB (default 4096)");
   std::string level = "info";
   app.add_option("--log-level", level, "debug, info, warn or error")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
     cfg.log_level = adcc::server::ParseLogLevel(level);
+    if (!cfg.compile_worker.empty() && access(cfg.compile_worker.c_str(), X_OK) != 0)
+      throw std::runtime_error("--compile-worker " + cfg.compile_worker + ": not an executable file");
+    if (worker_option->count() == 0 && cfg.compile_worker.empty())
+      std::fprintf(stderr,
+                   "{\"level\":\"warn\",\"event\":\"compile_worker_missing\",\"message\":\"no "
+                   "adcc-compile-worker beside adccd: uploads compile inside the daemon, with no limits\"}\n");
     if (!security_dir.empty()) cfg.dds.security = adcc::wire::SecurityFromDir(security_dir, identity);
     sigset_t stop_signals;
     BlockStopSignals(stop_signals);  // before any thread starts, so all inherit the mask

@@ -1,6 +1,7 @@
 // The scene registry (scenes held, announced on the durable scene status) and the compile
 // thread: uploads are copied out of their samples by intake, hashed and compiled here one at a
-// time, and answered with a scene reply through the result writer (never blocking here).
+// time, each in a worker process (compile_sandbox.h), and answered with a scene reply through
+// the result writer (never blocking here).
 #include <cstring>
 
 #include "adcc/core/errors.h"
@@ -8,6 +9,7 @@
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/wire/fault_hook.h"
 #include "adcc/wire/scene_info.h"
+#include "compile_sandbox.h"
 #include "server_impl.h"
 
 namespace adcc::server {
@@ -15,26 +17,6 @@ namespace adcc::server {
 using json = nlohmann::ordered_json;
 
 namespace {
-
-SceneId HashUpload(const Upload& u) {
-  std::string all;
-  auto add = [&](const std::string& s) {
-    const uint64_t n = s.size();
-    all.append(reinterpret_cast<const char*>(&n), sizeof n);
-    all += s;
-  };
-  const SceneBundle& b = u.bundle;
-  for (const std::string* s : {&b.entry, &b.srdf, &b.source, &b.models_dir}) add(*s);
-  for (const auto* list : {&b.package_paths, &b.fallback_package_paths}) {
-    add(std::to_string(list->size()));
-    for (const auto& p : *list) add(p);
-  }
-  for (const auto& f : b.files) {
-    add(f.path);
-    add(f.bytes);
-  }
-  return SceneId::Of({reinterpret_cast<const std::byte*>(all.data()), all.size()});
-}
 
 /// A scene reply with the storage it points into (written later, by the result writer).
 struct ReplyMessage {
@@ -136,8 +118,9 @@ void Server::Impl::CompileLoop() {
     // No exception ends this thread: what Compile does not answer is answered here.
     try {
       wire::FaultPoint("upload_hash");
-      u.bundle_hash = HashUpload(u);
-      Compile(u);
+      const std::string encoded = EncodeBundle(u.bundle);
+      u.bundle_hash = SceneId::Of({reinterpret_cast<const std::byte*>(encoded.data()), encoded.size()});
+      Compile(u, encoded);
     } catch (const std::exception& e) {
       log.Error("compile_thread_error", {{"client", u.client_id}, {"upload", u.upload_id}, {"error", e.what()}});
       try {
@@ -149,7 +132,7 @@ void Server::Impl::CompileLoop() {
   }
 }
 
-void Server::Impl::Compile(const Upload& u) {
+void Server::Impl::Compile(const Upload& u, const std::string& encoded) {
   const auto t0 = Clock::now();
   json fields = {
       {"client", u.client_id}, {"upload", u.upload_id}, {"entry", u.bundle.entry}, {"files", u.bundle.files.size()}};
@@ -168,13 +151,52 @@ void Server::Impl::Compile(const Upload& u) {
       }
     }
   }
+  // Untrusted: LoadSceneBundle reads only the bundle's bytes (never the disk) and rejects
+  // absolute, '..' and duplicate paths; in a worker, what assimp or urdfdom do to it ends
+  // there.
+  using Status = CompileOutcome::Status;
+  CompileOutcome out;
+  if (cfg.compile_worker.empty()) {
+    out = CompileHere(u.bundle);
+  } else {
+    CompileLimits limits;
+    limits.seconds = cfg.compile_seconds;
+    limits.memory_bytes = cfg.compile_memory_bytes;
+    limits.max_output_bytes = cfg.store.max_scene_bytes + (size_t{64} << 20);  // room for the log lines
+    log.Info("upload_compiling", fields);
+    out = CompileInWorker(cfg.compile_worker, encoded, limits, [this] {
+      std::lock_guard<std::mutex> lock(upload_mutex);
+      return stopping_uploads;
+    });
+    fields["worker"] = out.worker_pid;
+  }
+  for (const auto& [level, text] : out.log) log.Log(level, std::string_view(text));  // the loader's warnings
+  fields["ms"] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  auto refuse = [&](ErrorCode code, const std::string& message) {
+    fields["status"] = CompileStatusName(out.status);
+    fields["error"] = message;
+    if (code == ErrorCode::kInternal)
+      log.Error("upload_failed", fields);
+    else
+      log.Warn("upload_rejected", fields);
+    Reply(u, code, message, nullptr);
+  };
+  switch (out.status) {
+    case Status::kOk: break;
+    case Status::kInvalid: return refuse(ErrorCode::kSceneInvalid, out.message);
+    case Status::kCrashed:
+      return refuse(ErrorCode::kSceneInvalid, "the upload could not be compiled: " + out.message +
+                                                   " (a library fault on this input; the server is unaffected)");
+    case Status::kOutOfMemory:
+      return refuse(ErrorCode::kTooLarge, "compiling the upload ran out of its memory limit of " +
+                                              std::to_string(cfg.compile_memory_bytes >> 20) + " MiB");
+    case Status::kTimedOut:
+    case Status::kTooLarge: return refuse(ErrorCode::kTooLarge, out.message);
+    case Status::kStopped: return refuse(ErrorCode::kUnavailable, "server " + id + " shut down");
+    case Status::kFailed: return refuse(ErrorCode::kInternal, "compiling the scene failed: " + out.message);
+  }
   try {
-    // Untrusted: LoadSceneBundle reads only the bundle's bytes (never the disk) and rejects
-    // absolute, '..' and duplicate paths.
-    LoadOptions o;
-    o.logger = &log;
-    SceneDescription d = LoadSceneBundle(u.bundle, o);
-    const CompiledScene compiled = CompileScene(d);
+    const CompiledScene& compiled = out.scene;
     if (auto known = FindScene(compiled.id())) {
       RememberBundle(u, compiled.id());
       fields["scene"] = compiled.id().hex();
@@ -187,21 +209,16 @@ void Server::Impl::Compile(const Upload& u) {
     RememberBundle(u, compiled.id());
     fields["scene"] = compiled.id().hex();
     fields["bytes"] = compiled.bytes().size();
-    fields["ms"] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     log.Info("scene_compiled", fields);
     Reply(u, ErrorCode::kOk, "", e.get());
   } catch (const SceneTooLarge& ex) {
     fields["error"] = ex.what();
     log.Warn("upload_rejected", fields);
     Reply(u, ErrorCode::kTooLarge, ex.what(), nullptr);
-  } catch (const InputError& ex) {
-    fields["error"] = ex.what();
-    log.Warn("upload_rejected", fields);
-    Reply(u, ErrorCode::kSceneInvalid, ex.what(), nullptr);
   } catch (const std::exception& ex) {
     fields["error"] = ex.what();
     log.Error("upload_failed", fields);
-    Reply(u, ErrorCode::kInternal, std::string("compiling the scene failed: ") + ex.what(), nullptr);
+    Reply(u, ErrorCode::kInternal, std::string("storing the scene failed: ") + ex.what(), nullptr);
   }
 }
 

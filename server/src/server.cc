@@ -148,7 +148,8 @@ void Server::Impl::Run() {
                               {"security", secure},
                               {"workers", pool->threads()},
                               {"scenes", store.All().size()},
-                              {"protocol", wire::kProtocolVersion}});
+                              {"protocol", wire::kProtocolVersion},
+                              {"compile_worker", cfg.compile_worker.empty() ? "none (in the daemon)" : cfg.compile_worker}});
   SyncPartitions(true);
   // A handler that logs instead of throwing: one bad sample must not stop the intake.
   auto guarded = [this](auto fn) {

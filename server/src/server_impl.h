@@ -123,7 +123,7 @@ struct Server::Impl {
   void Preload(const std::string& arg);
   void Reply(const Upload& u, ErrorCode error, const std::string& message, const SceneEntry* e);
   void CompileLoop();
-  void Compile(const Upload& u);
+  void Compile(const Upload& u, const std::string& encoded);  ///< encoded: EncodeBundle(u.bundle)
   void RememberBundle(const Upload& u, const SceneId& sid);
   void HandleUpload(const adcc_wire_SceneUpload& m, const dds_sample_info_t& info);
 

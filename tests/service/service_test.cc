@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 
 #include <atomic>
+#include <future>
 #include <limits>
 #include <map>
 #include <random>
@@ -954,6 +955,68 @@ TEST_F(ServiceTest, ScenesOverTheByteLimitsAreRefused) {
     EXPECT_EQ(e.code(), ErrorCode::kTooLarge) << e.what();
   }
   EXPECT_EQ(client.UploadScene("builtin:demo").name, "demo");  // and it keeps serving
+}
+
+// Uploads compile in a worker process (server/src/compile_sandbox.h): a worker that aborts, as
+// Debian 12's assimp does on its internal asserts, or hangs, costs its upload an error answer
+// and nothing else. ADCC_TEST_COMPILE_WORKER, which the daemon passes on to its workers, makes
+// every worker of that daemon abort or hang once it has read its bundle.
+TEST_F(ServiceTest, ACompileWorkerThatCrashesOrHangsLeavesTheDaemonServing) {
+  const auto scene = Builtin("demo");
+  const std::string upload = test::DataPath("scenes/two_arms.yaml");
+  auto serves = [&](Client& client) {
+    EXPECT_EQ(client.Check(SegmentRequest(Segments(scene, 2, 20), {}, scene->id())).error, ErrorCode::kOk);
+  };
+  auto start = [&](const char* mode, std::vector<std::string> args) {
+    setenv("ADCC_TEST_COMPILE_WORKER", mode, 1);
+    daemon = std::make_unique<test::Daemon>(args);
+    unsetenv("ADCC_TEST_COMPILE_WORKER");
+  };
+  {
+    start("abort", {"--threads", "1", "--preload", "builtin:demo"});
+    Client client(daemon->client_options());
+    for (int k = 0; k < 2; ++k) {  // and the next upload is answered the same way
+      try {
+        client.UploadScene(upload);
+        ADD_FAILURE() << "an upload compiled by an aborting worker";
+      } catch (const ClientError& e) {
+        EXPECT_EQ(e.code(), ErrorCode::kSceneInvalid) << e.what();
+        EXPECT_NE(std::string(e.what()).find("SIGABRT"), std::string::npos) << e.what();
+      }
+    }
+    serves(client);
+    EXPECT_TRUE(daemon->WaitForLog("\"status\":\"crashed\"", 2s)) << daemon->log();
+  }
+  {
+    start("hang", {"--threads", "1", "--preload", "builtin:demo", "--compile-seconds", "1"});
+    Client client(daemon->client_options());
+    try {
+      client.UploadScene(upload);
+      ADD_FAILURE() << "an upload compiled by a hanging worker";
+    } catch (const ClientError& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kTooLarge) << e.what();
+      EXPECT_NE(std::string(e.what()).find("longer than its limit of 1 s"), std::string::npos) << e.what();
+    }
+    serves(client);
+  }
+  {
+    // A shutdown does not wait for a compile: the worker is killed, the upload answered.
+    start("hang", {"--threads", "1", "--compile-seconds", "600"});
+    Client client(daemon->client_options());
+    auto pending = std::async(std::launch::async, [&] {
+      try {
+        client.UploadScene(upload);
+        return ErrorCode::kOk;
+      } catch (const ClientError& e) {
+        return e.code();
+      }
+    });
+    ASSERT_TRUE(daemon->WaitForLog("upload_compiling", 20s)) << daemon->log();
+    const int status = daemon->Stop(SIGTERM);  // SIGKILL after 5 s
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status << "\n" << daemon->log();
+    ASSERT_EQ(pending.wait_for(60s), std::future_status::ready);
+    EXPECT_NE(pending.get(), ErrorCode::kOk);
+  }
 }
 
 TEST_F(ServiceTest, AStoppedServerIsNoLongerOffered) {

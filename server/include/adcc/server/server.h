@@ -11,7 +11,8 @@
 //   results    streams each path's result when asked, then exactly one final message per
 //              accepted request (also across cancel, deadline, client loss and shutdown),
 //              on writers of each client's own, so a stalled client delays nobody else
-//   scenes     uploads compile on their own thread into SceneStore (POSIX shm)
+//   scenes     uploads compile on their own thread, each in a worker process of its own
+//              (adcc-compile-worker, with time and memory limits), into SceneStore (POSIX shm)
 #pragma once
 
 #include <atomic>
@@ -45,6 +46,14 @@ struct ServerConfig {
   size_t max_answered_paths = 200'000;
   size_t max_upload_bytes = size_t{256} << 20;
   size_t max_pending_uploads = 8;
+  /// Uploads compile in a process of `compile_worker` (the adcc-compile-worker executable)
+  /// within these limits, so a hostile bundle's crash, hang, leak or memory use ends the worker
+  /// and not the daemon; past a limit the upload is refused as too_large. "" compiles inside
+  /// the daemon with no limits (an embedder that trusts its uploads). Preloads always compile
+  /// inside (the operator's own files).
+  std::string compile_worker;
+  double compile_seconds = 300;
+  size_t compile_memory_bytes = size_t{4} << 30;
   /// Answer partitions with open writers at once (one per client; with DDS Security one per
   /// identity). Without security, further clients are answered in the default partition;
   /// with it, a client of a further identity cannot connect until one closes.
