@@ -14,6 +14,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -428,6 +429,10 @@ int CompileWorkerMain(int argc, char** argv) {
     setrlimit(RLIMIT_AS, &r);
   }
 #endif
+  // The frame goes out on a copy of stdout, and stdout itself becomes stderr: a library that
+  // prints (console_bridge sends info lines to stdout) lands in the daemon's log, not the frame.
+  const int frame_fd = fcntl(1, F_DUPFD_CLOEXEC, 3);
+  if (frame_fd < 0 || dup2(2, 1) < 0) return 5;
   try {
     std::string input;
     char buf[1 << 16];
@@ -441,18 +446,22 @@ int CompileWorkerMain(int argc, char** argv) {
       if (std::string_view(test) == "abort") std::abort();
       if (std::string_view(test) == "hang")
         for (;;) pause();
+      if (std::string_view(test) == "noisy") {
+        std::fputs("adcc-compile-worker: noise on stdout, as a library might print\n", stdout);
+        std::fflush(stdout);
+      }
     }
-    return WriteOutcome(1, CompileHere(DecodeBundle(input))) ? 0 : 4;
+    return WriteOutcome(frame_fd, CompileHere(DecodeBundle(input))) ? 0 : 4;
   } catch (const std::bad_alloc&) {
     CompileOutcome o;
     o.status = Status::kOutOfMemory;
     o.message = "out of memory";
-    return WriteOutcome(1, o) ? 0 : 4;
+    return WriteOutcome(frame_fd, o) ? 0 : 4;
   } catch (const std::exception& e) {
     CompileOutcome o;
     o.status = Status::kFailed;
     o.message = e.what();
-    return WriteOutcome(1, o) ? 0 : 4;
+    return WriteOutcome(frame_fd, o) ? 0 : 4;
   }
 }
 

@@ -74,9 +74,10 @@ CompileOutcome CompileInWorker(const std::string& worker, const std::string& enc
                                const CompileLimits& limits, const std::function<bool()>& stop);
 
 /// The worker executable's main: `adcc-compile-worker --seconds S --memory-bytes N --parent PID`,
-/// an encoded bundle on stdin, one outcome frame on stdout. The environment variable
-/// ADCC_TEST_COMPILE_WORKER=abort|hang makes it abort or hang after reading its input, for
-/// the tests of the sandbox (tests/service/compile_sandbox_test.cc).
+/// an encoded bundle on stdin, one outcome frame on stdout (what the libraries print to stdout
+/// goes to stderr). The environment variable ADCC_TEST_COMPILE_WORKER=abort|hang|noisy makes it
+/// abort, hang, or print to stdout after reading its input, for the tests of the sandbox
+/// (tests/service/compile_sandbox_test.cc).
 int CompileWorkerMain(int argc, char** argv);
 
 }  // namespace adcc::server

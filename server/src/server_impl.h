@@ -1,7 +1,8 @@
 // adccd's inside (server.h): one Impl, its parts defined in a file each:
 //   server.cc          lifecycle: DDS entities, the intake loop (Run), shutdown
 //   check_requests.cc  a CheckRequest from intake to its one final: ledger, admission, pool
-//   scene_uploads.cc   the scene registry and the compile thread (uploads, preloads, replies)
+//   scene_uploads.cc   the scene registry and the compile thread (uploads, preloads, replies);
+//                      each upload compiles in a worker process (compile_sandbox.h)
 //   status_publisher.cc the status thread: ServerStatus once a second, closing idle partitions
 // with the pure rooms they use: request_intake.h (decoding, fuzzed), request_ledger.h
 // (exactly one final, the bounded answered memory), admission.h (per-client shares),

@@ -102,6 +102,12 @@ TEST(CompileSandbox, AnAbortInTheWorkerIsAStatus) {
   EXPECT_NE(o.message.find("SIGABRT"), std::string::npos) << o.message;
 }
 
+TEST(CompileSandbox, WhatALibraryPrintsToStdoutDoesNotCorruptTheAnswer) {
+  WorkerMode noisy("noisy");
+  const CompileOutcome o = InWorker(SmallScene());
+  EXPECT_EQ(o.status, Status::kOk) << o.message;
+}
+
 TEST(CompileSandbox, AHangingWorkerIsKilledAtTheTimeLimit) {
   WorkerMode hang("hang");
   CompileLimits limits;
