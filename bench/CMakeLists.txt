@@ -20,6 +20,13 @@ adcc_bench(adcc_bench_table6 table6_free.cc)
 adcc_bench(adcc_bench_table11 table11_refined.cc)
 adcc_bench(adcc_bench_tables8_10 tables8_10_bad_cases.cc)
 adcc_bench(adcc_bench_threads threads_cache.cc)
+# What compiling an upload in an adcc-compile-worker process costs against compiling in adccd.
+adcc_bench(adcc_bench_compile_sandbox compile_sandbox.cc)
+target_include_directories(adcc_bench_compile_sandbox PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
+target_link_libraries(adcc_bench_compile_sandbox PRIVATE adcc_compile_sandbox)
+target_compile_definitions(adcc_bench_compile_sandbox PRIVATE
+                           ADCC_COMPILE_WORKER_PATH="$<TARGET_FILE:adcc-compile-worker>")
+add_dependencies(adcc_bench_compile_sandbox adcc-compile-worker)
 
 # Cells of the peer benchmarks (bench/cells/README.md): a seeded generator and its file export.
 add_library(adcc_bench_cells_lib STATIC cells/cells.cc)

@@ -27,12 +27,13 @@ RUN --mount=type=cache,target=/ccache \
       -DADCC_BUILD_EXAMPLES=OFF -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache \
       > /tmp/build.log 2>&1 || { tail -60 /tmp/build.log; exit 1; }; \
     if [ "$ADCC_TESTS" = 1 ]; then ctest --test-dir build -j2 --output-on-failure --timeout 900 || exit 1; fi
-# What the runtime stage takes: the stripped executables, the demo, and the Debian packages that
+# What the runtime stage takes: the stripped executables (adccd with its compile worker beside
+# it, where adccd looks for it), the demo, and the Debian packages that
 # own the shared libraries the executables load (asked of ldd and dpkg, so that the list follows
 # the build instead of being kept by hand).
-RUN mkdir -p /out/bin && install -s build/server/adccd build/cli/adcc /out/bin/ && \
+RUN mkdir -p /out/bin && install -s build/server/adccd build/server/adcc-compile-worker build/cli/adcc /out/bin/ && \
     install -m 755 scripts/demo.sh /out/bin/adcc-demo && \
-    ldd /out/bin/adccd /out/bin/adcc | awk '/=> \//{print $3}' | sort -u | \
+    ldd /out/bin/adccd /out/bin/adcc-compile-worker /out/bin/adcc | awk '/=> \//{print $3}' | sort -u | \
       while read -r lib; do dpkg -S "$lib" 2> /dev/null || dpkg -S "$(readlink -f "$lib")"; done | \
       cut -d: -f1 | sort -u > /out/runtime-packages && \
     echo "runtime packages: $(tr '\n' ' ' < /out/runtime-packages)"

@@ -158,6 +158,8 @@ engine exec "$PROJECT-daemon" adcc status --domain 7 --connect-timeout 30 > "$WO
 START_S=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
 engine stop -t 10 "$PROJECT-daemon" > /dev/null
 engine logs "$PROJECT-daemon" 2>&1 | grep -q '"event":"server_stopped"' || fail "the daemon did not stop cleanly on SIGTERM"
+engine logs "$PROJECT-daemon" 2>&1 | grep -q '"compile_worker":"/usr/local/bin/adcc-compile-worker"' ||
+  fail "the daemon in the image did not find its compile worker (uploads would compile unsandboxed)"
 engine rm "$PROJECT-daemon" > /dev/null
 say "daemon: run to its first adcc status answer in $START_S s (status waits up to 1 s for a current sample)"
 
