@@ -46,6 +46,10 @@ ALL_TARGETS="scene_file urdf bundle request"  # also the row order of fuzz.csv
 read -r -a TARGETS <<< "${ADCC_FUZZ_TARGETS:-$ALL_TARGETS}"
 declare -A MAX_LEN=([scene_file]=8192 [urdf]=8192 [bundle]=16384 [request]=4096)
 
+# The code fuzzed is what the build below compiles: recorded before it, so an edit made while
+# it runs cannot mark the row (it did: 2026-12-22's bundle row, an edit to server/ during the build).
+COMMIT="$(git -C "$ROOT" rev-parse --short HEAD 2> /dev/null || echo unknown)"
+git -C "$ROOT" diff --quiet HEAD -- common server client idl tests/fuzz 2> /dev/null || COMMIT="$COMMIT+changes"
 mkdir -p "$BUILD"
 LAUNCHER=()
 if command -v ccache > /dev/null; then
@@ -72,8 +76,6 @@ HEADER="target,seconds,jobs,runs_asked,inputs_tried,inputs_per_s,seed_files,corp
 # processes that turned the leak check off (n/a).
 OLD_HEADER="target,seconds,jobs,runs_asked,inputs_tried,inputs_per_s,seed_files,corpus_after,coverage_edges,crashes,suppressed_urdfdom_leaks,suppressed_assimp_leaks,slow_units,finished_utc,commit"
 PROCESS_RUNS="${ADCC_FUZZ_PROCESS_RUNS:-250000}"
-COMMIT="$(git -C "$ROOT" rev-parse --short HEAD 2> /dev/null || echo unknown)"
-git -C "$ROOT" diff --quiet HEAD -- common server client idl tests/fuzz 2> /dev/null || COMMIT="$COMMIT+changes"
 STARTED="$(date -u +%Y-%m-%dT%H:%MZ)"
 NEW="$(mktemp)"
 trap 'rm -f "$NEW"' EXIT
