@@ -11,6 +11,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -77,18 +79,39 @@ class Reader {
   std::string_view rest_;
 };
 
-/// The loader's warnings, kept for the daemon's log (a worker has no log of its own).
+/// The longest prefix of `text` of at most `n` bytes that does not cut a UTF-8 sequence.
+std::string_view Utf8Prefix(std::string_view text, size_t n) {
+  if (text.size() <= n) return text;
+  while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
+  return text.substr(0, n);
+}
+
+/// The loader's warnings, kept for the daemon's log (a worker has no log of its own), at most
+/// kMaxLogLines of at most kMaxLogLineBytes each: a mesh that warns once per face must not
+/// make the answer, or the daemon's log, as large as the mesh.
 class CollectingLogger final : public Logger {
  public:
   explicit CollectingLogger(std::vector<std::pair<LogLevel, std::string>>* out) : out_(out) {}
   void Log(LogLevel level, std::string_view message) const override {
     std::lock_guard<std::mutex> lock(mutex_);
-    out_->emplace_back(level, std::string(message));
+    if (out_->size() + 1 >= kMaxLogLines) {
+      ++dropped_;
+      return;
+    }
+    out_->emplace_back(level, std::string(Utf8Prefix(message, kMaxLogLineBytes)));
+  }
+  /// Adds the line that says how many were dropped, if any were.
+  void Finish() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (dropped_ > 0)
+      out_->emplace_back(LogLevel::kWarn, std::to_string(dropped_) + " more loader messages not kept (at most " +
+                                              std::to_string(kMaxLogLines) + " per upload)");
   }
 
  private:
   std::vector<std::pair<LogLevel, std::string>>* out_;
   mutable std::mutex mutex_;
+  mutable size_t dropped_ = 0;
 };
 
 bool WriteAll(int fd, const void* data, size_t n) {
@@ -116,23 +139,6 @@ std::string Seconds(double s) {
   return buf;
 }
 
-/// Waits for `pid` until `deadline`, then kills it and waits for good. Returns the status.
-int Reap(pid_t pid, Clock::time_point deadline, bool* killed) {
-  int status = 0;
-  for (;;) {
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) return status;
-    if (r < 0 && errno != EINTR) return 0;
-    if (Clock::now() >= deadline) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  kill(pid, SIGKILL);
-  *killed = true;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return status;
-}
-
 /// SIGPIPE is blocked on this thread while it writes to a worker (a worker that died early
 /// must give EPIPE, not end the daemon); a pending one is consumed before unblocking.
 class SigpipeBlocked {
@@ -157,6 +163,69 @@ void CloseFd(int& fd) {
   if (fd >= 0) ::close(fd);
   fd = -1;
 }
+
+/// A started worker and the daemon's ends of its pipes. However CompileInWorker leaves (an
+/// early return, an exception such as bad_alloc while reading), the destructor closes the
+/// pipes and kills and reaps the worker: no descriptor and no process outlives the call.
+struct RunningWorker {
+  pid_t pid = -1;
+  int to = -1;    // its stdin
+  int from = -1;  // its frame
+  RunningWorker() = default;
+  RunningWorker(const RunningWorker&) = delete;
+  RunningWorker& operator=(const RunningWorker&) = delete;
+  ~RunningWorker() {
+    CloseFd(to);
+    CloseFd(from);
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      while (waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+      }
+    }
+  }
+  /// Waits for the worker until `deadline`, then kills it and waits for good. The exit status,
+  /// or nullopt with `*error` set when it cannot be known (waitpid failed: ECHILD when the
+  /// embedding program ignores SIGCHLD, so the kernel reaped the worker itself).
+  std::optional<int> Wait(Clock::time_point deadline, bool* killed, int* error) {
+    int status = 0;
+    const pid_t p = std::exchange(pid, -1);
+    for (;;) {
+      const pid_t r = waitpid(p, &status, WNOHANG);
+      if (r == p) return status;
+      if (r < 0 && errno != EINTR) {
+        *error = errno;
+        return std::nullopt;
+      }
+      if (Clock::now() >= deadline) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    kill(p, SIGKILL);
+    *killed = true;
+    for (;;) {
+      if (waitpid(p, &status, 0) == p) return status;
+      if (errno != EINTR) {
+        *error = errno;
+        return std::nullopt;
+      }
+    }
+  }
+};
+
+/// What a worker's exit status other than 0 means (CompileWorkerMain's returns).
+std::string WorkerExit(int code) {
+  switch (code) {
+    case 2: return "2: it was started with wrong arguments";
+    case 3: return "3: the daemon that started it was gone";
+    case 4: return "4: it could not write its answer";
+    case 5: return "5: it could not set up its stdout";
+    case 6: return "6: it could not set its limits (its message is in the daemon's stderr)";
+    default: return std::to_string(code);
+  }
+}
+
+/// A time limit a clock can hold: NaN, 0 or less and anything past kMaxCompileSeconds read
+/// as kMaxCompileSeconds (a duration of 1e10 s overflows steady_clock's nanoseconds).
+double ClampSeconds(double s) { return s > 0 && s < kMaxCompileSeconds ? s : kMaxCompileSeconds; }
 
 }  // namespace
 
@@ -217,8 +286,8 @@ SceneBundle DecodeBundle(std::string_view bytes) {
 
 CompileOutcome CompileHere(const SceneBundle& bundle) {
   CompileOutcome out;
+  const CollectingLogger logger(&out.log);
   try {
-    CollectingLogger logger(&out.log);
     LoadOptions o;
     o.logger = &logger;
     out.scene = CompileScene(LoadSceneBundle(bundle, o));
@@ -232,6 +301,10 @@ CompileOutcome CompileHere(const SceneBundle& bundle) {
   } catch (const std::exception& e) {
     out.status = Status::kFailed;
     out.message = e.what();
+  }
+  try {
+    logger.Finish();
+  } catch (const std::bad_alloc&) {  // the count of dropped lines is lost, nothing else
   }
   return out;
 }
@@ -254,13 +327,19 @@ CompileOutcome DecodeOutcome(std::string_view frame) {
     Reader r(frame);
     if (r.Take(sizeof kFrameMagic) != std::string_view(kFrameMagic, sizeof kFrameMagic))
       throw std::runtime_error("no frame magic");
+    // A worker reports only what happened inside it; timeouts, crashes, stops and sizes are the
+    // daemon's own findings, which a frame cannot claim.
     const uint64_t status = r.U64();
-    if (status > static_cast<uint64_t>(Status::kTooLarge))
+    if (status > static_cast<uint64_t>(Status::kOutOfMemory))
       throw std::runtime_error("status " + std::to_string(status));
-    for (uint64_t i = 0, n = r.U64(); i < n; ++i) {
+    const uint64_t lines = r.U64();
+    if (lines > kMaxLogLines) throw std::runtime_error(std::to_string(lines) + " log lines");
+    for (uint64_t i = 0; i < lines; ++i) {
       const uint64_t level = r.U64();
       if (level > static_cast<uint64_t>(LogLevel::kError)) throw std::runtime_error("log level " + std::to_string(level));
-      out.log.emplace_back(static_cast<LogLevel>(level), std::string(r.String()));
+      const std::string_view text = r.String();
+      if (text.size() > kMaxLogLineBytes) throw std::runtime_error("a log line of " + std::to_string(text.size()) + " bytes");
+      out.log.emplace_back(static_cast<LogLevel>(level), std::string(text));
     }
     out.message = r.String();
     const std::string_view blob = r.String();
@@ -289,16 +368,20 @@ CompileOutcome CompileInWorker(const std::string& worker, const std::string& enc
     out.worker_pid = pid;
     return out;
   };
+  RunningWorker w;
   int to_worker[2] = {-1, -1}, from_worker[2] = {-1, -1};
   if (pipe2(to_worker, O_CLOEXEC) != 0) return fail(Status::kFailed, std::string("pipe: ") + std::strerror(errno));
+  w.to = to_worker[1];
   if (pipe2(from_worker, O_CLOEXEC) != 0) {
     CloseFd(to_worker[0]);
-    CloseFd(to_worker[1]);
     return fail(Status::kFailed, std::string("pipe: ") + std::strerror(errno));
   }
+  w.from = from_worker[0];
 
   // The worker gets the two pipes as stdin and stdout, the daemon's stderr, nothing else (not
-  // the DDS sockets), default signal dispositions and an empty mask (adccd blocks SIGTERM).
+  // the DDS sockets), default signal dispositions, an empty mask (adccd blocks SIGTERM) and a
+  // process group of its own (a Ctrl-C at the daemon's terminal is the daemon's to handle: it
+  // stops, and the stop kills the worker).
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_adddup2(&fa, to_worker[0], 0);
@@ -312,8 +395,10 @@ CompileOutcome CompileInWorker(const std::string& worker, const std::string& enc
   for (int sig : {SIGPIPE, SIGINT, SIGTERM, SIGHUP}) sigaddset(&defaults, sig);
   posix_spawnattr_setsigmask(&attr, &none);
   posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-  const std::string seconds = Seconds(limits.seconds);
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
+  const double limit_seconds = ClampSeconds(limits.seconds);
+  const std::string seconds = Seconds(limit_seconds);
   std::vector<std::string> args = {worker,         "--seconds", seconds, "--memory-bytes",
                                    std::to_string(limits.memory_bytes), "--parent", std::to_string(getpid())};
   std::vector<char*> argv;
@@ -325,76 +410,88 @@ CompileOutcome CompileInWorker(const std::string& worker, const std::string& enc
   posix_spawnattr_destroy(&attr);
   CloseFd(to_worker[0]);
   CloseFd(from_worker[1]);
-  if (rc != 0) {
-    CloseFd(to_worker[1]);
-    CloseFd(from_worker[0]);
-    return fail(Status::kFailed, "cannot start the compile worker " + worker + ": " + std::strerror(rc));
-  }
+  if (rc != 0) return fail(Status::kFailed, "cannot start the compile worker " + worker + ": " + std::strerror(rc));
+  w.pid = pid;
   out.worker_pid = pid;
 
-  // Feed the bundle and read the answer in one poll loop (the worker reads all its input
-  // before it writes, but a worker that stops reading must not block this thread).
-  SigpipeBlocked no_sigpipe;
-  fcntl(to_worker[1], F_SETFL, O_NONBLOCK);
-  fcntl(from_worker[0], F_SETFL, O_NONBLOCK);
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(limits.seconds));
-  std::string frame;
-  size_t sent = 0;
-  std::optional<Status> ended;  // why the loop stopped early
-  char buf[1 << 16];
-  if (encoded_bundle.empty()) CloseFd(to_worker[1]);
-  while (from_worker[0] >= 0) {
-    if (stop && stop()) {
-      ended = Status::kStopped;
-      break;
-    }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-    if (left <= 0) {
-      ended = Status::kTimedOut;
-      break;
-    }
-    pollfd fds[2] = {{from_worker[0], POLLIN, 0}, {to_worker[1], POLLOUT, 0}};
-    const int n = poll(fds, to_worker[1] >= 0 ? 2 : 1, static_cast<int>(std::min<long long>(left, 100)));
-    if (n < 0 && errno != EINTR) return fail(Status::kFailed, std::string("poll: ") + std::strerror(errno));
-    if (to_worker[1] >= 0 && (fds[1].revents & (POLLOUT | POLLERR | POLLHUP))) {
-      const ssize_t w = ::write(to_worker[1], encoded_bundle.data() + sent,
-                                std::min<size_t>(encoded_bundle.size() - sent, size_t{1} << 20));
-      if (w > 0) sent += static_cast<size_t>(w);
-      if ((w < 0 && errno != EAGAIN && errno != EINTR) || sent == encoded_bundle.size()) CloseFd(to_worker[1]);
-    }
-    if (fds[0].revents & (POLLIN | POLLERR | POLLHUP)) {
-      const ssize_t r = ::read(from_worker[0], buf, sizeof buf);
-      if (r == 0) CloseFd(from_worker[0]);
-      if (r > 0) frame.append(buf, static_cast<size_t>(r));
-      if (r < 0 && errno != EAGAIN && errno != EINTR) CloseFd(from_worker[0]);
-      if (frame.size() > limits.max_output_bytes) {
-        ended = Status::kTooLarge;
+  const std::string limits_text =
+      "its limits: " + seconds + " s, " +
+      (limits.memory_bytes > 0 ? std::to_string(limits.memory_bytes >> 20) + " MiB" : std::string("no memory limit"));
+  try {
+    // Feed the bundle and read the answer in one poll loop (the worker reads all its input
+    // before it writes, but a worker that stops reading must not block this thread).
+    SigpipeBlocked no_sigpipe;
+    fcntl(w.to, F_SETFL, O_NONBLOCK);
+    fcntl(w.from, F_SETFL, O_NONBLOCK);
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit_seconds));
+    std::string frame;
+    size_t sent = 0;
+    std::optional<Status> ended;  // why the loop stopped early
+    char buf[1 << 16];
+    if (encoded_bundle.empty()) CloseFd(w.to);
+    while (w.from >= 0) {
+      if (stop && stop()) {
+        ended = Status::kStopped;
         break;
       }
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+      if (left <= 0) {
+        ended = Status::kTimedOut;
+        break;
+      }
+      pollfd fds[2] = {{w.from, POLLIN, 0}, {w.to, POLLOUT, 0}};
+      const int n = poll(fds, w.to >= 0 ? 2 : 1, static_cast<int>(std::min<long long>(left, 100)));
+      if (n < 0 && errno != EINTR) return fail(Status::kFailed, std::string("poll: ") + std::strerror(errno));
+      if (w.to >= 0 && (fds[1].revents & (POLLOUT | POLLERR | POLLHUP))) {
+        const ssize_t wrote = ::write(w.to, encoded_bundle.data() + sent,
+                                      std::min<size_t>(encoded_bundle.size() - sent, size_t{1} << 20));
+        if (wrote > 0) sent += static_cast<size_t>(wrote);
+        if ((wrote < 0 && errno != EAGAIN && errno != EINTR) || sent == encoded_bundle.size()) CloseFd(w.to);
+      }
+      if (fds[0].revents & (POLLIN | POLLERR | POLLHUP)) {
+        const ssize_t r = ::read(w.from, buf, sizeof buf);
+        if (r == 0) CloseFd(w.from);
+        if (r > 0) frame.append(buf, static_cast<size_t>(r));
+        if (r < 0 && errno != EAGAIN && errno != EINTR) CloseFd(w.from);
+        if (frame.size() > limits.max_output_bytes) {
+          ended = Status::kTooLarge;
+          break;
+        }
+      }
     }
+    CloseFd(w.to);
+    CloseFd(w.from);
+    bool killed = false;
+    int wait_error = 0;
+    if (ended) kill(pid, SIGKILL);
+    // After its last byte a worker only exits: a few seconds are plenty before it is killed.
+    const std::optional<int> status =
+        w.Wait(ended ? Clock::now() : Clock::now() + std::chrono::seconds(5), &killed, &wait_error);
+    const bool signalled = status && WIFSIGNALED(*status);
+    if (ended == Status::kStopped || (signalled && stop && stop()))
+      return fail(Status::kStopped, "the daemon shut down during the compile");
+    if (ended == Status::kTimedOut || (signalled && WTERMSIG(*status) == SIGXCPU))
+      return fail(Status::kTimedOut, "the compile took longer than its limit of " + seconds + " s");
+    if (ended == Status::kTooLarge)
+      return fail(Status::kTooLarge, "the compile worker's answer exceeds " + std::to_string(limits.max_output_bytes) +
+                                         " bytes (the limit per scene)");
+    if (signalled)
+      return fail(Status::kCrashed, "the compile worker died on " + SignalName(WTERMSIG(*status)) +
+                                        (killed ? " (it did not exit after its answer)" : "") + "; " + limits_text);
+    if (status && WIFEXITED(*status) && WEXITSTATUS(*status) != 0)
+      return fail(Status::kFailed, "the compile worker exited with status " + WorkerExit(WEXITSTATUS(*status)));
+    // Exited 0, or an exit status that cannot be known: the frame, validated, decides.
+    CompileOutcome decoded = DecodeOutcome(frame);
+    if (!status && decoded.status == Status::kFailed)
+      decoded.message += std::string(" (the worker's exit status is unknown: waitpid: ") + std::strerror(wait_error) + ")";
+    decoded.worker_pid = pid;
+    return decoded;
+  } catch (const std::bad_alloc&) {
+    return fail(Status::kFailed, "the daemon ran out of memory reading the compile worker's answer");
+  } catch (const std::exception& e) {
+    return fail(Status::kFailed, std::string("running the compile worker: ") + e.what());
   }
-  CloseFd(to_worker[1]);
-  CloseFd(from_worker[0]);
-  bool killed = false;
-  if (ended) kill(pid, SIGKILL);
-  // After its last byte a worker only exits: a second or so is plenty before it is killed.
-  const int status = Reap(pid, ended ? Clock::now() : std::min(deadline, Clock::now() + std::chrono::seconds(5)), &killed);
-  if (ended == Status::kStopped) return fail(Status::kStopped, "the daemon shut down during the compile");
-  if (ended == Status::kTimedOut || (WIFSIGNALED(status) && WTERMSIG(status) == SIGXCPU))
-    return fail(Status::kTimedOut, "the compile took longer than its limit of " + seconds + " s");
-  if (ended == Status::kTooLarge)
-    return fail(Status::kTooLarge, "the compile worker's answer exceeds " + std::to_string(limits.max_output_bytes) +
-                                       " bytes (the limit per scene)");
-  if (WIFSIGNALED(status))
-    return fail(Status::kCrashed, "the compile worker died on " + SignalName(WTERMSIG(status)) +
-                                      (killed ? " (it did not exit after its answer)" : "") + "; its limits: " +
-                                      seconds + " s, " + std::to_string(limits.memory_bytes >> 20) + " MiB");
-  if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
-    return fail(Status::kFailed, "the compile worker exited with status " + std::to_string(WEXITSTATUS(status)));
-  CompileOutcome decoded = DecodeOutcome(frame);
-  decoded.worker_pid = pid;
-  return decoded;
 }
 
 int CompileWorkerMain(int argc, char** argv) {
@@ -416,18 +513,27 @@ int CompileWorkerMain(int argc, char** argv) {
   // Dies with the daemon's compile thread; a daemon gone before this line is noticed here.
   prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (parent > 0 && getppid() != parent) return 3;
-  const rlimit no_core{0, 0};
-  setrlimit(RLIMIT_CORE, &no_core);  // an abort in a library leaves no core file per upload
-  if (seconds > 0) {
-    const rlim_t cpu = static_cast<rlim_t>(std::ceil(seconds)) + 1;
-    const rlimit r{cpu, cpu + 1};  // SIGXCPU at the soft limit (the daemon's deadline comes first)
-    setrlimit(RLIMIT_CPU, &r);
-  }
+  // Limits only ever lower what the daemon was started with (raising a hard limit needs
+  // privileges), so a daemon under a tighter ulimit still gets working workers.
+  auto limit = [](int resource, const char* name, rlim_t value, rlim_t hard) {
+    rlimit r{value, hard};
+    rlimit now{};
+    if (getrlimit(resource, &now) == 0 && now.rlim_max != RLIM_INFINITY) {
+      r.rlim_max = std::min(r.rlim_max, now.rlim_max);
+      r.rlim_cur = std::min(r.rlim_cur, r.rlim_max);
+    }
+    if (setrlimit(resource, &r) == 0) return true;
+    std::fprintf(stderr, "adcc-compile-worker: setrlimit(%s, %llu): %s\n", name, static_cast<unsigned long long>(value),
+                 std::strerror(errno));
+    return false;
+  };
+  // An abort in a library leaves no core file per upload.
+  if (!limit(RLIMIT_CORE, "RLIMIT_CORE", 0, 0)) return 6;
+  // SIGXCPU at the soft limit, a backstop: the daemon's wall-clock deadline comes first.
+  const rlim_t cpu = static_cast<rlim_t>(std::ceil(ClampSeconds(seconds))) + 1;
+  if (!limit(RLIMIT_CPU, "RLIMIT_CPU", cpu, cpu + 1)) return 6;
 #ifndef ADCC_SANITIZED  // a sanitizer's shadow memory is terabytes of address space
-  if (memory > 0) {
-    const rlimit r{memory, memory};
-    setrlimit(RLIMIT_AS, &r);
-  }
+  if (memory > 0 && !limit(RLIMIT_AS, "RLIMIT_AS", memory, memory)) return 6;
 #endif
   // The frame goes out on a copy of stdout, and stdout itself becomes stderr: a library that
   // prints (console_bridge sends info lines to stdout) lands in the daemon's log, not the frame.
@@ -446,6 +552,10 @@ int CompileWorkerMain(int argc, char** argv) {
       if (std::string_view(test) == "abort") std::abort();
       if (std::string_view(test) == "hang")
         for (;;) pause();
+      if (std::string_view(test) == "spin") {
+        std::atomic<uint64_t> spins{0};  // an atomic: a loop with no side effect may be elided
+        for (;;) spins.fetch_add(1, std::memory_order_relaxed);
+      }
       if (std::string_view(test) == "noisy") {
         std::fputs("adcc-compile-worker: noise on stdout, as a library might print\n", stdout);
         std::fflush(stdout);

@@ -26,9 +26,16 @@
 
 namespace adcc::server {
 
+/// The longest time limit a compile can have (NaN, 0 or less read as this too).
+constexpr double kMaxCompileSeconds = 1e6;
+/// What one compile's answer may carry of the loader's messages: lines past the limit are
+/// counted in one last line, longer lines cut (at a UTF-8 boundary).
+constexpr size_t kMaxLogLines = 1000;
+constexpr size_t kMaxLogLineBytes = 4096;
+
 struct CompileLimits {
   double seconds = 300;                   ///< wall clock (and CPU time) for one upload
-  size_t memory_bytes = size_t{4} << 30;  ///< the worker's address space (RLIMIT_AS)
+  size_t memory_bytes = size_t{4} << 30;  ///< the worker's address space (RLIMIT_AS; 0: none)
   size_t max_output_bytes = size_t{1} << 30;  ///< what the daemon reads back (a scene + log)
 };
 
@@ -68,15 +75,19 @@ bool WriteOutcome(int fd, const CompileOutcome& outcome);
 CompileOutcome DecodeOutcome(std::string_view frame);
 
 /// Runs `worker` (the adcc-compile-worker executable) on `encoded_bundle` with `limits`;
-/// `stop` is polled about every 100 ms and kills the worker when it returns true. Never
-/// throws for anything the worker does.
+/// `stop` is polled about every 100 ms and kills the worker when it returns true. Nothing the
+/// worker does makes it throw, and whichever way it returns, the worker has been reaped and
+/// its pipes closed. A frame cannot claim kTimedOut, kCrashed, kStopped or kTooLarge: those
+/// are this side's findings.
 CompileOutcome CompileInWorker(const std::string& worker, const std::string& encoded_bundle,
                                const CompileLimits& limits, const std::function<bool()>& stop);
 
 /// The worker executable's main: `adcc-compile-worker --seconds S --memory-bytes N --parent PID`,
 /// an encoded bundle on stdin, one outcome frame on stdout (what the libraries print to stdout
-/// goes to stderr). The environment variable ADCC_TEST_COMPILE_WORKER=abort|hang|noisy makes it
-/// abort, hang, or print to stdout after reading its input, for the tests of the sandbox
+/// goes to stderr). Exit status 0 with a frame written; 2 wrong arguments, 3 the parent gone, 4 the
+/// frame not written, 5 stdout not set up, 6 a limit not set. The environment variable
+/// ADCC_TEST_COMPILE_WORKER=abort|hang|spin|noisy makes it abort, sleep, burn CPU, or print to
+/// stdout after reading its input, for the tests of the sandbox
 /// (tests/service/compile_sandbox_test.cc).
 int CompileWorkerMain(int argc, char** argv);
 

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "adcc/server/server.h"
+#include "compile_sandbox.h"  // kMaxCompileSeconds
 
 namespace {
 
@@ -98,7 +99,7 @@ int main(int argc, char** argv) {
                  "default: beside adccd)")
       ->capture_default_str();
   app.add_option("--compile-seconds", cfg.compile_seconds, "time limit of one upload's compile, seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(0.01, adcc::server::kMaxCompileSeconds))
       ->capture_default_str();
   AddMebibytes(app, "--compile-memory-mb", cfg.compile_memory_bytes,
                "memory (address space) limit of one upload's compile, in MiB (default 4096)");
@@ -108,6 +109,9 @@ int main(int argc, char** argv) {
 
   try {
     cfg.log_level = adcc::server::ParseLogLevel(level);
+    if (cfg.compile_memory_bytes < (size_t{64} << 20))
+      throw std::runtime_error("--compile-memory-mb: at least 64 (a worker has more than a few MiB mapped before it "
+                               "reads its upload)");
     if (!cfg.compile_worker.empty() && access(cfg.compile_worker.c_str(), X_OK) != 0)
       throw std::runtime_error("--compile-worker " + cfg.compile_worker + ": not an executable file");
     if (worker_option->count() == 0 && cfg.compile_worker.empty())

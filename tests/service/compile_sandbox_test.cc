@@ -3,7 +3,12 @@
 // garbage) becomes a status, never a crash or a hang of the caller. The daemon's side of it is
 // in service_test.cc (ServiceTest.ACompileWorkerThatCrashesOrHangsLeavesTheDaemonServing).
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +18,8 @@
 #include "adcc/scene/scene_bundle.h"
 #include "compile_sandbox.h"
 #include "test_util.h"
+
+extern char** environ;
 
 namespace adcc::server {
 namespace {
@@ -39,6 +46,39 @@ SceneBundle GarbageMesh() {
 
 CompileOutcome InWorker(const SceneBundle& b, CompileLimits limits = {}, std::function<bool()> stop = {}) {
   return CompileInWorker(ADCC_COMPILE_WORKER_PATH, EncodeBundle(b), limits, stop);
+}
+
+/// A stand-in worker: a shell script with `body`, removed at the end.
+class ScriptWorker {
+ public:
+  ScriptWorker(const std::string& name, const std::string& body) : path_(testing::TempDir() + name) {
+    std::ofstream(path_) << "#!/bin/sh\n" << body << "\n";
+    std::filesystem::permissions(path_, std::filesystem::perms::owner_all);
+  }
+  ~ScriptWorker() { std::filesystem::remove(path_); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+/// True when no process `pid` is left (killed and reaped, not a zombie).
+bool Gone(int pid) { return pid > 0 && kill(pid, 0) != 0 && errno == ESRCH; }
+
+/// The frame WriteOutcome writes for `o`, captured through a pipe.
+std::string FrameOf(const CompileOutcome& o) {
+  int fds[2];
+  if (pipe(fds) != 0) return {};
+  std::string frame;
+  std::thread reader([&] {
+    char buf[4096];
+    for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) frame.append(buf, static_cast<size_t>(n));
+  });
+  const bool written = WriteOutcome(fds[1], o);
+  close(fds[1]);
+  reader.join();
+  close(fds[0]);
+  return written ? frame : std::string();
 }
 
 TEST(CompileSandbox, BundlesRoundTripThroughTheirEncodingAndEveryTruncationIsRefused) {
@@ -126,6 +166,90 @@ TEST(CompileSandbox, AStopKillsTheWorker) {
   const CompileOutcome o = InWorker(SmallScene(), {}, [&polls] { return ++polls >= 3; });
   EXPECT_EQ(o.status, Status::kStopped) << o.message;
   EXPECT_GE(polls, 3);
+  EXPECT_TRUE(Gone(o.worker_pid)) << o.worker_pid;
+}
+
+TEST(CompileSandbox, AWorkerThatStopsReadingIsKilledAtTheTimeLimit) {
+  // A bundle far larger than a pipe holds, to a worker that never reads it: the writes must
+  // not block the daemon's thread past the deadline.
+  SceneBundle big = SmallScene();
+  big.files.push_back({"padding.bin", std::string(size_t{8} << 20, 'x')});
+  const ScriptWorker deaf("adcc-deaf-worker.sh", "exec sleep 60");
+  CompileLimits limits;
+  limits.seconds = 0.5;
+  const CompileOutcome o = CompileInWorker(deaf.path(), EncodeBundle(big), limits, {});
+  EXPECT_EQ(o.status, Status::kTimedOut) << o.message;
+  EXPECT_TRUE(Gone(o.worker_pid)) << o.worker_pid;
+}
+
+TEST(CompileSandbox, TheWorkerEnforcesItsOwnCpuLimit) {
+  // The CPU limit is a backstop behind the daemon's deadline, so CompileInWorker never waits
+  // long enough to see it: run the worker by hand, burning CPU, with a 1 s limit (SIGXCPU at
+  // ceil(1) + 1 = 2 s of CPU).
+  WorkerMode spin("spin");
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  std::string worker = ADCC_COMPILE_WORKER_PATH;
+  std::vector<std::string> args = {worker, "--seconds", "1", "--memory-bytes", "0"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawn(&pid, worker.c_str(), &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << status;
+  EXPECT_EQ(WTERMSIG(status), SIGXCPU);
+  // And the daemon's side reads SIGXCPU as the time limit, not as a library fault.
+  const ScriptWorker xcpu("adcc-xcpu-worker.sh", "kill -XCPU $$");
+  const CompileOutcome o = CompileInWorker(xcpu.path(), EncodeBundle(SmallScene()), {}, {});
+  EXPECT_EQ(o.status, Status::kTimedOut) << o.message;
+}
+
+TEST(CompileSandbox, AnyTimeLimitIsOneAClockCanHold) {
+  // 1e12 s overflows steady_clock's nanoseconds: read as the longest limit, not as one past.
+  for (double seconds : {1e12, HUGE_VAL, std::nan(""), -1.0}) {
+    CompileLimits limits;
+    limits.seconds = seconds;
+    const CompileOutcome o = InWorker(SmallScene(), limits);
+    EXPECT_EQ(o.status, Status::kOk) << seconds << ": " << o.message;
+  }
+}
+
+TEST(CompileSandbox, AWorkersExitStatusIsExplained) {
+  const ScriptWorker no_limits("adcc-exit6-worker.sh", "cat >/dev/null; exit 6");
+  const CompileOutcome o = CompileInWorker(no_limits.path(), EncodeBundle(SmallScene()), {}, {});
+  EXPECT_EQ(o.status, Status::kFailed);
+  EXPECT_NE(o.message.find("status 6: it could not set its limits"), std::string::npos) << o.message;
+}
+
+TEST(CompileSandbox, TheLoadersMessagesAreBounded) {
+  // An SRDF naming thousands of links the robot lacks: one warning, cut to the line limit.
+  SceneBundle b = SmallScene();
+  bool found = false;
+  for (BundleFile& f : b.files) {
+    if (!f.path.ends_with("arm3r.srdf")) continue;
+    std::string pairs;
+    for (int i = 0; i < 2000; ++i)
+      pairs += "<disable_collisions link1=\"ghost_" + std::to_string(i) + "\" link2=\"link_1\" reason=\"Never\"/>";
+    const size_t end = f.bytes.rfind("</robot>");
+    ASSERT_NE(end, std::string::npos);
+    f.bytes.insert(end, pairs);
+    found = true;
+  }
+  ASSERT_TRUE(found);
+  for (const CompileOutcome& o : {CompileHere(b), InWorker(b)}) {
+    ASSERT_EQ(o.status, Status::kOk) << o.message;
+    ASSERT_FALSE(o.log.empty());
+    bool cut = false;  // the warning names all 2,000 (some 24 KB), so it was cut to the limit
+    for (const auto& [level, text] : o.log) {
+      EXPECT_LE(text.size(), kMaxLogLineBytes);
+      cut = cut || (text.find("ghost_") != std::string::npos && text.size() + 8 > kMaxLogLineBytes);
+    }
+    EXPECT_TRUE(cut);
+  }
 }
 
 TEST(CompileSandbox, TheMemoryLimitIsAnErrorAnswer) {
@@ -166,18 +290,8 @@ TEST(CompileSandbox, AWorkerThatBreaksTheProtocolIsAFailureNamingWhy) {
 TEST(CompileSandbox, MalformedFramesAreFailuresNotScenes) {
   const CompileOutcome good = CompileHere(SmallScene());
   ASSERT_EQ(good.status, Status::kOk);
-  // The frame the worker would write, captured through a pipe.
-  int fds[2];
-  ASSERT_EQ(pipe(fds), 0);
-  std::string frame;
-  std::thread reader([&] {
-    char buf[4096];
-    for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) frame.append(buf, static_cast<size_t>(n));
-  });
-  ASSERT_TRUE(WriteOutcome(fds[1], good));
-  close(fds[1]);
-  reader.join();
-  close(fds[0]);
+  const std::string frame = FrameOf(good);
+  ASSERT_FALSE(frame.empty());
   const CompileOutcome back = DecodeOutcome(frame);
   ASSERT_EQ(back.status, Status::kOk) << back.message;
   EXPECT_EQ(back.scene.id(), good.scene.id());
@@ -186,9 +300,27 @@ TEST(CompileSandbox, MalformedFramesAreFailuresNotScenes) {
   std::string flipped = frame;
   flipped[flipped.size() - 100] ^= 0x5a;  // inside the scene blob: its validation refuses it
   EXPECT_EQ(DecodeOutcome(flipped).status, Status::kFailed);
-  std::string bad_status = frame;
-  bad_status[8] = 99;
-  EXPECT_EQ(DecodeOutcome(bad_status).status, Status::kFailed);
+  // A status out of range, or one only the daemon's side can find (a frame claiming a timeout,
+  // a crash, a stop or an oversized answer).
+  for (int status : {99, 4, 5, 6, 7}) {
+    std::string bad_status = frame;
+    bad_status[8] = static_cast<char>(status);
+    EXPECT_EQ(DecodeOutcome(bad_status).status, Status::kFailed) << status;
+  }
+}
+
+TEST(CompileSandbox, AFrameCarriesNoMoreLogThanAWorkerKeeps) {
+  CompileOutcome o;
+  o.status = Status::kInvalid;
+  o.message = "m";
+  o.log.assign(kMaxLogLines, {LogLevel::kWarn, std::string(kMaxLogLineBytes, 'w')});
+  EXPECT_EQ(DecodeOutcome(FrameOf(o)).status, Status::kInvalid) << "the most a worker writes";
+  o.log.emplace_back(LogLevel::kWarn, "one line too many");
+  const CompileOutcome too_many = DecodeOutcome(FrameOf(o));
+  EXPECT_EQ(too_many.status, Status::kFailed);
+  EXPECT_NE(too_many.message.find("log lines"), std::string::npos) << too_many.message;
+  o.log.assign(1, {LogLevel::kWarn, std::string(kMaxLogLineBytes + 1, 'w')});
+  EXPECT_EQ(DecodeOutcome(FrameOf(o)).status, Status::kFailed);
 }
 
 }  // namespace

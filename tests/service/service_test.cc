@@ -972,31 +972,27 @@ TEST_F(ServiceTest, ACompileWorkerThatCrashesOrHangsLeavesTheDaemonServing) {
     daemon = std::make_unique<test::Daemon>(args);
     unsetenv("ADCC_TEST_COMPILE_WORKER");
   };
+  // The upload is answered `code`, with a message that says `says`.
+  auto refused = [&](Client& client, ErrorCode code, const std::string& says) {
+    try {
+      client.UploadScene(upload);
+      ADD_FAILURE() << "an upload compiled by a worker that cannot compile";
+    } catch (const ClientError& e) {
+      EXPECT_EQ(e.code(), code) << e.what();
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
   {
     start("abort", {"--threads", "1", "--preload", "builtin:demo"});
     Client client(daemon->client_options());
-    for (int k = 0; k < 2; ++k) {  // and the next upload is answered the same way
-      try {
-        client.UploadScene(upload);
-        ADD_FAILURE() << "an upload compiled by an aborting worker";
-      } catch (const ClientError& e) {
-        EXPECT_EQ(e.code(), ErrorCode::kSceneInvalid) << e.what();
-        EXPECT_NE(std::string(e.what()).find("SIGABRT"), std::string::npos) << e.what();
-      }
-    }
+    for (int k = 0; k < 2; ++k) refused(client, ErrorCode::kSceneInvalid, "SIGABRT");  // the next one too
     serves(client);
     EXPECT_TRUE(daemon->WaitForLog("\"status\":\"crashed\"", 2s)) << daemon->log();
   }
   {
     start("hang", {"--threads", "1", "--preload", "builtin:demo", "--compile-seconds", "1"});
     Client client(daemon->client_options());
-    try {
-      client.UploadScene(upload);
-      ADD_FAILURE() << "an upload compiled by a hanging worker";
-    } catch (const ClientError& e) {
-      EXPECT_EQ(e.code(), ErrorCode::kTooLarge) << e.what();
-      EXPECT_NE(std::string(e.what()).find("longer than its limit of 1 s"), std::string::npos) << e.what();
-    }
+    refused(client, ErrorCode::kTooLarge, "longer than its limit of 1 s");
     serves(client);
   }
   {
@@ -1015,7 +1011,7 @@ TEST_F(ServiceTest, ACompileWorkerThatCrashesOrHangsLeavesTheDaemonServing) {
     const int status = daemon->Stop(SIGTERM);  // SIGKILL after 5 s
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status << "\n" << daemon->log();
     ASSERT_EQ(pending.wait_for(60s), std::future_status::ready);
-    EXPECT_NE(pending.get(), ErrorCode::kOk);
+    EXPECT_EQ(pending.get(), ErrorCode::kUnavailable) << "answered as a shutdown, not timed out\n" << daemon->log();
   }
 }
 
