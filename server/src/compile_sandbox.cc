@@ -46,7 +46,10 @@ namespace {
 using Status = CompileOutcome::Status;
 using Clock = std::chrono::steady_clock;
 
-constexpr char kFrameMagic[8] = {'A', 'D', 'C', 'C', 'C', 'W', '1', '\0'};
+constexpr char kFrameMagic[8] = {'A', 'D', 'C', 'C', 'C', 'W', '2', '\0'};
+/// A frame begins with its magic and the size of the rest, so the daemon refuses an oversized
+/// answer before reading it and reads a good one into one buffer of the right size.
+constexpr size_t kFrameHeaderBytes = sizeof kFrameMagic + sizeof(uint64_t);
 
 // --- reading and writing length-prefixed fields ------------------------------------------
 
@@ -211,6 +214,15 @@ struct RunningWorker {
   }
 };
 
+/// The whole frame's size, from its first kFrameHeaderBytes; nullopt when they are not a frame's.
+std::optional<uint64_t> FrameSize(std::string_view header) {
+  if (header.substr(0, sizeof kFrameMagic) != std::string_view(kFrameMagic, sizeof kFrameMagic)) return std::nullopt;
+  uint64_t rest = 0;
+  std::memcpy(&rest, header.data() + sizeof kFrameMagic, sizeof rest);
+  if (rest > UINT64_MAX - kFrameHeaderBytes) return UINT64_MAX;
+  return kFrameHeaderBytes + rest;
+}
+
 /// What a worker's exit status other than 0 means (CompileWorkerMain's returns).
 std::string WorkerExit(int code) {
   switch (code) {
@@ -309,14 +321,17 @@ CompileOutcome CompileHere(const SceneBundle& bundle) {
   return out;
 }
 
-// Frame: magic, status, log lines (level, text), message, scene blob (empty unless kOk).
+// Frame: magic, the size of the rest, status, log lines (level, text), message, scene blob
+// (empty unless kOk).
 bool WriteOutcome(int fd, const CompileOutcome& o) {
-  if (!WriteAll(fd, kFrameMagic, sizeof kFrameMagic) || !WriteU64(fd, static_cast<uint64_t>(o.status)) ||
-      !WriteU64(fd, o.log.size()))
+  const std::span<const std::byte> blob = o.scene.valid() ? o.scene.bytes() : std::span<const std::byte>{};
+  uint64_t rest = 8 + 8 + 8 + o.message.size() + 8 + blob.size();
+  for (const auto& line : o.log) rest += 8 + 8 + line.second.size();
+  if (!WriteAll(fd, kFrameMagic, sizeof kFrameMagic) || !WriteU64(fd, rest) ||
+      !WriteU64(fd, static_cast<uint64_t>(o.status)) || !WriteU64(fd, o.log.size()))
     return false;
   for (const auto& [level, text] : o.log)
     if (!WriteU64(fd, static_cast<uint64_t>(level)) || !WriteString(fd, text)) return false;
-  const std::span<const std::byte> blob = o.scene.valid() ? o.scene.bytes() : std::span<const std::byte>{};
   return WriteString(fd, o.message) &&
          WriteString(fd, std::string_view(reinterpret_cast<const char*>(blob.data()), blob.size()));
 }
@@ -327,6 +342,9 @@ CompileOutcome DecodeOutcome(std::string_view frame) {
     Reader r(frame);
     if (r.Take(sizeof kFrameMagic) != std::string_view(kFrameMagic, sizeof kFrameMagic))
       throw std::runtime_error("no frame magic");
+    if (const uint64_t rest = r.U64(); rest != frame.size() - kFrameHeaderBytes)
+      throw std::runtime_error("a frame of " + std::to_string(rest) + " bytes after its header, with " +
+                               std::to_string(frame.size() - kFrameHeaderBytes));
     // A worker reports only what happened inside it; timeouts, crashes, stops and sizes are the
     // daemon's own findings, which a frame cannot claim.
     const uint64_t status = r.U64();
@@ -426,8 +444,10 @@ CompileOutcome CompileInWorker(const std::string& worker, const std::string& enc
     const auto deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit_seconds));
     std::string frame;
+    std::optional<uint64_t> frame_size;  // once its header is in
     size_t sent = 0;
     std::optional<Status> ended;  // why the loop stopped early
+    std::string malformed;        // with ended == kFailed
     char buf[1 << 16];
     if (encoded_bundle.empty()) CloseFd(w.to);
     while (w.from >= 0) {
@@ -454,8 +474,22 @@ CompileOutcome CompileInWorker(const std::string& worker, const std::string& enc
         if (r == 0) CloseFd(w.from);
         if (r > 0) frame.append(buf, static_cast<size_t>(r));
         if (r < 0 && errno != EAGAIN && errno != EINTR) CloseFd(w.from);
-        if (frame.size() > limits.max_output_bytes) {
-          ended = Status::kTooLarge;
+        if (!frame_size && frame.size() >= kFrameHeaderBytes) {
+          frame_size = FrameSize(frame);
+          if (!frame_size) {
+            ended = Status::kFailed;
+            malformed = "no frame magic";
+            break;
+          }
+          if (*frame_size > limits.max_output_bytes) {
+            ended = Status::kTooLarge;
+            break;
+          }
+          frame.reserve(*frame_size);
+        }
+        if (frame_size && frame.size() > *frame_size) {
+          ended = Status::kFailed;
+          malformed = "more than the " + std::to_string(*frame_size) + " bytes its header announced";
           break;
         }
       }
@@ -474,8 +508,10 @@ CompileOutcome CompileInWorker(const std::string& worker, const std::string& enc
     if (ended == Status::kTimedOut || (signalled && WTERMSIG(*status) == SIGXCPU))
       return fail(Status::kTimedOut, "the compile took longer than its limit of " + seconds + " s");
     if (ended == Status::kTooLarge)
-      return fail(Status::kTooLarge, "the compile worker's answer exceeds " + std::to_string(limits.max_output_bytes) +
-                                         " bytes (the limit per scene)");
+      return fail(Status::kTooLarge, "the compile worker's answer of " + std::to_string(*frame_size) +
+                                         " bytes exceeds " + std::to_string(limits.max_output_bytes) +
+                                         " (the limit per scene)");
+    if (ended == Status::kFailed) return fail(Status::kFailed, "the compile worker's answer is malformed: " + malformed);
     if (signalled)
       return fail(Status::kCrashed, "the compile worker died on " + SignalName(WTERMSIG(*status)) +
                                         (killed ? " (it did not exit after its answer)" : "") + "; " + limits_text);

@@ -273,18 +273,32 @@ TEST(CompileSandbox, AWorkerThatBreaksTheProtocolIsAFailureNamingWhy) {
   o = CompileInWorker("/nonexistent/adcc-compile-worker", input, {}, {});
   EXPECT_EQ(o.status, Status::kFailed);
   EXPECT_NE(o.message.find("/nonexistent/adcc-compile-worker"), std::string::npos) << o.message;
-  // An answer too long for the limit: a worker that writes forever.
-  const std::string endless = testing::TempDir() + "adcc-endless-worker.sh";
+  // A worker that writes garbage forever is stopped at its first bytes.
   {
-    std::ofstream f(endless);
-    f << "#!/bin/sh\nexec yes\n";
+    const ScriptWorker endless("adcc-endless-worker.sh", "exec yes");
+    o = CompileInWorker(endless.path(), input, {}, {});
+    EXPECT_EQ(o.status, Status::kFailed);
+    EXPECT_NE(o.message.find("no frame magic"), std::string::npos) << o.message;
   }
-  std::filesystem::permissions(endless, std::filesystem::perms::owner_all);
-  CompileLimits small;
-  small.max_output_bytes = 1 << 20;
-  o = CompileInWorker(endless, input, small, {});
-  EXPECT_EQ(o.status, Status::kTooLarge) << o.message;
-  std::filesystem::remove(endless);
+  // A frame announcing more than the limit is refused before it is read (the worker then
+  // sleeps: only the announcement can end the call before its 20 s).
+  CompileLimits limits;
+  limits.seconds = 20;
+  {
+    const ScriptWorker huge("adcc-huge-worker.sh",
+                            "printf 'ADCCCW2\\000\\377\\377\\377\\377\\377\\377\\377\\177'; exec sleep 60");
+    o = CompileInWorker(huge.path(), input, limits, {});
+    EXPECT_EQ(o.status, Status::kTooLarge) << o.message;
+    EXPECT_NE(o.message.find("exceeds"), std::string::npos) << o.message;
+  }
+  // A frame that goes on past its announced size.
+  {
+    const ScriptWorker longer("adcc-longer-worker.sh",
+                              "printf 'ADCCCW2\\000\\030\\000\\000\\000\\000\\000\\000\\000'; exec yes");
+    o = CompileInWorker(longer.path(), input, limits, {});
+    EXPECT_EQ(o.status, Status::kFailed) << o.message;
+    EXPECT_NE(o.message.find("more than the 40 bytes its header announced"), std::string::npos) << o.message;
+  }
 }
 
 TEST(CompileSandbox, MalformedFramesAreFailuresNotScenes) {
@@ -304,7 +318,7 @@ TEST(CompileSandbox, MalformedFramesAreFailuresNotScenes) {
   // a crash, a stop or an oversized answer).
   for (int status : {99, 4, 5, 6, 7}) {
     std::string bad_status = frame;
-    bad_status[8] = static_cast<char>(status);
+    bad_status[16] = static_cast<char>(status);  // after the magic and the size
     EXPECT_EQ(DecodeOutcome(bad_status).status, Status::kFailed) << status;
   }
 }
