@@ -27,6 +27,7 @@
 #include <thread>
 
 #include "adcc/core/errors.h"
+#include "adcc/core/utf8.h"
 #include "adcc/scene/scene_compiler.h"
 
 extern char** environ;
@@ -81,13 +82,6 @@ class Reader {
  private:
   std::string_view rest_;
 };
-
-/// The longest prefix of `text` of at most `n` bytes that does not cut a UTF-8 sequence.
-std::string_view Utf8Prefix(std::string_view text, size_t n) {
-  if (text.size() <= n) return text;
-  while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
-  return text.substr(0, n);
-}
 
 /// The loader's warnings, kept for the daemon's log (a worker has no log of its own), at most
 /// kMaxLogLines of at most kMaxLogLineBytes each: a mesh that warns once per face must not
@@ -339,12 +333,13 @@ bool WriteOutcome(int fd, const CompileOutcome& o) {
 CompileOutcome DecodeOutcome(std::string_view frame) {
   CompileOutcome out;
   try {
-    Reader r(frame);
-    if (r.Take(sizeof kFrameMagic) != std::string_view(kFrameMagic, sizeof kFrameMagic))
-      throw std::runtime_error("no frame magic");
-    if (const uint64_t rest = r.U64(); rest != frame.size() - kFrameHeaderBytes)
-      throw std::runtime_error("a frame of " + std::to_string(rest) + " bytes after its header, with " +
-                               std::to_string(frame.size() - kFrameHeaderBytes));
+    if (frame.size() < kFrameHeaderBytes) throw std::runtime_error("truncated (" + std::to_string(frame.size()) + " bytes)");
+    const std::optional<uint64_t> size = FrameSize(frame);
+    if (!size) throw std::runtime_error("no frame magic");
+    if (*size != frame.size())
+      throw std::runtime_error("a frame announcing " + std::to_string(*size) + " bytes, with " +
+                               std::to_string(frame.size()));
+    Reader r(frame.substr(kFrameHeaderBytes));
     // A worker reports only what happened inside it; timeouts, crashes, stops and sizes are the
     // daemon's own findings, which a frame cannot claim.
     const uint64_t status = r.U64();

@@ -85,6 +85,18 @@ TEST(Utf8, InputErrorHasNoNulToCutItsMessageShort) {
   EXPECT_EQ(ValidUtf8WithoutNul("plain"), "plain");
 }
 
+TEST(Utf8, APrefixNeverCutsASequenceInHalf) {
+  const std::string text = "ab\xC3\xA9\xE2\x82\xAC";  // "ab", U+00E9 (2 bytes), U+20AC (3 bytes)
+  EXPECT_EQ(Utf8Prefix(text, 100), text);
+  EXPECT_EQ(Utf8Prefix(text, 7), text);
+  EXPECT_EQ(Utf8Prefix(text, 6), "ab\xC3\xA9");
+  EXPECT_EQ(Utf8Prefix(text, 5), "ab\xC3\xA9");
+  EXPECT_EQ(Utf8Prefix(text, 4), "ab\xC3\xA9");
+  EXPECT_EQ(Utf8Prefix(text, 3), "ab");
+  EXPECT_EQ(Utf8Prefix(text, 0), "");
+  for (size_t n = 0; n <= text.size(); ++n) EXPECT_TRUE(IsValidUtf8(Utf8Prefix(text, n))) << n;
+}
+
 TEST(FormatNumber, ShortestRoundTrip) {
   EXPECT_EQ(FormatNumber(1e308), "1e+308");
   EXPECT_EQ(FormatNumber(-1e308), "-1e+308");

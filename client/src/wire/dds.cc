@@ -347,12 +347,9 @@ void Waitset::AttachStatus(const Entity& entity, uint32_t mask) {
 void Waitset::Wake() { dds_set_guardcondition(guard_.get(), true); }
 
 void CopyBounded(char* dst, size_t n, const std::string& s) {
-  size_t len = std::min(s.size(), n - 1);
-  // Do not cut a UTF-8 sequence in half: back up over continuation bytes.
-  if (len < s.size())
-    while (len > 0 && (static_cast<unsigned char>(s[len]) & 0xC0) == 0x80) --len;
-  std::memcpy(dst, s.data(), len);
-  dst[len] = '\0';
+  const std::string_view kept = Utf8Prefix(s, n - 1);
+  std::memcpy(dst, kept.data(), kept.size());
+  dst[kept.size()] = '\0';
 }
 
 std::string PeerString(const char* src) { return src != nullptr ? ValidUtf8(src) : std::string(); }

@@ -21,4 +21,8 @@ std::string ValidUtf8(std::string_view text);
 /// (an exception's what(), a DDS string), which a NUL would silently cut short.
 std::string ValidUtf8WithoutNul(std::string_view text);
 
+/// The longest prefix of `text` of at most `max_bytes` bytes that does not cut a UTF-8
+/// sequence in half (it backs up over continuation bytes): for text cut to a fixed size.
+std::string_view Utf8Prefix(std::string_view text, size_t max_bytes) noexcept;
+
 }  // namespace adcc
