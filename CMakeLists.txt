@@ -11,7 +11,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(ADCC_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(ADCC_BUILD_BENCH "Build the benchmarks" ON)
+# The benchmarks (bench/, bench/README.md): off in the quick start's build, on in CI
+# (scripts/test.sh). ADCC_BUILD_BENCH, the name before 0.2, still turns them on.
+set(_adcc_bench_default OFF)
+if(DEFINED ADCC_BUILD_BENCH)
+  set(_adcc_bench_default ${ADCC_BUILD_BENCH})
+endif()
+option(ADCC_BENCH "Build the benchmarks (bench/)" ${_adcc_bench_default})
 option(ADCC_BUILD_EXAMPLES "Build the example programs" ON)
 option(ADCC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 set(ADCC_MUTATION "" CACHE STRING "Test-only: build a broken core (lambda_half|drop_pair|cell_lie) the oracle tests must reject")
@@ -51,13 +57,17 @@ find_package(Threads REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 scene ids
 
+# One folder per library; data flows one way (docs/architecture.md): scene description ->
+# compiled scene -> bounds -> checkers (common/core) -> planners (common/planner) -> the DDS edge
+# (wire/) -> client/ and server/.
 include(GNUInstallDirs)
-add_subdirectory(common)
+add_subdirectory(common)  # adcc::core, adcc::planner
 find_package(CycloneDDS 0.10 REQUIRED)
-add_subdirectory(idl)     # the wire types (idlc)
-add_subdirectory(client)  # the DDS edge (adcc::wire) and adcc::client
-add_subdirectory(server)  # adccd
-add_subdirectory(cli)
+add_subdirectory(idl)     # the wire types (idlc): adcc_idl
+add_subdirectory(wire)    # the DDS edge: adcc::wire
+add_subdirectory(client)  # adcc::client
+add_subdirectory(server)  # adccd, the scene store, the compile sandbox
+add_subdirectory(cli)     # adcc, adcc_load_generator
 add_subdirectory(python)  # the Python package adcc (ADCC_BUILD_PYTHON, on when pybind11 is found)
 
 # The OMPL bindings (ompl/, adcc::ompl, docs/ompl.md): only when OMPL is found (scripts/
@@ -76,7 +86,7 @@ endif()
 if(ADCC_BUILD_TESTS OR ADCC_FUZZ)
   add_subdirectory(tests/fuzz)  # replay drivers in CTest; libFuzzer targets with ADCC_FUZZ
 endif()
-if(ADCC_BUILD_BENCH)
+if(ADCC_BENCH)
   add_subdirectory(bench)
 endif()
 if(ADCC_BUILD_EXAMPLES)

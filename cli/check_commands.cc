@@ -12,7 +12,7 @@
 #include "adcc/checker/checker_pool.h"
 #include "adcc/checker/segment_sampler.h"
 #include "adcc/client/client.h"
-#include "adcc/core/errors.h"
+#include "adcc/base/errors.h"
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/scene_file.h"
 #include "cli_common.h"
@@ -157,9 +157,7 @@ std::vector<std::string> ObjectNames(const CompiledScene& scene) {
 
 CheckOptions OptionsOf(const CheckArgs& a) {
   CheckOptions o;
-  o.method = a.method == "fixed"      ? CheckMethod::kFixed
-             : a.method == "adaptive" ? CheckMethod::kAdaptive
-                                      : CheckMethod::kRefined;
+  o.method = ParseCheckMethod(a.method).value_or(CheckMethod::kRefined);  // CLI::IsMember checked the name
   o.epsilon = a.epsilon;
   o.free_prefix = a.free_prefix;
   o.delta = a.delta;
@@ -291,7 +289,7 @@ void AddBatchOptions(CLI::App* cmd, CheckArgs& a) {
   cmd->add_flag("--free-prefix", a.free_prefix,
                 "also certify the collision-free stretch before each collision (free_prefix; costs more)");
   cmd->add_option("--method", a.method, "refined (default), adaptive, fixed")
-      ->check(CLI::IsMember({"adaptive", "refined", "fixed"}));
+      ->check(CLI::IsMember(CheckMethodNames()));
   cmd->add_option("--epsilon", a.epsilon, "clearance threshold epsilon (workspace units, default 1e-3)");
   cmd->add_option("--delta", a.delta, "fixed-resolution step in c-space (default 0.01)");
   cmd->add_option("--clearance", a.clearance, "certify this minimum clearance mu (default 0)");

@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "adcc/core/errors.h"
+#include "adcc/base/errors.h"
 #include "cli_common.h"
 
 int main(int argc, char** argv) {

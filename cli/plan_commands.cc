@@ -10,8 +10,8 @@
 #include <string>
 
 #include "adcc/client/remote_path_checker.h"
-#include "adcc/core/errors.h"
-#include "adcc/core/format.h"
+#include "adcc/base/errors.h"
+#include "adcc/base/format.h"
 #include "adcc/planner/clearance_profile.h"
 #include "adcc/planner/local_path_checker.h"
 #include "adcc/planner/path_smoothing.h"
@@ -25,7 +25,7 @@ namespace {
 struct PlanArgs {
   SceneArgs scene;
   std::string start, goal, method = "refined", output, clearance_png;
-  std::string query_file, query_name;  // --query FILE [--name NAME]: a problem of bench/queries/
+  std::string query_file, query_name;  // --query FILE [--name NAME]: a problem of examples/queries/
   double epsilon = 1e-3, delta = 0.01, clearance = 0.0, time = 60.0, rho = 0.25;
   uint64_t seed = 1;
   int smooth = 0;
@@ -36,8 +36,7 @@ struct PlanArgs {
 
 CheckOptions OptionsOf(const PlanArgs& a) {
   CheckOptions o;
-  o.method = a.method == "adaptive" ? CheckMethod::kAdaptive : a.method == "fixed" ? CheckMethod::kFixed
-                                                                                    : CheckMethod::kRefined;
+  o.method = ParseCheckMethod(a.method).value_or(CheckMethod::kRefined);  // CLI::IsMember checked the name
   auto finite_nonneg = [](double v, const char* name) {
     if (!(v >= 0) || !std::isfinite(v)) throw InputError(name, "", "must be a finite number >= 0, got " + FormatNumber(v));
   };
@@ -225,10 +224,10 @@ void RegisterPlanCommands(CLI::App& app, Command& selected) {
   cmd->get_option("--scene")->required(false);  // a query file names its scene
   cmd->add_option("--start", a.start, "start configuration, comma-separated, in `scene info` order");
   cmd->add_option("--goal", a.goal, "goal configuration");
-  cmd->add_option("--query", a.query_file, "a query file (docs/query-format.md, e.g. bench/queries/fig11a.yaml)");
+  cmd->add_option("--query", a.query_file, "a query file (docs/query-format.md, e.g. examples/queries/fig11a.yaml)");
   cmd->add_option("--name", a.query_name, "with --query: which query (default: the first with a goal)");
   cmd->add_option("--method", a.method, "refined (default, A-SBL), adaptive (A-SBL), fixed (SBL)")
-      ->check(CLI::IsMember({"adaptive", "refined", "fixed"}));
+      ->check(CLI::IsMember(CheckMethodNames()));
   cmd->add_option("--epsilon", a.epsilon, "clearance threshold epsilon of A-SBL (default 1e-3)");
   cmd->add_option("--delta", a.delta, "resolution of SBL's fixed-resolution checker (default 0.01)");
   cmd->add_option("--clearance", a.clearance, "certify this minimum clearance mu (default 0)");

@@ -10,9 +10,9 @@
 #include <string>
 
 #include "adcc/motion/cell_certificate.h"
-#include "adcc/core/errors.h"
-#include "adcc/core/format.h"
-#include "adcc/core/logger.h"
+#include "adcc/base/errors.h"
+#include "adcc/base/format.h"
+#include "adcc/base/logger.h"
 #include "adcc/geometry/mesh_io.h"
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/proximity/distance_queries.h"

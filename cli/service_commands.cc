@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "adcc/client/client.h"
-#include "adcc/core/errors.h"
+#include "adcc/base/errors.h"
 #include "adcc/server/scene_store.h"
 #include "cli_common.h"
 

@@ -7,7 +7,7 @@
 #   docker compose -f docker/compose.yaml up                 # a daemon, two replicas, a load client
 # Exercised by scripts/container-test.sh (podman 4.3 from Debian, or docker), which builds this
 # image, runs the demo and the compose file and checks their output. Measured on the shared
-# 2-core reference machine (README, "Deployment"): 142 MB; first build 36 min, a rebuild after a
+# 2-core reference machine (docs/deployment.md): 142 MB; first build 36 min, a rebuild after a
 # source change under 1 min (the ccache mount); a daemon answers 2.3 s after `run`.
 ARG BASE=debian:bookworm-slim
 
@@ -23,7 +23,7 @@ ARG ADCC_TESTS=0
 RUN --mount=type=cache,target=/ccache \
     export CCACHE_DIR=/ccache CCACHE_BASEDIR=/src; \
     tests=OFF; [ "$ADCC_TESTS" = 1 ] && tests=ON; \
-    ADCC_BUILD_DIR=/src/build scripts/build.sh -DADCC_BUILD_TESTS=$tests -DADCC_BUILD_BENCH=OFF \
+    ADCC_BUILD_DIR=/src/build scripts/build.sh -DADCC_BUILD_TESTS=$tests -DADCC_BENCH=OFF \
       -DADCC_BUILD_EXAMPLES=OFF -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache \
       > /tmp/build.log 2>&1 || { tail -60 /tmp/build.log; exit 1; }; \
     if [ "$ADCC_TESTS" = 1 ]; then ctest --test-dir build -j2 --output-on-failure --timeout 900 || exit 1; fi

@@ -10,7 +10,7 @@ add_library(adcc_ompl STATIC src/state_space.cc src/thread_checkers.cc src/state
 add_library(adcc::ompl ALIAS adcc_ompl)
 target_include_directories(adcc_ompl PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:include>)
-target_link_libraries(adcc_ompl PUBLIC adcc_core ompl::ompl PRIVATE $<BUILD_INTERFACE:adcc_build_options>)
+target_link_libraries(adcc_ompl PUBLIC adcc_core adcc_planner ompl::ompl PRIVATE $<BUILD_INTERFACE:adcc_build_options>)
 set_target_properties(adcc_ompl PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ompl)
 
 install(TARGETS adcc_ompl EXPORT adccOmplTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

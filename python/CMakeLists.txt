@@ -40,7 +40,7 @@ message(STATUS "adcc: Python bindings for ${Python_EXECUTABLE} (${Python_VERSION
 # without it; LTO here would only lengthen the link).
 pybind11_add_module(adcc_python MODULE NO_EXTRAS src/module.cc src/common.cc src/local.cc src/remote.cc src/plan.cc)
 set_target_properties(adcc_python PROPERTIES OUTPUT_NAME _adcc LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/adcc)
-target_link_libraries(adcc_python PRIVATE adcc_core adcc_client $<BUILD_INTERFACE:adcc_build_options>)
+target_link_libraries(adcc_python PRIVATE adcc_core adcc_planner adcc_client $<BUILD_INTERFACE:adcc_build_options>)
 target_compile_definitions(adcc_python PRIVATE ADCC_SHARED_DIR="${ADCC_SHARED_DIR}")
 
 # The pure-Python files next to the module, so that build/python is the package as installed.
@@ -77,22 +77,15 @@ list(TRANSFORM ADCC_PYTHON_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/adcc/ OUTPU
 install(FILES ${_adcc_py_sources} DESTINATION ${_adcc_py_dest}/adcc COMPONENT python)
 
 # pytest, one CTest test per file (each collects tests, so pytest's "no tests" exit 5 cannot
-# pass for success; tests/conftest.py also turns it into a failure).
+# pass for success; tests/python/conftest.py also turns it into a failure).
 if(ADCC_BUILD_TESTS AND NOT SKBUILD)
   enable_testing()  # the top level enables it only after this folder (its tests/ come last)
   foreach(t scene check numpy gil plan remote examples)
     add_test(NAME Python.${t}
-             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py)
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python/test_${t}.py)
     set_tests_properties(Python.${t} PROPERTIES TIMEOUT 600 ENVIRONMENT
       "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTEST_DISABLE_PLUGIN_AUTOLOAD=1;ADCC_CLI=$<TARGET_FILE:adcc>;ADCCD=$<TARGET_FILE:adccd>;MPLBACKEND=Agg")
   endforeach()
-  # The daemon tests take DDS domain ids from one small range (tests/conftest.py): one at a time.
+  # The daemon tests take DDS domain ids from one small range (tests/python/conftest.py): one at a time.
   set_tests_properties(Python.remote Python.examples PROPERTIES RESOURCE_LOCK adcc_python_dds)
-endif()
-
-# The C++ side of bench/python_overhead.py: the same batch through CheckerPool, timed.
-if(ADCC_BUILD_BENCH AND NOT SKBUILD)
-  add_executable(adcc_bench_python_baseline ${PROJECT_SOURCE_DIR}/bench/python_overhead_baseline.cc)
-  target_link_libraries(adcc_bench_python_baseline PRIVATE adcc_core $<BUILD_INTERFACE:adcc_build_options>)
-  target_compile_definitions(adcc_bench_python_baseline PRIVATE ADCC_SHARED_DIR="${ADCC_SHARED_DIR}")
 endif()

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Configures and builds adcc in ./build (Release, two jobs: the reference machine has 2 cores).
+# The benchmarks are off unless asked for (-DADCC_BENCH=ON, as scripts/test.sh does).
 # Extra arguments go to cmake's configure step, e.g. -DADCC_SANITIZE=ON.
 set -euo pipefail
 cd "$(dirname "$0")/.."

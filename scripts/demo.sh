@@ -13,7 +13,8 @@ if [ -n "${ADCC_BIN:-}" ] && [ -n "${ADCCD_BIN:-}" ]; then
 else
   cd "$(dirname "$0")/.."
   scripts/install-deps.sh
-  scripts/build.sh > build.log 2>&1 || { tail -40 build.log >&2; echo "build failed (build.log)" >&2; exit 1; }
+  # The quick start builds the product only: no tests, no benchmarks (scripts/test.sh builds both).
+  scripts/build.sh -DADCC_BUILD_TESTS=OFF -DADCC_BENCH=OFF > build.log 2>&1 || { tail -40 build.log >&2; echo "build failed (build.log)" >&2; exit 1; }
   ADCC=build/cli/adcc
   ADCCD=build/server/adccd
   OUT=build

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-scripts/build.sh > build.log 2>&1 || { tail -60 build.log >&2; echo "build failed (build.log)" >&2; exit 1; }
+scripts/build.sh -DADCC_BUILD_TESTS=ON -DADCC_BENCH=ON > build.log 2>&1 || { tail -60 build.log >&2; echo "build failed (build.log)" >&2; exit 1; }
 echo "adcc: build done; running tests"
 ctest --test-dir "${ADCC_BUILD_DIR:-build}" -j "${ADCC_JOBS:-2}" --output-on-failure --timeout 900
 if [ "${ADCC_CONTAINER_TEST:-0}" = 1 ]; then

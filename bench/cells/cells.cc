@@ -13,7 +13,7 @@
 #include <set>
 #include <sstream>
 
-#include "adcc/core/errors.h"
+#include "adcc/base/errors.h"
 #include "adcc/geometry/shapes.h"
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/proximity/static_check.h"

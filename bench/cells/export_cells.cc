@@ -7,11 +7,11 @@
 // through ReadSegments and exits 1 unless both match what was written.
 #include <cstdio>
 
-#include "adcc/core/errors.h"
+#include "adcc/base/errors.h"
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/scene_file.h"
-#include "bench_util.h"
-#include "checker_bench.h"
+#include "support/bench_util.h"
+#include "support/checker_bench.h"
 #include "cells/cells.h"
 
 int main(int argc, char** argv) {

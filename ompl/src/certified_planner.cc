@@ -12,7 +12,7 @@
 #include <ompl/util/Console.h>
 #include <thread>
 
-#include "adcc/core/errors.h"
+#include "adcc/base/errors.h"
 #include "adcc/ompl/motion_validator.h"
 #include "adcc/ompl/state_space.h"
 

@@ -1,6 +1,6 @@
 #include "adcc/ompl/thread_checkers.h"
 
-#include "adcc/core/errors.h"
+#include "adcc/base/errors.h"
 
 namespace adcc::ompl {
 

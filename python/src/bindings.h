@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "adcc/checker/check_types.h"
-#include "adcc/core/check_stats.h"
-#include "adcc/core/types.h"
+#include "adcc/base/check_stats.h"
+#include "adcc/base/types.h"
 
 namespace adcc {
 class Client;

@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "adcc/client/client.h"
-#include "adcc/core/errors.h"
-#include "adcc/core/format.h"
+#include "adcc/base/errors.h"
+#include "adcc/base/format.h"
 #include "bindings.h"
 
 namespace adcc::python {
@@ -181,10 +181,9 @@ CheckOptions OptionsFromKwargs(const py::kwargs& kwargs, const std::vector<std::
         o.method = py::cast<CheckMethod>(value);
       } else {
         const std::string m = py::str(value);
-        if (m == "refined") o.method = CheckMethod::kRefined;
-        else if (m == "adaptive") o.method = CheckMethod::kAdaptive;
-        else if (m == "fixed") o.method = CheckMethod::kFixed;
-        else throw InputError("options", "method", "expected 'refined', 'adaptive' or 'fixed', got '" + m + "'");
+        const std::optional<CheckMethod> method = ParseCheckMethod(m);
+        if (!method) throw InputError("options", "method", "expected 'refined', 'adaptive' or 'fixed', got '" + m + "'");
+        o.method = *method;
       }
     } else if (k == "epsilon") {
       o.epsilon = NonNegative(value, "epsilon");

@@ -10,7 +10,7 @@
 
 #include "adcc/client/client.h"
 #include "adcc/client/remote_path_checker.h"
-#include "adcc/core/errors.h"
+#include "adcc/base/errors.h"
 #include "adcc/planner/local_path_checker.h"
 #include "adcc/planner/path_smoothing.h"
 #include "adcc/planner/plan_types.h"

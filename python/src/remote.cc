@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "adcc/client/client.h"
-#include "adcc/core/errors.h"
+#include "adcc/base/errors.h"
 #include "bindings.h"
 #include "scene_handle.h"
 

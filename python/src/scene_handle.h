@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "adcc/core/logger.h"
-#include "adcc/core/types.h"
+#include "adcc/base/logger.h"
+#include "adcc/base/types.h"
 #include "adcc/scene/compiled_scene.h"
 #include "adcc/scene/load_options.h"
 

@@ -11,7 +11,10 @@ find_package(adcc 0.1 REQUIRED)
 add_executable(consumer consumer.cc)
 target_link_libraries(consumer PRIVATE adcc::core)
 add_executable(consumer_planner consumer_planner.cc)
-target_link_libraries(consumer_planner PRIVATE adcc::core)
+target_link_libraries(consumer_planner PRIVATE adcc::planner)
+# The same program as written before 0.2, when the planners were part of adcc::core.
+add_executable(consumer_planner_via_core consumer_planner.cc)
+target_link_libraries(consumer_planner_via_core PRIVATE adcc::core)
 if(NOT ADCC_CONSUMER_CORE_ONLY)
   # The client library links too (adcc::client pulls in Cyclone DDS through the package).
   find_package(adcc 0.1 REQUIRED COMPONENTS client)

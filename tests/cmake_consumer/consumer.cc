@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "adcc/checker/dynamic_checker.h"
+#include "adcc/core/types.h"  // a pre-0.2 path: forwards to adcc/base/types.h
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
 

@@ -26,7 +26,7 @@ function(consumer_run work programs)
   endforeach()
 endfunction()
 
-consumer_run(${ADCC_BINARY_DIR}/consumer-build-core "consumer;consumer_planner" -DADCC_CONSUMER_CORE_ONLY=ON
+consumer_run(${ADCC_BINARY_DIR}/consumer-build-core "consumer;consumer_planner;consumer_planner_via_core" -DADCC_CONSUMER_CORE_ONLY=ON
              -DCMAKE_DISABLE_FIND_PACKAGE_CycloneDDS=ON -DCMAKE_DISABLE_FIND_PACKAGE_ompl=ON)
 if(ADCC_WITH_OMPL)
   consumer_run(${ADCC_BINARY_DIR}/consumer-build "consumer_client;consumer_ompl" -DADCC_CONSUMER_OMPL=ON)

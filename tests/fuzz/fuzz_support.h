@@ -17,8 +17,8 @@
 #include <string_view>
 #include <utility>
 
-#include "adcc/core/errors.h"
-#include "adcc/core/utf8.h"
+#include "adcc/base/errors.h"
+#include "adcc/base/utf8.h"
 #include "adcc/scene/compiled_scene.h"
 #include "adcc/scene/file_source.h"
 #include "adcc/scene/scene_compiler.h"

@@ -9,7 +9,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
-#include "adcc/core/errors.h"
+#include "adcc/base/errors.h"
 #include "adcc/ompl/motion_validator.h"
 #include "adcc/ompl/state_validity_checker.h"
 #include "ompl_test_util.h"

@@ -1,14 +1,10 @@
 # The independent oracle (issue 19): its own FK, geometry and pair list (oracle_scene.h) against
 # the checker, on every builtin scene and shared model. It depends on adcc_core only.
-add_executable(adcc_oracle_tests independent_oracle_test.cc oracle_scene.cc ${CMAKE_CURRENT_SOURCE_DIR}/../test_util.cc)
+add_executable(adcc_oracle_tests independent_oracle_test.cc oracle_scene.cc)
 target_include_directories(adcc_oracle_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(adcc_oracle_tests PRIVATE adcc_core adcc_build_options GTest::gtest_main fcl
+target_link_libraries(adcc_oracle_tests PRIVATE adcc_test_support adcc_core adcc_build_options GTest::gtest_main fcl
                       urdfdom::urdfdom_model tinyxml2::tinyxml2)
-target_compile_definitions(adcc_oracle_tests PRIVATE
-  ADCC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data"
-  ADCC_SHARED_DIR="${ADCC_SHARED_DIR}"
-  ADCC_CLI_PATH="adcc")  # test_util's RunCli is not used here
-gtest_discover_tests(adcc_oracle_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS oracle)
+gtest_discover_tests(adcc_oracle_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS oracle)
 
 # The mutation check: a broken core must make this oracle fail (mutation_check.cmake). One
 # small tree (adcc_core + adcc_oracle_tests, -j2); the two mutations share it.

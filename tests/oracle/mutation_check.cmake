@@ -31,7 +31,7 @@ foreach(mutation ${MUTATIONS})
     set(tree "${ADCC_BINARY_DIR}/mutation-check-${mutation}")
   endif()
   execute_process(COMMAND ${CMAKE_COMMAND} ${generator_args} -S ${ADCC_SOURCE_DIR} -B ${tree} -DCMAKE_BUILD_TYPE=Release
-                          -DADCC_MUTATION=${mutation} -DADCC_BUILD_BENCH=OFF -DADCC_BUILD_EXAMPLES=OFF
+                          -DADCC_MUTATION=${mutation} -DADCC_BENCH=OFF -DADCC_BUILD_EXAMPLES=OFF
                           -DCMAKE_CXX_COMPILER=${CXX} ${launcher_args}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
   if(NOT rc EQUAL 0)

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "adcc/core/types.h"
+#include "adcc/base/types.h"
 #include "adcc/scene/compiled_scene.h"
 #include "adcc/scene/scene_description.h"
 

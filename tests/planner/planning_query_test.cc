@@ -1,5 +1,5 @@
 // Query files (docs/query-format.md): malformed files name the file, the query and the field;
-// every shipped file under bench/queries/ loads, validates against its scene, has free start
+// every shipped file under examples/queries/ loads, validates against its scene, has free start
 // and goal configurations, and a straight start -> goal segment that is not certified free
 // (each query needs a planner).
 #include "adcc/planner/planning_query.h"
@@ -11,7 +11,7 @@
 #include <set>
 
 #include "adcc/checker/dynamic_checker.h"
-#include "adcc/core/errors.h"
+#include "adcc/base/errors.h"
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/scene_file.h"

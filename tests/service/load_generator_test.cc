@@ -1,4 +1,4 @@
-// A bounded smoke of the load generator (bench/load/): a daemon on loopback with a private
+// A bounded smoke of the load generator (bench/service/load/): a daemon on loopback with a private
 // domain and a small admission limit, the generator at a rate past it for a few seconds, and
 // every request answered exactly once with the reference verdicts; and the verdict check
 // catching deliberately wrong references.

@@ -1,5 +1,5 @@
 // Hosts on one machine for the fault tests: network namespaces joined by a Linux bridge, made
-// and removed by the test (the C++ twin of bench/load/netns_lab.py). Each host's veth is created
+// and removed by the test (the C++ twin of bench/service/load/netns_lab.py). Each host's veth is created
 // inside the switch namespace with its peer moved straight into the host's namespace, so
 // nothing is added to the root namespace and the only traffic is between these namespaces.
 // A partition is a cut link (the kernel here has no netem: no delay or loss emulation).

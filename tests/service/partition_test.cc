@@ -2,7 +2,7 @@
 // (network namespaces on a bridge, netns_lab.h), one daemon's link cut mid-batch for longer
 // than the lease and then restored. The batch must come back with the in-process verdicts, and
 // the healed daemon must serve again. The long runs (pause, restarts, a client's link cut,
-// recovery times) are bench/load/fault_runs.py (bench/results/faults.md). Skips when network
+// recovery times) are bench/service/load/fault_runs.py (bench/results/faults.md). Skips when network
 // namespaces cannot be made (not root, no iproute2).
 #include <gtest/gtest.h>
 

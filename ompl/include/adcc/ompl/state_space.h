@@ -10,7 +10,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <string>
 
-#include "adcc/core/types.h"
+#include "adcc/base/types.h"
 #include "adcc/planner/path_checker.h"
 
 namespace adcc::ompl {

@@ -1,0 +1,16 @@
+# Where a certified check's time goes (README.md here).
+adcc_bench(adcc_bench_breakdown breakdown.cc)
+target_link_libraries(adcc_bench_breakdown PRIVATE adcc_bench_cells_lib)
+# Cell certificates (issue 20): the default checker with and without them, compile time and blob size.
+adcc_bench(adcc_bench_cell_certificates cell_certificates.cc)
+target_link_libraries(adcc_bench_cell_certificates PRIVATE adcc_bench_cells_lib)
+# One long segment split over threads (CheckSegmentOnThreads) against one thread.
+adcc_bench(adcc_bench_one_segment one_segment.cc)
+target_link_libraries(adcc_bench_one_segment PRIVATE adcc_bench_cells_lib)
+# The tail of a batch on the pool (issue 20): idle-worker time and what a tail split could win.
+adcc_bench(adcc_bench_pool_tail pool_tail.cc)
+target_link_libraries(adcc_bench_pool_tail PRIVATE adcc_bench_cells_lib)
+# Grazing contacts on the cells (issue 9): segments ending just short of / past a first contact.
+# Its soundness half is a test: tests/core/checker/grazing_test.cc.
+adcc_bench(adcc_bench_grazing grazing.cc)
+target_link_libraries(adcc_bench_grazing PRIVATE adcc_bench_cells_lib)

@@ -1,0 +1,113 @@
+// The relative placement of two objects and their flat data, with the BV and triangle
+// distance primitives every distance query uses (FCL's rectDistance and triDistance).
+#pragma once
+
+#include <algorithm>
+
+#include <fcl/math/bv/RSS.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
+
+#include "adcc/proximity/distance_queries.h"
+#include "adcc/proximity/detail/flat_access.h"
+
+namespace adcc::internal {
+
+// The relative placement of object b in object a, and their flat data, for one query.
+struct PairView {
+  std::span<const flat::RssNode> na, nb;
+  std::span<const flat::Vertex> va, vb;
+  std::span<const flat::Triangle> ta, tb;
+  Mat3 R_AB;
+  Vec3 p_AB;
+  double slack;
+
+  PairView(const CompiledScene& s, uint32_t a, uint32_t b, const Pose& X_AB) {
+    const auto& oa = s.objects()[a];
+    const auto& ob = s.objects()[b];
+    na = s.rss_nodes(oa);
+    nb = s.rss_nodes(ob);
+    va = s.vertices(oa);
+    vb = s.vertices(ob);
+    ta = s.triangles(oa);
+    tb = s.triangles(ob);
+    R_AB = X_AB.linear();
+    p_AB = X_AB.translation();
+    // Coordinates involved are at most this large (object frames to the BVs, plus the offset).
+    slack = DistanceSlack(p_AB.norm() + AsVec3(na[0].origin).norm() + AsVec3(nb[0].origin).norm() + na[0].size +
+                          nb[0].size);
+  }
+
+  // A bare placement without objects, for the BV primitives alone (tests, microbenchmarks).
+  PairView(const Pose& X_AB, double slack_) : R_AB(X_AB.linear()), p_AB(X_AB.translation()), slack(slack_) {}
+
+  // Node n2 relative to n1: rectangle 2 is T + R [0, l2[0]] x [0, l2[1]] x {0} in rectangle 1's
+  // frame (FCL's convention for rectDistance).
+  struct Relative {
+    Mat3 R;
+    Vec3 T;
+  };
+  Relative Relate(const flat::RssNode& n1, const flat::RssNode& n2) const {
+    const auto A1 = internal::Axes(n1.axis);
+    return {A1.transpose() * (R_AB * internal::Axes(n2.axis)),
+            A1.transpose() * (R_AB * AsVec3(n2.origin) + p_AB - AsVec3(n1.origin))};
+  }
+
+  // RSS-RSS distance: the rectangles' distance (FCL's rectDistance, in rss1's frame) minus
+  // both radii, clamped at 0 (FCL's RSS distance without constructing fcl::RSS objects).
+  double BvDistance(const flat::RssNode& n1, const flat::RssNode& n2) const {
+    return BvDistance(n1, n2, Relate(n1, n2));
+  }
+  double BvDistance(const flat::RssNode& n1, const flat::RssNode& n2, const Relative& x) const {
+    const double d = fcl::rectDistance<double>(x.R, x.T, n1.l, n2.l) - (n1.r + n2.r);
+    return d < 0.0 ? 0.0 : d;
+  }
+
+  // Cheap lower bounds on BvDistance, for rejections that cannot change a query's answer.
+  // Their rounding error (a few ulps of the coordinates) is far below `slack`, which every
+  // returned bound subtracts (Lower), so a pair rejected because its computed bound is >= a
+  // value v has true distance >= v - slack.
+  //
+  // Enclosing spheres: an RSS lies within size / 2 (= r + half the rectangle's diagonal) of
+  // its rectangle's centre. Needs no relative rotation: 21 multiplications and one sqrt.
+  double SphereLower(const flat::RssNode& n1, const flat::RssNode& n2) const {
+    const Vec3 c1 = RectCentre(n1);
+    const Vec3 c2 = R_AB * RectCentre(n2) + p_AB;
+    return (c2 - c1).norm() - 0.5 * (n1.size + n2.size);
+  }
+  // Separating axes: the gap between the two rectangles along each of the six face normals
+  // and edge directions (as in the OBB overlap test, with a flat third extent), minus the
+  // radii. Any unit axis gives a lower bound on the distance between two convex sets.
+  static double AxesLower(const flat::RssNode& n1, const flat::RssNode& n2, const Relative& x) {
+    const Vec3 h1(0.5 * n1.l[0], 0.5 * n1.l[1], 0.0);
+    const Vec3 h2(0.5 * n2.l[0], 0.5 * n2.l[1], 0.0);
+    const Vec3 D = x.T + x.R * h2 - h1;  // centre 2 - centre 1, frame 1
+    const Mat3 Ra = x.R.cwiseAbs();
+    const Vec3 g1 = D.cwiseAbs() - h1 - Ra * h2;
+    const Vec3 g2 = (x.R.transpose() * D).cwiseAbs() - h2 - Ra.transpose() * h1;
+    return std::max(g1.maxCoeff(), g2.maxCoeff()) - (n1.r + n2.r);
+  }
+  static Vec3 RectCentre(const flat::RssNode& n) {
+    const auto A = internal::Axes(n.axis);
+    return AsVec3(n.origin) + A.col(0) * (0.5 * n.l[0]) + A.col(1) * (0.5 * n.l[1]);
+  }
+
+  double TriDistance(uint32_t i, uint32_t j) const {
+    const flat::Triangle& t1 = ta[i];
+    const flat::Triangle& t2 = tb[j];
+    Vec3 P, Q;
+    return fcl::detail::TriangleDistance<double>::triDistance(
+        internal::Point(va, t1.v[0]), internal::Point(va, t1.v[1]), internal::Point(va, t1.v[2]),
+        internal::Point(vb, t2.v[0]), internal::Point(vb, t2.v[1]), internal::Point(vb, t2.v[2]), R_AB, p_AB, P, Q);
+  }
+
+  // Soundness: the computed value may exceed the true distance by rounding; subtracting the
+  // slack (far above that error) makes it a lower bound again.
+  double Lower(double d) const { return d > slack ? d - slack : 0.0; }
+
+  // Which node to split: the bigger volume, as FCL and PQP do (a leaf is never split).
+  bool SplitFirst(const flat::RssNode& n1, const flat::RssNode& n2) const {
+    return flat::IsLeaf(n2.child) || (!flat::IsLeaf(n1.child) && n1.size > n2.size);
+  }
+};
+
+}  // namespace adcc::internal

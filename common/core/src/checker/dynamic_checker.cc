@@ -1,0 +1,573 @@
+#include "adcc/checker/dynamic_checker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <optional>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "adcc/base/errors.h"
+#include "adcc/kinematics/forward_kinematics.h"
+#include "adcc/motion/motion_bounds.h"
+#include "checker/detail/fixed_resolution.h"
+#include "checker/detail/path_queue.h"
+#include "checker/detail/adaptive_search.h"
+#include "checker/detail/refined_search.h"
+#include "checker/detail/segment_bounds.h"
+
+namespace adcc {
+
+// ---------------------------------------------------------------------------------------
+// Workspace
+
+size_t CheckerWorkspace::KeyHash::operator()(const Key& k) const noexcept {
+  uint64_t bits;
+  std::memcpy(&bits, &k.t, sizeof bits);
+  return std::hash<uint64_t>()(bits * 0x9E3779B97F4A7C15ull ^ k.segment);
+}
+
+void CheckerWorkspace::Interpolate(const Config& q_a, const Config& q_b, double t, Config& q) {
+  if (t == 0.0) {
+    q = q_a;
+  } else if (t == 1.0) {
+    q = q_b;
+  } else {
+    q = q_a + t * (q_b - q_a);
+  }
+}
+
+uint32_t CheckerWorkspace::PoseIndex(const CompiledScene& scene, uint32_t segment, double t, const Config& q_a,
+                                     const Config& q_b, CheckStats& stats) {
+  const Key key{segment, t};
+  auto it = index_.find(key);
+  if (it != index_.end()) return it->second;
+  if (poses_.size() >= max_cached_configs) ClearPoses();
+  Interpolate(q_a, q_b, t, q_);
+  poses_.emplace_back();
+  axis_distances_.emplace_back();
+  ForwardKinematics(scene, q_.data(), poses_.back());
+  ++stats.fk_configs;
+  const auto index = static_cast<uint32_t>(poses_.size() - 1);
+  index_.emplace(key, index);
+  return index;
+}
+
+const std::vector<Pose>& CheckerWorkspace::Poses(const CompiledScene& scene, uint32_t segment, double t,
+                                                 const Config& q_a, const Config& q_b, CheckStats& stats) {
+  return poses_[PoseIndex(scene, segment, t, q_a, q_b, stats)];
+}
+
+std::pair<const double*, const double*> CheckerWorkspace::AxisDistances(const CompiledScene& scene, uint32_t segment,
+                                                                        double t, const Config& q_a, const Config& q_b,
+                                                                        uint32_t a, uint32_t b, CheckStats& stats) {
+  const uint32_t index = PoseIndex(scene, segment, t, q_a, q_b, stats);
+  std::vector<double>& d = axis_distances_[index];
+  if (d.empty()) d.assign(scene.motion_term_count(), -1.0);
+  auto of = [&](uint32_t object) {
+    const flat::ObjectRecord& o = scene.objects()[object];
+    double* out = d.data() + o.motion_begin;
+    if (o.motion_count > 0 && out[0] < 0.0) adcc::AxisDistances(scene, object, poses_[index], out);
+    return static_cast<const double*>(out);
+  };
+  return {of(a), of(b)};
+}
+
+void CheckerWorkspace::ClearPoses() {
+  index_.clear();
+  poses_.clear();
+  axis_distances_.clear();
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::optional<std::string> ValidateOptions(const CheckOptions& o) {
+  auto bad = [](double v) { return !(v >= 0.0) || !std::isfinite(v); };
+  if (bad(o.epsilon)) return "epsilon must be a finite number >= 0";
+  if (bad(o.clearance)) return "clearance must be a finite number >= 0";
+  if (bad(o.delta)) return "delta must be a finite number >= 0";
+  if (bad(o.max_seconds)) return "max_seconds must be a finite number >= 0";
+  return std::nullopt;
+}
+
+// Bad options or configurations: fills `r` (invalid, with a message naming the field) and
+// returns true.
+bool InvalidRequest(const CompiledScene& scene, const std::vector<Config>& waypoints, const CheckOptions& o,
+                    CheckResult& r) {
+  r.verdict = Verdict::kInvalid;
+  if (auto msg = ValidateOptions(o)) {
+    r.message = *msg;
+    return true;
+  }
+  if (waypoints.size() < 2) {
+    r.message = "a path needs at least 2 waypoints, got " + std::to_string(waypoints.size());
+    return true;
+  }
+  try {
+    for (size_t i = 0; i < waypoints.size(); ++i)
+      scene.ValidateConfig(waypoints[i],
+                           waypoints.size() == 2 ? (i == 0 ? "q_a" : "q_b") : "waypoint " + std::to_string(i));
+  } catch (const ConfigurationError& e) {
+    r.message = e.what();
+    return true;
+  }
+  r.verdict = Verdict::kUndecided;  // valid: the checker decides
+  return false;
+}
+
+CheckResult& Finish(CheckResult& r, Clock::time_point t0) {
+  r.stats.time_ns =
+      static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
+  if (r.verdict == Verdict::kInvalid) {
+    r.error = ErrorCode::kInvalidArgument;
+    r.free_prefix = 0.0;
+  }
+  return r;
+}
+
+// The path driver shared by ADAPTIVE- and REFINED-ADAPTIVE-BISECTION (II-D): segment states
+// from the partial-queue cache (a segment seen in either direction), endpoints checked first,
+// then the path queue over the open segments, then the certified-free prefix, and the states
+// back into the cache. `Search` is internal::AdaptiveSearch or internal::RefinedSearch.
+template <typename Search>
+CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& waypoints, const CheckOptions& o,
+                       const CheckControl& control, CheckerWorkspace& ws, QueueCache* cache, Clock::time_point t0) {
+  CheckResult result;
+  const size_t nseg = waypoints.size() - 1;
+  ws.ClearPoses();  // segment ids below are local to this query
+  std::vector<std::shared_ptr<SegmentState>> states(nseg);
+  std::vector<QueueCacheKey> keys(nseg);
+  std::vector<char> reversed(nseg, 0);     // cached the other way round (QueueCache::MakeKey)
+  std::vector<double> suffix(nseg, -1.0);  // a collision's free prefix from the other end, if known
+  const bool caching = o.use_cache && cache != nullptr;
+  for (size_t s = 0; s < nseg; ++s) {
+    if (caching) {
+      bool rev = false;
+      keys[s] = QueueCache::MakeKey(scene.id(), waypoints[s], waypoints[s + 1], o, &rev);
+      reversed[s] = rev;
+      states[s] = cache->Take(keys[s]);
+      if (states[s] != nullptr && rev) states[s]->Reverse();
+      // A collision known only from the other end has no free prefix from this one: work it
+      // afresh when the caller wants the prefix, keeping what is known from the other end.
+      if (states[s] != nullptr && states[s]->verdict == Verdict::kColliding && o.free_prefix &&
+          states[s]->free_prefix < 0) {
+        suffix[s] = states[s]->free_suffix;
+        states[s] = nullptr;
+      }
+      if (states[s] != nullptr) {
+        ++result.stats.cache_hits;
+        result.stats.resumed_entries += states[s]->queue_size();
+      }
+    }
+    if (states[s] == nullptr) {
+      states[s] = std::make_shared<SegmentState>();
+      states[s]->q_a = waypoints[s];
+      states[s]->q_b = waypoints[s + 1];
+      states[s]->free_suffix = suffix[s];
+    }
+  }
+  std::vector<Search> search;
+  search.reserve(nseg);
+  for (size_t s = 0; s < nseg; ++s) search.emplace_back(scene, o, ws, *states[s], static_cast<uint32_t>(s));
+
+  int colliding = -1;
+  auto put_back = [&] {
+    for (size_t s = 0; s < nseg; ++s) {
+      states[s]->work += search[s].work;
+      result.stats += search[s].work;
+      if (!caching || !states[s]->started) continue;
+      if (reversed[s]) states[s]->Reverse();  // stored in the key's direction
+      cache->Put(keys[s], states[s]);
+    }
+  };
+  // A segment already known to collide answers at once (with its stored prefix).
+  bool known_collision = false;
+  for (size_t s = 0; s < nseg && colliding < 0; ++s)
+    if (states[s]->verdict == Verdict::kColliding) {
+      colliding = static_cast<int>(s);
+      known_collision = true;
+    }
+
+  // Endpoints first (Fig. 2 assumes free endpoints): what every pair needs at every waypoint
+  // that an unstarted segment needs, shared by the two segments that meet there.
+  std::vector<std::optional<typename Search::Seed>> seed_at(waypoints.size());
+  for (size_t s = 0; s < nseg && colliding < 0; ++s) {
+    if (states[s]->started) continue;
+    for (size_t w : {s, s + 1})
+      if (!seed_at[w]) seed_at[w] = Search::SeedAt(scene, o, ws, waypoints[w], result.stats);
+    if (!search[s].Start(*seed_at[s], *seed_at[s + 1])) colliding = static_cast<int>(s);
+  }
+  seed_at.clear();
+
+  auto spent_bv = [&] {
+    uint64_t b = result.stats.bv_tests;
+    for (const auto& s : search) b += s.work.bv_tests;
+    return b;
+  };
+  // The path queue (II-D) over the segments still open.
+  internal::PathRun run;
+  if (colliding < 0) {
+    std::vector<char> open(nseg, 0);
+    for (size_t s = 0; s < nseg; ++s)
+      if (!states[s]->finished()) {
+        if (states[s]->queue_empty()) {
+          states[s]->verdict = Verdict::kFree;  // a resumed segment whose queue had emptied
+          states[s]->free_prefix = 1.0;
+        } else {
+          open[s] = 1;
+        }
+      }
+    auto on_free = [&](uint32_t s) {
+      states[s]->verdict = Verdict::kFree;
+      states[s]->free_prefix = 1.0;
+      states[s]->ReleaseQueue();
+    };
+    run = internal::RunPathQueue(search, open, o, control, t0, spent_bv, on_free);
+    colliding = run.colliding;
+  }
+
+  if (colliding >= 0) {
+    SegmentState& st = *states[colliding];
+    result.verdict = Verdict::kColliding;
+    result.error = ErrorCode::kOk;
+    result.witness = st.witness;
+    result.witness->segment = colliding;
+    if (o.free_prefix) {
+      // Certified prefix in segment units: segments before the colliding one are worked in
+      // order (bounded) until one is not certified in full. Its work counts against the query's
+      // budgets and it ends at a cancel or deadline, like the search: cut short, the prefix is
+      // only smaller (what is left queued bounds it), never past what is certified.
+      const uint64_t budget = std::max<uint64_t>(4096, 4 * (result.stats.queue_pops + 1));
+      bool cut = false;
+      uint32_t polls = 0;
+      auto stop = [&] {
+        if (!cut && (++polls & 15) == 0)
+          cut = internal::BudgetSpent(o, t0, spent_bv()) || control.stop_requested();
+        return cut;
+      };
+      double prefix = 0.0;
+      for (int s = 0; s <= colliding; ++s) {
+        SegmentState& ss = *states[s];
+        if (s < colliding && ss.verdict == Verdict::kFree) {
+          prefix += 1.0;
+          continue;
+        }
+        if (!ss.started) break;
+        bool proved_free = false;
+        const double cap = s == colliding ? ss.witness.t : 1.0;
+        const double p = s == colliding && known_collision ? ss.free_prefix  // the cached answer
+                                                           : search[s].FreePrefix(cap, budget, stop, &proved_free);
+        // A prefix cut short is not cached: a later query with more budget works it afresh.
+        if (s == colliding) ss.free_prefix = cut ? -1.0 : p;
+        if (s < colliding && proved_free) {
+          ss.verdict = Verdict::kFree;
+          ss.free_prefix = 1.0;
+          ss.ReleaseQueue();
+          prefix += 1.0;
+          continue;
+        }
+        prefix += p;
+        break;
+      }
+      result.free_prefix = prefix;
+      if (cut)
+        result.message = "the free prefix stopped at the work or time budget, a cancel or the deadline: "
+                         "the stretch before the contact may be longer";
+    } else {
+      result.free_prefix = 0.0;
+      if (!known_collision) st.free_prefix = -1.0;  // not computed: a later query asking for it works it afresh
+    }
+    // A colliding segment's answer is final: its queue is not needed any more.
+    st.ReleaseQueue();
+  } else if (!run.decided()) {
+    internal::SetUndecided(run, control, result);
+  } else {
+    result.verdict = Verdict::kFree;
+    result.error = ErrorCode::kOk;
+    result.free_prefix = static_cast<double>(nseg);
+  }
+  if (nseg == 1 && result.verdict != Verdict::kFree) result.free_prefix = std::min(result.free_prefix, 1.0);
+  if (nseg == 1 && result.verdict == Verdict::kFree) result.free_prefix = 1.0;
+  put_back();
+  return result;
+}
+
+// Moves the top entry of `heap` into `aside` if it is shorter than `length`, and says so.
+template <typename Entry>
+bool SetAsideShorter(std::vector<Entry>& heap, std::vector<Entry>& aside, double length) {
+  if (heap.empty() || heap.front().t2 - heap.front().t1 >= length) return false;
+  std::pop_heap(heap.begin(), heap.end());
+  aside.push_back(heap.back());
+  heap.pop_back();
+  return true;
+}
+
+// Moves the entries of `from` that start at or after `mid` into `to` (both heaps afterwards).
+template <typename Entry>
+void SplitAt(std::vector<Entry>& from, std::vector<Entry>& to, double mid) {
+  const auto cut = std::partition(from.begin(), from.end(), [&](const Entry& e) { return e.t1 < mid; });
+  to.assign(cut, from.end());
+  from.erase(cut, from.end());
+  std::make_heap(from.begin(), from.end());
+  std::make_heap(to.begin(), to.end());
+}
+
+// CheckSegmentOnThreads: one segment's queue, split by time over threads on demand. A piece
+// is a dyadic stretch [a, b] of the segment with its own state (bounds, tree arena, the
+// entries inside it). A thread works its piece in chunks; when another thread is idle it
+// first works the entries spanning the piece's midpoint (for a dyadic piece, exactly those
+// covering all of it), then hands the right half to the idle thread and keeps the left. The
+// search is the single-threaded one - only who pops which entry changes - so a free verdict
+// certifies exactly what CheckSegment certifies; no entry is ever dropped: each lives in
+// exactly one piece, and a piece ends free, colliding, or makes the segment undecided.
+template <typename Search>
+CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, const Config& q_b, CheckOptions o,
+                             std::span<CheckerWorkspace> ws, int parts, const CheckControl& control,
+                             Clock::time_point t0) {
+  o.free_prefix = false;
+  o.use_cache = false;
+  CheckResult result;
+  result.free_prefix = 0.0;
+  auto root = std::make_unique<SegmentState>();
+  root->q_a = q_a;
+  root->q_b = q_b;
+  ws[0].ClearPoses();
+  {
+    Search first(scene, o, ws[0], *root, 0);
+    const auto seed_a = Search::SeedAt(scene, o, ws[0], q_a, result.stats);
+    const auto seed_b = Search::SeedAt(scene, o, ws[0], q_b, result.stats);
+    const bool open = first.Start(seed_a, seed_b);
+    result.stats += first.work;
+    if (!open) {
+      result.verdict = Verdict::kColliding;
+      result.error = ErrorCode::kOk;
+      result.witness = root->witness;
+      result.witness->segment = 0;
+      return result;
+    }
+  }
+  struct Piece {
+    std::unique_ptr<SegmentState> st;
+    double a = 0, b = 1;
+  };
+  const double shortest = 1.0 / parts;  // pieces are not split below this
+  constexpr int kChunk = 64;            // pops between looks at the budget and the idle threads
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::vector<Piece> pending;
+  pending.push_back({std::move(root), 0.0, 1.0});
+  size_t busy = 0, waiting = 0;
+  std::atomic<bool> decided{false};
+  std::atomic<uint64_t> spent_bv{0};
+  std::optional<Witness> hit;               // the earliest collision found
+  std::optional<internal::PathRun> open;    // why a piece stayed undecided
+  std::vector<CheckStats> work(ws.size());
+  std::vector<std::exception_ptr> error(ws.size());
+  CheckControl c = control;
+  c.sibling_decided = &decided;
+
+  // A piece's step ended it: a collision (the earliest one wins, the others stop) or float
+  // resolution (the segment stays undecided). kFree needs nothing.
+  auto record = [&](internal::StepStatus s, const SegmentState& st) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (s == internal::StepStatus::kColliding) {
+      if (!hit || st.witness.t < hit->t) hit = st.witness;
+      decided.store(true, std::memory_order_relaxed);
+    } else if (s == internal::StepStatus::kStuck && !open) {
+      open.emplace();
+      open->stuck = true;
+    }
+  };
+  auto work_piece = [&](size_t i, Piece& piece) {
+    Search search(scene, o, ws[i], *piece.st, 0);
+    CheckStats counted;  // of search.work, already added to spent_bv
+    auto finish = [&] { work[i] += search.work; };
+    for (;;) {
+      for (int k = 0; k < kChunk; ++k) {
+        const internal::StepStatus s = search.Step();
+        if (s == internal::StepStatus::kOpen) continue;
+        record(s, *piece.st);
+        return finish();  // kFree: the piece is done
+      }
+      spent_bv += search.work.bv_tests - counted.bv_tests;
+      counted = search.work;
+      internal::PathRun run;
+      run.stopped = c.stop_requested();
+      run.out_of_budget = internal::BudgetSpent(o, t0, spent_bv.load());
+      if (run.stopped || run.out_of_budget) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!open && !decided.load()) open = run;
+        return finish();
+      }
+      bool idle;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        idle = waiting > 0 && pending.empty();
+      }
+      if (!idle || piece.b - piece.a <= shortest) continue;
+      // Split: the entries covering the whole piece first (their halves fall on either side).
+      SegmentState& st = *piece.st;
+      std::vector<QueueEntry> aside;
+      std::vector<RefinedEntry> aside_refined;
+      const double whole = piece.b - piece.a;
+      while (!st.queue_empty()) {
+        if (SetAsideShorter(st.heap, aside, whole) || SetAsideShorter(st.refined_heap, aside_refined, whole))
+          continue;
+        const internal::StepStatus s = search.Step();
+        if (s == internal::StepStatus::kColliding || s == internal::StepStatus::kStuck) {
+          record(s, st);  // the piece ends here; what is set aside is not needed any more
+          return finish();
+        }
+      }
+      // The queue is empty now: the right half's state is a copy of the bounds and the tree
+      // arena, and each half takes its own entries.
+      const double mid = 0.5 * (piece.a + piece.b);
+      auto right = std::make_unique<SegmentState>(st);
+      SplitAt(aside, right->heap, mid);
+      SplitAt(aside_refined, right->refined_heap, mid);
+      st.heap = std::move(aside);
+      st.refined_heap = std::move(aside_refined);
+      const double b = piece.b;
+      piece.b = mid;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        pending.push_back({std::move(right), mid, b});
+      }
+      wake.notify_one();
+      if (st.queue_empty()) return finish();
+    }
+  };
+  auto run_thread = [&](size_t i) noexcept {
+    bool holding = false;
+    try {
+      if (i > 0) ws[i].ClearPoses();  // its cached poses are another query's
+      for (;;) {
+        Piece piece;
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          ++waiting;
+          wake.wait(lock, [&] { return decided.load() || !pending.empty() || busy == 0; });
+          --waiting;
+          if (decided.load() || pending.empty()) break;  // decided, or nothing left anywhere
+          piece = std::move(pending.back());
+          pending.pop_back();
+          ++busy;
+          holding = true;
+        }
+        work_piece(i, piece);
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          --busy;
+          holding = false;
+        }
+        wake.notify_all();
+      }
+    } catch (...) {  // rethrown on the calling thread, as CheckSegment would throw it
+      std::lock_guard<std::mutex> lock(mutex);
+      error[i] = std::current_exception();
+      decided.store(true, std::memory_order_relaxed);
+      if (holding) --busy;
+    }
+    wake.notify_all();
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(ws.size());
+  try {
+    for (size_t i = 1; i < ws.size(); ++i) pool.emplace_back(run_thread, i);
+  } catch (...) {  // no thread to be had: stop the started ones, and report it as any throw
+    decided.store(true, std::memory_order_relaxed);
+    wake.notify_all();
+    for (std::thread& t : pool) t.join();
+    throw;
+  }
+  run_thread(0);
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : error)
+    if (e) std::rethrow_exception(e);
+  for (const CheckStats& w : work) result.stats += w;
+  if (hit) {
+    result.verdict = Verdict::kColliding;
+    result.error = ErrorCode::kOk;
+    result.witness = *hit;
+    result.witness->segment = 0;
+    return result;
+  }
+  if (open) {
+    internal::SetUndecided(*open, control, result);
+    return result;
+  }
+  result.verdict = Verdict::kFree;
+  result.error = ErrorCode::kOk;
+  result.free_prefix = 1.0;
+  return result;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+DynamicChecker::DynamicChecker(std::shared_ptr<const CompiledScene> scene, std::shared_ptr<QueueCache> cache)
+    : scene_(std::move(scene)), cache_(std::move(cache)) {
+  ADCC_DEMAND(scene_ != nullptr && scene_->valid());
+}
+
+CheckResult DynamicChecker::CheckSegment(const Config& q_a, const Config& q_b, const CheckOptions& options,
+                                         CheckerWorkspace& ws, const CheckControl& control) const {
+  return CheckPath({q_a, q_b}, options, ws, control);
+}
+
+bool DynamicChecker::CheckMotion(const Config& q_a, const Config& q_b, const CheckOptions& options,
+                                 CheckerWorkspace& ws, Config& last_valid, double& last_fraction) const {
+  CheckOptions o = options;
+  o.free_prefix = true;  // last_valid is the end of the certified-free prefix
+  const CheckResult r = CheckSegment(q_a, q_b, o, ws);
+  last_fraction = r.verdict == Verdict::kFree ? 1.0 : r.verdict == Verdict::kColliding ? r.free_prefix : 0.0;
+  if (r.verdict == Verdict::kInvalid) {
+    last_valid = q_a;
+  } else {
+    CheckerWorkspace::Interpolate(q_a, q_b, last_fraction, last_valid);
+  }
+  return r.verdict == Verdict::kFree;
+}
+
+CheckResult DynamicChecker::CheckPath(const std::vector<Config>& waypoints, const CheckOptions& o, CheckerWorkspace& ws,
+                                      const CheckControl& control) const {
+  const auto t0 = Clock::now();
+  const CompiledScene& scene = *scene_;
+  CheckResult result;
+  if (InvalidRequest(scene, waypoints, o, result)) return Finish(result, t0);
+  if (o.method == CheckMethod::kFixed) {
+    result = internal::FixedResolutionPath(scene, waypoints, o, control, ws);
+    return Finish(result, t0);
+  }
+  result = o.method == CheckMethod::kRefined
+               ? BisectPath<internal::RefinedSearch>(scene, waypoints, o, control, ws, cache_.get(), t0)
+               : BisectPath<internal::AdaptiveSearch>(scene, waypoints, o, control, ws, cache_.get(), t0);
+  return Finish(result, t0);
+}
+
+CheckResult DynamicChecker::CheckSegmentOnThreads(const Config& q_a, const Config& q_b, const CheckOptions& options,
+                                                  std::span<CheckerWorkspace> workspaces, int parts,
+                                                  const CheckControl& control) const {
+  if (workspaces.size() <= 1 || options.method == CheckMethod::kFixed) {
+    CheckerWorkspace local;
+    return CheckSegment(q_a, q_b, options, workspaces.empty() ? local : workspaces[0], control);
+  }
+  const auto t0 = Clock::now();
+  CheckResult result;
+  if (InvalidRequest(*scene_, {q_a, q_b}, options, result)) return Finish(result, t0);
+  if (parts <= 0) parts = 64;  // the finest split: 1/64 of the segment
+  int p = 1;
+  while (p < parts && p < 1024) p *= 2;  // dyadic pieces: bisection intervals never cross them
+  result = options.method == CheckMethod::kRefined
+               ? SegmentOnThreads<internal::RefinedSearch>(*scene_, q_a, q_b, options, workspaces, p, control, t0)
+               : SegmentOnThreads<internal::AdaptiveSearch>(*scene_, q_a, q_b, options, workspaces, p, control, t0);
+  return Finish(result, t0);
+}
+
+}  // namespace adcc

@@ -1,0 +1,157 @@
+// The proof both certified pair pruning (motion/pair_pruning.h) and cell certificates
+// (motion/cell_certificate.h) rest on: pair p is separated by more than T over a box of the
+// joints between its objects when, at the box centre, GREEDY-DIST's descent certifies every BV
+// pair against T plus its Lemma 2 lambda over the half-box (every q of the box is reached from
+// the centre by a straight segment of travel <= the half-widths; Section VI's per-BV factors),
+// compared by CertifiedSeparated's rounding-safe form of inequality (1). The joints above the pair's common frame move both
+// objects alike, so they are held anywhere (at their midpoints).
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "adcc/kinematics/forward_kinematics.h"
+#include "adcc/motion/motion_bounds.h"
+#include "adcc/proximity/distance_queries.h"
+#include "adcc/scene/compiled_scene.h"
+#include "adcc/proximity/detail/pair_view.h"
+
+namespace adcc::internal {
+
+class PairBoxProof {
+ public:
+  /// The dofs of pair p's box: those of the motion terms below the common frame (Lemma 2's
+  /// chain), in the order boxes list their bounds.
+  static std::vector<int32_t> Dims(const CompiledScene& scene, uint32_t p) {
+    const flat::PairRecord& pr = scene.pairs()[p];
+    const int32_t depth = scene.frames()[pr.common_frame].depth;
+    std::vector<int32_t> dims;
+    for (uint32_t obj : {pr.a, pr.b})
+      for (const flat::MotionTerm& t : scene.motion_terms(scene.objects()[obj])) {
+        if (t.depth <= depth) break;
+        if (std::find(dims.begin(), dims.end(), t.dof) == dims.end()) dims.push_back(t.dof);
+      }
+    return dims;
+  }
+
+  PairBoxProof(const CompiledScene& scene, uint32_t p) : scene_(scene), pr_(scene.pairs()[p]), dims_(Dims(scene, p)) {
+    const auto dofs = scene.dofs();
+    q_.resize(static_cast<Eigen::Index>(dofs.size()));
+    for (size_t k = 0; k < dofs.size(); ++k) q_[k] = 0.5 * (dofs[k].lower + dofs[k].upper);
+    travel_.assign(dofs.size(), 0.0);
+    const auto& v0a = scene.vertices(scene.objects()[pr_.a])[0].p;
+    const auto& v0b = scene.vertices(scene.objects()[pr_.b])[0].p;
+    va_ = Vec3(v0a[0], v0a[1], v0a[2]);
+    vb_ = Vec3(v0b[0], v0b[1], v0b[2]);
+  }
+
+  /// The dofs of the box, in the order boxes list their bounds.
+  const std::vector<int32_t>& dims() const { return dims_; }
+
+  /// The largest i with the pair separated by more than thresholds[i] over the box [lo, hi]
+  /// grown by `margin` per joint, or -1. `thresholds` ascending. With `centre`, sets
+  /// centre_within when the pair is within thresholds[0] at the box centre (no box around it
+  /// can be certified; one more distance query).
+  int Prove(std::span<const double> lo, std::span<const double> hi, std::span<const double> thresholds,
+            double margin, bool centre = true) {
+    centre_within = false;
+    std::fill(travel_.begin(), travel_.end(), 0.0);
+    for (size_t i = 0; i < dims_.size(); ++i) {
+      const double c = 0.5 * (lo[i] + hi[i]);
+      q_[dims_[i]] = c;
+      // Rounded up so that |q_k - c_k| <= h_k over the whole grown box.
+      travel_[dims_[i]] = (std::max(hi[i] - c, c - lo[i]) + margin) * (1.0 + 1e-12);
+    }
+    ForwardKinematics(scene_, q_.data(), X_);
+    const Pose X_AB = X_[scene_.objects()[pr_.a].frame].inverse() * X_[scene_.objects()[pr_.b].frame];
+    // A vertex pair's distance is an upper bound on the objects' distance: within T at the
+    // centre, no bound can certify the box at T.
+    const double upper = (va_ - X_AB * vb_).norm();
+    // The smallest threshold first: a box failing it (about half of those a bisection
+    // evaluates) costs one descent; only a certified box is tried at the larger ones.
+    int passed = -1;
+    for (size_t i = 0; i < thresholds.size() && upper > thresholds[i] && ProveNodes(X_AB, thresholds[i]); ++i)
+      passed = static_cast<int>(i);
+    if (passed >= 0) return passed;
+    if (centre) centre_within = GreedyDistance(scene_, pr_.a, pr_.b, X_AB, thresholds[0], stats_, ws_) == 0.0;
+    return -1;
+  }
+
+  /// The box dimension whose joint contributes most to lambda over [lo, hi] (alpha_k * width_k
+  /// summed over both objects): the one to split.
+  size_t WidestDim(std::span<const double> lo, std::span<const double> hi) {
+    size_t best = 0;
+    double best_w = -1.0;
+    for (size_t i = 0; i < dims_.size(); ++i) {
+      std::fill(travel_.begin(), travel_.end(), 0.0);
+      travel_[dims_[i]] = hi[i] - lo[i];
+      const double w = PairLambda(scene_, pr_, travel_.data());
+      if (w > best_w) {
+        best_w = w;
+        best = i;
+      }
+    }
+    return best;
+  }
+
+  bool centre_within = false;
+
+ private:
+  // Section VI's refinement of the proof: the descent of GREEDY-DIST over the two RSS trees at
+  // the box centre, each BV pair (i, j) held to its own motion bound lambda_i + lambda_j over
+  // the half-box (NodeLambda: never above the objects' factors). A BV pair is certified when
+  // its lower bound passes inequality (1) against T + its lambda; a pair of leaves that does
+  // not fails the box. Every triangle pair lies below a certified BV pair or is a certified
+  // leaf pair, so over the whole box the objects stay farther apart than T. Bounded work: a
+  // box needing more BV tests than kMaxBvTests is not certified.
+  bool ProveNodes(const Pose& X_AB, double T) {
+    static constexpr uint64_t kMaxBvTests = 1000;
+    const PairView v(scene_, pr_.a, pr_.b, X_AB);
+    const double slack_T = DistanceSlack(T);
+    auto passes = [&](double d, double lambda) {
+      const double lower = v.Lower(d);
+      return lower > T && CertifiedSeparated(lambda, lower - T - slack_T, 0.0);
+    };
+    stack_.clear();
+    stack_.emplace_back(0, 0);
+    uint64_t tests = 0;
+    while (!stack_.empty()) {
+      const auto [i, j] = stack_.back();
+      stack_.pop_back();
+      if (++tests > kMaxBvTests) return false;
+      const flat::RssNode& n1 = v.na[i];
+      const flat::RssNode& n2 = v.nb[j];
+      const double lambda = NodeLambda(scene_, pr_.a, static_cast<uint32_t>(i), pr_.common_frame, travel_.data()) +
+                            NodeLambda(scene_, pr_.b, static_cast<uint32_t>(j), pr_.common_frame, travel_.data());
+      if (passes(v.BvDistance(n1, n2), lambda)) continue;
+      const bool leaf1 = flat::IsLeaf(n1.child), leaf2 = flat::IsLeaf(n2.child);
+      if (leaf1 && leaf2) {
+        if (passes(v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child)), lambda)) continue;
+        return false;
+      }
+      if (v.SplitFirst(n1, n2)) {
+        stack_.emplace_back(n1.child, j);
+        stack_.emplace_back(n1.child + 1, j);
+      } else {
+        stack_.emplace_back(i, n2.child);
+        stack_.emplace_back(i, n2.child + 1);
+      }
+    }
+    return true;
+  }
+
+  std::vector<std::pair<int32_t, int32_t>> stack_;
+  const CompiledScene& scene_;
+  const flat::PairRecord& pr_;
+  std::vector<int32_t> dims_;
+  Config q_;
+  std::vector<double> travel_;
+  std::vector<Pose> X_;
+  DistanceWorkspace ws_;
+  CheckStats stats_;
+  Vec3 va_, vb_;
+};
+
+}  // namespace adcc::internal

@@ -1,0 +1,363 @@
+#include "adcc/scene/scene_file.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "adcc/base/errors.h"
+#include "adcc/base/utf8.h"
+#include "adcc/geometry/mesh_io.h"
+#include "adcc/geometry/shapes.h"
+#include "adcc/scene/builtin_scenes.h"
+#include "adcc/scene/file_source.h"
+#include "adcc/scene/urdf_loader.h"
+#include "scene/detail/load_context.h"
+
+namespace adcc {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// Everything a field check needs: the file for messages and its folder for relative paths.
+class SceneParser {
+ public:
+  SceneParser(std::string path, const LoadOptions& options)
+      : path_(std::move(path)), options_(options), files_(internal::FilesOf(options)) {
+    base_dir_ = fs::path(path_).parent_path();
+    if (base_dir_.empty()) base_dir_ = ".";
+  }
+
+  SceneDescription Parse(const YAML::Node& root);
+
+ private:
+  // "got ..." half of an expected/got message.
+  static std::string Describe(const YAML::Node& n) {
+    if (!n.IsDefined()) return "nothing";
+    switch (n.Type()) {
+      case YAML::NodeType::Map:
+        return "a map";
+      case YAML::NodeType::Sequence:
+        return "a list of " + std::to_string(n.size());
+      case YAML::NodeType::Scalar:
+        return "'" + n.Scalar() + "'";
+      case YAML::NodeType::Null:
+        return "nothing (null)";
+      case YAML::NodeType::Undefined:
+        return "nothing";
+    }
+    return "?";
+  }
+  static std::string Line(const YAML::Node& n) {
+    if (!n.IsDefined()) return "";
+    const YAML::Mark m = n.Mark();
+    return m.is_null() ? "" : " (line " + std::to_string(m.line + 1) + ")";
+  }
+  [[noreturn]] void Fail(const std::string& field, const YAML::Node& n,
+                         const std::string& message) const {
+    throw SceneFileError(path_, field, message + Line(n));
+  }
+  [[noreturn]] void Expected(const std::string& field, const YAML::Node& n,
+                             const std::string& what) const {
+    Fail(field, n, "expected " + what + ", got " + Describe(n));
+  }
+
+  // Typo protection: every key of `map` must be in `allowed`, once.
+  void CheckKeys(const YAML::Node& map, const std::string& field,
+                 const std::vector<std::string>& allowed) const {
+    if (!map.IsMap()) Expected(field, map, "a map");
+    std::set<std::string> seen;
+    for (const auto& kv : map) {
+      const YAML::Node& key = kv.first;
+      const std::string where = field.empty() ? "" : field;
+      if (!key.IsScalar()) Expected(where, key, "a key name");
+      const std::string k = key.Scalar();
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+        std::string list;
+        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        Fail(field.empty() ? k : field + "." + k, key,
+             "unknown key '" + k + "' (expected one of: " + list + ")");
+      }
+      if (!seen.insert(k).second)
+        Fail(field.empty() ? k : field + "." + k, key, "duplicate key '" + k + "'");
+    }
+  }
+
+  static std::string Join(const std::string& field, const std::string& key) {
+    return field.empty() ? key : field + "." + key;
+  }
+
+  double Number(const YAML::Node& n, const std::string& field,
+                const char* what = "a finite number") const {
+    double v = 0.0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
+      Expected(field, n, what);
+    return v;
+  }
+  double Positive(const YAML::Node& n, const std::string& field) const {
+    const double v = Number(n, field, "a positive number");
+    if (!(v > 0.0)) Expected(field, n, "a positive number");
+    return v;
+  }
+  std::string String(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar() || n.Scalar().empty()) Expected(field, n, "a non-empty string");
+    return n.Scalar();
+  }
+  // A name from the file, made valid UTF-8 (file paths stay as they are: they must still open).
+  std::string Text(const YAML::Node& n, const std::string& field) const { return ValidUtf8(String(n, field)); }
+  bool Bool(const YAML::Node& n, const std::string& field) const {
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) Expected(field, n, "true or false");
+    return v;
+  }
+  Vec3 Vector3(const YAML::Node& n, const std::string& field, bool positive = false) const {
+    const char* what = positive ? "a list of 3 positive numbers" : "a list of 3 numbers";
+    if (!n.IsSequence() || n.size() != 3) Expected(field, n, what);
+    Vec3 v;
+    for (int i = 0; i < 3; ++i) {
+      const std::string f = field + "[" + std::to_string(i) + "]";
+      v[i] = positive ? Positive(n[i], f) : Number(n[i], f);
+    }
+    return v;
+  }
+  const YAML::Node Require(const YAML::Node& map, const std::string& key,
+                           const std::string& field) const {
+    const YAML::Node n = map[key];
+    if (!n.IsDefined()) Fail(Join(field, key), map, "missing required key '" + key + "'");
+    return n;
+  }
+
+  Pose ParsePose(const YAML::Node& n, const std::string& field) const {
+    CheckKeys(n, field, {"xyz", "rpy"});
+    const Vec3 xyz = n["xyz"] ? Vector3(n["xyz"], field + ".xyz") : Vec3::Zero();
+    const Vec3 rpy = n["rpy"] ? Vector3(n["rpy"], field + ".rpy") : Vec3::Zero();
+    return PoseFromXyzRpy(xyz, rpy);
+  }
+
+  // A path relative to the scene file's folder, which must name an existing file.
+  std::string File(const YAML::Node& n, const std::string& field, const char* what) const {
+    std::string s = String(n, field);
+    if (s.rfind("file://", 0) == 0) s = s.substr(7);
+    fs::path p(s);
+    if (p.is_relative()) p = base_dir_ / p;
+    if (!files_.Exists(p.string()))
+      Fail(field, n,
+           std::string(what) + " file '" + n.Scalar() + "' not found (looked for " +
+               p.lexically_normal().string() + ")");
+    return p.lexically_normal().string();
+  }
+
+  void Name(const std::string& name, const std::string& field, const YAML::Node& n) {
+    if (name.find('/') != std::string::npos)
+      Fail(field, n, "name '" + name + "' must not contain '/'");
+    const auto [it, inserted] = names_.emplace(name, field);
+    if (!inserted)
+      Fail(field, n, "duplicate name '" + name + "' (already used by " + it->second + ")");
+  }
+
+  RobotInstance ParseRobot(const YAML::Node& n, const std::string& field, bool moving,
+                           bool name_required);
+  ObstacleDescription ParseObstacle(const YAML::Node& n, const std::string& field);
+
+  std::string path_;
+  const LoadOptions& options_;
+  const FileSource& files_;
+  fs::path base_dir_;
+  LoadOptions search_;                        // options_ with the scene's package_paths first
+  std::map<std::string, std::string> names_;  // object name -> field that defined it
+};
+
+RobotInstance SceneParser::ParseRobot(const YAML::Node& n, const std::string& field, bool moving,
+                                      bool name_required) {
+  CheckKeys(n, field, {"name", "urdf", "srdf", "base"});
+  if (name_required && !n["name"])
+    Fail(field + ".name", n,
+         "missing required key 'name' (needed when robots and moving_obstacles hold more than one "
+         "entry)");
+  const std::string urdf = File(Require(n, "urdf", field), field + ".urdf", "URDF");
+  RobotInstance instance;
+  instance.robot = LoadUrdfFile(urdf, search_);
+  if (n["srdf"]) ApplySrdfFile(File(n["srdf"], field + ".srdf", "SRDF"), instance.robot, search_);
+  if (n["name"]) instance.robot.name = Text(n["name"], field + ".name");
+  Name(instance.robot.name, n["name"] ? field + ".name" : field, n);
+  if (n["base"]) instance.X_WB = ParsePose(n["base"], field + ".base");
+  instance.moving_obstacle = moving;
+  return instance;
+}
+
+ObstacleDescription SceneParser::ParseObstacle(const YAML::Node& n, const std::string& field) {
+  CheckKeys(n, field, {"name", "box", "cylinder", "sphere", "mesh", "pose"});
+  ObstacleDescription ob;
+  ob.name = Text(Require(n, "name", field), field + ".name");
+  Name(ob.name, field + ".name", n["name"]);
+  std::string shapes;
+  int count = 0;
+  for (const char* k : {"box", "cylinder", "sphere", "mesh"})
+    if (n[k]) shapes += (count++ ? ", " : "") + std::string(k);
+  if (count != 1)
+    Fail(field, n,
+         "expected exactly one of box, cylinder, sphere, mesh, got " + (count ? shapes : "none"));
+  if (n["box"]) {
+    ob.mesh = MakeBox(Vector3(n["box"], field + ".box", /*positive=*/true));
+  } else if (n["cylinder"]) {
+    const std::string f = field + ".cylinder";
+    CheckKeys(n["cylinder"], f, {"radius", "length"});
+    const double r = Positive(Require(n["cylinder"], "radius", f), f + ".radius");
+    const double l = Positive(Require(n["cylinder"], "length", f), f + ".length");
+    ob.mesh = MakeCylinder(r, l);
+  } else if (n["sphere"]) {
+    const std::string f = field + ".sphere";
+    CheckKeys(n["sphere"], f, {"radius"});
+    ob.mesh = MakeSphere(Positive(Require(n["sphere"], "radius", f), f + ".radius"));
+  } else {
+    const std::string f = field + ".mesh";
+    CheckKeys(n["mesh"], f, {"file", "scale"});
+    const std::string file = File(Require(n["mesh"], "file", f), f + ".file", "mesh");
+    Vec3 scale = Vec3::Ones();
+    if (n["mesh"]["scale"]) {
+      scale = Vector3(n["mesh"]["scale"], f + ".scale");
+      if ((scale.array() == 0.0).any())
+        Expected(f + ".scale", n["mesh"]["scale"], "non-zero scale factors");
+    }
+    try {
+      ob.mesh = LoadMesh(files_, file, scale);
+    } catch (const MeshError& e) {
+      throw MeshError(path_, f + ".file", e.what());
+    }
+  }
+  if (n["pose"]) ob.X_WO = ParsePose(n["pose"], field + ".pose");
+  return ob;
+}
+
+SceneDescription SceneParser::Parse(const YAML::Node& root) {
+  if (!root.IsMap()) Expected("", root, "a map of scene fields at the top level");
+  CheckKeys(root, "",
+            {"name", "reference_length", "package_paths", "exclude_adjacent", "robots",
+             "moving_obstacles", "obstacles", "disabled_pairs"});
+  SceneDescription scene;
+  scene.source = ValidUtf8(path_);
+  scene.name = ValidUtf8(root["name"] ? String(root["name"], "name") : fs::path(path_).stem().string());
+  if (root["reference_length"]) {
+    scene.reference_length = Number(root["reference_length"], "reference_length");
+    if (scene.reference_length < 0.0)
+      Expected("reference_length", root["reference_length"], "a number >= 0");
+  }
+  if (root["exclude_adjacent"])
+    scene.exclude_adjacent = Bool(root["exclude_adjacent"], "exclude_adjacent");
+  search_ = options_;
+  search_.package_paths.clear();
+  if (const YAML::Node pp = root["package_paths"]) {
+    if (!pp.IsSequence()) Expected("package_paths", pp, "a list of folders");
+    for (size_t i = 0; i < pp.size(); ++i) {
+      fs::path p(String(pp[i], "package_paths[" + std::to_string(i) + "]"));
+      if (p.is_relative()) p = base_dir_ / p;
+      search_.package_paths.push_back(p.lexically_normal().string());
+    }
+  }
+  for (const std::string& p : options_.package_paths) search_.package_paths.push_back(p);
+
+  // A list field, or an empty list when absent or null. (yaml-cpp throws when asked the type
+  // of a missing key's node, so test IsDefined first.)
+  auto list = [&](const char* key) {
+    const YAML::Node n = root[key];
+    const bool present = n.IsDefined() && !n.IsNull();
+    if (present && !n.IsSequence()) Expected(key, n, "a list");
+    return present ? n : YAML::Node(YAML::NodeType::Sequence);
+  };
+  const YAML::Node robots = list("robots");
+  const YAML::Node moving = list("moving_obstacles");
+  const YAML::Node obstacles = list("obstacles");
+  const YAML::Node dp = list("disabled_pairs");
+  const size_t trees = robots.size() + moving.size();
+  for (const auto& [key, n, is_moving] :
+       {std::tuple{"robots", robots, false}, std::tuple{"moving_obstacles", moving, true}}) {
+    for (size_t i = 0; i < n.size(); ++i)
+      scene.robots.push_back(
+          ParseRobot(n[i], std::string(key) + "[" + std::to_string(i) + "]", is_moving, trees > 1));
+  }
+  for (size_t i = 0; i < obstacles.size(); ++i)
+    scene.obstacles.push_back(ParseObstacle(obstacles[i], "obstacles[" + std::to_string(i) + "]"));
+
+  {
+    for (size_t i = 0; i < dp.size(); ++i) {
+      const std::string f = "disabled_pairs[" + std::to_string(i) + "]";
+      if (!dp[i].IsSequence() || dp[i].size() != 2) Expected(f, dp[i], "a list of 2 object names");
+      scene.disabled_pairs.emplace_back(Text(dp[i][0], f + "[0]"), Text(dp[i][1], f + "[1]"));
+    }
+  }
+  return scene;
+}
+
+}  // namespace
+
+SceneDescription LoadSceneFile(const std::string& path, const LoadOptions& options) {
+  const FileSource& files = internal::FilesOf(options);
+  if (!files.Exists(path)) throw SceneFileError(path, "", "scene file not found");
+  std::optional<std::string> read = files.Read(path);
+  if (!read) throw SceneFileError(path, "", "scene file cannot be read");
+  std::string text = std::move(*read);
+  // JSON is YAML, except that yaml-cpp rejects tab indentation; JSON allows tabs only as
+  // whitespace (a raw tab inside a string is invalid JSON), so mapping them to spaces is exact.
+  if (EndsWith(Lower(path), ".json")) std::replace(text.begin(), text.end(), '\t', ' ');
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw SceneFileError(path, "",
+                         "YAML syntax error at line " + std::to_string(e.mark.line + 1) +
+                             ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  try {
+    return SceneParser(path, options).Parse(root);
+  } catch (const YAML::Exception& e) {
+    // Conversion corner cases yaml-cpp throws for rather than reporting; keep the file name.
+    throw SceneFileError(path, "", std::string("malformed scene: ") + e.what());
+  }
+}
+
+SceneDescription LoadSceneArgument(const std::string& scene, const std::string& srdf, const LoadOptions& options) {
+  static const std::string kBuiltin = "builtin:";
+  const std::string lower = Lower(scene);
+  const bool is_urdf = EndsWith(lower, ".urdf");
+  const bool is_scene_file =
+      EndsWith(lower, ".yaml") || EndsWith(lower, ".yml") || EndsWith(lower, ".json");
+  if (!srdf.empty() && !is_urdf)
+    throw InputError(scene, "",
+                     "an SRDF file (" + srdf +
+                         ") applies only to a bare .urdf scene; put it in the scene file's "
+                         "robots[i].srdf instead");
+  if (scene.rfind(kBuiltin, 0) == 0) return MakeBuiltinScene(scene.substr(kBuiltin.size()), options);
+  if (!is_urdf && !is_scene_file)
+    throw InputError(
+        scene, "",
+        "unrecognised scene; expected builtin:NAME, a scene file (.yaml, .yml, .json) or a "
+        "URDF file (.urdf)");
+  if (!internal::FilesOf(options).Exists(scene)) throw InputError(scene, "", "scene file not found");
+  if (is_scene_file) return LoadSceneFile(scene, options);
+
+  SceneDescription out;
+  RobotInstance instance;
+  instance.robot = LoadUrdfFile(scene, options);
+  if (!srdf.empty()) ApplySrdfFile(srdf, instance.robot, options);
+  out.name = instance.robot.name;
+  out.source = ValidUtf8(scene);
+  out.robots.push_back(std::move(instance));
+  return out;
+}
+
+}  // namespace adcc

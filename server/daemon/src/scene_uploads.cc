@@ -1,0 +1,279 @@
+// The scene registry (scenes held, announced on the durable scene status) and the compile
+// thread: uploads are copied out of their samples by intake, hashed and compiled here one at a
+// time, each in a worker process (compile_sandbox.h), and answered with a scene reply through
+// the result writer (never blocking here).
+#include <cstring>
+
+#include "adcc/base/errors.h"
+#include "adcc/scene/load_options.h"
+#include "adcc/scene/scene_compiler.h"
+#include "adcc/wire/fault_hook.h"
+#include "adcc/wire/scene_info.h"
+#include "adcc/server/compile_sandbox.h"
+#include "detail/server_impl.h"
+
+namespace adcc::server {
+
+using json = nlohmann::ordered_json;
+
+namespace {
+
+/// A scene reply with the storage it points into (written later, by the result writer).
+struct ReplyMessage {
+  adcc_wire_SceneReply r{};
+  std::string message;
+  std::optional<wire::SceneInfoMessage> info;
+};
+
+}  // namespace
+
+std::shared_ptr<const SceneEntry> Server::Impl::AddScene(const StoredScene& s) {
+  auto e = std::make_shared<SceneEntry>();
+  e->stored = s;
+  for (size_t i = 0; i < s.scene->objects().size(); ++i) e->object_names.emplace_back(s.scene->object_name(i));
+  {
+    std::lock_guard<std::mutex> lock(scenes_mutex);
+    scenes[s.scene->id()] = e;
+  }
+  PublishSceneStatus(*e);
+  return e;
+}
+
+std::shared_ptr<const SceneEntry> Server::Impl::FindScene(const SceneId& sid) {
+  std::lock_guard<std::mutex> lock(scenes_mutex);
+  auto it = scenes.find(sid);
+  return it == scenes.end() ? nullptr : it->second;
+}
+
+void Server::Impl::PublishSceneStatus(const SceneEntry& e) {
+  wire::SceneInfoMessage info(*e.stored.scene, e.stored.attached ? 1 : 0);
+  adcc_wire_SceneStatus st{};
+  wire::CopyBounded(st.server_id, id);
+  wire::CopyBounded(st.scene_id, e.stored.scene->id().hex());
+  st.info = *info.get();
+  const dds_return_t rc = dds_write(w_scene_status.get(), &st);
+  if (rc < 0) log.Error("dds_write_failed", {{"topic", wire::topics::kSceneStatus}, {"rc", dds_strretcode(-rc)}});
+}
+
+void Server::Impl::Preload(const std::string& arg) {
+  const auto t0 = Clock::now();
+  LoadOptions o;
+  o.logger = &log;
+  o.models_dir = cfg.models_dir;
+  const CompiledScene compiled = CompileScene(LoadSceneArgument(arg, "", o));
+  const StoredScene s = store.Publish(compiled);
+  AddScene(s);
+  log.Info("scene_preloaded", {{"scene", s.scene->id().hex()},
+                               {"argument", arg},
+                               {"name", s.scene->name()},
+                               {"bytes", s.scene->bytes().size()},
+                               {"ms", std::chrono::duration<double, std::milli>(Clock::now() - t0).count()}});
+}
+
+void Server::Impl::Reply(const Upload& u, ErrorCode error, const std::string& message, const SceneEntry* e) {
+  auto m = std::make_shared<ReplyMessage>();
+  m->message = message;
+  adcc_wire_SceneReply& r = m->r;
+  wire::CopyBounded(r.client_id, u.client_id);
+  r.upload_id = u.upload_id;
+  r.protocol_version = wire::kProtocolVersion;
+  wire::CopyBounded(r.server_id, id);
+  r.error = static_cast<int32_t>(error);
+  r.message = const_cast<char*>(m->message.c_str());
+  if (e != nullptr) {
+    m->info.emplace(*e->stored.scene, e->stored.attached ? 1 : 0);
+    r.info = *m->info->get();
+  } else {
+    r.info.state = 2;  // failed
+  }
+  ResultWriter::Answer a;
+  a.reply = true;
+  a.client = u.client_id;
+  a.id = u.upload_id;
+  a.sample = [m] { return static_cast<const void*>(&m->r); };
+  results->Post(error == ErrorCode::kProtocolMismatch ? "" : PartitionFor(u.client_id), std::move(a));
+}
+
+void Server::Impl::CompileLoop() {
+  for (;;) {
+    Upload u;
+    {
+      std::unique_lock<std::mutex> lock(upload_mutex);
+      upload_cv.wait(lock, [&] { return stopping_uploads || !uploads.empty(); });
+      if (stopping_uploads) {
+        // Shutting down: every upload still waiting gets its answer.
+        for (const Upload& left : uploads) {
+          try {
+            Reply(left, ErrorCode::kUnavailable, "server " + id + " shut down", nullptr);
+          } catch (const std::exception& e) {
+            log.Error("compile_thread_error", {{"client", left.client_id}, {"upload", left.upload_id}, {"error", e.what()}});
+          }
+        }
+        uploads.clear();
+        return;
+      }
+      u = std::move(uploads.front());
+      uploads.pop_front();
+    }
+    // No exception ends this thread: what Compile does not answer is answered here.
+    try {
+      wire::FaultPoint("upload_hash");
+      const std::string encoded = EncodeBundle(u.bundle);
+      u.bundle_hash = SceneId::Of({reinterpret_cast<const std::byte*>(encoded.data()), encoded.size()});
+      Compile(u, encoded);
+    } catch (const std::exception& e) {
+      log.Error("compile_thread_error", {{"client", u.client_id}, {"upload", u.upload_id}, {"error", e.what()}});
+      try {
+        Reply(u, ErrorCode::kInternal, std::string("the upload could not be handled: ") + e.what(), nullptr);
+      } catch (const std::exception& e2) {
+        log.Error("compile_thread_error", {{"client", u.client_id}, {"upload", u.upload_id}, {"error", e2.what()}});
+      }
+    }
+  }
+}
+
+void Server::Impl::Compile(const Upload& u, const std::string& encoded) {
+  const auto t0 = Clock::now();
+  json fields = {
+      {"client", u.client_id}, {"upload", u.upload_id}, {"entry", u.bundle.entry}, {"files", u.bundle.files.size()}};
+  {
+    std::unique_lock<std::mutex> lock(scenes_mutex);
+    auto it = bundle_to_scene.find(u.bundle_hash);
+    if (it != bundle_to_scene.end()) {
+      auto s = scenes.find(it->second);
+      if (s != scenes.end()) {
+        auto e = s->second;
+        lock.unlock();
+        fields["scene"] = e->stored.scene->id().hex();
+        log.Info("upload_known", fields);
+        Reply(u, ErrorCode::kOk, "", e.get());
+        return;
+      }
+    }
+  }
+  // Untrusted: LoadSceneBundle reads only the bundle's bytes (never the disk) and rejects
+  // absolute, '..' and duplicate paths; in a worker, what assimp or urdfdom do to it ends
+  // there.
+  using Status = CompileOutcome::Status;
+  CompileOutcome out;
+  if (cfg.compile_worker.empty()) {
+    out = CompileHere(u.bundle);
+  } else {
+    CompileLimits limits;
+    limits.seconds = cfg.compile_seconds;
+    limits.memory_bytes = cfg.compile_memory_bytes;
+    limits.max_output_bytes = cfg.store.max_scene_bytes + (size_t{64} << 20);  // room for the log lines
+    log.Info("upload_compiling", fields);
+    out = CompileInWorker(cfg.compile_worker, encoded, limits, [this] {
+      std::lock_guard<std::mutex> lock(upload_mutex);
+      return stopping_uploads;
+    });
+    fields["worker"] = out.worker_pid;
+  }
+  for (const auto& [level, text] : out.log) log.Log(level, std::string_view(text));  // the loader's warnings
+  fields["ms"] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  auto refuse = [&](ErrorCode code, const std::string& message) {
+    fields["status"] = CompileStatusName(out.status);
+    fields["error"] = message;
+    if (code == ErrorCode::kInternal)
+      log.Error("upload_failed", fields);
+    else
+      log.Warn("upload_rejected", fields);
+    Reply(u, code, message, nullptr);
+  };
+  switch (out.status) {
+    case Status::kOk: break;
+    case Status::kInvalid: return refuse(ErrorCode::kSceneInvalid, out.message);
+    case Status::kCrashed:
+      return refuse(ErrorCode::kSceneInvalid, "the upload could not be compiled: " + out.message +
+                                                   " (a library fault on this input; the server is unaffected)");
+    case Status::kOutOfMemory:
+      return refuse(ErrorCode::kTooLarge, "compiling the upload ran out of its memory limit of " +
+                                              std::to_string(cfg.compile_memory_bytes >> 20) + " MiB");
+    case Status::kTimedOut:
+    case Status::kTooLarge: return refuse(ErrorCode::kTooLarge, out.message);
+    case Status::kStopped: return refuse(ErrorCode::kUnavailable, "server " + id + " shut down");
+    case Status::kFailed: return refuse(ErrorCode::kInternal, "compiling the scene failed: " + out.message);
+  }
+  try {
+    const CompiledScene& compiled = out.scene;
+    if (auto known = FindScene(compiled.id())) {
+      RememberBundle(u, compiled.id());
+      fields["scene"] = compiled.id().hex();
+      log.Info("upload_known", fields);
+      Reply(u, ErrorCode::kOk, "", known.get());
+      return;
+    }
+    const StoredScene s = store.Publish(compiled);
+    auto e = AddScene(s);
+    RememberBundle(u, compiled.id());
+    fields["scene"] = compiled.id().hex();
+    fields["bytes"] = compiled.bytes().size();
+    log.Info("scene_compiled", fields);
+    Reply(u, ErrorCode::kOk, "", e.get());
+  } catch (const SceneTooLarge& ex) {
+    fields["error"] = ex.what();
+    log.Warn("upload_rejected", fields);
+    Reply(u, ErrorCode::kTooLarge, ex.what(), nullptr);
+  } catch (const std::exception& ex) {
+    fields["error"] = ex.what();
+    log.Error("upload_failed", fields);
+    Reply(u, ErrorCode::kInternal, std::string("storing the scene failed: ") + ex.what(), nullptr);
+  }
+}
+
+void Server::Impl::RememberBundle(const Upload& u, const SceneId& sid) {
+  std::lock_guard<std::mutex> lock(scenes_mutex);
+  if (bundle_to_scene.size() > 4096) bundle_to_scene.clear();  // bounded memo
+  bundle_to_scene[u.bundle_hash] = sid;
+}
+
+void Server::Impl::HandleUpload(const adcc_wire_SceneUpload& m, const dds_sample_info_t& info) {
+  Upload u;
+  u.client_id = wire::FromBounded(m.client_id);
+  u.upload_id = m.upload_id;
+  const std::string target = wire::FromBounded(m.server_id);
+  if (u.client_id.empty() || (!target.empty() && target != id)) return;
+  if (!FromOwnPartition(r_upload.get(), info, u.client_id)) return;
+  if (m.protocol_version != wire::kProtocolVersion)
+    return Reply(u, ErrorCode::kProtocolMismatch,
+                 "the client speaks protocol version " + std::to_string(m.protocol_version) + ", server " + id +
+                     " speaks version " + std::to_string(wire::kProtocolVersion),
+                 nullptr);
+  {
+    // Before copying anything: a full queue costs no copy and no hash.
+    std::lock_guard<std::mutex> lock(upload_mutex);
+    if (uploads.size() >= cfg.max_pending_uploads)
+      return Reply(u, ErrorCode::kBusy, std::to_string(uploads.size()) + " uploads are waiting to compile", nullptr);
+  }
+  uint64_t bytes = (m.source ? std::strlen(m.source) : 0) + (m.models_dir ? std::strlen(m.models_dir) : 0);
+  for (uint32_t i = 0; i < m.package_paths._length; ++i) bytes += std::strlen(m.package_paths._buffer[i]);
+  for (uint32_t i = 0; i < m.fallback_package_paths._length; ++i)
+    bytes += std::strlen(m.fallback_package_paths._buffer[i]);
+  for (uint32_t i = 0; i < m.files._length; ++i) bytes += m.files._buffer[i].bytes._length + sizeof(adcc_wire_File);
+  if (bytes > cfg.max_upload_bytes)
+    return Reply(u, ErrorCode::kTooLarge,
+                 "the upload carries " + std::to_string(bytes) + " bytes, the limit is " +
+                     std::to_string(cfg.max_upload_bytes),
+                 nullptr);
+  SceneBundle& b = u.bundle;
+  b.entry = wire::FromBounded(m.entry);
+  b.srdf = wire::FromBounded(m.srdf);
+  b.source = m.source != nullptr ? m.source : "";
+  b.models_dir = m.models_dir != nullptr ? m.models_dir : "";
+  for (uint32_t i = 0; i < m.package_paths._length; ++i) b.package_paths.emplace_back(m.package_paths._buffer[i]);
+  for (uint32_t i = 0; i < m.fallback_package_paths._length; ++i)
+    b.fallback_package_paths.emplace_back(m.fallback_package_paths._buffer[i]);
+  for (uint32_t i = 0; i < m.files._length; ++i) {
+    const auto& f = m.files._buffer[i];
+    b.files.push_back(
+        {wire::FromBounded(f.path), std::string(reinterpret_cast<const char*>(f.bytes._buffer), f.bytes._length)});
+  }
+  // Opened here, on intake, so the compile thread never makes DDS entities.
+  if (!secure) PartitionFor(u.client_id);
+  std::lock_guard<std::mutex> lock(upload_mutex);
+  uploads.push_back(std::move(u));  // hashed and compiled on the compile thread
+  upload_cv.notify_one();
+}
+
+}  // namespace adcc::server
