@@ -4,6 +4,7 @@
 #   checker/   where a certified check's time goes: breakdown, certificates, threads, grazing
 #   peers/     OMPL + FCL and hpp-core on the same segments
 #   service/   adccd: throughput, cache, the compile sandbox, load (service/load/), Python
+#   mbm/       MotionBenchMaker's Panda problems from their MoveIt files (certified vs OMPL + FCL)
 # Each driver prints our figures beside the paper's or a peer's, as ratios to a baseline measured
 # in the same run, and writes CSV/Markdown (and PNG plots) under bench/results/. Every binary
 # lands in build/bench/ whatever its group.
@@ -38,6 +39,7 @@ add_subdirectory(planners)
 add_subdirectory(checker)
 add_subdirectory(peers)
 add_subdirectory(service)
+add_subdirectory(mbm)
 
 # Quick runs that keep the drivers honest in CI (labels bench;slow): they read back what they
 # wrote or run a reduced table. Soundness tests live in tests/ (e.g. Grazing.PastContactNeverFree).

@@ -26,8 +26,15 @@ struct SceneArgs {
   // baked into this executable.
   std::string models_dir;
   bool json = false;
+  // A MoveIt problem instead of --scene (docs/moveit.md): --robot URDF --srdf SRDF
+  // [--planning-scene YAML] [--request YAML] [--group NAME]. After parsing, `scene` names an adcc
+  // scene file that says the same (scene-format.md's `moveit:`), so every command, in process or
+  // through adccd, loads it the one way; `srdf` is then empty and `moveit_srdf` keeps it.
+  std::string robot, planning_scene, request, group, moveit_srdf;
+  bool scene_optional = false;  ///< a command that can do without --scene (adcc plan --query)
 };
 
+/// --scene, --srdf, --models-dir, --json and the MoveIt options; checks them once parsed.
 void AddSceneOptions(CLI::App* cmd, SceneArgs& a);
 
 /// Loader warnings go to stderr; ROS_PACKAGE_PATH is searched after a URDF's own folders.

@@ -17,6 +17,8 @@
 #include "adcc/planner/path_smoothing.h"
 #include "adcc/planner/planning_query.h"
 #include "adcc/planner/sbl_planner.h"
+#include "adcc/scene/moveit_planning_scene.h"
+#include "adcc/scene/moveit_request.h"
 #include "cli_common.h"
 
 namespace adcc::cli {
@@ -32,6 +34,7 @@ struct PlanArgs {
   bool quiet = false;
   ServiceArgs service;
   bool remote = false;  // set when --domain (or another service option) is given
+  bool time_given = false;
 };
 
 CheckOptions OptionsOf(const PlanArgs& a) {
@@ -128,8 +131,21 @@ int Plan(PlanArgs a) {
     }
   }
   if (a.scene.scene.empty()) throw InputError("--scene", "", "give --scene, or --query with a query file");
-  if (a.start.empty() || a.goal.empty()) throw InputError(a.start.empty() ? "--start" : "--goal", "", "is required without --query");
   auto scene = std::make_shared<const CompiledScene>(Load(a.scene));
+  if (!a.scene.request.empty()) {
+    // A MoveIt request: its start state and joint goal, unless --start / --goal say otherwise;
+    // its allowed_planning_time, unless --time does.
+    const LoadOptions load = Options(a.scene);
+    const MoveItRobot robot = LoadMoveItRobot(a.scene.robot, a.scene.moveit_srdf, load);
+    MoveItPlanningScene ps;
+    if (!a.scene.planning_scene.empty()) ps = LoadMoveItPlanningScene(a.scene.planning_scene, load);
+    const MoveItRequest req = LoadMoveItRequest(a.scene.request, load);
+    if (a.start.empty()) a.start = Joined(MoveItStart(*scene, robot, ps, req));
+    if (a.goal.empty()) a.goal = Joined(MoveItConfig(*scene, req.goal, req.source, "goal_constraints[0].joint_constraints"));
+    if (!a.time_given && req.allowed_planning_time > 0) a.time = req.allowed_planning_time;
+  }
+  if (a.start.empty() || a.goal.empty())
+    throw InputError(a.start.empty() ? "--start" : "--goal", "", "is required without --query or --request");
   std::unique_ptr<Client> client;
   std::unique_ptr<PathChecker> checker;
   if (a.remote) {
@@ -221,7 +237,7 @@ void RegisterPlanCommands(CLI::App& app, Command& selected) {
   static PlanArgs a;
   CLI::App* cmd = app.add_subcommand("plan", "plan a path with A-SBL (certified) or SBL (fixed resolution)");
   AddSceneOptions(cmd, a.scene);
-  cmd->get_option("--scene")->required(false);  // a query file names its scene
+  a.scene.scene_optional = true;  // a query file names its scene
   cmd->add_option("--start", a.start, "start configuration, comma-separated, in `scene info` order");
   cmd->add_option("--goal", a.goal, "goal configuration");
   cmd->add_option("--query", a.query_file, "a query file (docs/query-format.md, e.g. examples/queries/fig11a.yaml)");
@@ -241,6 +257,7 @@ void RegisterPlanCommands(CLI::App& app, Command& selected) {
   AddServiceOptions(cmd, a.service);
   cmd->callback([cmd, &selected] {
     for (const char* o : {"--domain", "--interface", "--peer", "--security-dir"}) a.remote |= cmd->count(o) > 0;
+    a.time_given = cmd->count("--time") > 0;
     selected = [] { return Plan(a); };
   });
 }

@@ -1,5 +1,6 @@
 // adcc scene list|info|check|compile|export and adcc distance.
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -24,10 +25,64 @@
 
 namespace adcc::cli {
 
+namespace {
+
+// The adcc scene file (JSON, which is YAML) that names the MoveIt problem of the options, in a
+// folder of its own under the temp directory, named by what it says: the same options give the
+// same file, so the same scene source and the same compiled blob (scene id) run after run.
+// Options that do not go together exit 2 (bad input), as other input errors do.
+[[noreturn]] void Refuse(const std::string& option, const std::string& why) {
+  throw CLI::ParseError(option + ": " + why, kExitInputError);
+}
+
+void ResolveMoveIt(SceneArgs& a) {
+  const bool moveit = !a.robot.empty();
+  for (const auto& [value, name] : {std::pair{&a.planning_scene, "--planning-scene"}, std::pair{&a.request, "--request"},
+                                    std::pair{&a.group, "--group"}})
+    if (!moveit && !value->empty()) Refuse(name, "needs --robot (and --srdf): a MoveIt problem");
+  if (!moveit) {
+    if (a.scene.empty() && !a.scene_optional) throw CLI::RequiredError("--scene (or --robot with --srdf)");
+    return;
+  }
+  if (!a.scene.empty()) Refuse("--scene", "give --scene or --robot, not both");
+  if (a.srdf.empty()) Refuse("--robot", "needs --srdf: MoveIt's planning groups are in it");
+  if (a.group.empty() && a.request.empty())
+    Refuse("--robot", "needs --group or --request (which names the group)");
+  namespace fs = std::filesystem;
+  json moveit_doc = {{"urdf", fs::absolute(a.robot).lexically_normal().string()},
+                     {"srdf", fs::absolute(a.srdf).lexically_normal().string()}};
+  if (!a.group.empty()) moveit_doc["group"] = a.group;
+  if (!a.planning_scene.empty()) moveit_doc["planning_scene"] = fs::absolute(a.planning_scene).lexically_normal().string();
+  if (!a.request.empty()) moveit_doc["request"] = fs::absolute(a.request).lexically_normal().string();
+  const std::string stem = fs::path(!a.planning_scene.empty() ? a.planning_scene : a.robot).stem().string();
+  const std::string text = json{{"name", stem}, {"moveit", moveit_doc}}.dump(2) + "\n";
+  uint64_t h = 1469598103934665603ull;  // FNV-1a: a file name, not a checksum
+  for (const char c : text) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  const fs::path dir = fs::temp_directory_path() / "adcc-moveit";
+  fs::create_directories(dir);
+  const fs::path file = dir / (stem + "-" + hex + ".json");
+  {
+    std::ofstream out(file, std::ios::trunc);
+    out << text;
+    if (!out) throw InputError(file.string(), "", "cannot write the scene file for the MoveIt problem");
+  }
+  a.scene = file.string();
+  a.moveit_srdf = a.srdf;
+  a.srdf.clear();
+}
+
+}  // namespace
+
 void AddSceneOptions(CLI::App* cmd, SceneArgs& a) {
-  cmd->add_option("--scene", a.scene, "scene file (.yaml/.json), URDF file, compiled scene (.adccs), or builtin:NAME")
-      ->required();
-  cmd->add_option("--srdf", a.srdf, "SRDF with disabled collision pairs (for a bare URDF)");
+  cmd->add_option("--scene", a.scene, "scene file (.yaml/.json), URDF file, compiled scene (.adccs), or builtin:NAME");
+  cmd->add_option("--srdf", a.srdf, "SRDF: disabled collision pairs of a bare URDF, or with --robot its planning groups");
+  cmd->add_option("--robot", a.robot, "a MoveIt problem's URDF (with --srdf, --planning-scene, --request; docs/moveit.md)");
+  cmd->add_option("--planning-scene", a.planning_scene, "with --robot: a MoveIt PlanningScene YAML (world, robot state)");
+  cmd->add_option("--request", a.request, "with --robot: a MoveIt MotionPlanRequest YAML (group, start, joint goal)");
+  cmd->add_option("--group", a.group, "with --robot: the SRDF planning group (default: the request's)");
+  cmd->parse_complete_callback([&a] { ResolveMoveIt(a); });
   a.models_dir = ModelsDirFromEnvironment(std::string(ADCC_SHARED_DIR) + "/models");
   cmd->add_option("--models-dir", a.models_dir,
                   "shared robot models for builtin scenes (default: $ADCC_SHARED_MODELS, else the build's shared "

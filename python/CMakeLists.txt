@@ -38,7 +38,7 @@ message(STATUS "adcc: Python bindings for ${Python_EXECUTABLE} (${Python_VERSION
 
 # NO_EXTRAS: no link-time optimization of the module (the core is a static library built
 # without it; LTO here would only lengthen the link).
-pybind11_add_module(adcc_python MODULE NO_EXTRAS src/module.cc src/common.cc src/local.cc src/remote.cc src/plan.cc)
+pybind11_add_module(adcc_python MODULE NO_EXTRAS src/module.cc src/common.cc src/local.cc src/remote.cc src/plan.cc src/world.cc)
 set_target_properties(adcc_python PROPERTIES OUTPUT_NAME _adcc LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/adcc)
 target_link_libraries(adcc_python PRIVATE adcc_core adcc_planner adcc_client $<BUILD_INTERFACE:adcc_build_options>)
 target_compile_definitions(adcc_python PRIVATE ADCC_SHARED_DIR="${ADCC_SHARED_DIR}")
@@ -80,7 +80,7 @@ install(FILES ${_adcc_py_sources} DESTINATION ${_adcc_py_dest}/adcc COMPONENT py
 # pass for success; tests/python/conftest.py also turns it into a failure).
 if(ADCC_BUILD_TESTS AND NOT SKBUILD)
   enable_testing()  # the top level enables it only after this folder (its tests/ come last)
-  foreach(t scene check numpy gil plan remote examples)
+  foreach(t scene check numpy gil plan remote examples world)
     add_test(NAME Python.${t}
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python/test_${t}.py)
     set_tests_properties(Python.${t} PROPERTIES TIMEOUT 600 ENVIRONMENT

@@ -14,22 +14,25 @@
 
 namespace adcc::bench {
 
+// FCL's own BVH (OBBRSS) of object `o`'s triangles, in the object's frame.
+inline std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> FclMeshOf(const CompiledScene& s, size_t o) {
+  const auto& rec = s.objects()[o];
+  auto m = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Vector3d> v;
+  std::vector<fcl::Triangle> t;
+  for (const auto& p : s.vertices(rec)) v.emplace_back(p.p[0], p.p[1], p.p[2]);
+  for (const auto& tr : s.triangles(rec)) t.emplace_back(tr.v[0], tr.v[1], tr.v[2]);
+  m->beginModel();
+  m->addSubModel(v, t);
+  m->endModel();
+  return m;
+}
+
 // FCL over the compiled scene's objects and candidate pairs: plain overlap, first hit stops.
 class FclChecker {
  public:
   explicit FclChecker(const CompiledScene& s) : s_(s) {
-    for (size_t o = 0; o < s.objects().size(); ++o) {
-      const auto& rec = s.objects()[o];
-      auto m = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      std::vector<fcl::Vector3d> v;
-      std::vector<fcl::Triangle> t;
-      for (const auto& p : s.vertices(rec)) v.emplace_back(p.p[0], p.p[1], p.p[2]);
-      for (const auto& tr : s.triangles(rec)) t.emplace_back(tr.v[0], tr.v[1], tr.v[2]);
-      m->beginModel();
-      m->addSubModel(v, t);
-      m->endModel();
-      objects_.push_back(std::make_unique<fcl::CollisionObjectd>(m));
-    }
+    for (size_t o = 0; o < s.objects().size(); ++o) objects_.push_back(std::make_unique<fcl::CollisionObjectd>(FclMeshOf(s, o)));
   }
   bool Collides(const double* q) {
     ++calls_;

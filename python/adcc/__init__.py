@@ -20,14 +20,16 @@ See docs/python.md.
 from ._errors import (BlobError, BusyError, CancelledError, ConfigurationError, DeadlineExceededError, Error,
                       InputError, InvalidRequestError, MeshError, RobotModelError, SceneFileError, ServiceError,
                       UnavailableError)
-from ._adcc import (BatchResult, Checker, CheckResult, Client, ErrorCode, Method, PairDistance, PendingCheck,
-                    RemoteScene, Scene, ServerInfo, StaticResult, Stats, Verdict, Witness, builtin_scenes, plan)
+from ._adcc import (BatchResult, Checker, CheckResult, Client, EditableScene, ErrorCode, Method, PairDistance,
+                    PendingCheck, RemoteScene, Scene, ServerInfo, StaticResult, Stats, Verdict, Witness,
+                    builtin_scenes, load_moveit, plan)
 
 __version__ = "0.1.0"
 
 __all__ = [
     "BatchResult", "Checker", "CheckResult", "Client", "ErrorCode", "Method", "PairDistance", "PendingCheck",
     "RemoteScene", "Scene", "ServerInfo", "StaticResult", "Stats", "Verdict", "Witness", "builtin_scenes", "plan",
+    "EditableScene", "load_moveit",
     "Error", "InputError", "RobotModelError", "MeshError", "SceneFileError", "ConfigurationError", "BlobError",
     "ServiceError", "UnavailableError", "DeadlineExceededError", "BusyError", "InvalidRequestError",
     "CancelledError",

@@ -88,5 +88,6 @@ void BindCommon(py::module_& m);
 void BindPlan(py::module_& m);
 void BindLocal(py::module_& m);
 void BindRemote(py::module_& m);
+void BindWorld(py::module_& m);
 
 }  // namespace adcc::python

@@ -6,5 +6,6 @@ PYBIND11_MODULE(_adcc, m) {
   adcc::python::BindCommon(m);
   adcc::python::BindLocal(m);
   adcc::python::BindRemote(m);
+  adcc::python::BindWorld(m);
   adcc::python::BindPlan(m);
 }

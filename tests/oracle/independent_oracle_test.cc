@@ -28,6 +28,7 @@
 #include "adcc/geometry/shapes.h"
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
+#include "adcc/scene/world_compiler.h"
 #include "adcc/scene/scene_file.h"
 #include "oracle/oracle_scene.h"
 #include "test_util.h"
@@ -326,11 +327,19 @@ struct Tally {
   int checker_free = 0, checker_colliding = 0, checker_undecided = 0, prefixes_swept = 0, misses = 0;
 };
 
-void RunScene(const std::string& label, Scenario& s, uint64_t seed) {
+// The scene as the checker sees it: compiled whole, or (one robot, many worlds) the robot
+// compiled alone and put into its world by CompileWorld (world_compiler.h).
+CompiledScene Compile(const SceneDescription& description, bool via_world) {
+  if (!via_world) return CompileScene(description);
+  auto [robot, world] = SplitWorld(description);
+  return CompileWorld(CompileScene(robot), world);
+}
+
+void RunScene(const std::string& label, Scenario& s, uint64_t seed, bool via_world = false) {
   std::mt19937 rng(seed);
   const std::vector<NamedConfig> placements = PlaceObstacles(s, rng);
   ASSERT_FALSE(placements.empty()) << "no obstacle could be placed where the arm reaches";
-  const auto scene = std::make_shared<const CompiledScene>(CompileScene(s.description));
+  const auto scene = std::make_shared<const CompiledScene>(Compile(s.description, via_world));
   std::vector<std::string> dof_names;
   for (size_t i = 0; i < scene->dof(); ++i) dof_names.emplace_back(scene->dof_name(i));
   oracle::OracleScene& o = s.oracle;
@@ -462,6 +471,18 @@ std::vector<std::string> BuiltinNames() {
 }
 
 INSTANTIATE_TEST_SUITE_P(IndependentOracle, BuiltinOracle, ::testing::ValuesIn(BuiltinNames()),
+                         [](const auto& info) { return info.param; });
+
+// The same, on scenes whose world CompileWorld added to a robot compiled alone.
+class WorldOracle : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(WorldOracle, NeverCallsACollidingMotionFree) {
+  Scenario s;
+  BuiltinScenario(s, GetParam());
+  RunScene("builtin:" + GetParam() + " via CompileWorld", s, Seed(GetParam()) + 1, /*via_world=*/true);
+}
+
+INSTANTIATE_TEST_SUITE_P(IndependentOracle, WorldOracle, ::testing::ValuesIn(BuiltinNames()),
                          [](const auto& info) { return info.param; });
 
 class SharedModelOracle : public ::testing::TestWithParam<std::string> {};

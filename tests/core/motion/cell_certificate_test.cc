@@ -279,7 +279,7 @@ TEST(CellCertificate, MalformedTreesAreRejected) {
     edit(nodes, trees);
     flat::Header h;
     std::memcpy(&h, b.data(), sizeof h);
-    h.checksum = internal::Fnv1a(std::span<const std::byte>(b).subspan(sizeof(flat::Header)));
+    h.checksum = internal::BlobChecksum(std::span<const std::byte>(b).subspan(sizeof(flat::Header)));
     std::memcpy(b.data(), &h, sizeof h);
     return b;
   };

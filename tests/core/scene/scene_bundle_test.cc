@@ -88,6 +88,26 @@ TEST(SceneBundle, SceneFileRoundTrip) {
 
 TEST(SceneBundle, JsonSceneRoundTrip) { ExpectRoundTrip(DataPath("scenes/one_arm.json")); }
 
+// A scene file that names its URDF and SRDF by absolute paths (docs/scene-format.md allows it)
+// loads from its bundle on another host as it does on the client.
+TEST(SceneBundle, AbsolutePathsInASceneFileRoundTrip) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("adcc_abs_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string scene = (dir / "abs.yaml").string();
+  std::ofstream(scene) << "robots:\n  - urdf: " << std::filesystem::absolute(DataPath("urdf/arm3r.urdf")).string()
+                       << "\n    srdf: file://" << std::filesystem::absolute(DataPath("urdf/arm3r.srdf")).string()
+                       << "\nobstacles:\n  - name: post\n    box: [0.1, 0.1, 1]\n    pose: {xyz: [0.7, 0.7, 0]}\n";
+  ExpectRoundTrip(scene);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SceneBundle, RejectsARootThatIsNotAnAbsoluteFolder) {
+  SceneBundle b = BundleScene(DataPath("scenes/two_arms.yaml"));
+  for (BundleFile& f : b.files)
+    if (f.path == ".adcc-bundle-root") f.bytes = "relative/root";
+  ExpectThrowWith<SceneFileError>([&] { LoadSceneBundle(b); }, {".adcc-bundle-root", "not an absolute, normal folder"});
+}
+
 TEST(SceneBundle, UrdfWithPackageMeshesRoundTrip) {
   ExpectRoundTrip(DataPath("pkgs/adcc_test_pkg/urdf/multi_collision.urdf"));
   // The same through an explicit package path, which the bundle carries relative to its root.
@@ -102,7 +122,7 @@ TEST(SceneBundle, UrdfWithSrdfRoundTrip) {
   const SceneBundle b = ExpectRoundTrip(DataPath("urdf/arm3r.urdf"), DataPath("urdf/arm3r.srdf"));
   EXPECT_EQ(b.entry, "urdf/arm3r.urdf");
   EXPECT_EQ(b.srdf, "urdf/arm3r.srdf");
-  EXPECT_EQ(b.files.size(), 2u);
+  EXPECT_EQ(b.files.size(), 3u);  // the URDF, the SRDF and the bundle root
 }
 
 TEST(SceneBundle, ProceduralBuiltinNeedsNoFiles) {
@@ -131,12 +151,13 @@ TEST(SceneBundle, BuiltinCarriesTheSharedModelItLoaded) {
 
 // ---- untrusted bundles ----
 
+// Three files: the URDF, the SRDF and the bundle root (.adcc-bundle-root); a file added is files[3].
 SceneBundle Arm3r() { return BundleScene(DataPath("urdf/arm3r.urdf"), DataPath("urdf/arm3r.srdf")); }
 
 TEST(SceneBundle, RejectsAbsolutePaths) {
   SceneBundle b = Arm3r();
   b.files.push_back({"/etc/passwd", "x"});
-  ExpectThrowWith<SceneFileError>([&] { LoadSceneBundle(b); }, {"files[2]", "absolute path '/etc/passwd'"});
+  ExpectThrowWith<SceneFileError>([&] { LoadSceneBundle(b); }, {"files[3]", "absolute path '/etc/passwd'"});
   b = Arm3r();
   b.entry = DataPath("urdf/arm3r.urdf");  // absolute on the client
   ExpectThrowWith<SceneFileError>([&] { LoadSceneBundle(b); }, {"entry", "absolute path", "arm3r.urdf"});
@@ -146,7 +167,7 @@ TEST(SceneBundle, RejectsDotDotComponents) {
   for (const std::string bad : {"../secret.urdf", "urdf/../../x", "a/.."}) {
     SceneBundle b = Arm3r();
     b.files.push_back({bad, "x"});
-    ExpectThrowWith<SceneFileError>([&] { LoadSceneBundle(b); }, {"files[2]", "'" + bad + "'", "'..'"});
+    ExpectThrowWith<SceneFileError>([&] { LoadSceneBundle(b); }, {"files[3]", "'" + bad + "'", "'..'"});
   }
   SceneBundle b = Arm3r();
   b.package_paths = {"../pkgs"};
@@ -167,7 +188,7 @@ TEST(SceneBundle, RejectsEmptyNames) {
 TEST(SceneBundle, RejectsDuplicatePaths) {
   SceneBundle b = Arm3r();
   b.files.push_back({"urdf/./arm3r.urdf", "<robot name='other'/>"});  // the same file, spelled differently
-  ExpectThrowWith<SceneFileError>([&] { LoadSceneBundle(b); }, {"files[2]", "duplicate path 'urdf/./arm3r.urdf'"});
+  ExpectThrowWith<SceneFileError>([&] { LoadSceneBundle(b); }, {"files[3]", "duplicate path 'urdf/./arm3r.urdf'"});
 }
 
 TEST(SceneBundle, RejectsAnEntryThatIsNotInTheBundle) {

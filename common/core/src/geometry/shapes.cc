@@ -60,6 +60,28 @@ TriangleMesh MakeCylinder(double radius, double length, int segments) {
   return m;
 }
 
+TriangleMesh MakeCone(double radius, double length, int segments) {
+  RequirePositive(radius, "cone radius");
+  RequirePositive(length, "cone length");
+  if (segments < 3) throw std::invalid_argument("cone needs at least 3 segments");
+  TriangleMesh m;
+  const double R = radius / std::cos(M_PI / segments);  // edge midpoints touch the base circle
+  const double h = 0.5 * length;
+  for (int i = 0; i < segments; ++i) {
+    const double a = 2.0 * M_PI * i / segments;
+    m.vertices.emplace_back(R * std::cos(a), R * std::sin(a), -h);
+  }
+  const auto centre = static_cast<uint32_t>(m.vertices.size());
+  m.vertices.emplace_back(0, 0, -h);
+  m.vertices.emplace_back(0, 0, h);
+  for (int i = 0; i < segments; ++i) {
+    const uint32_t j = (i + 1) % segments;
+    m.triangles.push_back({centre, uint32_t(j), uint32_t(i)});
+    m.triangles.push_back({centre + 1, uint32_t(i), uint32_t(j)});
+  }
+  return m;
+}
+
 TriangleMesh MakeSphere(double radius, int segments, int stacks) {
   RequirePositive(radius, "sphere radius");
   if (segments < 3 || stacks < 2) throw std::invalid_argument("sphere needs >= 3 segments, >= 2 stacks");

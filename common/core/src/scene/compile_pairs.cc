@@ -23,12 +23,6 @@ int32_t CommonAncestor(const std::vector<FrameRecord>& frames, int32_t a, int32_
   return a;
 }
 
-bool MovesBelow(const std::vector<FrameRecord>& frames, int32_t f, int32_t ancestor) {
-  for (; f != ancestor; f = frames[f].parent)
-    if (frames[f].dof >= 0) return true;
-  return false;
-}
-
 // Nearest ancestor frame carrying an object (skipping geometry-less links), or -1.
 int32_t GeometricParent(const SceneBuild& b, int32_t f) {
   for (f = b.out.frames[f].parent; f > 0; f = b.out.frames[f].parent)
@@ -37,6 +31,12 @@ int32_t GeometricParent(const SceneBuild& b, int32_t f) {
 }
 
 }  // namespace
+
+bool MovesBelow(const std::vector<FrameRecord>& frames, int32_t f, int32_t ancestor) {
+  for (; f != ancestor; f = frames[f].parent)
+    if (frames[f].dof >= 0) return true;
+  return false;
+}
 
 void SelectPairs(SceneBuild& b, const SceneDescription& scene, const std::vector<FrameIndex>& frame_of,
                  const CompileOptions& options) {

@@ -42,7 +42,7 @@ void CompiledScene::Validate(std::span<const std::byte> bytes) {
   if (h.header_size != sizeof(flat::Header)) Fail("header size mismatch");
   if (h.total_size != bytes.size())
     Fail("blob size " + std::to_string(bytes.size()) + ", header says " + std::to_string(h.total_size));
-  if (internal::Fnv1a(bytes.subspan(h.header_size)) != h.checksum) Fail("checksum mismatch (corrupt blob)");
+  if (internal::BlobChecksum(bytes.subspan(h.header_size)) != h.checksum) Fail("checksum mismatch (corrupt blob)");
   const size_t n = bytes.size();
   CheckSection<flat::FrameRecord>(h, flat::kFrames, n, "frames");
   CheckSection<flat::DofRecord>(h, flat::kDofs, n, "dofs");

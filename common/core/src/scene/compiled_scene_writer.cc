@@ -1,17 +1,25 @@
 #include "scene/detail/compiled_scene_writer.h"
 
+#include <cstdlib>
 #include <cstring>
+#include <memory>
+#include <new>
 
 #include "adcc/scene/detail/checksum.h"
 
 namespace adcc::internal {
 namespace {
 
+// Lays a section out at the next aligned offset: first to size the blob (`blob` null), then to
+// copy it into the blob's one allocation.
 template <typename T>
-void Place(std::vector<std::byte>& blob, flat::Header& h, flat::Section s, const std::vector<T>& v) {
-  size_t offset = (blob.size() + flat::kSectionAlign - 1) / flat::kSectionAlign * flat::kSectionAlign;
-  blob.resize(offset + v.size() * sizeof(T));
-  if (!v.empty()) std::memcpy(blob.data() + offset, v.data(), v.size() * sizeof(T));
+void Place(std::byte* blob, size_t& size, flat::Header& h, flat::Section s, const std::vector<T>& v) {
+  const size_t offset = (size + flat::kSectionAlign - 1) / flat::kSectionAlign * flat::kSectionAlign;
+  if (blob != nullptr) {
+    std::memset(blob + size, 0, offset - size);  // padding: the checksum reads it
+    if (!v.empty()) std::memcpy(blob + offset, v.data(), v.size() * sizeof(T));
+  }
+  size = offset + v.size() * sizeof(T);
   h.sections[s] = {offset, v.size()};
 }
 
@@ -39,29 +47,39 @@ CompiledScene WriteCompiledScene(const SceneSections& b, std::string_view name, 
   h.scene_name = strings.Add(name);
   h.scene_source = strings.Add(source);
   h.num_robots = num_robots;
-  std::vector<std::byte> blob(sizeof(flat::Header));
-  Place(blob, h, flat::kFrames, b.frames);
-  Place(blob, h, flat::kDofs, b.dofs);
-  Place(blob, h, flat::kObjects, b.objects);
-  Place(blob, h, flat::kVertices, b.vertices);
-  Place(blob, h, flat::kTriangles, b.triangles);
-  Place(blob, h, flat::kRssNodes, b.rss);
-  Place(blob, h, flat::kObbNodes, b.obb);
-  Place(blob, h, flat::kMotionTerms, b.motion);
-  Place(blob, h, flat::kPairs, b.pairs);
-  Place(blob, h, flat::kNodeAlphas, b.node_alpha);
   // Without certificates every pair still gets an (empty) tree record, so that the checkers
   // index one array by pair.
   std::vector<flat::CellTreeRecord> trees = b.cell_trees;
   if (trees.empty()) trees.resize(b.pairs.size(), flat::CellTreeRecord{});
-  Place(blob, h, flat::kCellTrees, trees);
-  Place(blob, h, flat::kCellDims, b.cell_dims);
-  Place(blob, h, flat::kCellNodes, b.cell_nodes);
-  Place(blob, h, flat::kStrings, std::vector<char>(strings.data().begin(), strings.data().end()));
-  h.total_size = blob.size();
-  h.checksum = Fnv1a(std::span<const std::byte>(blob).subspan(sizeof(flat::Header)));
-  std::memcpy(blob.data(), &h, sizeof h);
-  return CompiledScene::FromBytes(blob);
+  const std::vector<char> string_bytes(strings.data().begin(), strings.data().end());
+  auto place_all = [&](std::byte* blob) {
+    size_t size = sizeof(flat::Header);
+    Place(blob, size, h, flat::kFrames, b.frames);
+    Place(blob, size, h, flat::kDofs, b.dofs);
+    Place(blob, size, h, flat::kObjects, b.objects);
+    Place(blob, size, h, flat::kVertices, b.vertices);
+    Place(blob, size, h, flat::kTriangles, b.triangles);
+    Place(blob, size, h, flat::kRssNodes, b.rss);
+    Place(blob, size, h, flat::kObbNodes, b.obb);
+    Place(blob, size, h, flat::kMotionTerms, b.motion);
+    Place(blob, size, h, flat::kPairs, b.pairs);
+    Place(blob, size, h, flat::kNodeAlphas, b.node_alpha);
+    Place(blob, size, h, flat::kCellTrees, trees);
+    Place(blob, size, h, flat::kCellDims, b.cell_dims);
+    Place(blob, size, h, flat::kCellNodes, b.cell_nodes);
+    Place(blob, size, h, flat::kStrings, string_bytes);
+    return size;
+  };
+  // One 64-byte aligned allocation, written in place and adopted (validated, not copied again).
+  const size_t total = place_all(nullptr);
+  auto* raw = static_cast<std::byte*>(std::aligned_alloc(64, (total + 63) / 64 * 64));
+  if (raw == nullptr) throw std::bad_alloc();
+  std::shared_ptr<std::byte[]> storage(raw, [](std::byte* p) { std::free(p); });
+  place_all(raw);
+  h.total_size = total;
+  h.checksum = BlobChecksum(std::span<const std::byte>(raw, total).subspan(sizeof(flat::Header)));
+  std::memcpy(raw, &h, sizeof h);
+  return CompiledScene::Adopt(std::move(storage), total);
 }
 
 }  // namespace adcc::internal

@@ -14,6 +14,9 @@ namespace {
 namespace fs = std::filesystem;
 
 const char kBundleSource[] = "<bundle>";
+// A file of the bundle holding the client's bundle root (an absolute folder): a scene file or
+// URDF that names a file by an absolute path under it finds that file in the bundle.
+const char kRootFile[] = ".adcc-bundle-root";
 
 bool IsBuiltin(const std::string& s) { return s.rfind("builtin:", 0) == 0; }
 
@@ -45,6 +48,24 @@ void CheckBundlePath(const std::string& path, const std::string& element) {
   const std::string normal = NormalizePath(path);
   if (normal.empty() || normal == ".") fail("empty file name '" + path + "'");
 }
+
+// The bundle's files, where an absolute path under the client's root names the file at its
+// place in the bundle (the same bytes the client read from that path).
+class RootedFileSource final : public FileSource {
+ public:
+  RootedFileSource(const MemoryFileSource& files, std::string root) : files_(files), root_(std::move(root)) {}
+  std::optional<std::string> Read(const std::string& path) const override { return files_.Read(Map(path)); }
+  bool Exists(const std::string& path) const override { return files_.Exists(Map(path)); }
+
+ private:
+  std::string Map(const std::string& path) const {
+    if (root_.empty() || path.empty() || path[0] != '/') return path;
+    const std::string normal = NormalizePath(path);
+    return Holds(root_, normal) ? Relative(root_, normal) : path;
+  }
+  const MemoryFileSource& files_;
+  std::string root_;
+};
 
 }  // namespace
 
@@ -98,6 +119,7 @@ SceneBundle BundleScene(const std::string& scene_arg, const std::string& srdf, c
   for (const std::string& p : packages) b.package_paths.push_back(Relative(root, p));
   for (const std::string& p : fallbacks) b.fallback_package_paths.push_back(Relative(root, p));
   for (const auto& [path, bytes] : recorded) b.files.push_back({Relative(root, path), bytes});
+  b.files.push_back({kRootFile, root});
   return b;
 }
 
@@ -112,8 +134,16 @@ SceneDescription LoadSceneBundle(const SceneBundle& bundle, const LoadOptions& o
       throw SceneFileError(kBundleSource, element, "duplicate path '" + path + "'");
     files.Add(path, bundle.files[i].bytes);
   }
+  // The client's root, when the bundle says it: absolute, normal, no NUL (untrusted input).
+  std::string root;
+  if (const std::optional<std::string> r = files.Read(kRootFile)) {
+    if (r->empty() || (*r)[0] != '/' || r->find('\0') != std::string::npos || NormalizePath(*r) != *r)
+      throw SceneFileError(kBundleSource, kRootFile, "not an absolute, normal folder: '" + ValidUtf8WithoutNul(*r) + "'");
+    root = *r;
+  }
+  const RootedFileSource rooted(files, root);
   LoadOptions o;
-  o.files = &files;
+  o.files = &rooted;
   o.logger = options.logger;
   if (!bundle.models_dir.empty()) CheckBundlePath(bundle.models_dir, "models_dir");
   o.models_dir = bundle.models_dir;
@@ -125,12 +155,12 @@ SceneDescription LoadSceneBundle(const SceneBundle& bundle, const LoadOptions& o
   o.fallback_package_paths = bundle.fallback_package_paths;
   if (!IsBuiltin(bundle.entry)) {
     CheckBundlePath(bundle.entry, "entry");
-    if (!files.Exists(bundle.entry))
+    if (!rooted.Exists(bundle.entry))
       throw SceneFileError(kBundleSource, "entry", "'" + bundle.entry + "' is not among the bundle's files");
   }
   if (!bundle.srdf.empty()) {
     CheckBundlePath(bundle.srdf, "srdf");
-    if (!files.Exists(bundle.srdf))
+    if (!rooted.Exists(bundle.srdf))
       throw SceneFileError(kBundleSource, "srdf", "'" + bundle.srdf + "' is not among the bundle's files");
   }
   SceneDescription scene = LoadSceneArgument(bundle.entry, bundle.srdf, o);

@@ -15,9 +15,12 @@
 #include "adcc/geometry/mesh_io.h"
 #include "adcc/geometry/shapes.h"
 #include "adcc/scene/builtin_scenes.h"
+#include "adcc/scene/moveit_planning_scene.h"
+#include "adcc/scene/moveit_request.h"
 #include "adcc/scene/file_source.h"
 #include "adcc/scene/urdf_loader.h"
 #include "scene/detail/load_context.h"
+#include "scene/detail/yaml_fields.h"
 
 namespace adcc {
 namespace {
@@ -35,10 +38,10 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 }
 
 // Everything a field check needs: the file for messages and its folder for relative paths.
-class SceneParser {
+class SceneParser : private internal::YamlFields {
  public:
   SceneParser(std::string path, const LoadOptions& options)
-      : path_(std::move(path)), options_(options), files_(internal::FilesOf(options)) {
+      : YamlFields(std::move(path)), options_(options), files_(internal::FilesOf(options)) {
     base_dir_ = fs::path(path_).parent_path();
     if (base_dir_.empty()) base_dir_ = ".";
   }
@@ -46,105 +49,18 @@ class SceneParser {
   SceneDescription Parse(const YAML::Node& root);
 
  private:
-  // "got ..." half of an expected/got message.
-  static std::string Describe(const YAML::Node& n) {
-    if (!n.IsDefined()) return "nothing";
-    switch (n.Type()) {
-      case YAML::NodeType::Map:
-        return "a map";
-      case YAML::NodeType::Sequence:
-        return "a list of " + std::to_string(n.size());
-      case YAML::NodeType::Scalar:
-        return "'" + n.Scalar() + "'";
-      case YAML::NodeType::Null:
-        return "nothing (null)";
-      case YAML::NodeType::Undefined:
-        return "nothing";
-    }
-    return "?";
-  }
-  static std::string Line(const YAML::Node& n) {
-    if (!n.IsDefined()) return "";
-    const YAML::Mark m = n.Mark();
-    return m.is_null() ? "" : " (line " + std::to_string(m.line + 1) + ")";
-  }
-  [[noreturn]] void Fail(const std::string& field, const YAML::Node& n,
-                         const std::string& message) const {
-    throw SceneFileError(path_, field, message + Line(n));
-  }
-  [[noreturn]] void Expected(const std::string& field, const YAML::Node& n,
-                             const std::string& what) const {
-    Fail(field, n, "expected " + what + ", got " + Describe(n));
-  }
-
-  // Typo protection: every key of `map` must be in `allowed`, once.
-  void CheckKeys(const YAML::Node& map, const std::string& field,
-                 const std::vector<std::string>& allowed) const {
-    if (!map.IsMap()) Expected(field, map, "a map");
-    std::set<std::string> seen;
-    for (const auto& kv : map) {
-      const YAML::Node& key = kv.first;
-      const std::string where = field.empty() ? "" : field;
-      if (!key.IsScalar()) Expected(where, key, "a key name");
-      const std::string k = key.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-        std::string list;
-        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        Fail(field.empty() ? k : field + "." + k, key,
-             "unknown key '" + k + "' (expected one of: " + list + ")");
-      }
-      if (!seen.insert(k).second)
-        Fail(field.empty() ? k : field + "." + k, key, "duplicate key '" + k + "'");
-    }
-  }
-
-  static std::string Join(const std::string& field, const std::string& key) {
-    return field.empty() ? key : field + "." + key;
-  }
-
-  double Number(const YAML::Node& n, const std::string& field,
-                const char* what = "a finite number") const {
-    double v = 0.0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
-      Expected(field, n, what);
-    return v;
-  }
-  double Positive(const YAML::Node& n, const std::string& field) const {
-    const double v = Number(n, field, "a positive number");
-    if (!(v > 0.0)) Expected(field, n, "a positive number");
-    return v;
-  }
-  std::string String(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar() || n.Scalar().empty()) Expected(field, n, "a non-empty string");
-    return n.Scalar();
-  }
-  // A name from the file, made valid UTF-8 (file paths stay as they are: they must still open).
-  std::string Text(const YAML::Node& n, const std::string& field) const { return ValidUtf8(String(n, field)); }
-  bool Bool(const YAML::Node& n, const std::string& field) const {
-    bool v = false;
-    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) Expected(field, n, "true or false");
-    return v;
-  }
-  Vec3 Vector3(const YAML::Node& n, const std::string& field, bool positive = false) const {
-    const char* what = positive ? "a list of 3 positive numbers" : "a list of 3 numbers";
-    if (!n.IsSequence() || n.size() != 3) Expected(field, n, what);
-    Vec3 v;
-    for (int i = 0; i < 3; ++i) {
-      const std::string f = field + "[" + std::to_string(i) + "]";
-      v[i] = positive ? Positive(n[i], f) : Number(n[i], f);
-    }
-    return v;
-  }
-  const YAML::Node Require(const YAML::Node& map, const std::string& key,
-                           const std::string& field) const {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined()) Fail(Join(field, key), map, "missing required key '" + key + "'");
-    return n;
-  }
-
+  // xyz + rpy (URDF's convention) or xyz + quaternion [x, y, z, w] (ROS's), not both.
   Pose ParsePose(const YAML::Node& n, const std::string& field) const {
-    CheckKeys(n, field, {"xyz", "rpy"});
+    CheckKeys(n, field, {"xyz", "rpy", "quaternion"});
+    if (n["rpy"] && n["quaternion"])
+      Fail(field, n, "give the rotation as rpy or as quaternion, not both");
     const Vec3 xyz = n["xyz"] ? Vector3(n["xyz"], field + ".xyz") : Vec3::Zero();
+    if (n["quaternion"]) {
+      Pose X = Pose::Identity();
+      X.linear() = Quaternion(n["quaternion"], field + ".quaternion").toRotationMatrix();
+      X.translation() = xyz;
+      return X;
+    }
     const Vec3 rpy = n["rpy"] ? Vector3(n["rpy"], field + ".rpy") : Vec3::Zero();
     return PoseFromXyzRpy(xyz, rpy);
   }
@@ -173,8 +89,8 @@ class SceneParser {
   RobotInstance ParseRobot(const YAML::Node& n, const std::string& field, bool moving,
                            bool name_required);
   ObstacleDescription ParseObstacle(const YAML::Node& n, const std::string& field);
+  SceneDescription ParseMoveIt(const YAML::Node& n, const std::string& field);
 
-  std::string path_;
   const LoadOptions& options_;
   const FileSource& files_;
   fs::path base_dir_;
@@ -244,11 +160,32 @@ ObstacleDescription SceneParser::ParseObstacle(const YAML::Node& n, const std::s
   return ob;
 }
 
+// A MoveIt problem's robot and world (moveit_planning_scene.h): URDF + SRDF + group, and
+// optionally a PlanningScene (world, robot state) and a MotionPlanRequest (its start_state fixes
+// the joints outside the group, as MoveIt applies it to the scene's state).
+SceneDescription SceneParser::ParseMoveIt(const YAML::Node& n, const std::string& field) {
+  CheckKeys(n, field, {"urdf", "srdf", "group", "planning_scene", "request"});
+  const std::string urdf = File(Require(n, "urdf", field), field + ".urdf", "URDF");
+  const std::string srdf = File(Require(n, "srdf", field), field + ".srdf", "SRDF");
+  const MoveItRobot robot = LoadMoveItRobot(urdf, srdf, search_);
+  MoveItPlanningScene world;
+  world.source = path_;
+  if (n["planning_scene"])
+    world = LoadMoveItPlanningScene(File(n["planning_scene"], field + ".planning_scene", "planning scene"), search_);
+  std::optional<MoveItRequest> request;
+  if (n["request"]) request = LoadMoveItRequest(File(n["request"], field + ".request", "request"), search_);
+  std::string group = n["group"] ? Text(n["group"], field + ".group") : "";
+  if (group.empty() && request) group = request->group_name;
+  if (group.empty()) Fail(field + ".group", n, "missing required key 'group' (or a request that names one)");
+  return MakeMoveItScene(robot, group, world, request ? &request->start_state : nullptr,
+                         request ? request->source : "", search_);
+}
+
 SceneDescription SceneParser::Parse(const YAML::Node& root) {
   if (!root.IsMap()) Expected("", root, "a map of scene fields at the top level");
   CheckKeys(root, "",
             {"name", "reference_length", "package_paths", "exclude_adjacent", "robots",
-             "moving_obstacles", "obstacles", "disabled_pairs"});
+             "moving_obstacles", "obstacles", "disabled_pairs", "moveit"});
   SceneDescription scene;
   scene.source = ValidUtf8(path_);
   scene.name = ValidUtf8(root["name"] ? String(root["name"], "name") : fs::path(path_).stem().string());
@@ -284,6 +221,19 @@ SceneDescription SceneParser::Parse(const YAML::Node& root) {
   const YAML::Node obstacles = list("obstacles");
   const YAML::Node dp = list("disabled_pairs");
   const size_t trees = robots.size() + moving.size();
+  if (const YAML::Node m = root["moveit"]; m.IsDefined() && !m.IsNull()) {
+    if (robots.size() > 0 || moving.size() > 0)
+      Fail("moveit", m, "a scene with a moveit robot has no robots or moving_obstacles of its own");
+    SceneDescription moveit = ParseMoveIt(m, "moveit");
+    moveit.source = scene.source;
+    moveit.name = scene.name;
+    moveit.reference_length = scene.reference_length;
+    moveit.exclude_adjacent = scene.exclude_adjacent;
+    for (const auto& r : moveit.robots)
+      for (const auto& l : r.robot.links) names_.emplace(l.name, "moveit.urdf");
+    for (const auto& o : moveit.obstacles) names_.emplace(o.name, "moveit.planning_scene");
+    scene = std::move(moveit);
+  }
   for (const auto& [key, n, is_moving] :
        {std::tuple{"robots", robots, false}, std::tuple{"moving_obstacles", moving, true}}) {
     for (size_t i = 0; i < n.size(); ++i)

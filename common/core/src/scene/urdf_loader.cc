@@ -19,9 +19,13 @@
 #include "adcc/geometry/shapes.h"
 #include "adcc/scene/file_source.h"
 #include "scene/detail/load_context.h"
+#include "scene/detail/robot_xml.h"
 
 namespace adcc {
 namespace {
+
+using internal::ParseRobotXml;
+using internal::ReadTextFile;
 
 namespace fs = std::filesystem;
 
@@ -87,25 +91,6 @@ void ParseXml(tinyxml2::XMLDocument& doc, const std::string& text, const std::st
   if (colon != std::string::npos) what += " (" + detail.substr(colon + 2) + ")";
   throw RobotModelError(
       source, "", "XML syntax error at line " + std::to_string(doc.ErrorLineNum()) + ": " + what);
-}
-
-// URDF and SRDF both have a <robot> root element.
-const tinyxml2::XMLElement* ParseRobotXml(tinyxml2::XMLDocument& doc, const std::string& text,
-                                         const std::string& source) {
-  ParseXml(doc, text, source);
-  const tinyxml2::XMLElement* root = doc.RootElement();
-  if (root == nullptr || std::string(root->Name()) != "robot")
-    throw RobotModelError(source, "",
-                          std::string("expected root element <robot>, got <") +
-                              (root ? root->Name() : "nothing") + ">");
-  return root;
-}
-
-std::string ReadTextFile(const FileSource& files, const std::string& path, const char* what) {
-  if (!files.Exists(path)) throw RobotModelError(path, "", std::string(what) + " file not found");
-  std::optional<std::string> text = files.Read(path);
-  if (!text) throw RobotModelError(path, "", std::string(what) + " file cannot be read");
-  return std::move(*text);
 }
 
 // ---- mesh path resolution (see LoadOptions) ----
@@ -274,6 +259,29 @@ void CheckJointType(const tinyxml2::XMLElement& joint, const std::string& source
 }
 
 }  // namespace
+
+namespace internal {
+
+// URDF and SRDF both have a <robot> root element.
+const tinyxml2::XMLElement* ParseRobotXml(tinyxml2::XMLDocument& doc, const std::string& text,
+                                         const std::string& source) {
+  ParseXml(doc, text, source);
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (root == nullptr || std::string(root->Name()) != "robot")
+    throw RobotModelError(source, "",
+                          std::string("expected root element <robot>, got <") +
+                              (root ? root->Name() : "nothing") + ">");
+  return root;
+}
+
+std::string ReadTextFile(const FileSource& files, const std::string& path, const char* what) {
+  if (!files.Exists(path)) throw RobotModelError(path, "", std::string(what) + " file not found");
+  std::optional<std::string> text = files.Read(path);
+  if (!text) throw RobotModelError(path, "", std::string(what) + " file cannot be read");
+  return std::move(*text);
+}
+
+}  // namespace internal
 
 LoadOptions WithSearch(const MeshSearchPath& search) {
   LoadOptions o;

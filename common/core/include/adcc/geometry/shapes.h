@@ -20,6 +20,11 @@ TriangleMesh MakeBox(const Vec3& size);
 /// cylinder.
 TriangleMesh MakeCylinder(double radius, double length, int segments = kCircleSegments);
 
+/// Cone of base `radius` and `length` along z, centred at the origin as shape_msgs/SolidPrimitive
+/// places it (base at z = -length/2, apex at +length/2): a pyramid over the circumscribed polygon
+/// of the base, which contains the cone (the hull of the apex and a set containing the base).
+TriangleMesh MakeCone(double radius, double length, int segments = kCircleSegments);
+
 /// Sphere of `radius` at the origin: a UV polyhedron whose faces all lie outside the sphere
 /// (every face plane's distance from the centre is >= radius).
 TriangleMesh MakeSphere(double radius, int segments = kCircleSegments, int stacks = kSphereStacks);

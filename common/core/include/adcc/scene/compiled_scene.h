@@ -93,6 +93,12 @@ class CompiledScene {
   /// The largest separation a cell leaf is certified at (0 when the scene has no certificates).
   double cell_threshold() const { return std::max(header().cell_thresholds[0], header().cell_thresholds[1]); }
 
+  /// A whole section (flat_layout.h), for code that rewrites a blob (CompileWorld).
+  template <typename T>
+  std::span<const T> raw_section(flat::Section s) const {
+    return section<T>(s);
+  }
+
   std::string_view str(flat::Name n) const {
     auto s = section<char>(flat::kStrings);
     return {s.data() + n.offset, n.length};

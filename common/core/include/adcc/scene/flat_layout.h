@@ -15,8 +15,8 @@
 namespace adcc::flat {
 
 inline constexpr char kMagic[8] = {'A', 'D', 'C', 'C', 'S', 'C', 'N', '1'};
-inline constexpr uint32_t kVersion = 5;  ///< 3: certified pair pruning; 4: culled pairs kept after the pruned ones;
-                                         ///< 5: cell certificates
+inline constexpr uint32_t kVersion = 6;  ///< 3: certified pair pruning; 4: culled pairs kept after the pruned ones;
+                                         ///< 5: cell certificates; 6: the word-wise checksum (detail/checksum.h)
 inline constexpr size_t kSectionAlign = 64;  ///< every section starts on a cache line
 
 /// A rigid transform X = [R | t], R row-major.
@@ -219,7 +219,7 @@ struct Header {
   uint32_t version;
   uint32_t header_size;  ///< sizeof(Header), checked on load
   uint64_t total_size;   ///< whole blob, header included
-  uint64_t checksum;     ///< FNV-1a over bytes [header_size, total_size)
+  uint64_t checksum;     ///< BlobChecksum (detail/checksum.h) over bytes [header_size, total_size)
   SectionRef sections[kNumSections];
   PairCounts pair_counts;
   double reference_length;

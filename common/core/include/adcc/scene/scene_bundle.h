@@ -11,8 +11,10 @@
 // URDF's ancestors up to the bundle root. Builtin scenes carry the shared robot model they
 // loaded under models_dir (empty when they used a procedural robot).
 //
-// Limitation: a scene file or URDF that names a file by an absolute path (or file:///...) is not
-// portable; its bundle fails to load on the server with an error naming that path.
+// Absolute paths: a scene file or URDF may name a file by an absolute path (or file:///...). The
+// bundle carries the client's root folder (the file .adcc-bundle-root), and on the server an
+// absolute path under that root names the file at its place in the bundle: the same bytes the
+// client read. (A path outside the root was not read on the client, so it is not in the bundle.)
 #pragma once
 
 #include <string>

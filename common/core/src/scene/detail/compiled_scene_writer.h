@@ -13,6 +13,9 @@ namespace adcc::internal {
 
 class StringTable {
  public:
+  StringTable() = default;
+  /// A table holding `data` already (a compiled scene's strings, whose Names stay valid).
+  explicit StringTable(std::string data) : data_(std::move(data)) {}
   flat::Name Add(std::string_view s) {
     flat::Name n{static_cast<uint32_t>(data_.size()), static_cast<uint32_t>(s.size())};
     data_.append(s);

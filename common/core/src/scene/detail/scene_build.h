@@ -47,6 +47,8 @@ void AddObject(SceneBuild& b, const std::string& name, int32_t frame, flat::Obje
                const TriangleMesh& mesh, const std::string& source);
 
 // Stage 3.
+/// Does a joint move frame `f` relative to its ancestor `ancestor` (both in `frames`)?
+bool MovesBelow(const std::vector<flat::FrameRecord>& frames, int32_t f, int32_t ancestor);
 /// Fills out.pairs and out.pair_counts.
 void SelectPairs(SceneBuild& b, const SceneDescription& scene, const std::vector<FrameIndex>& frame_of,
                  const CompileOptions& options);

@@ -1,0 +1,472 @@
+// MotionBenchMaker (Chamzas et al., RA-L 2022): the 7 Panda scenarios, 100 problems each, every
+// problem its own MoveIt PlanningScene and MotionPlanRequest, read as written (docs/moveit.md).
+// Per problem, with the same seed for every method:
+//   A-SBL          adcc's SBL with certified edges (the refined checker), in process;
+//   certified      adcc::ompl::CertifiedPlanner around OMPL's RRTConnect;
+//   OMPL f=0.005   OMPL's RRTConnect, FCL state checks on the exact primitives, DiscreteMotionValidator
+//                  at MoveIt's default longest valid segment fraction;
+//   OMPL f=0.01    the same at OMPL's default.
+// World load: adcc compiles the Panda once and puts each world into it (CompileWorld); the OMPL
+// side builds FCL objects of the world's primitives. Both parse the same YAML files, counted in
+// both. Every returned path is simplified the same way (OMPL's shortcutPath with each method's
+// own motion validator: certified for adcc, sampled for OMPL), then checked by an independent
+// dense check: FCL's exact boxes and cylinders against the robot's meshes, every
+// `--dense` radians of the largest joint step, self pairs included.
+//
+//   build/bench/adcc_bench_mbm [--problems 100] [--scenarios a,b] [--time 10] [--seed 1]
+//                              [--dense 0.0005] [--out mbm]
+// writes bench/results/<out>.{md,csv} and <out>.png (plot_mbm.py).
+#include <fcl/narrowphase/collision.h>
+#include <yaml-cpp/yaml.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "adcc/kinematics/forward_kinematics.h"
+#include "adcc/ompl/certified_planner.h"
+#include "adcc/ompl/motion_validator.h"
+#include "adcc/ompl/state_validity_checker.h"
+#include "adcc/planner/local_path_checker.h"
+#include "adcc/planner/sbl_planner.h"
+#include "adcc/proximity/static_check.h"
+#include "adcc/scene/moveit_planning_scene.h"
+#include "adcc/scene/moveit_request.h"
+#include "adcc/scene/scene_compiler.h"
+#include "adcc/scene/world_compiler.h"
+#include "support/bench_util.h"
+#include "support/checker_bench.h"
+#include "support/fcl_checker.h"
+
+namespace {
+
+using namespace adcc;
+namespace fs = std::filesystem;
+namespace ob = ::ompl::base;
+namespace og = ::ompl::geometric;
+
+// ---- the independent side: FCL on the exact primitives --------------------------------------
+
+// The primitives of a planning scene's objects, as FCL shapes in the world frame. The scene
+// file is read here a second time with yaml-cpp's own reading of the fields (adcc's reader
+// tessellates; this side must not).
+struct FclWorld {
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  std::vector<std::string> names;  // the collision object's id, per FCL object
+};
+
+Pose PoseOfYaml(const YAML::Node& p) {
+  Pose X = Pose::Identity();
+  if (p["position"]) X.translation() = Vec3(p["position"][0].as<double>(), p["position"][1].as<double>(), p["position"][2].as<double>());
+  if (p["orientation"]) {
+    const auto& o = p["orientation"];
+    X.linear() = Eigen::Quaterniond(o[3].as<double>(), o[0].as<double>(), o[1].as<double>(), o[2].as<double>())
+                     .normalized()
+                     .toRotationMatrix();
+  }
+  return X;
+}
+
+FclWorld LoadFclWorld(const std::string& scene_file) {
+  FclWorld w;
+  const YAML::Node root = YAML::LoadFile(scene_file);
+  for (const auto& o : root["world"]["collision_objects"]) {
+    const std::string id = o["id"].as<std::string>();
+    const Pose X_WO = o["pose"] ? PoseOfYaml(o["pose"]) : Pose::Identity();
+    for (size_t i = 0; i < o["primitives"].size(); ++i) {
+      const auto& prim = o["primitives"][i];
+      const std::string type = prim["type"].as<std::string>();
+      const auto& d = prim["dimensions"];
+      std::shared_ptr<fcl::CollisionGeometryd> g;
+      if (type == "box") g = std::make_shared<fcl::Boxd>(d[0].as<double>(), d[1].as<double>(), d[2].as<double>());
+      else if (type == "cylinder") g = std::make_shared<fcl::Cylinderd>(d[1].as<double>(), d[0].as<double>());
+      else if (type == "sphere") g = std::make_shared<fcl::Sphered>(d[0].as<double>());
+      else if (type == "cone") g = std::make_shared<fcl::Coned>(d[1].as<double>(), d[0].as<double>());
+      else throw std::runtime_error(scene_file + ": primitive " + type + " has no FCL shape here");
+      const Pose X = X_WO * PoseOfYaml(o["primitive_poses"][i]);
+      auto obj = std::make_unique<fcl::CollisionObjectd>(g, X.linear(), X.translation());
+      obj->computeAABB();
+      w.objects.push_back(std::move(obj));
+      w.names.push_back(id);
+    }
+  }
+  return w;
+}
+
+// The robot's link meshes (the URDF's, as adcc loaded them: meshes are not tessellated) as FCL
+// BVHs, its self pairs (the candidate robot-robot pairs), and the links allowed to touch an
+// object (none in MotionBenchMaker). Built once; the world changes per problem.
+class FclRobot {
+ public:
+  explicit FclRobot(const CompiledScene& robot) : robot_(robot) {
+    for (size_t o = 0; o < robot.objects().size(); ++o)
+      links_.push_back(std::make_unique<fcl::CollisionObjectd>(bench::FclMeshOf(robot, o)));
+    for (const auto& p : robot.pairs()) self_.emplace_back(p.a, p.b);  // every candidate, pruned ones too
+  }
+  // The first colliding pair at q ("link - object"), or "".
+  std::string Collision(const double* q, const FclWorld& world) {
+    ForwardKinematics(robot_, q, X_);
+    for (size_t o = 0; o < links_.size(); ++o) {
+      const Pose& X = X_[robot_.objects()[o].frame];
+      links_[o]->setTransform(X.linear(), X.translation());
+      links_[o]->computeAABB();
+    }
+    const fcl::CollisionRequestd req;
+    for (size_t o = 0; o < links_.size(); ++o)
+      for (size_t k = 0; k < world.objects.size(); ++k) {
+        if (!links_[o]->getAABB().overlap(world.objects[k]->getAABB())) continue;
+        fcl::CollisionResultd res;
+        if (fcl::collide(links_[o].get(), world.objects[k].get(), req, res) > 0)
+          return std::string(robot_.object_name(o)) + " - " + world.names[k];
+      }
+    for (const auto& [a, b] : self_) {
+      fcl::CollisionResultd res;
+      if (fcl::collide(links_[a].get(), links_[b].get(), req, res) > 0)
+        return std::string(robot_.object_name(a)) + " - " + std::string(robot_.object_name(b));
+    }
+    return "";
+  }
+
+ private:
+  const CompiledScene& robot_;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> links_;
+  std::vector<std::pair<uint32_t, uint32_t>> self_;
+  std::vector<Pose> X_;
+};
+
+// Dense check of a path: every `step` radians of the largest joint change; the first hit.
+std::string DenseCollision(FclRobot& robot, const FclWorld& world, const std::vector<Config>& path, double step) {
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const Config d = path[i + 1] - path[i];
+    const int n = std::max(1, int(std::ceil(d.cwiseAbs().maxCoeff() / step)));
+    for (int j = 0; j <= n; ++j) {
+      const Config q = path[i] + (double(j) / n) * d;
+      std::string hit = robot.Collision(q.data(), world);
+      if (!hit.empty()) return hit + " at segment " + std::to_string(i) + ", t = " + std::to_string(double(j) / n);
+    }
+  }
+  return "";
+}
+
+// ---- one problem, four methods ----------------------------------------------------------------
+
+struct Result {
+  std::string scenario;
+  int problem = 0;
+  std::string method;
+  bool valid = true;
+  std::string invalid_reason;
+  bool solved = false;
+  double plan_ms = 0, load_ms = 0, simplify_ms = 0, length = 0;
+  double world_ms = 0;       // adcc: CompileWorld alone (the robot compiled once), within load_ms
+  bool certified = false;    // adcc's refined checker, epsilon 0, calls the simplified path free
+  std::string dense_hit;     // the independent check's first collision, or ""
+};
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
+}
+
+std::string Fmt(double v, int digits = 1) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+const std::vector<std::string> kMethods = {"A-SBL", "certified RRTConnect", "OMPL f=0.005", "OMPL f=0.01"};
+const std::string kBaseline = "OMPL f=0.005";
+
+void Report(const std::vector<Result>& rows, const std::string& command, double limit, double dense,
+            const std::string& out, double robot_compile_ms, const std::map<std::string, double>& full_compile_ms) {
+  std::ostringstream md, csv;
+  csv << "scenario,problem,method,valid,solved,plan_ms,load_ms,world_ms,simplify_ms,length,certified,dense_colliding,"
+         "dense_hit,invalid_reason\n";
+  for (const Result& r : rows)
+    csv << r.scenario << "," << r.problem << "," << r.method << "," << r.valid << "," << r.solved << ","
+        << Fmt(r.plan_ms, 3) << "," << Fmt(r.load_ms, 3) << "," << Fmt(r.world_ms, 3) << "," << Fmt(r.simplify_ms, 3) << "," << Fmt(r.length, 4)
+        << "," << r.certified << "," << !r.dense_hit.empty() << ",\"" << r.dense_hit << "\",\"" << r.invalid_reason
+        << "\"\n";
+  md << "# MotionBenchMaker Panda problems: certified planning against sampled checking\n\n"
+     << "Machine: " << bench::CpuName() << " (2 cores, shared with other jobs; one thread). Command: `" << command
+     << "`.\n\n"
+     << "Each problem is its own MoveIt `PlanningScene` and `MotionPlanRequest` YAML, read as written "
+        "(docs/moveit.md). Methods, same seed per problem: **A-SBL** (adcc, certified edges); **certified "
+        "RRTConnect** (`adcc::ompl::CertifiedPlanner` around OMPL's RRTConnect); **OMPL f=0.005 / 0.01** "
+        "(RRTConnect, FCL state checks on the exact primitives, `DiscreteMotionValidator` at that longest valid "
+        "segment fraction; MoveIt's default is 0.005). Time limit "
+     << Fmt(limit, 0)
+     << " s. **World load**: parsing the two YAML files plus, for adcc, `CompileWorld` into the Panda compiled once ("
+     << Fmt(robot_compile_ms, 0) << " ms, not counted per problem) and, for OMPL, FCL objects of the primitives. "
+     << "**Length**: joint-space length after the same simplification (OMPL's `shortcutPath`, each method's own "
+        "motion validator). **Colliding**: returned paths an independent dense check hits (FCL's exact boxes and "
+        "cylinders against the robot meshes and self pairs, every "
+     << dense
+     << " rad of the largest joint step). **Not cert.**: simplified paths adcc's refined checker (epsilon 0) does "
+        "not certify. Ratios are medians over the scenario against " << kBaseline << " in the same run.\n\n";
+  if (!full_compile_ms.empty()) {
+    md << "Full compile of robot + world per problem, the way before one-robot-many-worlds (median of the first "
+          "problems measured): ";
+    bool first = true;
+    for (const auto& [s, ms] : full_compile_ms) md << (first ? "" : ", ") << s << " " << Fmt(ms, 0) << " ms", first = false;
+    md << ".\n\n";
+  }
+  std::vector<std::string> scenarios;
+  for (const Result& r : rows)
+    if (std::find(scenarios.begin(), scenarios.end(), r.scenario) == scenarios.end()) scenarios.push_back(r.scenario);
+  md << "| scenario | method | valid | solved | median ms | p95 ms | world load ms (median) | median ms + load | "
+        "ratio | ratio with load | length (median) | colliding | not cert. |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& s : scenarios) {
+    std::map<std::string, double> med, med_load;
+    for (const std::string& m : kMethods) {
+      std::vector<double> t, tl;
+      for (const Result& r : rows)
+        if (r.scenario == s && r.method == m && r.valid) t.push_back(r.plan_ms), tl.push_back(r.plan_ms + r.load_ms);
+      med[m] = Quantile(t, 0.5), med_load[m] = Quantile(tl, 0.5);
+    }
+    for (const std::string& m : kMethods) {
+      int valid = 0, solved = 0, colliding = 0, uncert = 0;
+      std::vector<double> t, load, len;
+      for (const Result& r : rows) {
+        if (r.scenario != s || r.method != m) continue;
+        load.push_back(r.load_ms);
+        if (!r.valid) continue;
+        ++valid;
+        t.push_back(r.plan_ms);
+        if (!r.solved) continue;
+        ++solved;
+        len.push_back(r.length);
+        colliding += !r.dense_hit.empty();
+        uncert += !r.certified;
+      }
+      if (t.empty()) continue;
+      const double base = med[kBaseline], base_l = med_load[kBaseline];
+      md << "| " << s << " | " << m << " | " << valid << " | " << solved << " | " << Fmt(Quantile(t, 0.5)) << " | "
+         << Fmt(Quantile(t, 0.95)) << " | " << Fmt(Quantile(load, 0.5), 2) << " | " << Fmt(med_load[m]) << " | "
+         << (base > 0 ? Fmt(med[m] / base, 2) + "x" : "-") << " | "
+         << (base_l > 0 ? Fmt(med_load[m] / base_l, 2) + "x" : "-") << " | " << Fmt(Quantile(len, 0.5), 2) << " | "
+         << colliding << " | " << uncert << " |\n";
+    }
+  }
+  md << "\n**Replacing the world** of the compiled Panda (`CompileWorld` alone, parse excluded), median / p95 "
+        "per scenario: ";
+  {
+    bool first = true;
+    for (const std::string& s : scenarios) {
+      std::vector<double> w;
+      for (const Result& r : rows)
+        if (r.scenario == s && r.method == kMethods[0]) w.push_back(r.world_ms);
+      md << (first ? "" : ", ") << s << " " << Fmt(Quantile(w, 0.5), 2) << " / " << Fmt(Quantile(w, 0.95), 2) << " ms";
+      first = false;
+    }
+    md << ".\n\n| scenario | method | valid | solved | median ms | p95 ms | world load ms (median) | median ms + load | "
+          "ratio | ratio with load | length (median) | colliding | not cert. |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  }
+  md << "| all | VAMP (reference: published, AMD Ryzen 9 7950X, SIMD sphere models, fixed-resolution checks, not "
+        "certified) | 699 | 699 | 0.035 | - | - | - | - | - | - | - | - |\n\n";
+  // Invalid problems and colliding paths, named.
+  md << "Invalid problems (start or goal in collision by FCL's exact check, which pair):\n\n";
+  bool any = false;
+  for (const Result& r : rows)
+    if (!r.valid && r.method == kMethods[0]) md << "- " << r.scenario << " " << r.problem << ": " << r.invalid_reason << "\n", any = true;
+  if (!any) md << "- none\n";
+  md << "\nReturned paths that collide (independent dense check):\n\n";
+  any = false;
+  for (const Result& r : rows)
+    if (!r.dense_hit.empty()) md << "- " << r.scenario << " " << r.problem << ", " << r.method << ": " << r.dense_hit << "\n", any = true;
+  if (!any) md << "- none\n";
+  bench::Write(out + ".md", md.str());
+  bench::Write(out + ".csv", csv.str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  auto args = bench::Args(argc, argv,
+                          {{"problems", "100"}, {"scenarios", ""}, {"time", "10"}, {"seed", "1"}, {"dense", "0.0005"},
+                           {"out", "mbm"}, {"full-compiles", "2"}},
+                          "[--problems N (per scenario)] [--scenarios a,b] [--time S] [--seed S] [--dense RAD] "
+                          "[--out NAME] [--full-compiles N (per scenario, the old way, for the record)]");
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
+  const fs::path mbm = fs::path(ADCC_SHARED_DIR) / "datasets" / "mbm" / "panda";
+  if (!fs::exists(mbm / "problems.tar.bz2")) {
+    std::fprintf(stderr, "no MotionBenchMaker set at %s: nothing to do\n", mbm.c_str());
+    return 0;
+  }
+  const int problems = std::stoi(args["problems"]), full_compiles = std::stoi(args["full-compiles"]);
+  const double limit = std::stod(args["time"]), dense = std::stod(args["dense"]);
+  const uint64_t seed = std::stoull(args["seed"]);
+  std::string command = "build/bench/adcc_bench_mbm";
+  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+
+  const fs::path tmp = fs::temp_directory_path() / ("adcc_mbm." + std::to_string(getpid()));
+  fs::create_directories(tmp);
+  if (std::system(("tar xjf " + (mbm / "problems.tar.bz2").string() + " -C " + tmp.string()).c_str()) != 0) {
+    std::fprintf(stderr, "cannot unpack %s\n", (mbm / "problems.tar.bz2").c_str());
+    return 1;
+  }
+  std::vector<std::string> scenarios = {"bookshelf_small", "bookshelf_tall", "bookshelf_thin", "box", "cage",
+                                        "table_pick", "table_under_pick"};
+  if (!args["scenarios"].empty()) scenarios = bench::Split(args["scenarios"]);
+
+  const MoveItRobot robot = LoadMoveItRobot((mbm / "panda.urdf").string(), (mbm / "panda.srdf").string());
+  std::shared_ptr<const CompiledScene> compiled_robot;
+  SceneDescription robot_description;
+  double robot_compile_ms = 0;
+  std::unique_ptr<FclRobot> fcl_robot;
+  std::map<std::string, double> full_compile_ms;
+  std::vector<Result> rows;
+  const double t_start = bench::Seconds();
+
+  for (const std::string& scenario : scenarios) {
+    std::vector<double> full;
+    for (int k = 1; k <= problems; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "%04d.yaml", k);
+      const fs::path dir = tmp / "problems" / (scenario + "_panda");
+      const std::string scene_file = (dir / ("scene" + std::string(name))).string();
+      const std::string request_file = (dir / ("request" + std::string(name))).string();
+
+      // adcc's world load: parse, then the world into the robot compiled once (recompiled only
+      // when the robot part of the description changes: another group, other fixed joints).
+      const double t0 = bench::Seconds();
+      const MoveItPlanningScene ps = LoadMoveItPlanningScene(scene_file);
+      const MoveItRequest req = LoadMoveItRequest(request_file);
+      SceneDescription d = MakeMoveItScene(robot, req.group_name, ps, &req.start_state, req.source);
+      auto [robot_part, world] = SplitWorld(d);
+      const double t_parse = bench::Seconds() - t0;
+      if (!compiled_robot || robot_part.robots[0].robot.disabled_pairs != robot_description.robots[0].robot.disabled_pairs) {
+        const double tc = bench::Seconds();
+        compiled_robot = std::make_shared<const CompiledScene>(CompileScene(robot_part));
+        robot_compile_ms = 1e3 * (bench::Seconds() - tc);
+        robot_description = robot_part;
+        fcl_robot = std::make_unique<FclRobot>(*compiled_robot);
+      }
+      const double t1 = bench::Seconds();
+      auto scene = std::make_shared<const CompiledScene>(CompileWorld(*compiled_robot, world));
+      const double world_ms = 1e3 * (bench::Seconds() - t1);
+      const double adcc_load_ms = 1e3 * t_parse + world_ms;
+      if (k <= full_compiles) {
+        const double tf = bench::Seconds();
+        CompileScene(d);
+        full.push_back(1e3 * (bench::Seconds() - tf));
+      }
+      // The OMPL side's world load: the same parse, then FCL objects of the exact primitives.
+      const double t2 = bench::Seconds();
+      // (the parse a MoveIt user's loader does too; its result is the same as above)
+      LoadMoveItPlanningScene(scene_file);
+      LoadMoveItRequest(request_file);
+      const FclWorld fcl_world = LoadFclWorld(scene_file);
+      const double ompl_load_ms = 1e3 * (bench::Seconds() - t2);
+
+      const Config start = MoveItStart(*scene, robot, ps, req);
+      const Config goal = MoveItConfig(*scene, req.goal, req.source, "goal_constraints[0].joint_constraints");
+      // Validity by the independent check: which end collides, and which pair.
+      std::string invalid;
+      if (const std::string h = fcl_robot->Collision(start.data(), fcl_world); !h.empty()) invalid = "start collides: " + h;
+      else if (const std::string g = fcl_robot->Collision(goal.data(), fcl_world); !g.empty()) invalid = "goal collides: " + g;
+
+      const PlanningSpace space = PlanningSpace::FromScene(*scene);
+      const adcc::ompl::PathCheckerFactory checkers = adcc::ompl::LocalCheckers(scene);
+      DynamicChecker verifier(scene);
+      CheckerWorkspace vws;
+      CheckOptions verify;
+      verify.epsilon = 0;
+      verify.use_cache = false;
+      verify.max_seconds = 10;
+
+      for (const std::string& method : kMethods) {
+        Result r{scenario, k, method};
+        r.load_ms = method.rfind("OMPL", 0) == 0 ? ompl_load_ms : adcc_load_ms;
+        r.world_ms = method.rfind("OMPL", 0) == 0 ? 0 : world_ms;
+        r.valid = invalid.empty();
+        r.invalid_reason = invalid;
+        if (!r.valid) {
+          rows.push_back(r);
+          continue;
+        }
+        ::ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed + uint64_t(k)));
+        og::SimpleSetup ss(adcc::ompl::MakeStateSpace(space));
+        auto si = ss.getSpaceInformation();
+        FclWorld const* fw = &fcl_world;
+        FclRobot* fr = fcl_robot.get();
+        if (method.rfind("OMPL", 0) == 0) {
+          ss.setStateValidityChecker([fr, fw](const ob::State* st) {
+            return fr->Collision(st->as<ob::RealVectorStateSpace::StateType>()->values, *fw).empty();
+          });
+          si->setStateValidityCheckingResolution(method == "OMPL f=0.005" ? 0.005 : 0.01);
+          ss.setPlanner(std::make_shared<og::RRTConnect>(si));
+        } else {
+          ss.setStateValidityChecker(std::make_shared<adcc::ompl::StateValidityChecker>(si, checkers));
+          si->setMotionValidator(std::make_shared<adcc::ompl::MotionValidator>(si, checkers));
+          if (method == "certified RRTConnect")
+            ss.setPlanner(std::make_shared<adcc::ompl::CertifiedPlanner>(
+                si, [](const ob::SpaceInformationPtr& s) { return std::make_shared<og::RRTConnect>(s); }, checkers));
+          else  // A-SBL plans by itself; OMPL's setup still wants a planner (it picks one from a goal otherwise)
+            ss.setPlanner(std::make_shared<og::RRTConnect>(si));
+        }
+        ss.setup();
+        std::vector<Config> path;
+        const double tp = bench::Seconds();
+        if (method == "A-SBL") {
+          LocalPathChecker pc(scene);
+          SblOptions so;
+          so.seed = seed + uint64_t(k);
+          PlanControl control;
+          control.max_seconds = limit;
+          const PlanResult pr = SblPlanner(pc, so).Solve(start, goal, control);
+          r.plan_ms = 1e3 * (bench::Seconds() - tp);
+          r.solved = pr.status == PlanStatus::kSolved;
+          path = pr.path;
+        } else {
+          ob::ScopedState<> s0(ss.getStateSpace()), s1(ss.getStateSpace());
+          adcc::ompl::CopyToState(start, s0.get());
+          adcc::ompl::CopyToState(goal, s1.get());
+          ss.setStartAndGoalStates(s0, s1);
+          const ob::PlannerStatus status = ss.solve(limit);
+          r.plan_ms = 1e3 * (bench::Seconds() - tp);
+          r.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
+          if (r.solved)
+            for (const ob::State* s : ss.getSolutionPath().getStates()) path.push_back(adcc::ompl::ToConfig(s, scene->dof()));
+        }
+        if (r.solved) {
+          // The same simplification for every method, with the method's own motion validator.
+          og::PathGeometric pg(si);
+          for (const Config& q : path) {
+            ob::ScopedState<> st(ss.getStateSpace());
+            adcc::ompl::CopyToState(q, st.get());
+            pg.append(st.get());
+          }
+          const double ts = bench::Seconds();
+          og::PathSimplifier(si).shortcutPath(pg, 100);
+          r.simplify_ms = 1e3 * (bench::Seconds() - ts);
+          path.clear();
+          for (const ob::State* s : pg.getStates()) path.push_back(adcc::ompl::ToConfig(s, scene->dof()));
+          r.length = adcc::PathLength(path);
+          r.certified = verifier.CheckPath(path, verify, vws).verdict == Verdict::kFree;
+          r.dense_hit = DenseCollision(*fcl_robot, fcl_world, path, dense);
+        }
+        rows.push_back(r);
+      }
+      bench::Progress(scenario, size_t(k), size_t(problems));
+    }
+    if (!full.empty()) full_compile_ms[scenario] = Quantile(full, 0.5);
+    Report(rows, command, limit, dense, args["out"], robot_compile_ms, full_compile_ms);
+    std::fprintf(stderr, "  %s done, %.0f s so far\n", scenario.c_str(), bench::Seconds() - t_start);
+  }
+  Report(rows, command, limit, dense, args["out"], robot_compile_ms, full_compile_ms);
+  fs::remove_all(tmp);
+  const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3 " : "python3 ";
+  const std::string plot = py + ADCC_BENCH_SOURCE_DIR + "/plot_mbm.py " + bench::ResultsDir() + "/" + args["out"] + ".csv";
+  if (std::system(plot.c_str()) != 0) std::fprintf(stderr, "plot failed: %s\n", plot.c_str());
+  return 0;
+}
