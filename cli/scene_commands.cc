@@ -1,4 +1,6 @@
 // adcc scene list|info|check|compile|export and adcc distance.
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <cstdio>
@@ -63,11 +65,17 @@ void ResolveMoveIt(SceneArgs& a) {
   const fs::path dir = fs::temp_directory_path() / "adcc-moveit";
   fs::create_directories(dir);
   const fs::path file = dir / (stem + "-" + hex + ".json");
+  // Written beside it and renamed into place: another adcc process with the same options may
+  // be reading the file right now, and a rename is atomic where a rewrite in place is not.
+  const fs::path part = dir / (stem + "-" + hex + ".json." + std::to_string(::getpid()));
   {
-    std::ofstream out(file, std::ios::trunc);
+    std::ofstream out(part, std::ios::trunc);
     out << text;
-    if (!out) throw InputError(file.string(), "", "cannot write the scene file for the MoveIt problem");
+    if (!out) throw InputError(part.string(), "", "cannot write the scene file for the MoveIt problem");
   }
+  std::error_code ec;
+  fs::rename(part, file, ec);
+  if (ec) throw InputError(file.string(), "", "cannot write the scene file for the MoveIt problem: " + ec.message());
   a.scene = file.string();
   a.moveit_srdf = a.srdf;
   a.srdf.clear();
