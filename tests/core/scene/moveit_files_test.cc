@@ -192,6 +192,25 @@ TEST(MoveItScene, TheAllowedCollisionMatrixRemovesPairsAndCanCheckAnSrdfPair) {
   EXPECT_TRUE(has_pair(checked, "base_link", "link_2"));
 }
 
+// MoveIt's matrices name every link, those without collision geometry too (arm3r's "tool"), and
+// the planning frame: such entries can change nothing and are skipped, not an error.
+TEST(MoveItScene, MatrixEntriesForLinksWithoutGeometryAreSkipped) {
+  const MoveItRobot robot = Arm();
+  MoveItPlanningScene ps = LoadMoveItPlanningScene(test::DataPath("moveit/scene.yaml"));
+  ps.allowed_pairs.emplace_back("tool", "pillar", true);
+  ps.allowed_pairs.emplace_back("tool", "link_1", false);
+  ps.allowed_default.emplace_back("tool", true);
+  test::RecordingLogger log;
+  LoadOptions o;
+  o.logger = &log;
+  EXPECT_NO_THROW(CompileScene(MakeMoveItScene(robot, "arm", ps, nullptr, "", o)));
+  EXPECT_TRUE(log.lines().empty()) << log.lines().front();
+  ps.allowed_pairs.emplace_back("no_such_thing", "pillar", true);
+  EXPECT_NO_THROW(CompileScene(MakeMoveItScene(robot, "arm", ps, nullptr, "", o)));
+  ASSERT_EQ(log.lines().size(), 1u);
+  EXPECT_NE(log.lines()[0].find("1 allowed_collision_matrix entries"), std::string::npos) << log.lines()[0];
+}
+
 TEST(MoveItScene, PrimitivesAreCircumscribedAndPosedAsWritten) {
   const MoveItPlanningScene ps = LoadMoveItPlanningScene(test::DataPath("moveit/scene.yaml"));
   const auto obstacles = MoveItWorldObstacles(ps, Arm().robot);

@@ -489,10 +489,19 @@ SceneDescription MakeMoveItScene(const MoveItRobot& robot, const std::string& gr
 
   // The allowed collision matrix: MoveIt's full matrix replaces the SRDF's, so an entry that
   // says "not allowed" checks a pair the SRDF disabled (checking more is always sound).
-  std::set<std::string> names;
-  for (const LinkDescription& l : inst.robot.links) names.insert(l.name);
+  // Only objects can collide: a link without collision geometry (a tool frame, "world") that
+  // the matrix names is skipped as MoveIt would skip it; a name that is neither link nor object
+  // is counted and warned about.
+  std::set<std::string> names, links_without_geometry;
+  for (const LinkDescription& l : inst.robot.links)
+    (l.collision.empty() ? links_without_geometry : names).insert(l.name);
   for (const ObstacleDescription& o : out.obstacles) names.insert(o.name);
   size_t unknown = 0;
+  auto skip = [&](const std::string& n) {
+    if (names.count(n)) return false;
+    if (!links_without_geometry.count(n)) ++unknown;
+    return true;
+  };
   auto drop_srdf_pair = [&](const std::string& a, const std::string& b) {
     auto& d = inst.robot.disabled_pairs;
     d.erase(std::remove_if(d.begin(), d.end(),
@@ -500,20 +509,15 @@ SceneDescription MakeMoveItScene(const MoveItRobot& robot, const std::string& gr
             d.end());
   };
   for (const auto& [a, b, allowed] : scene.allowed_pairs) {
-    if (!names.count(a) || !names.count(b)) {
-      ++unknown;
-      continue;
-    }
+    const bool skip_a = skip(a), skip_b = skip(b);  // both names counted
+    if (skip_a || skip_b) continue;
     if (allowed)
       out.disabled_pairs.emplace_back(a, b);
     else
       drop_srdf_pair(a, b);
   }
   for (const auto& [a, allowed] : scene.allowed_default) {
-    if (!names.count(a)) {
-      ++unknown;
-      continue;
-    }
+    if (skip(a)) continue;
     if (allowed)
       for (const std::string& b : names)
         if (b != a) out.disabled_pairs.emplace_back(a, b);
