@@ -40,11 +40,6 @@ std::string WriteFile(const std::string& name, const std::string& text) {
   return p.string();
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream f(path);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
-
 // The error a planning scene text gives: what() must name `field` and say `says`.
 void ExpectSceneError(const std::string& text, const std::string& field, const std::string& says) {
   const std::string path = WriteFile("bad_scene.yaml", text);
