@@ -111,7 +111,9 @@ TEST_F(ServiceTest, SubmitRidesOverADaemonKilledAndRestarted) {
   const auto scene = Builtin("fig11c");
   const std::string dir = std::filesystem::temp_directory_path() / ("submit-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
-  const auto segs = Segments(scene, 1200, 25);
+  // Enough work that the kill 400 ms after the upload lands mid-run however fast the machine is
+  // (1,200 segments were once all answered within those 400 ms).
+  const auto segs = Segments(scene, 4000, 25);
   {
     std::ofstream f(dir + "/segments.txt");
     f.precision(17);
