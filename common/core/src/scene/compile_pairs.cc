@@ -38,6 +38,20 @@ bool MovesBelow(const std::vector<FrameRecord>& frames, int32_t f, int32_t ances
   return false;
 }
 
+void DisablePairsByName(const SceneSections& sections, const std::vector<std::pair<std::string, std::string>>& pairs,
+                        const std::string& source, std::set<std::pair<uint32_t, uint32_t>>& out) {
+  auto find_object = [&](const std::string& n) {
+    for (size_t i = 0; i < sections.objects.size(); ++i)
+      if (sections.strings.str(sections.objects[i].name) == n) return static_cast<int>(i);
+    return -1;
+  };
+  for (const auto& [n1, n2] : pairs) {
+    const int i1 = find_object(n1), i2 = find_object(n2);
+    if (i1 < 0 || i2 < 0) throw InputError(source, "disabled_pairs", "unknown object '" + (i1 < 0 ? n1 : n2) + "'");
+    if (i1 != i2) out.insert({uint32_t(std::min(i1, i2)), uint32_t(std::max(i1, i2))});
+  }
+}
+
 void SelectPairs(SceneBuild& b, const SceneDescription& scene, const std::vector<FrameIndex>& frame_of,
                  const CompileOptions& options) {
   const std::vector<FrameRecord>& frames = b.out.frames;
@@ -53,17 +67,7 @@ void SelectPairs(SceneBuild& b, const SceneDescription& scene, const std::vector
       if (i1 != frame_of[r].end() && i2 != frame_of[r].end())
         disable(b.object_of_frame[i1->second], b.object_of_frame[i2->second]);
     }
-  auto find_object = [&](const std::string& n) {
-    for (size_t i = 0; i < objects.size(); ++i)
-      if (b.out.strings.str(objects[i].name) == n) return static_cast<int>(i);
-    return -1;
-  };
-  for (const auto& [n1, n2] : scene.disabled_pairs) {
-    const int i1 = find_object(n1), i2 = find_object(n2);
-    if (i1 < 0 || i2 < 0)
-      throw InputError(scene.source, "disabled_pairs", "unknown object '" + (i1 < 0 ? n1 : n2) + "'");
-    disable(i1, i2);
-  }
+  DisablePairsByName(b.out, scene.disabled_pairs, scene.source, disabled);
 
   flat::PairCounts& counts = b.out.pair_counts;
   counts = {};

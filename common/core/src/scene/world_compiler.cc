@@ -67,17 +67,8 @@ CompiledScene CompileWorld(const CompiledScene& robot, const WorldDescription& w
     world_mesh.Transform(ob.X_WO);
     internal::AddObject(b, ob.name, 0, flat::ObjectKind::kFixedObstacle, -1, world_mesh, source);
   }
-  auto find_object = [&](const std::string& n) -> int {
-    for (size_t i = 0; i < s.objects.size(); ++i)
-      if (s.strings.str(s.objects[i].name) == n) return static_cast<int>(i);
-    return -1;
-  };
   std::set<std::pair<uint32_t, uint32_t>> disabled;
-  for (const auto& [n1, n2] : world.disabled_pairs) {
-    const int i1 = find_object(n1), i2 = find_object(n2);
-    if (i1 < 0 || i2 < 0) throw InputError(source, "disabled_pairs", "unknown object '" + (i1 < 0 ? n1 : n2) + "'");
-    if (i1 != i2) disabled.insert({uint32_t(std::min(i1, i2)), uint32_t(std::max(i1, i2))});
-  }
+  internal::DisablePairsByName(s, world.disabled_pairs, source, disabled);
 
   // Stage 3 for the pairs with an obstacle (CompileScene's SelectPairs, with the world frame as
   // the common ancestor): obstacle-obstacle pairs are rigid; a robot object that no joint moves
@@ -121,7 +112,7 @@ CompiledScene CompileWorld(const CompiledScene& robot, const WorldDescription& w
     for (const auto& [r, gap] : culled) threshold = std::min(threshold, gap);
   std::vector<flat::PairRecord> beyond;
   for (const auto& [r, gap] : culled) {
-    if (gap > threshold || (!robot_beyond && gap >= threshold)) {
+    if (!robot_beyond || gap > threshold) {  // without robot pairs there, threshold is the smallest gap
       beyond.push_back(r);
     } else {
       active.push_back({r.a, r.b, r.common_frame, 0});

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -49,6 +50,10 @@ void AddObject(SceneBuild& b, const std::string& name, int32_t frame, flat::Obje
 // Stage 3.
 /// Does a joint move frame `f` relative to its ancestor `ancestor` (both in `frames`)?
 bool MovesBelow(const std::vector<flat::FrameRecord>& frames, int32_t f, int32_t ancestor);
+/// Adds the object-index pairs (lower index first) of `pairs`, given by object name, to `out`;
+/// InputError naming `source` and "disabled_pairs" for a name no object has.
+void DisablePairsByName(const SceneSections& sections, const std::vector<std::pair<std::string, std::string>>& pairs,
+                        const std::string& source, std::set<std::pair<uint32_t, uint32_t>>& out);
 /// Fills out.pairs and out.pair_counts.
 void SelectPairs(SceneBuild& b, const SceneDescription& scene, const std::vector<FrameIndex>& frame_of,
                  const CompileOptions& options);
