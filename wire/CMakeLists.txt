@@ -1,7 +1,7 @@
 # adcc_wire (adcc::wire): the DDS edge that the daemon and the client share -- RAII entities,
 # QoS, domain configuration, IDL <-> core conversions, the fault hook. Only this folder, client/
 # and server/ include Cyclone DDS.
-add_library(adcc_wire STATIC src/dds.cc src/convert.cc src/scene_info.cc src/fault_hook.cc)
+add_library(adcc_wire STATIC src/dds.cc src/convert.cc src/scene_info.cc src/world_message.cc src/fault_hook.cc)
 add_library(adcc::wire ALIAS adcc_wire)
 target_include_directories(adcc_wire PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                             $<INSTALL_INTERFACE:include>)

@@ -135,6 +135,11 @@ struct Client::Impl {
 
   // upload.cc
   RemoteScene Upload(const SceneBundle& bundle, const std::string& server_id);
+  RemoteScene UploadWorld(const SceneId& robot, const WorldDescription& world, const std::string& server_id);
+  /// Sends one SceneUpload (`fill` writes what it carries) and waits for its reply; `what`
+  /// names it in errors, `bytes` bounds its sample size.
+  RemoteScene SendUpload(const std::string& what, uint64_t bytes, const std::string& server_id,
+                         const std::function<void(adcc_wire_SceneUpload&)>& fill);
   void OnReply(const adcc_wire_SceneReply& m);
 };
 

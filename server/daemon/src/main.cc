@@ -79,6 +79,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-queued-values", cfg.max_queued_values,
                  "admission limit on the configuration values (doubles) of queued requests")
       ->capture_default_str();
+  app.add_option("--max-worlds", cfg.max_world_scenes,
+                 "scenes from world updates held at once; the least recently used goes first")
+      ->capture_default_str();
   app.add_option("--max-deadline", cfg.max_deadline_s, "cap on (and default of) a request's deadline, seconds")
       ->capture_default_str();
   app.add_option("--preload", cfg.preload, "compile this scene at start (builtin:NAME or a file; repeatable)");

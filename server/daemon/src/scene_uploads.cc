@@ -1,14 +1,18 @@
-// The scene registry (scenes held, announced on the durable scene status) and the compile
-// thread: uploads are copied out of their samples by intake, hashed and compiled here one at a
-// time, each in a worker process (compile_sandbox.h), and answered with a scene reply through
-// the result writer (never blocking here).
+// The scene registry (scenes held, announced on the durable scene status) and the two compile
+// threads: uploads are copied out of their samples by intake, hashed and compiled one at a
+// time, each in a worker process (compile_sandbox.h); world updates are put into a robot the
+// registry holds (world_compiler.h) on a thread of their own, so that a world never waits
+// behind a robot's compile, and dropped again least recently used first. Both are answered
+// with a scene reply through the result writer (never blocking here).
 #include <cstring>
 
 #include "adcc/base/errors.h"
 #include "adcc/scene/load_options.h"
 #include "adcc/scene/scene_compiler.h"
+#include "adcc/scene/world_compiler.h"
 #include "adcc/wire/fault_hook.h"
 #include "adcc/wire/scene_info.h"
+#include "adcc/wire/world_message.h"
 #include "adcc/server/compile_sandbox.h"
 #include "detail/server_impl.h"
 
@@ -27,13 +31,17 @@ struct ReplyMessage {
 
 }  // namespace
 
-std::shared_ptr<const SceneEntry> Server::Impl::AddScene(const StoredScene& s) {
+std::shared_ptr<const SceneEntry> Server::Impl::AddScene(const StoredScene& s, bool world) {
   auto e = std::make_shared<SceneEntry>();
   e->stored = s;
   for (size_t i = 0; i < s.scene->objects().size(); ++i) e->object_names.emplace_back(s.scene->object_name(i));
   {
     std::lock_guard<std::mutex> lock(scenes_mutex);
     scenes[s.scene->id()] = e;
+    if (world && world_at.count(s.scene->id()) == 0) {
+      worlds.push_front(s.scene->id());
+      world_at[s.scene->id()] = worlds.begin();
+    }
   }
   PublishSceneStatus(*e);
   return e;
@@ -42,7 +50,48 @@ std::shared_ptr<const SceneEntry> Server::Impl::AddScene(const StoredScene& s) {
 std::shared_ptr<const SceneEntry> Server::Impl::FindScene(const SceneId& sid) {
   std::lock_guard<std::mutex> lock(scenes_mutex);
   auto it = scenes.find(sid);
-  return it == scenes.end() ? nullptr : it->second;
+  if (it == scenes.end()) return nullptr;
+  if (auto w = world_at.find(sid); w != world_at.end()) worlds.splice(worlds.begin(), worlds, w->second);
+  return it->second;
+}
+
+void Server::Impl::DropScene(const SceneId& sid) {
+  {
+    std::lock_guard<std::mutex> lock(scenes_mutex);
+    if (auto w = world_at.find(sid); w != world_at.end()) {
+      worlds.erase(w->second);
+      world_at.erase(w);
+    }
+    if (scenes.erase(sid) == 0) return;
+  }
+  // Checks running on it hold their entry, and with it the mapping: they finish as they began.
+  store.Remove(sid);
+  const size_t cached = cache->EraseScene(sid);
+  adcc_wire_SceneStatus st{};
+  wire::CopyBounded(st.server_id, id);
+  wire::CopyBounded(st.scene_id, sid.hex());
+  // Disposed, so clients forget it; unregistered, so the durable writer forgets it too.
+  dds_dispose(w_scene_status.get(), &st);
+  dds_unregister_instance(w_scene_status.get(), &st);
+  log.Info("world_dropped", {{"scene", sid.hex()}, {"cached_states", cached}});
+}
+
+void Server::Impl::DropWorlds(size_t keep, size_t bytes) {
+  for (;;) {
+    SceneId oldest;
+    {
+      std::lock_guard<std::mutex> lock(scenes_mutex);
+      const bool over_count = worlds.size() > keep;
+      const bool over_bytes = !worlds.empty() && store.total_bytes() + bytes > cfg.store.max_total_bytes;
+      if (!over_count && !over_bytes) return;
+      oldest = worlds.back();
+    }
+    DropScene(oldest);
+  }
+}
+
+void Server::Impl::DropAllWorlds() {
+  DropWorlds(0, 0);
 }
 
 void Server::Impl::PublishSceneStatus(const SceneEntry& e) {
@@ -94,29 +143,33 @@ void Server::Impl::Reply(const Upload& u, ErrorCode error, const std::string& me
   results->Post(error == ErrorCode::kProtocolMismatch ? "" : PartitionFor(u.client_id), std::move(a));
 }
 
-void Server::Impl::CompileLoop() {
+void Server::Impl::CompileLoop(UploadQueue& queue) {
   for (;;) {
     Upload u;
     {
       std::unique_lock<std::mutex> lock(upload_mutex);
-      upload_cv.wait(lock, [&] { return stopping_uploads || !uploads.empty(); });
+      upload_cv.wait(lock, [&] { return stopping_uploads || !queue.empty(); });
       if (stopping_uploads) {
         // Shutting down: every upload still waiting gets its answer.
-        for (const Upload& left : uploads) {
+        for (const Upload& left : queue) {
           try {
             Reply(left, ErrorCode::kUnavailable, "server " + id + " shut down", nullptr);
           } catch (const std::exception& e) {
             log.Error("compile_thread_error", {{"client", left.client_id}, {"upload", left.upload_id}, {"error", e.what()}});
           }
         }
-        uploads.clear();
+        queue.clear();
         return;
       }
-      u = std::move(uploads.front());
-      uploads.pop_front();
+      u = std::move(queue.front());
+      queue.pop_front();
     }
     // No exception ends this thread: what Compile does not answer is answered here.
     try {
+      if (u.world) {
+        CompileWorldUpdate(u);
+        continue;
+      }
       wire::FaultPoint("upload_hash");
       const std::string encoded = EncodeBundle(u.bundle);
       u.bundle_hash = SceneId::Of({reinterpret_cast<const std::byte*>(encoded.data()), encoded.size()});
@@ -222,10 +275,83 @@ void Server::Impl::Compile(const Upload& u, const std::string& encoded) {
   }
 }
 
+// A world update is compiled here, not in a worker process: the worker is there for what
+// third-party parsers (assimp, urdfdom, yaml-cpp) might do with hostile bytes, and a world
+// update reaches no parser. Its numbers were validated on intake (WorldFromWire: finite, rigid
+// poses, indices in range) and its size bounded (max_upload_bytes); CompileWorld builds BVHs
+// over triangles and refuses what does not fit the robot (InputError, answered scene_invalid).
+void Server::Impl::CompileWorldUpdate(const Upload& u) {
+  const auto t0 = Clock::now();
+  json fields = {{"client", u.client_id},
+                 {"upload", u.upload_id},
+                 {"robot", u.robot.hex()},
+                 {"obstacles", u.world->obstacles.size()}};
+  auto refuse = [&](ErrorCode code, const std::string& message) {
+    fields["error"] = message;
+    log.Warn("world_rejected", fields);
+    Reply(u, code, message, nullptr);
+  };
+  const auto robot = FindScene(u.robot);
+  if (robot == nullptr)
+    return refuse(ErrorCode::kUnknownScene, "server " + id + " holds no scene " + u.robot.hex() +
+                                                " to put the world into: upload the robot (a scene without fixed "
+                                                "obstacles) first");
+  std::optional<CompiledScene> compiled;
+  try {
+    compiled.emplace(CompileWorld(*robot->stored.scene, *u.world));
+  } catch (const InputError& e) {
+    return refuse(ErrorCode::kSceneInvalid, e.what());
+  }
+  fields["scene"] = compiled->id().hex();
+  if (auto known = FindScene(compiled->id())) {
+    log.Info("world_known", fields);
+    return Reply(u, ErrorCode::kOk, "", known.get());
+  }
+  try {
+    DropWorlds(cfg.max_world_scenes == 0 ? 0 : cfg.max_world_scenes - 1, compiled->bytes().size());
+    const StoredScene s = store.Publish(*compiled);
+    auto e = AddScene(s, /*world=*/true);
+    fields["bytes"] = compiled->bytes().size();
+    fields["ms"] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    log.Info("world_compiled", fields);
+    Reply(u, ErrorCode::kOk, "", e.get());
+  } catch (const SceneTooLarge& ex) {
+    refuse(ErrorCode::kTooLarge, ex.what());
+  }
+}
+
 void Server::Impl::RememberBundle(const Upload& u, const SceneId& sid) {
   std::lock_guard<std::mutex> lock(scenes_mutex);
   if (bundle_to_scene.size() > 4096) bundle_to_scene.clear();  // bounded memo
   bundle_to_scene[u.bundle_hash] = sid;
+}
+
+void Server::Impl::HandleWorldUpdate(Upload u, const adcc_wire_SceneUpload& m) {
+  uint64_t bytes = 0;
+  for (uint32_t i = 0; i < m.world._length; ++i)
+    bytes += sizeof(adcc_wire_WorldObstacle) + 8 * uint64_t{m.world._buffer[i].vertices._length} +
+             4 * uint64_t{m.world._buffer[i].triangles._length};
+  bytes += 257 * uint64_t{m.world_disabled_pairs._length};
+  if (bytes > cfg.max_upload_bytes)
+    return Reply(u, ErrorCode::kTooLarge,
+                 "the world update carries " + std::to_string(bytes) + " bytes, the limit is " +
+                     std::to_string(cfg.max_upload_bytes),
+                 nullptr);
+  const auto robot = SceneId::FromHex(wire::FromBounded(m.robot_scene_id));
+  if (!robot)
+    return Reply(u, ErrorCode::kInvalidArgument,
+                 "robot_scene_id '" + wire::PeerText(m.robot_scene_id) + "' is not 64 hex digits", nullptr);
+  u.robot = *robot;
+  try {
+    u.world = wire::WorldFromWire(m);
+  } catch (const InputError& e) {
+    log.Warn("world_rejected", {{"client", u.client_id}, {"upload", u.upload_id}, {"error", e.what()}});
+    return Reply(u, ErrorCode::kSceneInvalid, e.what(), nullptr);
+  }
+  if (!secure) PartitionFor(u.client_id);
+  std::lock_guard<std::mutex> lock(upload_mutex);
+  world_updates.push_back(std::move(u));
+  upload_cv.notify_all();
 }
 
 void Server::Impl::HandleUpload(const adcc_wire_SceneUpload& m, const dds_sample_info_t& info) {
@@ -240,12 +366,17 @@ void Server::Impl::HandleUpload(const adcc_wire_SceneUpload& m, const dds_sample
                  "the client speaks protocol version " + std::to_string(m.protocol_version) + ", server " + id +
                      " speaks version " + std::to_string(wire::kProtocolVersion),
                  nullptr);
+  const bool world = wire::IsWorldUpdate(m);
   {
     // Before copying anything: a full queue costs no copy and no hash.
     std::lock_guard<std::mutex> lock(upload_mutex);
-    if (uploads.size() >= cfg.max_pending_uploads)
-      return Reply(u, ErrorCode::kBusy, std::to_string(uploads.size()) + " uploads are waiting to compile", nullptr);
+    const UploadQueue& queue = world ? world_updates : uploads;
+    if (queue.size() >= cfg.max_pending_uploads)
+      return Reply(u, ErrorCode::kBusy,
+                   std::to_string(queue.size()) + (world ? " world updates" : " uploads") + " are waiting to compile",
+                   nullptr);
   }
+  if (world) return HandleWorldUpdate(std::move(u), m);
   uint64_t bytes = (m.source ? std::strlen(m.source) : 0) + (m.models_dir ? std::strlen(m.models_dir) : 0);
   for (uint32_t i = 0; i < m.package_paths._length; ++i) bytes += std::strlen(m.package_paths._buffer[i]);
   for (uint32_t i = 0; i < m.fallback_package_paths._length; ++i)
@@ -273,7 +404,7 @@ void Server::Impl::HandleUpload(const adcc_wire_SceneUpload& m, const dds_sample
   if (!secure) PartitionFor(u.client_id);
   std::lock_guard<std::mutex> lock(upload_mutex);
   uploads.push_back(std::move(u));  // hashed and compiled on the compile thread
-  upload_cv.notify_one();
+  upload_cv.notify_all();  // two threads wait on it, each for its own queue
 }
 
 }  // namespace adcc::server

@@ -48,7 +48,8 @@ Server::Impl::Impl(ServerConfig c)
   }
   for (const std::string& arg : cfg.preload) Preload(arg);
   if (wire::FaultsArmed()) log.Warn("faults_armed", {{"ADCC_TEST_FAULTS", std::getenv("ADCC_TEST_FAULTS")}});
-  compiler = std::thread([this] { CompileLoop(); });
+  compiler = std::thread([this] { CompileLoop(uploads); });
+  world_compiler = std::thread([this] { CompileLoop(world_updates); });
   status = std::thread([this] { StatusLoop(); });
 }
 
@@ -59,11 +60,13 @@ Server::Impl::~Impl() {
   }
   upload_cv.notify_all();
   if (compiler.joinable()) compiler.join();
+  if (world_compiler.joinable()) world_compiler.join();
   stop.store(true);
   status_cv.notify_all();
   if (status.joinable()) status.join();
   pool.reset();     // answers what is queued ...
   results.reset();  // ... and writes it, before the DDS writers go
+  DropAllWorlds();
   RetireServerStatus();
 }
 

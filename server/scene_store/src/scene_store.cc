@@ -257,6 +257,16 @@ StoredScene SceneStore::Publish(const CompiledScene& compiled) {
   throw std::runtime_error("cannot publish segment " + name + ": it keeps changing under us");
 }
 
+bool SceneStore::Remove(const SceneId& id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = scenes_.find(id);
+  if (it == scenes_.end()) return false;
+  total_ -= it->second.scene->bytes().size();
+  scenes_.erase(it);
+  shm_unlink(SegmentName(options_.prefix, id).c_str());  // ENOENT: someone removed it already
+  return true;
+}
+
 std::optional<StoredScene> SceneStore::Find(const SceneId& id) const {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = scenes_.find(id);

@@ -27,6 +27,7 @@
 #include "adcc/checker/check_types.h"
 #include "adcc/scene/load_options.h"
 #include "adcc/scene/scene_bundle.h"
+#include "adcc/scene/world_compiler.h"
 #include "adcc/wire/domain.h"
 #include "adcc/wire/remote_scene.h"
 
@@ -127,6 +128,15 @@ class Client {
   RemoteScene UploadScene(const std::string& scene_arg, const UploadOptions& options = {});
   /// Uploads a bundle made elsewhere (BundleScene).
   RemoteScene UploadBundle(const SceneBundle& bundle, const std::string& server_id = "");
+  /// Puts `world` into `robot`, a scene the server already holds that has no fixed obstacles
+  /// (one robot, many worlds: adcc/scene/world_compiler.h), and waits for the new scene. It
+  /// costs what the world's obstacles cost (milliseconds), not a robot compile. Primitives
+  /// travel tessellated, as the scene loaders tessellate them. A server keeps its most
+  /// recently used worlds (adccd --max-worlds, 64 by default): a check naming one it dropped
+  /// fails with kUnknownScene, and sending the world again makes it again, with the same id.
+  /// Throws ClientError: kUnknownScene (the server lacks `robot`), kSceneInvalid (the robot
+  /// has fixed obstacles, an obstacle's name is taken or its mesh is malformed), kTooLarge, kBusy.
+  RemoteScene UploadWorld(const SceneId& robot, const WorldDescription& world, const std::string& server_id = "");
   /// A scene some server announced (durable scene status), or nullopt.
   std::optional<RemoteScene> FindScene(const SceneId& id) const;
 

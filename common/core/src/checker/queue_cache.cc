@@ -108,4 +108,21 @@ void QueueCache::Clear() {
   stats_.bytes = 0;
 }
 
+size_t QueueCache::EraseScene(const SceneId& scene) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  size_t n = 0;
+  for (auto it = lru_.begin(); it != lru_.end();) {
+    if (!(it->scene == scene)) {
+      ++it;
+      continue;
+    }
+    auto slot = map_.find(*it);
+    stats_.bytes -= slot->second.bytes;
+    map_.erase(slot);
+    it = lru_.erase(it);
+    ++n;
+  }
+  return n;
+}
+
 }  // namespace adcc

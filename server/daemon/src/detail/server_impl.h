@@ -13,6 +13,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <list>
+#include <optional>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -22,6 +24,7 @@
 #include "adcc/checker/queue_cache.h"
 #include "adcc/scene/scene_bundle.h"
 #include "adcc/scene/scene_file.h"
+#include "adcc/scene/world_compiler.h"
 #include "adcc/server/request_intake.h"
 #include "adcc/server/server.h"
 #include "adcc/wire/convert.h"
@@ -40,13 +43,19 @@ struct SceneEntry {
   std::vector<std::string> object_names;
 };
 
-/// One upload copied out of its DDS sample, waiting for the compile thread.
+/// One upload copied out of its DDS sample, waiting for the compile thread; or a world update
+/// (`world` set, the bundle empty), waiting for the world thread.
 struct Upload {
   std::string client_id;
   uint64_t upload_id = 0;
   SceneBundle bundle;
   SceneId bundle_hash;  ///< SHA-256 over the whole bundle: the same bundle compiles once
+  std::optional<WorldDescription> world;
+  SceneId robot;  ///< the held scene the world goes into
 };
+
+/// Uploads waiting for one compile thread (under Server::Impl::upload_mutex).
+using UploadQueue = std::deque<Upload>;
 
 /// An accepted request on its way through the pool (check_requests.cc); once answered, also
 /// what the ledger remembers to answer a re-send.
@@ -90,15 +99,18 @@ struct Server::Impl {
   Admission admission;
   std::atomic<uint64_t> requests_done{0}, paths_done{0};
 
-  std::mutex scenes_mutex;  // guards the two maps below
+  std::mutex scenes_mutex;  // guards the maps and the world list below
   std::unordered_map<SceneId, std::shared_ptr<const SceneEntry>, SceneIdHash> scenes;
   std::unordered_map<SceneId, SceneId, SceneIdHash> bundle_to_scene;
+  std::list<SceneId> worlds;  ///< scenes from world updates, most recently used first
+  std::unordered_map<SceneId, std::list<SceneId>::iterator, SceneIdHash> world_at;
 
   std::mutex upload_mutex;
   std::condition_variable upload_cv;
-  std::deque<Upload> uploads;
+  UploadQueue uploads;        ///< bundles, compiled in a worker process each
+  UploadQueue world_updates;  ///< worlds, compiled here in milliseconds (never behind a bundle)
   bool stopping_uploads = false;
-  std::thread compiler;
+  std::thread compiler, world_compiler;
 
   std::mutex status_mutex;
   std::condition_variable status_cv;
@@ -118,15 +130,27 @@ struct Server::Impl {
   void Run();
 
   // scene_uploads.cc
-  std::shared_ptr<const SceneEntry> AddScene(const StoredScene& s);
+  /// `world`: made by a world update, dropped again past cfg.max_world_scenes.
+  std::shared_ptr<const SceneEntry> AddScene(const StoredScene& s, bool world = false);
+  /// A world scene found counts as used (the drop order is least recently used first).
   std::shared_ptr<const SceneEntry> FindScene(const SceneId& sid);
   void PublishSceneStatus(const SceneEntry& e);
   void Preload(const std::string& arg);
   void Reply(const Upload& u, ErrorCode error, const std::string& message, const SceneEntry* e);
-  void CompileLoop();
+  /// Takes uploads from `queue` until shutdown, each to CompileWorldUpdate or Compile.
+  void CompileLoop(UploadQueue& queue);
   void Compile(const Upload& u, const std::string& encoded);  ///< encoded: EncodeBundle(u.bundle)
+  void CompileWorldUpdate(const Upload& u);
+  /// Drops least recently used world scenes until at most `keep` remain and `bytes` more fit
+  /// the store.
+  void DropWorlds(size_t keep, size_t bytes);
+  /// Forgets a world scene: registry, segment, cached queues, its scene status.
+  void DropScene(const SceneId& sid);
+  /// At shutdown: world scenes are made again in milliseconds, so their segments go with us.
+  void DropAllWorlds();
   void RememberBundle(const Upload& u, const SceneId& sid);
   void HandleUpload(const adcc_wire_SceneUpload& m, const dds_sample_info_t& info);
+  void HandleWorldUpdate(Upload u, const adcc_wire_SceneUpload& m);  ///< from HandleUpload
 
   // check_requests.cc
   void HandleRequest(const adcc_wire_CheckRequest& m, const dds_sample_info_t& info);

@@ -48,6 +48,8 @@ class QueueCache {
   QueueCacheStats stats() const;
   size_t byte_budget() const { return budget_; }
   void Clear();
+  /// Drops every state of scene `scene` (a scene the server no longer holds); returns how many.
+  size_t EraseScene(const SceneId& scene);
 
  private:
   struct KeyHash {

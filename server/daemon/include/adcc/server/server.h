@@ -45,7 +45,13 @@ struct ServerConfig {
   size_t max_answered_requests = 20'000;
   size_t max_answered_paths = 200'000;
   size_t max_upload_bytes = size_t{256} << 20;
-  size_t max_pending_uploads = 8;
+  size_t max_pending_uploads = 8;  ///< each of bundle uploads and world updates
+  /// Scenes made by world updates held at once (one robot in many worlds): past it, or past
+  /// the store's byte limit, the least recently used one is dropped (its segment unlinked,
+  /// its cached queues erased), so that a client sending world after world never fills the
+  /// host; a check naming a dropped world is answered unknown_scene. Uploaded and preloaded
+  /// scenes are never dropped.
+  size_t max_world_scenes = 64;
   /// Uploads compile in a process of `compile_worker` (the adcc-compile-worker executable)
   /// within these limits, so a hostile bundle's crash, hang, leak or memory use ends the worker
   /// and not the daemon; past a limit the upload is refused as too_large. "" compiles inside

@@ -61,6 +61,11 @@ class SceneStore {
   /// std::runtime_error when shared memory fails.
   StoredScene Publish(const CompiledScene& compiled);
 
+  /// Forgets scene `id` and unlinks its segment, so that its memory is freed once the last view
+  /// of it goes (checks still running on it finish on their mapping). Another daemon that
+  /// mapped the segment keeps its mapping. False when this store does not hold `id`.
+  bool Remove(const SceneId& id);
+
   /// The scene with id `id`, or nullopt.
   std::optional<StoredScene> Find(const SceneId& id) const;
   std::vector<StoredScene> All() const;
