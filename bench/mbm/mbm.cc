@@ -44,6 +44,7 @@
 #include "support/bench_util.h"
 #include "support/checker_bench.h"
 #include "support/fcl_checker.h"
+#include "support/mbm_set.h"
 
 namespace {
 
@@ -297,28 +298,18 @@ int main(int argc, char** argv) {
                           "[--problems N (per scenario)] [--scenarios a,b] [--time S] [--seed S] [--dense RAD] "
                           "[--out NAME] [--full-compiles N (per scenario, the old way, for the record)]");
   ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
-  const fs::path mbm = fs::path(ADCC_SHARED_DIR) / "datasets" / "mbm" / "panda";
-  if (!fs::exists(mbm / "problems.tar.bz2")) {
-    std::fprintf(stderr, "no MotionBenchMaker set at %s: nothing to do\n", mbm.c_str());
-    return 0;
-  }
+  const auto mbm = bench::MbmSet::Unpack();
+  if (!mbm) return 0;
   const int problems = std::stoi(args["problems"]), full_compiles = std::stoi(args["full-compiles"]);
   const double limit = std::stod(args["time"]), dense = std::stod(args["dense"]);
   const uint64_t seed = std::stoull(args["seed"]);
   std::string command = "build/bench/adcc_bench_mbm";
   for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
 
-  const fs::path tmp = fs::temp_directory_path() / ("adcc_mbm." + std::to_string(getpid()));
-  fs::create_directories(tmp);
-  if (std::system(("tar xjf " + (mbm / "problems.tar.bz2").string() + " -C " + tmp.string()).c_str()) != 0) {
-    std::fprintf(stderr, "cannot unpack %s\n", (mbm / "problems.tar.bz2").c_str());
-    return 1;
-  }
-  std::vector<std::string> scenarios = {"bookshelf_small", "bookshelf_tall", "bookshelf_thin", "box", "cage",
-                                        "table_pick", "table_under_pick"};
+  std::vector<std::string> scenarios = bench::MbmSet::Scenarios();
   if (!args["scenarios"].empty()) scenarios = bench::Split(args["scenarios"]);
 
-  const MoveItRobot robot = LoadMoveItRobot((mbm / "panda.urdf").string(), (mbm / "panda.srdf").string());
+  const MoveItRobot robot = LoadMoveItRobot(mbm->urdf(), mbm->srdf());
   std::shared_ptr<const CompiledScene> compiled_robot;
   SceneDescription robot_description;
   double robot_compile_ms = 0;
@@ -330,11 +321,7 @@ int main(int argc, char** argv) {
   for (const std::string& scenario : scenarios) {
     std::vector<double> full;
     for (int k = 1; k <= problems; ++k) {
-      char name[32];
-      std::snprintf(name, sizeof name, "%04d.yaml", k);
-      const fs::path dir = tmp / "problems" / (scenario + "_panda");
-      const std::string scene_file = (dir / ("scene" + std::string(name))).string();
-      const std::string request_file = (dir / ("request" + std::string(name))).string();
+      const std::string scene_file = mbm->scene(scenario, k), request_file = mbm->request(scenario, k);
 
       // adcc's world load: parse, then the world into the robot compiled once (recompiled only
       // when the robot part of the description changes: another group, other fixed joints).
@@ -464,7 +451,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "  %s done, %.0f s so far\n", scenario.c_str(), bench::Seconds() - t_start);
   }
   Report(rows, command, limit, dense, args["out"], robot_compile_ms, full_compile_ms);
-  fs::remove_all(tmp);
   const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3 " : "python3 ";
   const std::string plot = py + ADCC_BENCH_SOURCE_DIR + "/plot_mbm.py " + bench::ResultsDir() + "/" + args["out"] + ".csv";
   if (std::system(plot.c_str()) != 0) std::fprintf(stderr, "plot failed: %s\n", plot.c_str());

@@ -10,3 +10,5 @@ target_compile_definitions(adcc_bench_compile_sandbox PRIVATE
 add_dependencies(adcc_bench_compile_sandbox adcc-compile-worker)
 # The C++ side of python_overhead.py: the same batch through CheckerPool, timed.
 adcc_bench(adcc_bench_python_baseline python_overhead_baseline.cc)
+# One robot, many worlds through adccd: world updates of MotionBenchMaker's Panda worlds.
+adcc_bench_service(adcc_bench_world_updates world_updates.cc)

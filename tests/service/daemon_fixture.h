@@ -108,6 +108,7 @@ class Daemon {
     Start(args_);
   }
   bool running() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
   std::string log() const {
     std::ifstream in(log_path_);
     std::stringstream ss;

@@ -6,6 +6,7 @@
 // Each test starts its own daemon with a private DDS domain id and shared-memory prefix.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <unordered_set>
 
 #include "adcc/geometry/shapes.h"
@@ -46,6 +47,14 @@ std::shared_ptr<const CompiledScene> LocalRobot() {
 }
 
 size_t SegmentsOf(const test::Daemon& d) { return server::SceneStore::ListSegments(d.prefix()).size(); }
+
+/// The daemon's mappings of its segments (a dropped world still mapped is one too many).
+size_t MappingsOf(const test::Daemon& d) {
+  std::ifstream maps("/proc/" + std::to_string(d.pid()) + "/maps");
+  size_t n = 0;
+  for (std::string line; std::getline(maps, line);) n += line.find("/dev/shm/" + d.prefix()) != std::string::npos;
+  return n;
+}
 
 TEST_F(ServiceTest, AWorldPutIntoAnUploadedRobotGivesTheVerdictsOfTheSameWorldCompiledHere) {
   daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "1"});
@@ -193,17 +202,25 @@ TEST_F(ServiceTest, WorldAfterWorldLeavesTheDaemonHoldingABoundedNumberOfThem) {
   const RemoteScene robot = client.UploadScene(kUrdf, {.srdf = kSrdf});
   const size_t updates = std::max<size_t>(40, size_t(400 * test::SampleScale()));
   std::vector<SceneId> ids;
-  size_t most_segments = 0;
-  for (size_t k = 0; k < updates; ++k) {
-    ids.push_back(client.UploadWorld(robot.id, Pillars(0.001 * double(k))).id);
-    if (k % 10 == 0) most_segments = std::max(most_segments, SegmentsOf(*daemon));
-  }
-  most_segments = std::max(most_segments, SegmentsOf(*daemon));
-  EXPECT_LE(most_segments, 1 + kKeep) << "the robot and at most " << kKeep << " worlds";
-  EXPECT_EQ((std::unordered_set<SceneId, SceneIdHash>(ids.begin(), ids.end()).size()), updates) << "every world is a scene of its own";
-
+  size_t most_segments = 0, most_mappings = 0;
   const auto local = std::make_shared<const CompiledScene>(CompileWorld(*LocalRobot(), Pillars()));
   const auto segments = Segments(local, 2, 5);
+  for (size_t k = 0; k < updates; ++k) {
+    ids.push_back(client.UploadWorld(robot.id, Pillars(0.001 * double(k))).id);
+    if (k % 10 == 0) {
+      // A checked world is remembered by the answered request (for re-sends), which must not keep
+      // its mapping once the world is dropped.
+      ASSERT_EQ(client.Check(SegmentRequest(segments, {}, ids.back())).error, ErrorCode::kOk);
+      most_segments = std::max(most_segments, SegmentsOf(*daemon));
+      most_mappings = std::max(most_mappings, MappingsOf(*daemon));
+    }
+  }
+  most_segments = std::max(most_segments, SegmentsOf(*daemon));
+  // The robot, kKeep worlds, and the newest one between its reply and the drop that follows it.
+  EXPECT_LE(most_segments, 2 + kKeep) << "the robot and at most " << kKeep << " worlds";
+  EXPECT_LE(most_mappings, 2 + kKeep) << "dropped worlds are unmapped";
+  EXPECT_EQ((std::unordered_set<SceneId, SceneIdHash>(ids.begin(), ids.end()).size()), updates) << "every world is a scene of its own";
+
   const auto dropped = client.Check(SegmentRequest(segments, {}, ids.front()));
   EXPECT_EQ(dropped.error, ErrorCode::kUnknownScene) << dropped.message;
   EXPECT_EQ(client.Check(SegmentRequest(segments, {}, ids.back())).error, ErrorCode::kOk);

@@ -99,6 +99,7 @@ void Server::Impl::HandleRequest(const adcc_wire_CheckRequest& m, const dds_samp
   job->stream = d.stream;
   job->partition = partition;
   job->entry = entry;
+  job->object_names = entry->object_names;
   job->results = std::move(d.results);
   job->index = std::move(d.index);
   job->load = load;
@@ -116,13 +117,16 @@ void Server::Impl::HandleRequest(const adcc_wire_CheckRequest& m, const dds_samp
         [this, job](size_t k, const CheckResult& r) {
           if (!job->stream) return;
           auto msg = std::make_shared<wire::ResultMessage>(job->client, job->request, id, false);
-          msg->AddPath(job->index[k], r, &job->entry->object_names);
+          msg->AddPath(job->index[k], r, job->object_names.get());
           msg->SetTotals(static_cast<uint32_t>(job->results.size()), r.stats);
           PostResult(job->partition, job->client, job->request, std::move(msg), false, {});
         },
         [this, job](std::vector<CheckResult> done) {
           try {
             for (size_t k = 0; k < done.size(); ++k) job->results[job->index[k]] = std::move(done[k]);
+            // Every path is decided: the ledger may keep the answer for re-sends long after,
+            // but not the scene (a dropped world's mapping goes with its last running check).
+            job->entry.reset();
             FinishJob(job);
           } catch (const std::exception& e) {  // e.g. out of memory building the final
             admission.Release(job->client, job->load);
@@ -151,7 +155,7 @@ std::unique_ptr<wire::ResultMessage> Server::Impl::FinalMessage(const Job& job) 
   auto msg = std::make_unique<wire::ResultMessage>(job.client, job.request, id, true);
   CheckStats total;
   for (uint32_t i = 0; i < job.results.size(); ++i) {
-    msg->AddPath(i, job.results[i], &job.entry->object_names);
+    msg->AddPath(i, job.results[i], job.object_names.get());
     total += job.results[i].stats;
   }
   msg->SetTotals(static_cast<uint32_t>(job.results.size()), total);

@@ -5,6 +5,7 @@
 // behind a robot's compile, and dropped again least recently used first. Both are answered
 // with a scene reply through the result writer (never blocking here).
 #include <cstring>
+#include <limits>
 
 #include "adcc/base/errors.h"
 #include "adcc/scene/load_options.h"
@@ -34,7 +35,9 @@ struct ReplyMessage {
 std::shared_ptr<const SceneEntry> Server::Impl::AddScene(const StoredScene& s, bool world) {
   auto e = std::make_shared<SceneEntry>();
   e->stored = s;
-  for (size_t i = 0; i < s.scene->objects().size(); ++i) e->object_names.emplace_back(s.scene->object_name(i));
+  auto names = std::make_shared<std::vector<std::string>>();
+  for (size_t i = 0; i < s.scene->objects().size(); ++i) names->emplace_back(s.scene->object_name(i));
+  e->object_names = std::move(names);
   {
     std::lock_guard<std::mutex> lock(scenes_mutex);
     scenes[s.scene->id()] = e;
@@ -303,12 +306,13 @@ void Server::Impl::CompileWorldUpdate(const Upload& u) {
     return refuse(ErrorCode::kSceneInvalid, e.what());
   }
   fields["scene"] = compiled->id().hex();
+  fields["compile_ms"] = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   if (auto known = FindScene(compiled->id())) {
     log.Info("world_known", fields);
     return Reply(u, ErrorCode::kOk, "", known.get());
   }
   try {
-    DropWorlds(cfg.max_world_scenes == 0 ? 0 : cfg.max_world_scenes - 1, compiled->bytes().size());
+    DropWorlds(std::numeric_limits<size_t>::max(), compiled->bytes().size());  // room, if the bytes need it
     const StoredScene s = store.Publish(*compiled);
     auto e = AddScene(s, /*world=*/true);
     fields["bytes"] = compiled->bytes().size();
@@ -318,6 +322,9 @@ void Server::Impl::CompileWorldUpdate(const Upload& u) {
   } catch (const SceneTooLarge& ex) {
     refuse(ErrorCode::kTooLarge, ex.what());
   }
+  // After the reply, off the client's wait: the least recently used worlds past the limit (the
+  // one just made is the most recently used, so never among them).
+  DropWorlds(std::max<size_t>(1, cfg.max_world_scenes), 0);
 }
 
 void Server::Impl::RememberBundle(const Upload& u, const SceneId& sid) {

@@ -227,9 +227,14 @@ StoredScene SceneStore::Publish(const CompiledScene& compiled) {
       throw std::runtime_error(why);
     }
     void* base = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+    // The workers' view: the same pages, read-only, mapped before the name can change hands.
+    auto view = std::make_shared<Mapping>();
+    view->size = size;
+    if (base != MAP_FAILED) view->base = mmap(nullptr, size, PROT_READ, MAP_SHARED, fd, 0);
     close(fd);
-    if (base == MAP_FAILED) {
+    if (base == MAP_FAILED || view->base == MAP_FAILED) {
       const std::string err = ErrnoText("mmap");
+      if (base != MAP_FAILED) munmap(base, size);
       shm_unlink(temp.c_str());
       throw std::runtime_error(err);
     }
@@ -247,8 +252,14 @@ StoredScene SceneStore::Publish(const CompiledScene& compiled) {
     if (linked != 0 && link_errno != EEXIST)
       throw std::runtime_error("cannot publish segment " + name + ": link: " + std::strerror(link_errno));
     if (linked != 0) continue;  // someone published it first: attach theirs
-    s = Attach(id, &problem);   // what workers use is the read-only mapping
-    if (s.scene == nullptr) throw std::runtime_error("segment " + name + " did not validate after writing: " + problem);
+    // Not validated and hashed again: these are the bytes of `compiled`, copied by
+    // this process into a segment only this uid can open. (A process of this uid could change
+    // them later as well as now; validating at attach guards against what an earlier life or
+    // a crash left behind, and that is not this segment.)
+    const auto* copy = static_cast<const std::byte*>(view->base) + kHeaderBytes;
+    s.scene = std::make_shared<const CompiledScene>(
+        CompiledScene::ViewOfCopy({copy, blob}, std::shared_ptr<const void>(view, view.get()), compiled));
+    s.segment = name;
     s.attached = false;
     std::lock_guard<std::mutex> lock(mutex_);
     AddLocked(s);

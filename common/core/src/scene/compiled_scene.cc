@@ -1,3 +1,4 @@
+#include <stdexcept>
 #include "adcc/scene/compiled_scene.h"
 
 #include <cmath>
@@ -210,6 +211,18 @@ CompiledScene CompiledScene::Adopt(std::shared_ptr<std::byte[]> storage, size_t 
   s.size_ = size;
   s.keep_alive_ = std::shared_ptr<const void>(std::move(storage), storage.get());
   s.id_ = SceneId::Of(s.bytes());
+  return s;
+}
+
+CompiledScene CompiledScene::ViewOfCopy(std::span<const std::byte> copy, std::shared_ptr<const void> keep_alive,
+                                        const CompiledScene& original) {
+  if (copy.size() != original.size_ || reinterpret_cast<uintptr_t>(copy.data()) % 64 != 0)
+    throw std::invalid_argument("ViewOfCopy: the copy is not the original's size, or not 64-byte aligned");
+  CompiledScene s;
+  s.keep_alive_ = std::move(keep_alive);
+  s.data_ = copy.data();
+  s.size_ = copy.size();
+  s.id_ = original.id_;
   return s;
 }
 

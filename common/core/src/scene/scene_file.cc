@@ -19,6 +19,7 @@
 #include "adcc/scene/moveit_request.h"
 #include "adcc/scene/file_source.h"
 #include "adcc/scene/urdf_loader.h"
+#include "adcc/scene/world_compiler.h"
 #include "scene/detail/load_context.h"
 #include "scene/detail/yaml_fields.h"
 
@@ -164,7 +165,7 @@ ObstacleDescription SceneParser::ParseObstacle(const YAML::Node& n, const std::s
 // optionally a PlanningScene (world, robot state) and a MotionPlanRequest (its start_state fixes
 // the joints outside the group, as MoveIt applies it to the scene's state).
 SceneDescription SceneParser::ParseMoveIt(const YAML::Node& n, const std::string& field) {
-  CheckKeys(n, field, {"urdf", "srdf", "group", "planning_scene", "request"});
+  CheckKeys(n, field, {"urdf", "srdf", "group", "planning_scene", "request", "world"});
   const std::string urdf = File(Require(n, "urdf", field), field + ".urdf", "URDF");
   const std::string srdf = File(Require(n, "srdf", field), field + ".srdf", "SRDF");
   const MoveItRobot robot = LoadMoveItRobot(urdf, srdf, search_);
@@ -177,8 +178,12 @@ SceneDescription SceneParser::ParseMoveIt(const YAML::Node& n, const std::string
   std::string group = n["group"] ? Text(n["group"], field + ".group") : "";
   if (group.empty() && request) group = request->group_name;
   if (group.empty()) Fail(field + ".group", n, "missing required key 'group' (or a request that names one)");
-  return MakeMoveItScene(robot, group, world, request ? &request->start_state : nullptr,
-                         request ? request->source : "", search_);
+  SceneDescription scene = MakeMoveItScene(robot, group, world, request ? &request->start_state : nullptr,
+                                           request ? request->source : "", search_);
+  // world: false keeps the robot part only (its state, attached objects and the robot's own
+  // allowed-collision entries): a robot compiled once, for world updates (world_compiler.h).
+  if (n["world"] && !Bool(n["world"], field + ".world")) scene = SplitWorld(std::move(scene)).first;
+  return scene;
 }
 
 SceneDescription SceneParser::Parse(const YAML::Node& root) {

@@ -40,7 +40,9 @@ using Clock = std::chrono::steady_clock;
 /// A held scene with what the wire needs of it.
 struct SceneEntry {
   StoredScene stored;
-  std::vector<std::string> object_names;
+  /// Shared with the answered requests that name objects by them, which outlive their scene's
+  /// mapping in the ledger (a dropped world is unmapped once its last check is answered).
+  std::shared_ptr<const std::vector<std::string>> object_names;
 };
 
 /// One upload copied out of its DDS sample, waiting for the compile thread; or a world update
@@ -65,7 +67,8 @@ struct Job {
   uint64_t generation = 0;  ///< the ledger's run
   bool stream = false;
   std::string partition;  ///< where its answers go
-  std::shared_ptr<const SceneEntry> entry;
+  std::shared_ptr<const SceneEntry> entry;  ///< while it runs; released once answered
+  std::shared_ptr<const std::vector<std::string>> object_names;  ///< witnesses' names, also after
   std::vector<CheckResult> results;  ///< every path of the request, in order
   std::vector<uint32_t> index;       ///< pool path k -> request path index
   Load load;                         ///< charged by admission

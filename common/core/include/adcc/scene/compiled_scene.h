@@ -29,6 +29,12 @@ class CompiledScene {
   static CompiledScene View(std::span<const std::byte> bytes, std::shared_ptr<const void> keep_alive);
   /// Takes a freshly built blob (the compiler's output) without copying it.
   static CompiledScene Adopt(std::shared_ptr<std::byte[]> storage, size_t size);
+  /// Uses `copy`, a byte-for-byte copy of `original`'s blob that this process just made (e.g.
+  /// into a shared-memory segment it created), without validating or hashing it again: the id
+  /// and the checks are `original`'s. Sizes must match (std::invalid_argument otherwise); the
+  /// memory must be 64-byte aligned.
+  static CompiledScene ViewOfCopy(std::span<const std::byte> copy, std::shared_ptr<const void> keep_alive,
+                                  const CompiledScene& original);
 
   bool valid() const { return data_ != nullptr; }
   /// SHA-256 of the blob, computed once when the scene is made (FromBytes, View, Adopt).
