@@ -30,6 +30,9 @@
 #include <memory>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
+#include "adcc/client/remote_path_checker.h"
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/ompl/certified_planner.h"
 #include "adcc/ompl/motion_validator.h"
@@ -40,10 +43,12 @@
 #include "adcc/scene/moveit_planning_scene.h"
 #include "adcc/scene/moveit_request.h"
 #include "adcc/scene/scene_compiler.h"
+#include "adcc/scene/scene_digest.h"
 #include "adcc/scene/world_compiler.h"
 #include "support/bench_util.h"
 #include "support/checker_bench.h"
 #include "support/fcl_checker.h"
+#include "support/bench_daemon.h"
 #include "support/mbm_set.h"
 
 namespace {
@@ -52,6 +57,7 @@ using namespace adcc;
 namespace fs = std::filesystem;
 namespace ob = ::ompl::base;
 namespace og = ::ompl::geometric;
+using json = nlohmann::json;
 
 // ---- the independent side: FCL on the exact primitives --------------------------------------
 
@@ -185,6 +191,15 @@ std::string Fmt(double v, int digits = 1) {
 
 const std::vector<std::string> kMethods = {"A-SBL", "certified RRTConnect", "OMPL f=0.005", "OMPL f=0.01"};
 const std::string kBaseline = "OMPL f=0.005";
+// --daemon-scenario: the adcc methods again, every check answered by adccd (RemotePathChecker;
+// milestones too), each world sent as a world update to the robot uploaded once.
+const std::string kViaDaemon = " via adccd";
+const std::vector<std::string> kDaemonMethods = {"A-SBL via adccd", "certified RRTConnect via adccd"};
+std::vector<std::string> AllMethods() {
+  std::vector<std::string> all = kMethods;
+  all.insert(all.end(), kDaemonMethods.begin(), kDaemonMethods.end());
+  return all;
+}
 
 void Report(const std::vector<Result>& rows, const std::string& command, double limit, double dense,
             const std::string& out, double robot_compile_ms, const std::map<std::string, double>& full_compile_ms) {
@@ -212,7 +227,10 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
         "cylinders against the robot meshes and self pairs, every "
      << dense
      << " rad of the largest joint step). **Not cert.**: simplified paths adcc's refined checker (epsilon 0) does "
-        "not certify. Ratios are medians over the scenario against " << kBaseline << " in the same run.\n\n";
+        "not certify. Ratios are medians over the scenario against " << kBaseline << " in the same run. **via adccd** "
+        "(one scenario, `--daemon-scenario`): the adcc methods with every check, milestones included, answered by a "
+        "local adccd (one worker) through `RemotePathChecker`; the Panda's robot part uploaded once, each problem's "
+        "world sent as a world update (`Client::UploadWorld`, its round trip is the world load).\n\n";
   if (!full_compile_ms.empty()) {
     md << "Full compile of robot + world per problem, the way before one-robot-many-worlds (median of the first "
           "problems measured): ";
@@ -228,13 +246,13 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& s : scenarios) {
     std::map<std::string, double> med, med_load;
-    for (const std::string& m : kMethods) {
+    for (const std::string& m : AllMethods()) {
       std::vector<double> t, tl;
       for (const Result& r : rows)
         if (r.scenario == s && r.method == m && r.valid) t.push_back(r.plan_ms), tl.push_back(r.plan_ms + r.load_ms);
       med[m] = Quantile(t, 0.5), med_load[m] = Quantile(tl, 0.5);
     }
-    for (const std::string& m : kMethods) {
+    for (const std::string& m : AllMethods()) {
       int valid = 0, solved = 0, colliding = 0, uncert = 0;
       std::vector<double> t, load, len;
       for (const Result& r : rows) {
@@ -294,9 +312,12 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
 int main(int argc, char** argv) {
   auto args = bench::Args(argc, argv,
                           {{"problems", "100"}, {"scenarios", ""}, {"time", "10"}, {"seed", "1"}, {"dense", "0.0005"},
-                           {"out", "mbm"}, {"full-compiles", "2"}},
+                           {"out", "mbm"}, {"full-compiles", "2"}, {"daemon-scenario", ""}},
                           "[--problems N (per scenario)] [--scenarios a,b] [--time S] [--seed S] [--dense RAD] "
-                          "[--out NAME] [--full-compiles N (per scenario, the old way, for the record)]");
+                          "[--out NAME] [--full-compiles N (per scenario, the old way, for the record)] "
+                          "[--daemon-scenario NAME (its problems also planned through adccd)]");
+  std::signal(SIGINT, bench::OnStopSignal);
+  std::signal(SIGTERM, bench::OnStopSignal);
   ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
   const auto mbm = bench::MbmSet::Unpack();
   if (!mbm) return 0;
@@ -311,7 +332,13 @@ int main(int argc, char** argv) {
 
   const MoveItRobot robot = LoadMoveItRobot(mbm->urdf(), mbm->srdf());
   std::shared_ptr<const CompiledScene> compiled_robot;
-  SceneDescription robot_description;
+  SceneId robot_digest;  // DescriptionDigest of the robot part compiled_robot was compiled from
+  // --daemon-scenario: a daemon, a client, and the robot part it holds (by digest).
+  std::unique_ptr<bench::Daemon> daemon;
+  std::unique_ptr<Client> client;
+  std::optional<RemoteScene> remote_robot;
+  SceneId remote_digest;
+  const fs::path robot_file = fs::temp_directory_path() / ("adcc_mbm_robot." + std::to_string(getpid()) + ".json");
   double robot_compile_ms = 0;
   std::unique_ptr<FclRobot> fcl_robot;
   std::map<std::string, double> full_compile_ms;
@@ -331,11 +358,12 @@ int main(int argc, char** argv) {
       SceneDescription d = MakeMoveItScene(robot, req.group_name, ps, &req.start_state, req.source);
       auto [robot_part, world] = SplitWorld(d);
       const double t_parse = bench::Seconds() - t0;
-      if (!compiled_robot || robot_part.robots[0].robot.disabled_pairs != robot_description.robots[0].robot.disabled_pairs) {
+      const SceneId digest = DescriptionDigest(robot_part);
+      if (!compiled_robot || !(digest == robot_digest)) {
         const double tc = bench::Seconds();
         compiled_robot = std::make_shared<const CompiledScene>(CompileScene(robot_part));
         robot_compile_ms = 1e3 * (bench::Seconds() - tc);
-        robot_description = robot_part;
+        robot_digest = digest;
         fcl_robot = std::make_unique<FclRobot>(*compiled_robot);
       }
       const double t1 = bench::Seconds();
@@ -362,8 +390,48 @@ int main(int argc, char** argv) {
       if (const std::string h = fcl_robot->Collision(start.data(), fcl_world); !h.empty()) invalid = "start collides: " + h;
       else if (const std::string g = fcl_robot->Collision(goal.data(), fcl_world); !g.empty()) invalid = "goal collides: " + g;
 
+      // Through adccd: the robot part uploaded when it changes (a scene file naming this problem's
+      // files with world: false), the world as a world update.
+      const bool via_daemon = scenario == args["daemon-scenario"];
+      std::optional<RemoteScene> remote;
+      double remote_world_ms = 0;
+      if (via_daemon) {
+        if (!daemon) {
+          const uint32_t domain = 140 + uint32_t(getpid() % 40);
+          daemon = std::make_unique<bench::Daemon>(
+              std::vector<std::string>{"--domain", std::to_string(domain), "--threads", "1", "--shm-prefix",
+                                       "adccbenchmbm" + std::to_string(getpid()), "--lease", "2"},
+              (fs::temp_directory_path() / ("adcc_mbm_daemon." + std::to_string(getpid()) + ".log")).string());
+          ClientOptions co;
+          co.dds.domain = domain;
+          co.dds.lease_s = 2;
+          co.connect_timeout = std::chrono::seconds(20);
+          client = std::make_unique<Client>(co);
+        }
+        if (!remote_robot || !(digest == remote_digest)) {
+          std::ofstream(robot_file) << json{{"name", "panda"},
+                                            {"moveit",
+                                             {{"urdf", mbm->urdf()},
+                                              {"srdf", mbm->srdf()},
+                                              {"planning_scene", scene_file},
+                                              {"request", request_file},
+                                              {"world", false}}}}
+                                           .dump()
+                                    << "\n";
+          remote_robot = client->UploadScene(robot_file.string());
+          remote_digest = digest;
+        }
+        const double tw = bench::Seconds();
+        remote = client->UploadWorld(remote_robot->id, world);
+        remote_world_ms = 1e3 * (bench::Seconds() - tw);
+      }
+
       const PlanningSpace space = PlanningSpace::FromScene(*scene);
-      const adcc::ompl::PathCheckerFactory checkers = adcc::ompl::LocalCheckers(scene);
+      const adcc::ompl::PathCheckerFactory local_checkers = adcc::ompl::LocalCheckers(scene);
+      Client* const remote_client = client.get();
+      const adcc::ompl::PathCheckerFactory remote_checkers = [remote_client, &remote]() -> std::unique_ptr<PathChecker> {
+        return std::make_unique<RemotePathChecker>(*remote_client, *remote);
+      };
       DynamicChecker verifier(scene);
       CheckerWorkspace vws;
       CheckOptions verify;
@@ -371,10 +439,16 @@ int main(int argc, char** argv) {
       verify.use_cache = false;
       verify.max_seconds = 10;
 
-      for (const std::string& method : kMethods) {
+      for (const std::string& method : via_daemon ? AllMethods() : kMethods) {
         Result r{scenario, k, method};
-        r.load_ms = method.rfind("OMPL", 0) == 0 ? ompl_load_ms : adcc_load_ms;
-        r.world_ms = method.rfind("OMPL", 0) == 0 ? 0 : world_ms;
+        const bool remote_method = method.size() > kViaDaemon.size() &&
+                                   method.compare(method.size() - kViaDaemon.size(), kViaDaemon.size(), kViaDaemon) == 0;
+        const std::string base = remote_method ? method.substr(0, method.size() - kViaDaemon.size()) : method;
+        const adcc::ompl::PathCheckerFactory& checkers = remote_method ? remote_checkers : local_checkers;
+        r.load_ms = method.rfind("OMPL", 0) == 0 ? ompl_load_ms
+                    : remote_method             ? 1e3 * t_parse + remote_world_ms
+                                                : adcc_load_ms;
+        r.world_ms = method.rfind("OMPL", 0) == 0 ? 0 : remote_method ? remote_world_ms : world_ms;
         r.valid = invalid.empty();
         r.invalid_reason = invalid;
         if (!r.valid) {
@@ -395,7 +469,7 @@ int main(int argc, char** argv) {
         } else {
           ss.setStateValidityChecker(std::make_shared<adcc::ompl::StateValidityChecker>(si, checkers));
           si->setMotionValidator(std::make_shared<adcc::ompl::MotionValidator>(si, checkers));
-          if (method == "certified RRTConnect")
+          if (base == "certified RRTConnect")
             ss.setPlanner(std::make_shared<adcc::ompl::CertifiedPlanner>(
                 si, [](const ob::SpaceInformationPtr& s) { return std::make_shared<og::RRTConnect>(s); }, checkers));
           else  // A-SBL plans by itself; OMPL's setup still wants a planner (it picks one from a goal otherwise)
@@ -404,8 +478,9 @@ int main(int argc, char** argv) {
         ss.setup();
         std::vector<Config> path;
         const double tp = bench::Seconds();
-        if (method == "A-SBL") {
-          LocalPathChecker pc(scene);
+        if (base == "A-SBL") {
+          const std::unique_ptr<PathChecker> checker = checkers();
+          PathChecker& pc = *checker;
           SblOptions so;
           so.seed = seed + uint64_t(k);
           PlanControl control;
@@ -449,6 +524,12 @@ int main(int argc, char** argv) {
     if (!full.empty()) full_compile_ms[scenario] = Quantile(full, 0.5);
     Report(rows, command, limit, dense, args["out"], robot_compile_ms, full_compile_ms);
     std::fprintf(stderr, "  %s done, %.0f s so far\n", scenario.c_str(), bench::Seconds() - t_start);
+  }
+  client.reset();
+  if (daemon) {
+    daemon->Stop();
+    bench::RemoveSegments("adccbenchmbm" + std::to_string(getpid()));
+    fs::remove(robot_file);
   }
   Report(rows, command, limit, dense, args["out"], robot_compile_ms, full_compile_ms);
   const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3 " : "python3 ";

@@ -16,9 +16,10 @@ scenarios = list(dict.fromkeys(r["scenario"] for r in rows))
 methods = list(dict.fromkeys(r["method"] for r in rows))
 fig, axes = plt.subplots(1, len(scenarios), figsize=(2.6 * len(scenarios), 4.2), sharey=True, squeeze=False)
 for ax, s in zip(axes[0], scenarios):
+    here = [m for m in methods if any(r["scenario"] == s and r["method"] == m for r in rows)]
     data = [[float(r["plan_ms"]) + float(r["load_ms"]) for r in rows if r["scenario"] == s and r["method"] == m]
-            for m in methods]
-    ax.boxplot(data, labels=[m.replace(" RRTConnect", "\nRRTConnect") for m in methods], showfliers=True,
+            for m in here]
+    ax.boxplot(data, labels=[m.replace(" RRTConnect", "\nRRTConnect") for m in here], showfliers=True,
                flierprops={"markersize": 2})
     ax.set_yscale("log")
     ax.set_title(s, fontsize=9)

@@ -17,6 +17,8 @@
 #include "adcc/scene/moveit_planning_scene.h"
 #include "adcc/scene/moveit_request.h"
 #include "adcc/scene/scene_compiler.h"
+#include "adcc/scene/scene_digest.h"
+#include "adcc/scene/world_compiler.h"
 #include "adcc/scene/scene_file.h"
 #include "adcc/scene/urdf_loader.h"
 #include "test_util.h"
@@ -317,6 +319,32 @@ TEST(MoveItFiles, AdccSceneFilesNameAMoveItProblemAndTakeQuaternions) {
   const std::string both = WriteFile("both.yaml", "obstacles:\n  - name: x\n    box: [1, 1, 1]\n"
                                                   "    pose: {rpy: [0, 0, 1], quaternion: [0, 0, 0, 1]}\n");
   EXPECT_THROW(LoadSceneFile(both), SceneFileError);
+}
+
+// `world: false`: the robot part of the same problem (its state, its attached box, the robot's
+// own matrix entries) without the world, which DescriptionDigest recognises as the robot part
+// that SplitWorld takes from the whole problem, whatever the files' names.
+TEST(MoveItFiles, WorldFalseKeepsTheRobotPartOnly) {
+  const std::string data = test::DataPath("");
+  const std::string files = "moveit:\n  urdf: " + data + "urdf/arm3r.urdf\n  srdf: " + data +
+                            "moveit/arm3r.srdf\n  planning_scene: " + data + "moveit/scene.yaml\n  request: " + data +
+                            "moveit/request.yaml\n";
+  const SceneDescription whole = LoadSceneFile(WriteFile("whole.yaml", "name: whole\n" + files));
+  const SceneDescription robot = LoadSceneFile(WriteFile("robot.yaml", "name: robot\n" + files + "  world: false\n"));
+  ASSERT_FALSE(whole.obstacles.empty());
+  EXPECT_TRUE(robot.obstacles.empty());
+  ASSERT_EQ(robot.robots.size(), whole.robots.size());
+  EXPECT_EQ(DescriptionDigest(robot), DescriptionDigest(SplitWorld(whole).first));
+  EXPECT_NE(DescriptionDigest(robot), DescriptionDigest(whole));
+  // The digest sees what checks see: one fixed joint moved, or one obstacle, is another scene.
+  SceneDescription moved = whole;
+  moved.obstacles[0].X_WO.translation().x() += 1e-9;
+  EXPECT_NE(DescriptionDigest(moved), DescriptionDigest(whole));
+  SceneDescription renamed = whole;
+  renamed.name = "another name";
+  renamed.source = "another file";
+  EXPECT_EQ(DescriptionDigest(renamed), DescriptionDigest(whole));
+  EXPECT_THROW(LoadSceneFile(WriteFile("bad.yaml", files + "  world: maybe\n")), SceneFileError);
 }
 
 // ../shared/datasets/mbm: every one of the 700 MotionBenchMaker Panda problems loads from its
