@@ -2,17 +2,20 @@
 #   fuzz_<t>_replay  any compiler, built by default, in CTest: the corpus + seeded mutations
 #   fuzz_<t>         ADCC_FUZZ=ON (clang): libFuzzer + ASan + UBSan, run by scripts/fuzz.sh
 # Corpora: corpus/<t>/ (valid inputs from tests/data, past crashers; tests/fuzz/make_corpus.py).
-set(ADCC_FUZZ_TARGETS scene_file urdf bundle request)
+set(ADCC_FUZZ_TARGETS scene_file urdf bundle request world)
 # Mutations per CTest run, each target well under 20 s on one core.
 set(ADCC_FUZZ_REPLAY_MUTATIONS_scene_file 6000)
 set(ADCC_FUZZ_REPLAY_MUTATIONS_urdf 6000)
 set(ADCC_FUZZ_REPLAY_MUTATIONS_bundle 4000)
 set(ADCC_FUZZ_REPLAY_MUTATIONS_request 3000)
+set(ADCC_FUZZ_REPLAY_MUTATIONS_world 3000)
 
 foreach(t IN LISTS ADCC_FUZZ_TARGETS)
   set(libs adcc_core adcc_build_options nlohmann_json::nlohmann_json)
   if(t STREQUAL "request")
     list(APPEND libs adcc_server adcc_wire)
+  elseif(t STREQUAL "world")
+    list(APPEND libs adcc_wire)
   endif()
   set(drivers fuzz_${t}_replay)
   if(ADCC_FUZZ)

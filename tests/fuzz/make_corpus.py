@@ -98,10 +98,45 @@ def request():
     write("request", "too_many_paths", msg(paths=[seg] * 9))
 
 
+def world():
+    """World updates (world_fuzz.cc's layout): boxes, a rotated one, a shared name, bad indices."""
+    box_v = [x for i in range(8) for x in (0.1 * (1 if i & 1 else -1), 0.1 * (1 if i & 2 else -1), 0.1 * (1 if i & 4 else -1))]
+    box_t = [0, 1, 3, 0, 3, 2, 4, 6, 7, 4, 7, 5, 0, 4, 5, 0, 5, 1, 2, 3, 7, 2, 7, 6, 0, 2, 6, 0, 6, 4, 1, 5, 7, 1, 7, 3]
+    ident = [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0]
+    turned = [0.0, -1.0, 0, 1.0, 0.0, 0, 0, 0, 1.0]
+
+    def name(n):
+        b = n.encode()
+        return struct.pack("<B", len(b)) + b
+
+    def obstacle(n, rot, pos, v, t):
+        return (name(n) + struct.pack("<9d", *rot) + struct.pack("<3d", *pos) + struct.pack("<H", len(v) // 3)
+                + struct.pack(f"<{len(v)}d", *v) + struct.pack("<H", len(t)) + struct.pack(f"<{len(t)}I", *t))
+
+    def msg(obstacles, pairs=(), segment=(0.0,) * 12):
+        b = struct.pack("<BB", len(obstacles), len(pairs))
+        for o in obstacles:
+            b += o
+        for a, c in pairs:
+            b += name(a) + name(c)
+        return b + struct.pack(f"<{len(segment)}d", *segment)
+
+    write("world", "one_box", msg([obstacle("box", ident, (0.6, 0.2, 0.3), box_v, box_t)]))
+    write("world", "two_boxes_pair", msg([obstacle("a", ident, (0.5, 0, 0.2), box_v, box_t),
+                                          obstacle("b", turned, (-0.5, 0.3, 0.2), box_v, box_t)], [("a", "b")],
+                                         segment=(0.1,) * 6 + (1.0,) * 6))
+    write("world", "same_name", msg([obstacle("x", ident, (0, 0, 0), box_v, box_t)] * 2))
+    write("world", "bad_index", msg([obstacle("x", ident, (0, 0, 0), box_v, box_t[:-1] + [99])]))
+    write("world", "not_a_rotation", msg([obstacle("x", [2.0] + ident[1:], (0, 0, 0), box_v, box_t)]))
+    write("world", "far_away", msg([obstacle("x", ident, (1e7, 0, 0), box_v, box_t)]))
+    write("world", "degenerate", msg([obstacle("flat", ident, (0.4, 0, 0), [0.0] * 24, box_t)]))
+
+
 if __name__ == "__main__":
     scene_file()
     urdf()
     bundle()
     request()
+    world()
     for t in sorted(OUT.iterdir()):
         print(t.name, len(list(t.iterdir())), "files")

@@ -11,6 +11,10 @@ namespace adcc::wire {
 namespace {
 
 constexpr char kSource[] = "world update";
+// No coordinate of a world reaches past 10^6 (1000 km in metres): beyond it squared distances
+// and bounding-volume fits lose the precision the bounds are proved for, and no robot cell is
+// that large. A client that sends such numbers has made a mistake worth naming.
+constexpr double kMaxCoordinate = 1e6;
 
 std::string At(size_t i, const char* field) { return "world[" + std::to_string(i) + "]." + field; }
 
@@ -87,6 +91,8 @@ WorldDescription WorldFromWire(const adcc_wire_SceneUpload& m) {
     }
     if (!R.allFinite() || !o.X_WO.translation().allFinite())
       throw InputError(kSource, At(i, "rotation / position"), "the pose of '" + o.name + "' is not finite");
+    if (o.X_WO.translation().cwiseAbs().maxCoeff() > kMaxCoordinate)
+      throw InputError(kSource, At(i, "position"), "'" + o.name + "' is placed beyond 1e6 from the origin");
     // A rigid pose only: the obstacle's triangles are what is checked, whatever the matrix,
     // but a shear or a mirror is a client's mistake, not a world.
     if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 || R.determinant() <= 0)
@@ -103,8 +109,9 @@ WorldDescription WorldFromWire(const adcc_wire_SceneUpload& m) {
     o.mesh.vertices.resize(nv);
     for (uint32_t k = 0; k < nv; ++k) {
       const Vec3 p(w.vertices._buffer[3 * k], w.vertices._buffer[3 * k + 1], w.vertices._buffer[3 * k + 2]);
-      if (!p.allFinite())
-        throw InputError(kSource, At(i, "vertices") + "[" + std::to_string(k) + "]", "a vertex is not finite");
+      if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kMaxCoordinate)
+        throw InputError(kSource, At(i, "vertices") + "[" + std::to_string(k) + "]",
+                         "a vertex is not finite or lies beyond 1e6 from the obstacle's origin");
       o.mesh.vertices[k] = p;
     }
     o.mesh.triangles.resize(w.triangles._length / 3);
