@@ -312,13 +312,13 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
 int main(int argc, char** argv) {
   auto args = bench::Args(argc, argv,
                           {{"problems", "100"}, {"scenarios", ""}, {"time", "10"}, {"seed", "1"}, {"dense", "0.0005"},
-                           {"out", "mbm"}, {"full-compiles", "2"}, {"daemon-scenario", ""}},
+                           {"out", "mbm"}, {"full-compiles", "2"}, {"daemon-scenario", ""}, {"from", "1"}, {"ompl-log", "none"}},
                           "[--problems N (per scenario)] [--scenarios a,b] [--time S] [--seed S] [--dense RAD] "
                           "[--out NAME] [--full-compiles N (per scenario, the old way, for the record)] "
-                          "[--daemon-scenario NAME (its problems also planned through adccd)]");
+                          "[--daemon-scenario NAME (its problems also planned through adccd)] [--from K (first problem)] [--ompl-log none|debug]");
   std::signal(SIGINT, bench::OnStopSignal);
   std::signal(SIGTERM, bench::OnStopSignal);
-  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
+  ::ompl::msg::setLogLevel(args["ompl-log"] == "debug" ? ::ompl::msg::LOG_DEBUG : ::ompl::msg::LOG_NONE);
   const auto mbm = bench::MbmSet::Unpack();
   if (!mbm) return 0;
   const int problems = std::stoi(args["problems"]), full_compiles = std::stoi(args["full-compiles"]);
@@ -347,7 +347,8 @@ int main(int argc, char** argv) {
 
   for (const std::string& scenario : scenarios) {
     std::vector<double> full;
-    for (int k = 1; k <= problems; ++k) {
+    const int from = std::stoi(args["from"]);
+    for (int k = from; k < from + problems; ++k) {
       const std::string scene_file = mbm->scene(scenario, k), request_file = mbm->request(scenario, k);
 
       // adcc's world load: parse, then the world into the robot compiled once (recompiled only
@@ -370,7 +371,7 @@ int main(int argc, char** argv) {
       auto scene = std::make_shared<const CompiledScene>(CompileWorld(*compiled_robot, world));
       const double world_ms = 1e3 * (bench::Seconds() - t1);
       const double adcc_load_ms = 1e3 * t_parse + world_ms;
-      if (k <= full_compiles) {
+      if (k < from + full_compiles) {
         const double tf = bench::Seconds();
         CompileScene(d);
         full.push_back(1e3 * (bench::Seconds() - tf));
@@ -519,7 +520,7 @@ int main(int argc, char** argv) {
         }
         rows.push_back(r);
       }
-      bench::Progress(scenario, size_t(k), size_t(problems));
+      bench::Progress(scenario, size_t(k - from + 1), size_t(problems));
     }
     if (!full.empty()) full_compile_ms[scenario] = Quantile(full, 0.5);
     Report(rows, command, limit, dense, args["out"], robot_compile_ms, full_compile_ms);

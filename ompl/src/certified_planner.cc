@@ -218,7 +218,10 @@ ob::PlannerStatus CertifiedPlanner::solve(const ob::PlannerTerminationCondition&
     return ob::PlannerStatus::INVALID_START;
   }
 
+  const auto t_candidate = std::chrono::steady_clock::now();
   std::vector<Config> path = Sampled(0, start, nullptr, ptc, true);
+  ::ompl::msg::log(__FILE__, __LINE__, ::ompl::msg::LOG_DEBUG, "%s: first candidate of %zu waypoints after %.0f ms",
+                   getName().c_str(), path.size(), 1e-6 * double(Ns(std::chrono::steady_clock::now() - t_candidate)));
   std::vector<int> depth(path.empty() ? 0 : path.size() - 1, 0);  // repairs behind each segment
   while (!path.empty() && !ptc()) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -245,7 +248,16 @@ ob::PlannerStatus CertifiedPlanner::solve(const ob::PlannerTerminationCondition&
     int d = 0;
     for (size_t k = lo; k < hi; ++k) d = std::max(d, depth[k]);
     d = std::min(d + 1, options_.max_repair_depth);
+    ::ompl::msg::log(__FILE__, __LINE__, ::ompl::msg::LOG_DEBUG,
+                     "%s: a path of %zu waypoints collides in segment %d at t = %.3f; re-planning waypoints %zu-%zu%s "
+                     "at depth %d",
+                     getName().c_str(), path.size(), int(r.witness->segment), r.witness->t, lo, hi,
+                     to_goal ? " (to the goal)" : "", d);
+    const auto t_repair = std::chrono::steady_clock::now();
     std::vector<Config> detour = Sampled(d, path[lo], to_goal ? nullptr : &path[hi], ptc, false);
+    ::ompl::msg::log(__FILE__, __LINE__, ::ompl::msg::LOG_DEBUG, "%s: repair %s after %.0f ms (%zu waypoints)",
+                     getName().c_str(), detour.size() < 2 ? "failed" : "found",
+                     1e-6 * double(Ns(std::chrono::steady_clock::now() - t_repair)), detour.size());
     if (detour.size() < 2) break;
     ++stats_.repairs;
     const auto at = static_cast<std::ptrdiff_t>(lo);

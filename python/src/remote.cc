@@ -11,6 +11,7 @@
 #include "adcc/client/client.h"
 #include "adcc/base/errors.h"
 #include "bindings.h"
+#include "editable_scene_handle.h"
 #include "scene_handle.h"
 
 namespace adcc::python {
@@ -286,6 +287,17 @@ Thread-safe; use it as a context manager or call close() to leave the domain.)")
           py::arg("scene"), py::arg("srdf") = "", py::arg("models_dir") = py::none(), py::arg("server_id") = "",
           "Uploads a scene (an adcc.Scene, or its argument: a scene file, URDF or builtin:NAME) with every file "
           "it reads, and waits until the server(s) compiled it.")
+      .def(
+          "upload_world",
+          [](PyClient& c, const RemoteScene& robot, const PyEditableScene& world, const std::string& server_id) {
+            WorldDescription w = world.editable->world();
+            py::gil_scoped_release unlocked;
+            return c.get().UploadWorld(robot.id, w, server_id);
+          },
+          py::arg("robot"), py::arg("world"), py::arg("server_id") = "",
+          "Sends the current world of an adcc.EditableScene to the server(s) as a world update: robot is a "
+          "RemoteScene without fixed obstacles (a URDF uploaded with its SRDF, or a scene file whose moveit entry "
+          "says world: false). Returns the new RemoteScene, made in milliseconds (docs/service.md, world updates).")
       .def(
           "check",
           [](const std::shared_ptr<PyClient>& c, const RemoteScene& scene, py::handle paths, const py::kwargs& kwargs) {

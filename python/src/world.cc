@@ -13,6 +13,7 @@
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/scene_file.h"
 #include "bindings.h"
+#include "editable_scene_handle.h"
 #include "scene_handle.h"
 
 namespace adcc::python {
@@ -37,23 +38,20 @@ std::shared_ptr<SceneHandle> Handle(std::shared_ptr<const CompiledScene> scene) 
   return h;
 }
 
-struct PyEditableScene {
-  std::unique_ptr<EditableScene> editable;
-
-  std::shared_ptr<SceneHandle> Scene() {
-    std::shared_ptr<const CompiledScene> s;
-    {
-      py::gil_scoped_release unlocked;
-      s = editable->scene();
-    }
-    return Handle(std::move(s));
-  }
-  void Add(const std::string& name, TriangleMesh mesh, const std::optional<Eigen::Matrix4d>& pose) {
-    editable->Add({.name = name, .mesh = std::move(mesh), .X_WO = PoseOf(pose, ("obstacle '" + name + "'").c_str())});
-  }
-};
-
 }  // namespace
+
+std::shared_ptr<SceneHandle> PyEditableScene::Scene() {
+  std::shared_ptr<const CompiledScene> s;
+  {
+    py::gil_scoped_release unlocked;
+    s = editable->scene();
+  }
+  return Handle(std::move(s));
+}
+
+void PyEditableScene::Add(const std::string& name, TriangleMesh mesh, const std::optional<Eigen::Matrix4d>& pose) {
+  editable->Add({.name = name, .mesh = std::move(mesh), .X_WO = PoseOf(pose, ("obstacle '" + name + "'").c_str())});
+}
 
 void BindWorld(py::module_& m) {
   py::class_<PyEditableScene>(m, "EditableScene", R"(A robot whose world is edited between checks.

@@ -9,7 +9,13 @@ import numpy as np
 import pytest
 
 import adcc
-from conftest import Daemon, _executable, private_domain
+from conftest import DATA, Daemon, _executable, private_domain
+
+
+def translation(x, y, z):
+    T = np.eye(4)
+    T[:3, 3] = [x, y, z]
+    return T
 
 
 @pytest.fixture(scope="module")
@@ -171,3 +177,20 @@ def test_remote_plan_equals_local(client, remote, demo):
     assert adcc.Checker(demo).check_path(far.path).verdict == adcc.Verdict.FREE
     if near.solved:  # the same answers to the same candidates: the same roadmap and path
         np.testing.assert_array_equal(far.path, near.path)
+
+
+def test_upload_world_puts_an_edited_world_into_an_uploaded_robot(client):
+    # The robot without a world, here and on the server: the same blob.
+    urdf, srdf = str(DATA / "urdf" / "arm3r.urdf"), str(DATA / "urdf" / "arm3r.srdf")
+    robot = client.upload_scene(urdf, srdf=srdf)
+    cell = adcc.EditableScene(urdf, srdf=srdf)
+    cell.add_box("pillar", [0.2, 0.2, 1.0], translation(1.2, 0.9, 0))
+    remote = client.upload_world(robot, cell)
+    local = cell.scene()
+    assert remote.id == local.id and remote.object_names == local.object_names
+    segs = local.sample_segments(12, seed=61)
+    np.testing.assert_array_equal(client.check(remote, segs).verdicts,
+                                  adcc.Checker(local, cache=False).check_batch(segs).verdicts)
+    # A world for a scene that has one already is refused, naming why.
+    with pytest.raises(adcc.InvalidRequestError, match="fixed obstacles|obstacle"):
+        client.upload_world(remote, cell)
