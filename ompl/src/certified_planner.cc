@@ -92,6 +92,9 @@ CertifiedPlanner::CertifiedPlanner(const ob::SpaceInformationPtr& si, PlannerFac
     throw InputError("<ompl>", "state space", "CertifiedPlanner needs a RealVectorStateSpace (MakeStateSpace)");
   if (!(options_.fraction > 0 && options_.fraction <= 1) || !(options_.repair_factor > 0 && options_.repair_factor < 1))
     throw InputError("<ompl>", "fraction", "fraction must be in (0, 1] and repair_factor in (0, 1)");
+  if (!(options_.min_repair_seconds >= 0) || !(options_.repair_time_factor >= 0))
+    throw InputError("<ompl>", "min_repair_seconds",
+                     "min_repair_seconds and repair_time_factor must be numbers >= 0");
   options_.check.use_cache = true;
   options_.max_repair_depth = std::clamp(options_.max_repair_depth, 0, 12);
   specs_.approximateSolutions = false;
@@ -103,6 +106,8 @@ CertifiedPlanner::CertifiedPlanner(const ob::SpaceInformationPtr& si, PlannerFac
   add("candidates INTEGER", stats_.candidates);
   add("certifications INTEGER", stats_.certifications);
   add("repairs INTEGER", stats_.repairs);
+  add("widened repairs INTEGER", stats_.widened);
+  add("restarts INTEGER", stats_.restarts);
   add("certify ns INTEGER", stats_.certify_ns);
   add("certify bv tests INTEGER", stats_.bv_tests);
 }
@@ -220,8 +225,10 @@ ob::PlannerStatus CertifiedPlanner::solve(const ob::PlannerTerminationCondition&
 
   const auto t_candidate = std::chrono::steady_clock::now();
   std::vector<Config> path = Sampled(0, start, nullptr, ptc, true);
+  const double candidate_s = 1e-9 * double(Ns(std::chrono::steady_clock::now() - t_candidate));
   ::ompl::msg::log(__FILE__, __LINE__, ::ompl::msg::LOG_DEBUG, "%s: first candidate of %zu waypoints after %.0f ms",
-                   getName().c_str(), path.size(), 1e-6 * double(Ns(std::chrono::steady_clock::now() - t_candidate)));
+                   getName().c_str(), path.size(), 1e3 * candidate_s);
+  const double repair_cap = std::max(options_.min_repair_seconds, options_.repair_time_factor * candidate_s);
   std::vector<int> depth(path.empty() ? 0 : path.size() - 1, 0);  // repairs behind each segment
   while (!path.empty() && !ptc()) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -253,11 +260,33 @@ ob::PlannerStatus CertifiedPlanner::solve(const ob::PlannerTerminationCondition&
                      "at depth %d",
                      getName().c_str(), path.size(), int(r.witness->segment), r.witness->t, lo, hi,
                      to_goal ? " (to the goal)" : "", d);
-    const auto t_repair = std::chrono::steady_clock::now();
-    std::vector<Config> detour = Sampled(d, path[lo], to_goal ? nullptr : &path[hi], ptc, false);
-    ::ompl::msg::log(__FILE__, __LINE__, ::ompl::msg::LOG_DEBUG, "%s: repair %s after %.0f ms (%zu waypoints)",
-                     getName().c_str(), detour.size() < 2 ? "failed" : "found",
-                     1e-6 * double(Ns(std::chrono::steady_clock::now() - t_repair)), detour.size());
+    const bool capped = d < options_.certified_repair_depth;
+    auto attempt = [&](const Config& from, const Config* to) {
+      const auto t_repair = std::chrono::steady_clock::now();
+      std::vector<Config> out =
+          capped ? Sampled(d, from, to, ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(repair_cap)),
+                           false)
+                 : Sampled(d, from, to, ptc, false);
+      ::ompl::msg::log(__FILE__, __LINE__, ::ompl::msg::LOG_DEBUG, "%s: repair to %s %s after %.0f ms (%zu waypoints)",
+                       getName().c_str(), to == nullptr ? "the goal" : "the next waypoint",
+                       out.size() < 2 ? "failed" : "found", 1e-6 * double(Ns(std::chrono::steady_clock::now() - t_repair)),
+                       out.size());
+      return out;
+    };
+    std::vector<Config> detour = attempt(path[lo], to_goal ? nullptr : &path[hi]);
+    if (detour.size() < 2 && capped && !ptc() && !to_goal) {
+      // Its two waypoints would not join in time: the rest of the way from the first instead.
+      ++stats_.widened;
+      hi = path.size() - 1;
+      detour = attempt(path[lo], nullptr);
+    }
+    if (detour.size() < 2 && capped && !ptc()) {
+      // Nothing joins from there either: a new candidate from the start, at this depth.
+      ++stats_.restarts;
+      lo = 0;
+      hi = path.size() - 1;
+      detour = Sampled(d, start, nullptr, ptc, false);
+    }
     if (detour.size() < 2) break;
     ++stats_.repairs;
     const auto at = static_cast<std::ptrdiff_t>(lo);
@@ -296,6 +325,8 @@ void CertifiedPlanner::getPlannerData(ob::PlannerData& data) const {
   data.properties["candidates INTEGER"] = std::to_string(stats_.candidates.load());
   data.properties["certifications INTEGER"] = std::to_string(stats_.certifications.load());
   data.properties["repairs INTEGER"] = std::to_string(stats_.repairs.load());
+  data.properties["widened repairs INTEGER"] = std::to_string(stats_.widened.load());
+  data.properties["restarts INTEGER"] = std::to_string(stats_.restarts.load());
   data.properties["certify ns INTEGER"] = std::to_string(stats_.certify_ns.load());
   data.properties["certify bv tests INTEGER"] = std::to_string(stats_.bv_tests.load());
 }

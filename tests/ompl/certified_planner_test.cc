@@ -144,5 +144,44 @@ TEST(OmplCertifiedPlanner, ABlindSamplerNeverGetsACollidingPathThrough) {
   }
 }
 
+// Sampled repairs given no time give up at once: the stretch widens to the goal, then a new
+// candidate is planned from the start at the stretch's depth, so that repeated rejections still
+// reach certified repairs. The blind sampler's candidates are always rejected, so every step of
+// that fallback runs; what comes back is still certified and free.
+TEST(OmplCertifiedPlanner, RepairsThatGiveUpWidenToTheGoalThenRestartAndStayCertified) {
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
+  const auto scene = test::OmplScene();
+  const auto queries = Queries(*scene, 2, 31);
+  ASSERT_EQ(queries.size(), 2u);
+  og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
+  ss.setStateValidityChecker([](const ob::State*) { return true; });
+  ompl::CertifiedPlannerOptions o;
+  o.min_repair_seconds = 0;
+  o.repair_time_factor = 0;
+  auto planner = std::make_shared<ompl::CertifiedPlanner>(
+      ss.getSpaceInformation(), [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); },
+      ompl::LocalCheckers(scene), o);
+  ss.setPlanner(planner);
+  size_t solved = 0;
+  for (const auto& [a, b] : queries) {
+    if (test::Solve(ss, a, b, 5.0) != ob::PlannerStatus::EXACT_SOLUTION) continue;
+    ++solved;
+    test::ExpectCertifiedAndFree(scene, test::SolutionConfigs(ss, scene->dof()), "repairs without time");
+  }
+  EXPECT_GE(solved, 1u);
+  EXPECT_GT(planner->statistics().widened.load(), 0u);
+  EXPECT_GT(planner->statistics().restarts.load(), 0u);
+  EXPECT_EQ(planner->getPlannerProgressProperties().count("restarts INTEGER"), 1u);
+  EXPECT_THROW(
+      [&] {
+        ompl::CertifiedPlannerOptions bad;
+        bad.min_repair_seconds = -1;
+        ompl::CertifiedPlanner p(ss.getSpaceInformation(), [](const ob::SpaceInformationPtr& si) {
+          return std::make_shared<og::RRTConnect>(si);
+        }, ompl::LocalCheckers(scene), bad);
+      }(),
+      InputError);
+}
+
 }  // namespace
 }  // namespace adcc

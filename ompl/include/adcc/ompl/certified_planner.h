@@ -50,6 +50,16 @@ struct CertifiedPlannerOptions {
   /// the cache. Finer and finer sampling alone can take the whole time on a thin obstacle
   /// (measured on ur10_thin: repairs at fractions 1e-4 and 1e-5 ran out the 2 s).
   int certified_repair_depth = 2;
+  /// A sampled repair (depth below certified_repair_depth) gets max(min_repair_seconds,
+  /// repair_time_factor x the first candidate's planning time). Two waypoints of a candidate
+  /// can be hard to join (one in a pocket reachable from elsewhere: measured on MotionBenchMaker's
+  /// cage and bookshelves, repairs ran out the 10 s that a new candidate needed 1-3 s of), so a
+  /// repair that takes longer gives up: the stretch is re-planned from its first waypoint to the
+  /// goal instead, and when that fails too, a new candidate is planned from the start. Both
+  /// keep the stretch's depth, so repeated rejections still refine. Certified repairs are not
+  /// capped (they are the way through where sampling keeps failing).
+  double min_repair_seconds = 0.5;
+  double repair_time_factor = 1.0;
   /// Thin the sampled path with OMPL's reduceVertices before certifying (fewer, shorter
   /// segments; measured: certification 26 instead of 66 ms per query on ur10_thin).
   bool simplify = true;
@@ -65,6 +75,8 @@ class CertifiedPlanner : public ::ompl::base::Planner {
     std::atomic<uint64_t> candidates{0};      ///< sampled plans (the first candidate and repairs)
     std::atomic<uint64_t> certifications{0};  ///< CheckPath requests
     std::atomic<uint64_t> repairs{0};         ///< stretches re-planned after a rejection
+    std::atomic<uint64_t> widened{0};         ///< repairs given up and re-planned to the goal
+    std::atomic<uint64_t> restarts{0};        ///< ... and given up again: a new candidate
     std::atomic<uint64_t> certify_ns{0};      ///< wall time inside the PathChecker
     std::atomic<uint64_t> bv_tests{0};        ///< adcc's BV tests over all certifications
     std::atomic<bool> certified{false};       ///< the last solve returned a certified path
