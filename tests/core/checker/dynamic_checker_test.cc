@@ -545,3 +545,61 @@ TEST(DynamicChecker, SameAnswersForAnyThreadCount) {
 
 }  // namespace
 }  // namespace adcc
+
+namespace adcc {
+namespace {
+
+// A path that does not move is a state check (CheckState in dynamic_checker.cc: one GREEDY-DIST
+// per pair, no bisection). Against FCL's exact distances on the same triangles: free means every
+// candidate pair (pruned ones included: their certificate is a proof, checked here) is farther
+// apart than epsilon + mu; colliding names a pair that is not. The same for a two- and a
+// three-waypoint stationary path, and for either method.
+TEST(DynamicChecker, AStationaryPathIsAStateCheckThatFclConfirms) {
+  // One of each kind: a 6R arm, two 20-DOF arms (self pairs), six arms (arm-arm pairs), a thin
+  // torus, an end-effector in a narrow box.
+  for (const std::string name : {"demo", "fig1a", "fig12d", "fig12a", "fig14_narrow_box"}) {
+    SCOPED_TRACE(name);
+    const auto scene = Compile(MakeBuiltinScene(name));
+    const DynamicChecker checker(scene);
+    test::FclReference fcl(*scene);
+    CheckerWorkspace ws;
+    std::mt19937 rng(71);
+    size_t free = 0, colliding = 0;
+    for (int k = 0; k < 20 * test::SampleScale(); ++k) {
+      const Config q = test::RandomConfig(*scene, rng);
+      fcl.SetConfig(q);
+      for (const auto& [epsilon, mu] : {std::pair{0.0, 0.0}, std::pair{1e-3, 0.0}, std::pair{0.02, 0.01}}) {
+        CheckOptions o;
+        o.epsilon = epsilon;
+        o.clearance = mu;
+        o.method = k % 2 == 0 ? CheckMethod::kRefined : CheckMethod::kAdaptive;
+        const CheckResult r = checker.CheckSegment(q, q, o, ws);
+        const CheckResult r3 = checker.CheckPath({q, q, q}, o, ws);
+        ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+        EXPECT_EQ(r3.verdict, r.verdict);
+        const double threshold = epsilon + mu;
+        if (r.verdict == Verdict::kFree) {
+          ++free;
+          EXPECT_EQ(r.free_prefix, 1.0);
+          EXPECT_EQ(r3.free_prefix, 2.0);
+          for (const auto& p : scene->pairs())
+            ASSERT_GT(fcl.Distance(p.a, p.b), threshold - 1e-9)
+                << scene->object_name(p.a) << " - " << scene->object_name(p.b) << " called free";
+        } else {
+          ASSERT_EQ(r.verdict, Verdict::kColliding);
+          ++colliding;
+          ASSERT_TRUE(r.witness.has_value());
+          EXPECT_EQ(r.witness->t, 0.0);
+          EXPECT_EQ(r.witness->q, q);
+          EXPECT_LE(fcl.Distance(r.witness->a, r.witness->b), threshold + 1e-9)
+              << scene->object_name(r.witness->a) << " - " << scene->object_name(r.witness->b);
+        }
+      }
+    }
+    EXPECT_GT(free, 0u);
+    RecordProperty(name + "_colliding", int(colliding));
+  }
+}
+
+}  // namespace
+}  // namespace adcc

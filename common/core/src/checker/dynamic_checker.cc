@@ -130,6 +130,54 @@ CheckResult& Finish(CheckResult& r, Clock::time_point t0) {
   return r;
 }
 
+// Whether every waypoint is the first one, bit for bit (a state check: a planner's milestone,
+// OMPL's isValid, a zero-length segment).
+bool Stationary(const std::vector<Config>& waypoints) {
+  for (size_t i = 1; i < waypoints.size(); ++i)
+    if (std::memcmp(waypoints[i].data(), waypoints[0].data(), sizeof(double) * size_t(waypoints[0].size())) != 0)
+      return false;
+  return true;
+}
+
+// A path that does not move: certified free iff every candidate pair is farther apart than
+// epsilon + mu at that one configuration, which both searches' seeds decide alike (the pair's
+// cell certificate where it holds q, else GREEDY-DIST with threshold epsilon + mu, PairEta).
+// Nothing moves, so there is no motion bound to meet and no bisection: the configuration
+// checked is q itself (no interpolated, rounded configuration), and the only rounding is the
+// distance arithmetic's, which DistanceSlack already takes off every lower bound. One pass over
+// the pairs, stopping at the first in contact (the bisection seeded both ends and every pair,
+// and a zero-length queue entry then needed its rounding allowance below eta, so that at
+// epsilon = 0 a state a hair's breadth clear could come out undecided; it is free here).
+CheckResult CheckState(const CompiledScene& scene, const std::vector<Config>& waypoints, const CheckOptions& o,
+                       const CheckControl& control, CheckerWorkspace& ws) {
+  CheckResult result;
+  result.free_prefix = 0.0;
+  if (control.stop_requested()) {
+    internal::PathRun run;
+    run.stopped = true;
+    internal::SetUndecided(run, control, result);
+    return result;
+  }
+  const Config& q = waypoints[0];
+  std::vector<Pose> X;
+  ForwardKinematics(scene, q.data(), X);
+  ++result.stats.fk_configs;
+  const uint32_t npairs = static_cast<uint32_t>(scene.pairs_for(o.epsilon + o.clearance).size());
+  for (uint32_t p = 0; p < npairs; ++p) {
+    if (internal::SeedLevel(scene, o, q, p) > 0.0) continue;  // a cell certificate holds q
+    if (internal::PairEta(scene, o, X, p, ws.distance, result.stats) > 0.0) continue;
+    const flat::PairRecord& pr = scene.pairs()[p];
+    result.verdict = Verdict::kColliding;
+    result.error = ErrorCode::kOk;
+    result.witness = Witness{0.0, 0, q, pr.a, pr.b};
+    return result;
+  }
+  result.verdict = Verdict::kFree;
+  result.error = ErrorCode::kOk;
+  result.free_prefix = static_cast<double>(waypoints.size() - 1);
+  return result;
+}
+
 // The path driver shared by ADAPTIVE- and REFINED-ADAPTIVE-BISECTION (II-D): segment states
 // from the partial-queue cache (a segment seen in either direction), endpoints checked first,
 // then the path queue over the open segments, then the certified-free prefix, and the states
@@ -541,6 +589,10 @@ CheckResult DynamicChecker::CheckPath(const std::vector<Config>& waypoints, cons
   const CompiledScene& scene = *scene_;
   CheckResult result;
   if (InvalidRequest(scene, waypoints, o, result)) return Finish(result, t0);
+  if (o.method != CheckMethod::kFixed && Stationary(waypoints)) {
+    result = CheckState(scene, waypoints, o, control, ws);
+    return Finish(result, t0);
+  }
   if (o.method == CheckMethod::kFixed) {
     result = internal::FixedResolutionPath(scene, waypoints, o, control, ws);
     return Finish(result, t0);
