@@ -28,6 +28,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -189,6 +190,15 @@ std::string Fmt(double v, int digits = 1) {
   return b;
 }
 
+// What one state check costs each side (OMPL's isValid): adcc's certified state check (the
+// path checker's IsFree, what adcc's StateValidityChecker asks) against FCL on the exact
+// primitives, on random states of a scenario's first problem.
+struct StateCost {
+  size_t states = 0, adcc_free = 0, fcl_free = 0, adcc_free_fcl_colliding = 0;
+  double adcc_us = 0, fcl_us = 0;
+};
+std::map<std::string, StateCost> g_state_costs;
+
 const std::vector<std::string> kMethods = {"A-SBL", "certified RRTConnect", "OMPL f=0.005", "OMPL f=0.01"};
 const std::string kBaseline = "OMPL f=0.005";
 // --daemon-scenario: the adcc methods again, every check answered by adccd (RemotePathChecker;
@@ -289,6 +299,18 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
     }
     md << ".\n\n| scenario | method | valid | solved | median ms | p95 ms | world load ms (median) | median ms + load | "
           "ratio | ratio with load | length (median) | colliding | not cert. |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  }
+  if (!g_state_costs.empty()) {
+    md << "**State checks** (OMPL's isValid; the first problem of each scenario, random states in the joint limits): "
+          "adcc's certified check (every candidate pair farther apart than epsilon = 1 mm, the tessellated primitives) "
+          "against FCL's boolean check on the exact primitives, per state.\n\n"
+          "| scenario | states | adcc us | FCL us | ratio | free by adcc | free by FCL | adcc free, FCL colliding |\n"
+          "|---|---|---|---|---|---|---|---|\n";
+    for (const auto& [sc, c] : g_state_costs)
+      md << "| " << sc << " | " << c.states << " | " << Fmt(c.adcc_us) << " | " << Fmt(c.fcl_us) << " | "
+         << Fmt(c.adcc_us / c.fcl_us, 2) << "x | " << c.adcc_free << " | " << c.fcl_free << " | "
+         << c.adcc_free_fcl_colliding << " |\n";
+    md << "\n";
   }
   md << "| all | VAMP (reference: published, AMD Ryzen 9 7950X, SIMD sphere models, fixed-resolution checks, not "
         "certified) | 699 | 699 | 0.035 | - | - | - | - | - | - | - | - |\n\n";
@@ -429,6 +451,32 @@ int main(int argc, char** argv) {
 
       const PlanningSpace space = PlanningSpace::FromScene(*scene);
       const adcc::ompl::PathCheckerFactory local_checkers = adcc::ompl::LocalCheckers(scene);
+      if (k == from) {
+        // The cost of one state check each side, on the same random states.
+        StateCost& c = g_state_costs[scenario];
+        std::mt19937 rng(seed);
+        std::vector<Config> states;
+        for (int i = 0; i < 1000; ++i) {
+          Config q(scene->dof());
+          for (size_t j = 0; j < scene->dof(); ++j)
+            q[j] = std::uniform_real_distribution<double>(scene->dofs()[j].lower, scene->dofs()[j].upper)(rng);
+          states.push_back(q);
+        }
+        LocalPathChecker pc(scene);
+        std::vector<char> adcc_free(states.size()), fcl_free(states.size());
+        double t = bench::Seconds();
+        for (size_t i = 0; i < states.size(); ++i) adcc_free[i] = pc.IsFree(states[i], CheckOptions{});
+        c.adcc_us = 1e6 * (bench::Seconds() - t) / double(states.size());
+        t = bench::Seconds();
+        for (size_t i = 0; i < states.size(); ++i) fcl_free[i] = fcl_robot->Collision(states[i].data(), fcl_world).empty();
+        c.fcl_us = 1e6 * (bench::Seconds() - t) / double(states.size());
+        c.states = states.size();
+        for (size_t i = 0; i < states.size(); ++i) {
+          c.adcc_free += adcc_free[i];
+          c.fcl_free += fcl_free[i];
+          c.adcc_free_fcl_colliding += adcc_free[i] && !fcl_free[i];
+        }
+      }
       Client* const remote_client = client.get();
       const adcc::ompl::PathCheckerFactory remote_checkers = [remote_client, &remote]() -> std::unique_ptr<PathChecker> {
         return std::make_unique<RemotePathChecker>(*remote_client, *remote);
