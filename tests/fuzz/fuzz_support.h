@@ -6,9 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -34,6 +36,34 @@
   } while (0)
 
 namespace adcc::fuzz {
+
+/// A fuzz input read as fields, little-endian (x86-64, arm64): missing bytes read as 0, so that
+/// any input is a message.
+class ByteReader {
+ public:
+  ByteReader(const uint8_t* data, size_t size) : data_(data), size_(size) {}
+  template <typename T>
+  T Get() {
+    T v{};
+    const size_t n = std::min(sizeof(T), size_ - at_);
+    std::memcpy(&v, data_ + at_, n);
+    at_ += n;
+    return v;
+  }
+  bool empty() const { return at_ >= size_; }
+
+ private:
+  const uint8_t* data_;
+  size_t size_, at_ = 0;
+};
+
+/// The target's fixture, built once: by LLVMFuzzerInitialize under libFuzzer (before any input
+/// runs against -timeout), at the first input under the replay driver.
+template <typename Fixture>
+Fixture& Once() {
+  static Fixture f;
+  return f;
+}
 
 /// tests/data, read once, under "data/" in a memory source: the URDFs, SRDFs, meshes and
 /// packages a fuzzed scene file or URDF may reference ("../urdf/arm3r.urdf", package://...).

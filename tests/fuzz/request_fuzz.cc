@@ -33,23 +33,6 @@
 
 namespace {
 
-class Reader {
- public:
-  Reader(const uint8_t* data, size_t size) : data_(data), size_(size) {}
-  template <typename T>
-  T Get() {
-    T v{};
-    const size_t n = std::min(sizeof(T), size_ - at_);
-    std::memcpy(&v, data_ + at_, n);  // little-endian hosts only (x86-64, arm64)
-    at_ += n;
-    return v;
-  }
-  bool empty() const { return at_ >= size_; }
-
- private:
-  const uint8_t* data_;
-  size_t size_, at_ = 0;
-};
 
 // The daemon's builtin scene, compiled with its defaults once. With cell certificates (issue 20)
 // that compile takes over 10 s under ASan, so libFuzzer builds it in LLVMFuzzerInitialize,
@@ -65,21 +48,17 @@ struct Fixture {
   }();
 };
 
-Fixture& TheFixture() {
-  static Fixture f;
-  return f;
-}
 
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  TheFixture();
+  adcc::fuzz::Once<Fixture>();
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace adcc;
-  Fixture& fixture = TheFixture();
+  Fixture& fixture = fuzz::Once<Fixture>();
   const std::shared_ptr<const CompiledScene>& scene = fixture.scene;
   CheckerPool& pool = fixture.pool;
   const std::vector<std::string>& names = fixture.names;
@@ -88,7 +67,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   limits.max_waypoints_per_path = 16;
   limits.max_values_per_request = 400;
 
-  Reader in(data, size);
+  fuzz::ByteReader in(data, size);
   adcc_wire_CheckRequest m{};
   wire::CopyBounded(m.client_id, "fuzz");
   m.request_id = 7;

@@ -27,27 +27,13 @@
 
 namespace {
 
-class Reader {
- public:
-  Reader(const uint8_t* data, size_t size) : data_(data), size_(size) {}
-  template <typename T>
-  T Get() {
-    T v{};
-    const size_t n = std::min(sizeof(T), size_ - at_);
-    std::memcpy(&v, data_ + at_, n);  // little-endian hosts only (x86-64, arm64)
-    at_ += n;
-    return v;
-  }
-  std::string Name() {
-    std::string s(Get<uint8_t>() % 25, '\0');
-    for (char& c : s) c = Get<char>();
-    return s;
-  }
+/// A name of at most 24 bytes (any bytes: the reader must refuse what is not UTF-8).
+std::string Name(adcc::fuzz::ByteReader& in) {
+  std::string s(in.Get<uint8_t>() % 25, '\0');
+  for (char& c : s) c = in.Get<char>();
+  return s;
+}
 
- private:
-  const uint8_t* data_;
-  size_t size_, at_ = 0;
-};
 
 // The demo scene's robot without its world, compiled once (LLVMFuzzerInitialize).
 struct Fixture {
@@ -55,29 +41,25 @@ struct Fixture {
       adcc::CompileScene(adcc::SplitWorld(adcc::MakeBuiltinScene("demo")).first));
 };
 
-Fixture& TheFixture() {
-  static Fixture f;
-  return f;
-}
 
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  TheFixture();
+  adcc::fuzz::Once<Fixture>();
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace adcc;
-  const CompiledScene& robot = *TheFixture().robot;
-  Reader in(data, size);
+  const CompiledScene& robot = *fuzz::Once<Fixture>().robot;
+  fuzz::ByteReader in(data, size);
   const size_t n_obstacles = in.Get<uint8_t>() % 7, n_pairs = in.Get<uint8_t>() % 5;
   std::vector<adcc_wire_WorldObstacle> obstacles(n_obstacles);
   std::vector<std::vector<double>> vertices(n_obstacles);
   std::vector<std::vector<uint32_t>> triangles(n_obstacles);
   for (size_t i = 0; i < n_obstacles; ++i) {
     adcc_wire_WorldObstacle& o = obstacles[i];
-    wire::CopyBounded(o.name, in.Name());
+    wire::CopyBounded(o.name, Name(in));
     for (double& v : o.rotation) v = in.Get<double>();
     for (double& v : o.position) v = in.Get<double>();
     vertices[i].resize(size_t{3} * (in.Get<uint16_t>() % 65));
@@ -88,7 +70,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     o.triangles = {uint32_t(triangles[i].size()), uint32_t(triangles[i].size()), triangles[i].data(), false};
   }
   std::vector<std::array<char, 257>> pairs(2 * n_pairs);
-  for (auto& p : pairs) wire::CopyBounded(p.data(), p.size(), in.Name());
+  for (auto& p : pairs) wire::CopyBounded(p.data(), p.size(), Name(in));
   adcc_wire_SceneUpload m{};
   wire::CopyBounded(m.robot_scene_id, robot.id().hex());
   m.world = {uint32_t(obstacles.size()), uint32_t(obstacles.size()), obstacles.data(), false};

@@ -10,8 +10,6 @@
 #include <unordered_set>
 
 #include "adcc/geometry/shapes.h"
-#include "adcc/kinematics/forward_kinematics.h"
-#include "adcc/proximity/static_check.h"
 #include "adcc/scene/world_compiler.h"
 #include "adcc/server/scene_store.h"
 #include "service/service_fixture.h"
@@ -114,15 +112,9 @@ TEST_F(ServiceTest, ASegmentCertifiedFreeIsFoundCollidingOnceAWorldUpdateMovesAn
 
   // A small box where a link vertex passes halfway along the segment.
   const auto& [q0, q1] = segments[0];
-  const Config mid = 0.5 * (q0 + q1);
-  std::vector<Pose> X;
-  ForwardKinematics(*local_before, mid.data(), X);
-  const flat::ObjectRecord* link = nullptr;
-  for (const auto& ob : local_before->objects())
-    if (ob.kind == int32_t(flat::ObjectKind::kRobotLink) && ob.motion_count > 0) link = &ob;
-  ASSERT_NE(link, nullptr);
-  const Vec3 p = X[link->frame] * AsVec3(local_before->vertices(*link)[0].p);
-  world.obstacles.push_back(Box("intruder", {0.05, 0.05, 0.05}, p));
+  const auto vertex = test::MovingLinkVertexAt(*local_before, 0.5 * (q0 + q1));
+  ASSERT_TRUE(vertex.has_value());
+  world.obstacles.push_back(Box("intruder", {0.05, 0.05, 0.05}, *vertex));
   const RemoteScene after = client.UploadWorld(robot.id, world);
   EXPECT_NE(after.id, before.id);
   const auto moved = client.Check(SegmentRequest(segments, o, after.id));

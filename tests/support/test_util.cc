@@ -1,5 +1,7 @@
 #include "test_util.h"
 
+#include "adcc/kinematics/forward_kinematics.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -92,6 +94,16 @@ SceneDescription MakeArmAndBox(int n, const Vec3& center, const Vec3& size) {
   ObstacleDescription box{"box", MakeBox(size), Pose(Eigen::Translation3d(center))};
   s.obstacles.push_back(box);
   return s;
+}
+
+std::optional<Vec3> MovingLinkVertexAt(const CompiledScene& scene, const Config& q) {
+  std::vector<Pose> X;
+  ForwardKinematics(scene, q.data(), X);
+  const flat::ObjectRecord* link = nullptr;
+  for (const auto& ob : scene.objects())
+    if (ob.kind == int32_t(flat::ObjectKind::kRobotLink) && ob.motion_count > 0 && ob.vertex_count > 0) link = &ob;
+  if (link == nullptr) return std::nullopt;
+  return X[link->frame] * AsVec3(scene.vertices(*link)[0].p);
 }
 
 }  // namespace adcc::test

@@ -6,11 +6,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "adcc/base/logger.h"
 #include "adcc/base/types.h"
+#include "adcc/scene/compiled_scene.h"
 #include "adcc/scene/load_options.h"
 
 namespace adcc::test {
@@ -53,6 +55,11 @@ int RunCli(const std::string& args, std::string* out, std::string* err = nullptr
 
 /// Scale factor for randomized tests: 1 in CI, larger when ADCC_LONG_SAMPLES is set.
 int SampleScale();
+
+/// Where a vertex of the last moving robot link of `scene` is at configuration q (world frame):
+/// a point the robot certainly reaches there, e.g. to put an obstacle in a segment's way.
+/// nullopt when the scene has no moving robot link.
+std::optional<Vec3> MovingLinkVertexAt(const CompiledScene& scene, const Config& q);
 
 }  // namespace adcc::test
 

@@ -94,14 +94,10 @@ TEST(EditableScene, AnObstacleMovedIntoACertifiedSegmentIsFoundColliding) {
   ASSERT_EQ(again[0].verdict, Verdict::kFree);
 
   // A small box where a robot vertex is halfway along the segment.
-  std::vector<Pose> X;
   const Config mid = 0.5 * (q0 + q1);
-  ForwardKinematics(*before, mid.data(), X);
-  const flat::ObjectRecord* link = nullptr;
-  for (const auto& ob : before->objects())
-    if (ob.kind == int32_t(flat::ObjectKind::kRobotLink) && ob.motion_count > 0) link = &ob;
-  ASSERT_NE(link, nullptr);
-  const Vec3 p = X[link->frame] * AsVec3(before->vertices(*link)[0].p);
+  const auto vertex = test::MovingLinkVertexAt(*before, mid);
+  ASSERT_TRUE(vertex.has_value());
+  const Vec3 p = *vertex;
   cell.Add({.name = "intruder", .mesh = MakeBox(Vec3(0.05, 0.05, 0.05)), .X_WO = Pose(Eigen::Translation3d(p + Vec3(9, 9, 9)))});
   const auto far = cell.scene();
   EXPECT_EQ(pool.Check(far, SegmentRequest(segments, o))[0].verdict, Verdict::kFree);  // still out of reach
