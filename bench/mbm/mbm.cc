@@ -45,6 +45,7 @@
 #include "adcc/scene/moveit_request.h"
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/scene_digest.h"
+#include "adcc/scene/scene_file.h"
 #include "adcc/scene/world_compiler.h"
 #include "support/bench_util.h"
 #include "support/checker_bench.h"
@@ -238,9 +239,10 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
      << dense
      << " rad of the largest joint step). **Not cert.**: simplified paths adcc's refined checker (epsilon 0) does "
         "not certify. Ratios are medians over the scenario against " << kBaseline << " in the same run. **via adccd** "
-        "(one scenario, `--daemon-scenario`): the adcc methods with every check, milestones included, answered by a "
-        "local adccd (one worker) through `RemotePathChecker`; the Panda's robot part uploaded once, each problem's "
-        "world sent as a world update (`Client::UploadWorld`, its round trip is the world load).\n\n";
+        "(one scenario, `--daemon-scenario`): the adcc methods with every check answered by a local adccd (one "
+        "worker) through `RemotePathChecker` (with `--daemon-local-states 1` states and milestones are checked on a "
+        "local copy of the daemon's blob, motions by the daemon); the Panda's robot part uploaded once, each "
+        "problem's world sent as a world update (`Client::UploadWorld`, its round trip is the world load).\n\n";
   if (!full_compile_ms.empty()) {
     md << "Full compile of robot + world per problem, the way before one-robot-many-worlds (median of the first "
           "problems measured): ";
@@ -334,10 +336,11 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
 int main(int argc, char** argv) {
   auto args = bench::Args(argc, argv,
                           {{"problems", "100"}, {"scenarios", ""}, {"time", "10"}, {"seed", "1"}, {"dense", "0.0005"},
-                           {"out", "mbm"}, {"full-compiles", "2"}, {"daemon-scenario", ""}, {"from", "1"}, {"ompl-log", "none"}},
+                           {"out", "mbm"}, {"full-compiles", "2"}, {"daemon-scenario", ""}, {"from", "1"}, {"ompl-log", "none"}, {"daemon-local-states", "0"}},
                           "[--problems N (per scenario)] [--scenarios a,b] [--time S] [--seed S] [--dense RAD] "
                           "[--out NAME] [--full-compiles N (per scenario, the old way, for the record)] "
-                          "[--daemon-scenario NAME (its problems also planned through adccd)] [--from K (first problem)] [--ompl-log none|debug]");
+                          "[--daemon-scenario NAME (its problems also planned through adccd)] [--from K (first problem)] [--ompl-log none|debug] [--daemon-local-states 1 (via adccd: states and "
+                          "milestones checked on a local copy of the daemon's blob)]");
   std::signal(SIGINT, bench::OnStopSignal);
   std::signal(SIGTERM, bench::OnStopSignal);
   ::ompl::msg::setLogLevel(args["ompl-log"] == "debug" ? ::ompl::msg::LOG_DEBUG : ::ompl::msg::LOG_NONE);
@@ -360,6 +363,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<Client> client;
   std::optional<RemoteScene> remote_robot;
   SceneId remote_digest;
+  const bool local_states = args["daemon-local-states"] == "1";
+  std::shared_ptr<const CompiledScene> local_remote_robot, local_remote_world;  // with local_states
   const fs::path robot_file = fs::temp_directory_path() / ("adcc_mbm_robot." + std::to_string(getpid()) + ".json");
   double robot_compile_ms = 0;
   std::unique_ptr<FclRobot> fcl_robot;
@@ -443,9 +448,19 @@ int main(int argc, char** argv) {
                                     << "\n";
           remote_robot = client->UploadScene(robot_file.string());
           remote_digest = digest;
+          // --daemon-local-states: the same robot blob here (the same file compiles to the same
+          // bytes), so that each world compiled here is the daemon's blob too.
+          if (local_states) {
+            local_remote_robot = std::make_shared<const CompiledScene>(CompileScene(LoadSceneArgument(robot_file.string())));
+            if (!(local_remote_robot->id() == remote_robot->id)) {
+              std::fprintf(stderr, "the robot compiled here is not the daemon's blob\n");
+              return 1;
+            }
+          }
         }
         const double tw = bench::Seconds();
         remote = client->UploadWorld(remote_robot->id, world);
+        if (local_states) local_remote_world = std::make_shared<const CompiledScene>(CompileWorld(*local_remote_robot, world));
         remote_world_ms = 1e3 * (bench::Seconds() - tw);
       }
 
@@ -478,8 +493,12 @@ int main(int argc, char** argv) {
         }
       }
       Client* const remote_client = client.get();
-      const adcc::ompl::PathCheckerFactory remote_checkers = [remote_client, &remote]() -> std::unique_ptr<PathChecker> {
-        return std::make_unique<RemotePathChecker>(*remote_client, *remote);
+      const adcc::ompl::PathCheckerFactory remote_checkers = [remote_client, &remote,
+                                                               &local_remote_world]() -> std::unique_ptr<PathChecker> {
+        // With a local copy of the blob, states and milestones are checked here (the same answers:
+        // RemotePathChecker checks the ids match); motions still go to the daemon.
+        return std::make_unique<RemotePathChecker>(*remote_client, *remote,
+                                                   RemotePathCheckerOptions{.local_scene = local_remote_world});
       };
       DynamicChecker verifier(scene);
       CheckerWorkspace vws;
