@@ -65,6 +65,13 @@ Fixture& Once() {
   return f;
 }
 
+/// Defines the target's LLVMFuzzerInitialize: builds `Fixture` (Once) before the first input.
+#define ADCC_FUZZ_FIXTURE(Fixture)                       \
+  extern "C" int LLVMFuzzerInitialize(int*, char***) { \
+    adcc::fuzz::Once<Fixture>();                        \
+    return 0;                                           \
+  }
+
 /// tests/data, read once, under "data/" in a memory source: the URDFs, SRDFs, meshes and
 /// packages a fuzzed scene file or URDF may reference ("../urdf/arm3r.urdf", package://...).
 /// The fuzzed input is added beside them by the target (in a copy).

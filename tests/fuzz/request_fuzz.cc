@@ -48,13 +48,9 @@ struct Fixture {
   }();
 };
 
-
 }  // namespace
 
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  adcc::fuzz::Once<Fixture>();
-  return 0;
-}
+ADCC_FUZZ_FIXTURE(Fixture)
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace adcc;

@@ -93,10 +93,6 @@ void Server::Impl::DropWorlds(size_t keep, size_t bytes) {
   }
 }
 
-void Server::Impl::DropAllWorlds() {
-  DropWorlds(0, 0);
-}
-
 void Server::Impl::PublishSceneStatus(const SceneEntry& e) {
   wire::SceneInfoMessage info(*e.stored.scene, e.stored.attached ? 1 : 0);
   adcc_wire_SceneStatus st{};

@@ -66,7 +66,7 @@ Server::Impl::~Impl() {
   if (status.joinable()) status.join();
   pool.reset();     // answers what is queued ...
   results.reset();  // ... and writes it, before the DDS writers go
-  DropAllWorlds();
+  DropWorlds(0, 0);  // world scenes are made again in milliseconds: their segments go with us
   RetireServerStatus();
 }
 

@@ -149,8 +149,6 @@ struct Server::Impl {
   void DropWorlds(size_t keep, size_t bytes);
   /// Forgets a world scene: registry, segment, cached queues, its scene status.
   void DropScene(const SceneId& sid);
-  /// At shutdown: world scenes are made again in milliseconds, so their segments go with us.
-  void DropAllWorlds();
   void RememberBundle(const Upload& u, const SceneId& sid);
   void HandleUpload(const adcc_wire_SceneUpload& m, const dds_sample_info_t& info);
   void HandleWorldUpdate(Upload u, const adcc_wire_SceneUpload& m);  ///< from HandleUpload
