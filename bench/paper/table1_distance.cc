@@ -62,6 +62,11 @@ struct BvRow {
   size_t rss_pairs = 0, obb_pairs = 0;
   double ours_ns = 0, sphere_ns = 0, axes_ns = 0, fcl_rss_ns = 0, fcl_obb_ns = 0;
   double sphere_tight = 0, axes_tight = 0;  // mean lower bound / exact over separated pairs
+  // The single-precision bound (internal::PairView::BvLowerBounds, issue 32): per pair in the
+  // batches GREEDY-DIST's descent forms (mean lanes per batch), and in full batches of 8 pairs
+  // of one query; its mean bound / exact, and pairs where it is above FCL's exact distance.
+  double float_ns = 0, float_full_ns = 0, float_lanes = 0, float_tight = 0;
+  size_t float_pairs = 0, float_above = 0;
 };
 
 struct Row {
@@ -192,7 +197,73 @@ BvRow MeasureBvTests(const CompiledScene& scene, const Queries& queries, int rou
       }
     sink = sink + acc;
   });
+  // The single-precision bound: the batches the descent forms (as GreedyDistance does it, up to
+  // eight pairs off the top of the stack), and the FCL-visited pairs of each query in eights.
+  struct Batch {
+    uint32_t q;
+    int n;
+    std::pair<int32_t, int32_t> ij[internal::RssLanes::kMax];
+  };
+  std::vector<Batch> batches, full;
+  for (size_t k = 0; k < queries.size(); ++k) {
+    const internal::PairView& v = views[k];
+    std::vector<std::pair<int32_t, int32_t>> st = {{0, 0}};
+    while (!st.empty()) {
+      Batch b{uint32_t(k), static_cast<int>(std::min<size_t>(st.size(), internal::RssLanes::kMax)), {}};
+      std::copy(st.end() - b.n, st.end(), b.ij);
+      st.resize(st.size() - b.n);
+      double d[internal::RssLanes::kMax];
+      v.BvBounds(b.ij, b.n, d);
+      batches.push_back(b);
+      for (int l = 0; l < b.n; ++l) {
+        const auto [i, j] = b.ij[l];
+        const auto &n1 = v.na[i], &n2 = v.nb[j];
+        if (d[l] > v.slack || (flat::IsLeaf(n1.child) && flat::IsLeaf(n2.child))) continue;
+        if (v.SplitFirst(n1, n2)) st.insert(st.end(), {{n1.child + 1, j}, {n1.child, j}});
+        else st.insert(st.end(), {{i, n2.child + 1}, {i, n2.child}});
+      }
+    }
+  }
+  for (size_t a = 0; a < rss.size();) {
+    Batch b{rss[a].q, 0, {}};
+    while (a < rss.size() && rss[a].q == b.q && b.n < internal::RssLanes::kMax) b.ij[b.n++] = {rss[a].i, rss[a++].j};
+    full.push_back(b);
+  }
+  auto over_batches = [&](const std::vector<Batch>& list) {
+    size_t pairs = 0;
+    for (const Batch& b : list) pairs += b.n;
+    const size_t reps_b = std::max<size_t>(1, 200000 / std::max<size_t>(1, pairs));
+    return std::pair(NsPerTest(rounds, reps_b * pairs, [&] {
+                       double acc = 0, d[internal::RssLanes::kMax];
+                       for (size_t k = 0; k < reps_b; ++k)
+                         for (const Batch& b : list) {
+                           views[b.q].BvBounds(b.ij, b.n, d);
+                           acc += d[0];
+                         }
+                       sink = sink + acc;
+                     }),
+                     pairs);
+  };
+  const auto [float_ns, float_pairs] = over_batches(batches);
+  r.float_ns = float_ns;
+  r.float_pairs = float_pairs;
+  r.float_lanes = batches.empty() ? 0.0 : double(float_pairs) / batches.size();
+  r.float_full_ns = over_batches(full).first;
   size_t sep = 0;
+  for (const Batch& b : full) {
+    double d[internal::RssLanes::kMax];
+    views[b.q].BvLowerBounds(b.ij, b.n, d);
+    for (int l = 0; l < b.n; ++l) {
+      const auto& v = views[b.q];
+      const double exact = v.BvDistance(v.na[b.ij[l].first], v.nb[b.ij[l].second]);
+      r.float_above += d[l] > exact;
+      if (exact <= 0) continue;
+      ++sep;
+      r.float_tight += d[l] / exact;
+    }
+  }
+  if (sep) r.float_tight /= sep;
+  sep = 0;
   for (const P& p : rss) {
     const auto& v = views[p.q];
     const auto &n1 = v.na[p.i], &n2 = v.nb[p.j];
@@ -351,7 +422,8 @@ int main(int argc, char** argv) {
   std::ofstream(dir + "/table1.md") << md.str();
 
   std::ofstream bcsv(dir + "/table1_bv.csv");
-  bcsv << "scene,rss_pairs,obb_pairs,ours_ns,sphere_ns,axes_ns,fcl_rss_ns,fcl_obb_ns,sphere_tightness,axes_tightness\n";
+  bcsv << "scene,rss_pairs,obb_pairs,ours_ns,sphere_ns,axes_ns,fcl_rss_ns,fcl_obb_ns,sphere_tightness,axes_tightness,"
+          "float_ns,float_lanes,float_full_ns,float_tightness,float_above_exact\n";
   std::ostringstream bmd;
   bmd << "# Table I, single BV-pair tests (" << samples << " configurations, fastest of " << rounds << " rounds)\n\n"
       << "Machine: " << adcc::bench::CpuName() << ". Command: `build/bench/adcc_bench_table1 --samples " << samples
@@ -362,11 +434,22 @@ int main(int argc, char** argv) {
          "separating axes), with their mean bound / exact over separated pairs.\n\n"
       << "| env | RSS pairs | OBB pairs | FCL OBB overlap | FCL RSS distance | ours exact | ours sphere | ours axes | "
          "sphere / exact | axes / exact |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  std::ostringstream fmd;
+  fmd << "\n## The single-precision bound (issue 32)\n\n"
+      << "`PairView::BvBounds` with the " << internal::RssKernelName()
+      << " kernel (chosen at run time), per pair: in the batches GREEDY-DIST's descent forms (up to 8 pairs off its "
+         "stack; mean lanes per batch given; a batch of one pair takes the exact double distance, as the product "
+         "does), and in full batches of 8 of one query's pairs (the lane kernel alone). Ratios against FCL's RSS "
+         "distance in the same run. tightness = mean bound / exact over separated pairs; above = pairs where the "
+         "bound exceeds FCL's exact distance (must be 0).\n\n"
+      << "| env | FCL RSS distance | float, descent's batches | lanes / batch | float, batches of 8 | tightness | above |\n"
+         "|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
     const BvRow& b = r.bv;
     bcsv << r.scene << "," << b.rss_pairs << "," << b.obb_pairs << "," << b.ours_ns << "," << b.sphere_ns << ","
          << b.axes_ns << "," << b.fcl_rss_ns << "," << b.fcl_obb_ns << "," << b.sphere_tight << "," << b.axes_tight
-         << "\n";
+         << "," << b.float_ns << "," << b.float_lanes << "," << b.float_full_ns << "," << b.float_tight << ","
+         << b.float_above << "\n";
     char line[512];
     auto cell = [&](double ns) {
       static char buf[4][64];
@@ -381,7 +464,12 @@ int main(int argc, char** argv) {
     std::snprintf(line, sizeof line, " %s | %s | %.2f | %.2f |\n", cell(b.sphere_ns), cell(b.axes_ns), b.sphere_tight,
                   b.axes_tight);
     bmd << line;
+    std::snprintf(line, sizeof line, "| %s | %.1f ns | %.1f ns (%.2fx) | %.2f | %.1f ns (%.2fx) | %.4f | %zu |\n",
+                  r.scene.c_str(), b.fcl_rss_ns, b.float_ns, b.float_ns / b.fcl_rss_ns, b.float_lanes, b.float_full_ns,
+                  b.float_full_ns / b.fcl_rss_ns, b.float_tight, b.float_above);
+    fmd << line;
   }
+  bmd << fmd.str();
   std::ofstream(dir + "/table1_bv.md") << bmd.str();
   std::printf("%s\n%s\nwrote %s/table1{,_bv}.csv and .md\n", md.str().c_str(), bmd.str().c_str(), dir.c_str());
   return 0;

@@ -14,6 +14,13 @@ target_link_libraries(adcc_core
   PRIVATE $<BUILD_INTERFACE:adcc_build_options> fcl assimp::assimp urdfdom::urdfdom_model yaml-cpp
           tinyxml2::tinyxml2 OpenSSL::Crypto)
 set_target_properties(adcc_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
+# The single-precision BV bound's 8-lane kernel (issue 32): only its own file is built for AVX2
+# + FMA, and it runs only on CPUs that have both (chosen at run time, rss_lower_bound.cc); the
+# rest of the build stays at the baseline instruction set (no -march=native).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  target_compile_definitions(adcc_core PRIVATE ADCC_RSS_AVX2)
+  set_source_files_properties(src/proximity/rss_lower_bound_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+endif()
 # Mutation check of the tests (issue 19): ADCC_MUTATION=lambda_half|drop_pair|cell_lie builds a
 # deliberately unsound core that the independent oracle (tests/oracle/) must reject. Only the
 # one file changes (so the rest of the build is shared); empty, the default, is the product.

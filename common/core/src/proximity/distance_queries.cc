@@ -33,36 +33,44 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
   stack.clear();
   stack.emplace_back(0, 0);
   // Fig. 4, iteratively: every search path of a collision query stops at its first separated
-  // BV pair; 0 as soon as a path reaches two triangles closer than epsilon.
+  // BV pair; 0 as soon as a path reaches two triangles closer than epsilon. The BV pairs on top
+  // of the stack are bounded together, up to RssLanes::kMax at a time (the single-precision
+  // bound, rss_lower_bound.h): the same pairs are visited as one at a time, in another order.
+  // (Sphere and separating-axis rejections before the exact RSS distance were measured here
+  // and cost more than they saved: +15-19% instructions on fig11a and fig12c's adaptive checks.)
+  std::pair<int32_t, int32_t> batch[internal::RssLanes::kMax];
+  double bound[internal::RssLanes::kMax];
   while (!stack.empty()) {
-    const auto [i, j] = stack.back();
-    stack.pop_back();
-    const flat::RssNode& n1 = v.na[i];
-    const flat::RssNode& n2 = v.nb[j];
-    ++counters.bv_tests;
-    // (Sphere and separating-axis rejections before the exact RSS distance were measured
-    // here and cost more than they saved: +15-19% instructions in GreedyDistance on fig11a
-    // and fig12c's adaptive checks. The exact distance is taken at once.)
-    const double d = v.BvDistance(n1, n2);
-    if (d > threshold) {
-      if (lookahead > 0) stops.push_back({d, i, j, 2});
-      lowest = std::min(lowest, d);
-      continue;
-    }
-    if (flat::IsLeaf(n1.child) && flat::IsLeaf(n2.child)) {
-      ++counters.tri_tests;
-      const double dt = v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
-      if (dt <= threshold) return 0.0;
-      if (lookahead > 0) stops.push_back({dt, i, j, 3});
-      lowest = std::min(lowest, dt);
-      continue;
-    }
-    if (v.SplitFirst(n1, n2)) {
-      stack.emplace_back(n1.child + 1, j);
-      stack.emplace_back(n1.child, j);
-    } else {
-      stack.emplace_back(i, n2.child + 1);
-      stack.emplace_back(i, n2.child);
+    const int count = static_cast<int>(std::min<size_t>(stack.size(), internal::RssLanes::kMax));
+    std::copy(stack.end() - count, stack.end(), batch);
+    stack.resize(stack.size() - count);
+    v.BvBounds(batch, count, bound);
+    counters.bv_tests += count;
+    for (int k = 0; k < count; ++k) {
+      const auto [i, j] = batch[k];
+      const double d = bound[k];
+      if (d > threshold) {
+        if (lookahead > 0) stops.push_back({d, i, j, 2});
+        lowest = std::min(lowest, d);
+        continue;
+      }
+      const flat::RssNode& n1 = v.na[i];
+      const flat::RssNode& n2 = v.nb[j];
+      if (flat::IsLeaf(n1.child) && flat::IsLeaf(n2.child)) {
+        ++counters.tri_tests;
+        const double dt = v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
+        if (dt <= threshold) return 0.0;
+        if (lookahead > 0) stops.push_back({dt, i, j, 3});
+        lowest = std::min(lowest, dt);
+        continue;
+      }
+      if (v.SplitFirst(n1, n2)) {
+        stack.emplace_back(n1.child + 1, j);
+        stack.emplace_back(n1.child, j);
+      } else {
+        stack.emplace_back(i, n2.child + 1);
+        stack.emplace_back(i, n2.child);
+      }
     }
   }
   if (lookahead <= 0 || stops.empty()) return v.Lower(lowest);  // Fig. 4's minimum
@@ -113,46 +121,51 @@ double GreedyDistanceTree(const CompiledScene& scene, uint32_t a, uint32_t b, co
                           int32_t i0, int32_t j0, CheckStats& counters, GreedyTree& out) noexcept {
   const PairView v(scene, a, b, X_AB);
   const double threshold = epsilon + v.slack;  // as in GreedyDistance
-  out.nodes.clear();
-  out.nodes.push_back({i0, j0, -1, 0, 0.0});
-  // Fig. 4, recursively, recording every pair compared; indices, not references, because the
-  // node vector grows during the descent. Returns the raw (slack-free) value, 0 on contact.
-  auto visit = [&](auto&& self, int32_t k) -> double {
-    const int32_t i = out.nodes[k].i, j = out.nodes[k].j;
-    const flat::RssNode& n1 = v.na[i];
-    const flat::RssNode& n2 = v.nb[j];
-    ++counters.bv_tests;
-    const double d = v.BvDistance(n1, n2);
-    if (d > threshold) {
-      out.nodes[k].bound = v.Lower(d);
-      return d;
+  auto& nodes = out.nodes;
+  nodes.clear();
+  nodes.push_back({i0, j0, -1, 0, 0.0});
+  // Fig. 4 breadth first, recording every pair compared: a node's children are appended as a
+  // pair (at `child`, `child + 1`), so taking the nodes in index order visits the tree level by
+  // level, and up to RssLanes::kMax of them are bounded together. `bound` holds the raw
+  // (slack-free) value until the end. Returns 0 on contact (the tree then partial).
+  std::pair<int32_t, int32_t> batch[internal::RssLanes::kMax];
+  double bound[internal::RssLanes::kMax];
+  for (size_t next = 0; next < nodes.size();) {
+    const int count = static_cast<int>(std::min<size_t>(nodes.size() - next, internal::RssLanes::kMax));
+    for (int k = 0; k < count; ++k) batch[k] = {nodes[next + k].i, nodes[next + k].j};
+    v.BvBounds(batch, count, bound);
+    counters.bv_tests += count;
+    for (int k = 0; k < count; ++k, ++next) {
+      const auto [i, j] = batch[k];
+      if (bound[k] > threshold) {
+        nodes[next].bound = bound[k];
+        continue;
+      }
+      const flat::RssNode& n1 = v.na[i];
+      const flat::RssNode& n2 = v.nb[j];
+      if (flat::IsLeaf(n1.child) && flat::IsLeaf(n2.child)) {
+        ++counters.tri_tests;
+        const double dt = v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
+        if (dt <= threshold) return 0.0;
+        nodes[next].bound = dt;
+        continue;
+      }
+      nodes[next].child = static_cast<int32_t>(nodes.size());
+      if (v.SplitFirst(n1, n2)) {
+        nodes.push_back({n1.child, j, -1, 0, 0.0});
+        nodes.push_back({n1.child + 1, j, -1, 0, 0.0});
+      } else {
+        nodes.push_back({i, n2.child, -1, 0, 0.0});
+        nodes.push_back({i, n2.child + 1, -1, 0, 0.0});
+      }
     }
-    if (flat::IsLeaf(n1.child) && flat::IsLeaf(n2.child)) {
-      ++counters.tri_tests;
-      const double dt = v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
-      if (dt <= threshold) return 0.0;
-      out.nodes[k].bound = v.Lower(dt);
-      return dt;
-    }
-    const auto c = static_cast<int32_t>(out.nodes.size());
-    out.nodes[k].child = c;
-    if (v.SplitFirst(n1, n2)) {
-      out.nodes.push_back({n1.child, j, -1, 0, 0.0});
-      out.nodes.push_back({n1.child + 1, j, -1, 0, 0.0});
-    } else {
-      out.nodes.push_back({i, n2.child, -1, 0, 0.0});
-      out.nodes.push_back({i, n2.child + 1, -1, 0, 0.0});
-    }
-    const double d1 = self(self, c);
-    if (d1 <= 0.0) return 0.0;
-    const double d2 = self(self, c + 1);
-    if (d2 <= 0.0) return 0.0;
-    const double m = std::min(d1, d2);
-    out.nodes[k].bound = v.Lower(m);
-    return m;
-  };
-  const double d = visit(visit, 0);
-  return d > 0.0 ? out.nodes[0].bound : 0.0;
+  }
+  // Children come after their parent: in reverse order every internal node takes the smaller
+  // of its children's values (GREEDY-DIST's minimum of its subtree), then all lose the slack.
+  for (size_t k = nodes.size(); k-- > 0;)
+    if (nodes[k].child >= 0) nodes[k].bound = std::min(nodes[nodes[k].child].bound, nodes[nodes[k].child + 1].bound);
+  for (GreedyTree::Node& n : nodes) n.bound = v.Lower(n.bound);
+  return nodes[0].bound;
 }
 
 namespace {

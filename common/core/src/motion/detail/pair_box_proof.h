@@ -117,26 +117,34 @@ class PairBoxProof {
     stack_.clear();
     stack_.emplace_back(0, 0);
     uint64_t tests = 0;
+    // The pairs on top of the stack are bounded together, as in GreedyDistance.
+    std::pair<int32_t, int32_t> batch[RssLanes::kMax];
+    double bound[RssLanes::kMax];
     while (!stack_.empty()) {
-      const auto [i, j] = stack_.back();
-      stack_.pop_back();
-      if (++tests > kMaxBvTests) return false;
-      const flat::RssNode& n1 = v.na[i];
-      const flat::RssNode& n2 = v.nb[j];
-      const double lambda = NodeLambda(scene_, pr_.a, static_cast<uint32_t>(i), pr_.common_frame, travel_.data()) +
-                            NodeLambda(scene_, pr_.b, static_cast<uint32_t>(j), pr_.common_frame, travel_.data());
-      if (passes(v.BvDistance(n1, n2), lambda)) continue;
-      const bool leaf1 = flat::IsLeaf(n1.child), leaf2 = flat::IsLeaf(n2.child);
-      if (leaf1 && leaf2) {
-        if (passes(v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child)), lambda)) continue;
-        return false;
-      }
-      if (v.SplitFirst(n1, n2)) {
-        stack_.emplace_back(n1.child, j);
-        stack_.emplace_back(n1.child + 1, j);
-      } else {
-        stack_.emplace_back(i, n2.child);
-        stack_.emplace_back(i, n2.child + 1);
+      const int count = static_cast<int>(std::min<size_t>(stack_.size(), RssLanes::kMax));
+      if ((tests += count) > kMaxBvTests) return false;
+      std::copy(stack_.end() - count, stack_.end(), batch);
+      stack_.resize(stack_.size() - count);
+      v.BvBounds(batch, count, bound);
+      for (int k = 0; k < count; ++k) {
+        const auto [i, j] = batch[k];
+        const flat::RssNode& n1 = v.na[i];
+        const flat::RssNode& n2 = v.nb[j];
+        const double lambda = NodeLambda(scene_, pr_.a, static_cast<uint32_t>(i), pr_.common_frame, travel_.data()) +
+                              NodeLambda(scene_, pr_.b, static_cast<uint32_t>(j), pr_.common_frame, travel_.data());
+        if (passes(bound[k], lambda)) continue;
+        const bool leaf1 = flat::IsLeaf(n1.child), leaf2 = flat::IsLeaf(n2.child);
+        if (leaf1 && leaf2) {
+          if (passes(v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child)), lambda)) continue;
+          return false;
+        }
+        if (v.SplitFirst(n1, n2)) {
+          stack_.emplace_back(n1.child, j);
+          stack_.emplace_back(n1.child + 1, j);
+        } else {
+          stack_.emplace_back(i, n2.child);
+          stack_.emplace_back(i, n2.child + 1);
+        }
       }
     }
     return true;

@@ -9,6 +9,7 @@
 
 #include "adcc/proximity/distance_queries.h"
 #include "adcc/proximity/detail/flat_access.h"
+#include "adcc/proximity/detail/rss_lower_bound.h"
 
 namespace adcc::internal {
 
@@ -35,10 +36,13 @@ struct PairView {
     // Coordinates involved are at most this large (object frames to the BVs, plus the offset).
     slack = DistanceSlack(p_AB.norm() + AsVec3(na[0].origin).norm() + AsVec3(nb[0].origin).norm() + na[0].size +
                           nb[0].size);
+    Place();
   }
 
   // A bare placement without objects, for the BV primitives alone (tests, microbenchmarks).
-  PairView(const Pose& X_AB, double slack_) : R_AB(X_AB.linear()), p_AB(X_AB.translation()), slack(slack_) {}
+  PairView(const Pose& X_AB, double slack_) : R_AB(X_AB.linear()), p_AB(X_AB.translation()), slack(slack_) {
+    Place();
+  }
 
   // Node n2 relative to n1: rectangle 2 is T + R [0, l2[0]] x [0, l2[1]] x {0} in rectangle 1's
   // frame (FCL's convention for rectDistance).
@@ -60,6 +64,48 @@ struct PairView {
   double BvDistance(const flat::RssNode& n1, const flat::RssNode& n2, const Relative& x) const {
     const double d = fcl::rectDistance<double>(x.R, x.T, n1.l, n2.l) - (n1.r + n2.r);
     return d < 0.0 ? 0.0 : d;
+  }
+
+  // What the descents test BV pairs with: lower bounds for `count` (<= RssLanes::kMax) node
+  // pairs (ij[k] = (node of a, node of b)). One pair alone takes BvDistance: the lane kernel
+  // costs about as much for one lane as for eight (bench/results/table1_bv.md), so it pays
+  // from two. Both are sound after the caller's slack.
+  void BvBounds(const std::pair<int32_t, int32_t>* ij, int count, double* out) const {
+    if (count == 1) {
+      out[0] = BvDistance(na[ij[0].first], nb[ij[0].second]);
+      return;
+    }
+    BvLowerBounds(ij, count, out);
+  }
+
+  // Lower bounds on BvDistance for `count` (<= RssLanes::kMax) node pairs at once: the
+  // single-precision bound (rss_lower_bound.h), several pairs per instruction. Sound like
+  // BvDistance (never above the exact distance; the caller's slack covers the axes'
+  // orthonormality to ~1e-15 for both); within about 64 u times the data's magnitude (u =
+  // 2^-24) and a few percent of it on the BV pairs of real checks.
+  void BvLowerBounds(const std::pair<int32_t, int32_t>* ij, int count, double* out) const {
+    // Per thread, zeroed once: lanes past `count` hold an earlier call's pairs (finite values,
+    // computed and ignored), so only `count` lanes are converted.
+    static thread_local RssLanes lanes_{};
+    for (int k = 0; k < count; ++k) {
+      const auto [i, j] = ij[k];
+      const flat::RssNode& n1 = na[i];
+      const flat::RssNode& n2 = nb[j];
+      for (int e = 0; e < 9; ++e) {
+        lanes_.v[RssLanes::kA1 + e][k] = static_cast<float>(n1.axis[e]);
+        lanes_.v[RssLanes::kA2 + e][k] = static_cast<float>(n2.axis[e]);
+      }
+      for (int e = 0; e < 3; ++e) {
+        lanes_.v[RssLanes::kO1 + e][k] = static_cast<float>(n1.origin[e]);
+        lanes_.v[RssLanes::kO2 + e][k] = static_cast<float>(n2.origin[e]);
+      }
+      for (int e = 0; e < 2; ++e) {
+        lanes_.v[RssLanes::kL1 + e][k] = static_cast<float>(n1.l[e]);
+        lanes_.v[RssLanes::kL2 + e][k] = static_cast<float>(n2.l[e]);
+      }
+      lanes_.v[RssLanes::kR][k] = static_cast<float>(n1.r + n2.r);
+    }
+    RssLowerBounds(placement_, lanes_, count, out);
   }
 
   // Cheap lower bounds on BvDistance, for rejections that cannot change a query's answer.
@@ -108,6 +154,16 @@ struct PairView {
   bool SplitFirst(const flat::RssNode& n1, const flat::RssNode& n2) const {
     return flat::IsLeaf(n2.child) || (!flat::IsLeaf(n1.child) && n1.size > n2.size);
   }
+
+ private:
+  void Place() {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) placement_.M[3 * r + c] = static_cast<float>(R_AB(r, c));
+      placement_.p[r] = static_cast<float>(p_AB[r]);
+    }
+  }
+
+  RssPlacement placement_;
 };
 
 }  // namespace adcc::internal
