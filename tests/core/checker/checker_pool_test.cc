@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <future>
 #include <mutex>
 #include <vector>
@@ -235,18 +237,28 @@ TEST(CheckerPool, ThrowingCallbackDoesNotKillAWorker) {
 
 TEST(CheckerPool, ShutdownAnswersQueuedJobs) {
   std::atomic<int> done_calls{0};
-  size_t cancelled = 0;
+  std::atomic<size_t> cancelled{0};
+  // The first job's callback holds the only worker for 300 ms, so the pool is destroyed with the
+  // other four still queued however fast the checks are and however the threads are scheduled
+  // (it used to race: on a loaded machine the worker could finish every job first).
+  std::atomic<bool> release{false};
+  std::thread releaser([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    release = true;
+  });
   {
     CheckerPool pool({.threads = 1});
     for (int k = 0; k < 5; ++k)
       pool.Submit(DemoScene(), RandomRequest(30, 70 + k), {.lane = uint64_t(k)}, nullptr,
-                  [&](std::vector<CheckResult> r) {
+                  [&, k](std::vector<CheckResult> r) {
+                    while (k == 0 && !release) std::this_thread::sleep_for(std::chrono::milliseconds(1));
                     ++done_calls;
                     for (const auto& x : r) cancelled += x.error == ErrorCode::kCancelled ? 1 : 0;
                   });
   }
+  releaser.join();
   EXPECT_EQ(done_calls.load(), 5);
-  EXPECT_GT(cancelled, 0u);
+  EXPECT_GT(cancelled.load(), 0u);
 }
 
 }  // namespace
