@@ -54,23 +54,15 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
         lowest = std::min(lowest, d);
         continue;
       }
-      const flat::RssNode& n1 = v.na[i];
-      const flat::RssNode& n2 = v.nb[j];
-      if (flat::IsLeaf(n1.child) && flat::IsLeaf(n2.child)) {
-        ++counters.tri_tests;
-        const double dt = v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
+      if (const double dt = v.LeafDistance(i, j, counters); dt >= 0.0) {
         if (dt <= threshold) return 0.0;
         if (lookahead > 0) stops.push_back({dt, i, j, 3});
         lowest = std::min(lowest, dt);
         continue;
       }
-      if (v.SplitFirst(n1, n2)) {
-        stack.emplace_back(n1.child + 1, j);
-        stack.emplace_back(n1.child, j);
-      } else {
-        stack.emplace_back(i, n2.child + 1);
-        stack.emplace_back(i, n2.child);
-      }
+      const auto below = v.Split(i, j);
+      stack.push_back(below[1]);
+      stack.push_back(below[0]);
     }
   }
   if (lookahead <= 0 || stops.empty()) return v.Lower(lowest);  // Fig. 4's minimum
@@ -141,23 +133,13 @@ double GreedyDistanceTree(const CompiledScene& scene, uint32_t a, uint32_t b, co
         nodes[next].bound = bound[k];
         continue;
       }
-      const flat::RssNode& n1 = v.na[i];
-      const flat::RssNode& n2 = v.nb[j];
-      if (flat::IsLeaf(n1.child) && flat::IsLeaf(n2.child)) {
-        ++counters.tri_tests;
-        const double dt = v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
+      if (const double dt = v.LeafDistance(i, j, counters); dt >= 0.0) {
         if (dt <= threshold) return 0.0;
         nodes[next].bound = dt;
         continue;
       }
       nodes[next].child = static_cast<int32_t>(nodes.size());
-      if (v.SplitFirst(n1, n2)) {
-        nodes.push_back({n1.child, j, -1, 0, 0.0});
-        nodes.push_back({n1.child + 1, j, -1, 0, 0.0});
-      } else {
-        nodes.push_back({i, n2.child, -1, 0, 0.0});
-        nodes.push_back({i, n2.child + 1, -1, 0, 0.0});
-      }
+      for (const auto& [ci, cj] : v.Split(i, j)) nodes.push_back({ci, cj, -1, 0, 0.0});
     }
   }
   // Children come after their parent: in reverse order every internal node takes the smaller

@@ -128,23 +128,15 @@ class PairBoxProof {
       v.BvBounds(batch, count, bound);
       for (int k = 0; k < count; ++k) {
         const auto [i, j] = batch[k];
-        const flat::RssNode& n1 = v.na[i];
-        const flat::RssNode& n2 = v.nb[j];
         const double lambda = NodeLambda(scene_, pr_.a, static_cast<uint32_t>(i), pr_.common_frame, travel_.data()) +
                               NodeLambda(scene_, pr_.b, static_cast<uint32_t>(j), pr_.common_frame, travel_.data());
         if (passes(bound[k], lambda)) continue;
-        const bool leaf1 = flat::IsLeaf(n1.child), leaf2 = flat::IsLeaf(n2.child);
-        if (leaf1 && leaf2) {
-          if (passes(v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child)), lambda)) continue;
+        if (const double dt = v.LeafDistance(i, j, stats_); dt >= 0.0) {
+          if (passes(dt, lambda)) continue;
           return false;
         }
-        if (v.SplitFirst(n1, n2)) {
-          stack_.emplace_back(n1.child, j);
-          stack_.emplace_back(n1.child + 1, j);
-        } else {
-          stack_.emplace_back(i, n2.child);
-          stack_.emplace_back(i, n2.child + 1);
-        }
+        const auto below = v.Split(i, j);
+        stack_.insert(stack_.end(), below.begin(), below.end());
       }
     }
     return true;

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <utility>
 
 #include <fcl/math/bv/RSS.h>
 #include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
@@ -153,6 +155,24 @@ struct PairView {
   // Which node to split: the bigger volume, as FCL and PQP do (a leaf is never split).
   bool SplitFirst(const flat::RssNode& n1, const flat::RssNode& n2) const {
     return flat::IsLeaf(n2.child) || (!flat::IsLeaf(n1.child) && n1.size > n2.size);
+  }
+
+  // The two BV pairs below (i, j) (not both leaves): the split node's children with the other.
+  std::array<std::pair<int32_t, int32_t>, 2> Split(int32_t i, int32_t j) const {
+    const flat::RssNode& n1 = na[i];
+    const flat::RssNode& n2 = nb[j];
+    if (SplitFirst(n1, n2)) return {{{n1.child, j}, {n1.child + 1, j}}};
+    return {{{i, n2.child}, {i, n2.child + 1}}};
+  }
+
+  // The triangle distance below a pair of leaves (counted in `counters`), or -1 when either
+  // node has children.
+  double LeafDistance(int32_t i, int32_t j, CheckStats& counters) const {
+    const flat::RssNode& n1 = na[i];
+    const flat::RssNode& n2 = nb[j];
+    if (!flat::IsLeaf(n1.child) || !flat::IsLeaf(n2.child)) return -1.0;
+    ++counters.tri_tests;
+    return TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
   }
 
  private:
