@@ -64,6 +64,7 @@ class PairBoxProof {
       // Rounded up so that |q_k - c_k| <= h_k over the whole grown box.
       travel_[dims_[i]] = (std::max(hi[i] - c, c - lo[i]) + margin) * (1.0 + 1e-12);
     }
+    ++travel_stamp_;  // the nodes' lambdas are recomputed for this box's travel
     ForwardKinematics(scene_, q_.data(), X_);
     const Pose X_AB = X_[scene_.objects()[pr_.a].frame].inverse() * X_[scene_.objects()[pr_.b].frame];
     // A vertex pair's distance is an upper bound on the objects' distance: within T at the
@@ -128,8 +129,8 @@ class PairBoxProof {
       v.BvBounds(batch, count, bound);
       for (int k = 0; k < count; ++k) {
         const auto [i, j] = batch[k];
-        const double lambda = NodeLambda(scene_, pr_.a, static_cast<uint32_t>(i), pr_.common_frame, travel_.data()) +
-                              NodeLambda(scene_, pr_.b, static_cast<uint32_t>(j), pr_.common_frame, travel_.data());
+        const double lambda = lambda_a_.Get(i, travel_stamp_, [&] { return NodeLambdaOf(pr_.a, i); }) +
+                              lambda_b_.Get(j, travel_stamp_, [&] { return NodeLambdaOf(pr_.b, j); });
         if (passes(bound[k], lambda)) continue;
         if (const double dt = v.LeafDistance(i, j, stats_); dt >= 0.0) {
           if (passes(dt, lambda)) continue;
@@ -141,6 +142,32 @@ class PairBoxProof {
     }
     return true;
   }
+
+  double NodeLambdaOf(uint32_t object, int32_t node) const {
+    return NodeLambda(scene_, object, static_cast<uint32_t>(node), pr_.common_frame, travel_.data());
+  }
+
+  // A node's Lemma 2 lambda over the current box, computed once per box: a descent pairs each
+  // node with many of the other object's (measured: NodeLambda was as costly as the BV bounds).
+  struct NodeLambdas {
+    std::vector<double> value;
+    std::vector<uint64_t> stamp;  // the box (travel_stamp_) value[i] was computed for
+    template <typename Fn>
+    double Get(int32_t i, uint64_t now, Fn compute) {
+      const auto k = static_cast<size_t>(i);
+      if (k >= value.size()) {
+        value.resize(k + 1);
+        stamp.resize(k + 1, 0);
+      }
+      if (stamp[k] != now) {
+        value[k] = compute();
+        stamp[k] = now;
+      }
+      return value[k];
+    }
+  };
+  NodeLambdas lambda_a_, lambda_b_;
+  uint64_t travel_stamp_ = 0;
 
   std::vector<std::pair<int32_t, int32_t>> stack_;
   const CompiledScene& scene_;
