@@ -116,30 +116,41 @@ double GreedyDistanceTree(const CompiledScene& scene, uint32_t a, uint32_t b, co
   auto& nodes = out.nodes;
   nodes.clear();
   nodes.push_back({i0, j0, -1, 0, 0.0});
-  // Fig. 4 breadth first, recording every pair compared: a node's children are appended as a
-  // pair (at `child`, `child + 1`), so taking the nodes in index order visits the tree level by
-  // level, and up to RssLanes::kMax of them are bounded together. `bound` holds the raw
-  // (slack-free) value until the end. Returns 0 on contact (the tree then partial).
+  // Fig. 4, recording every pair compared: a node's children are appended as a pair (at
+  // `child`, `child + 1`), and up to RssLanes::kMax nodes off the top of the stack are bounded
+  // together, as in GreedyDistance (depth first, so that a contact is reached as soon as one
+  // search path gets there). `bound` holds the raw (slack-free) value until the end. Returns 0
+  // on contact (the tree then partial).
+  static thread_local std::vector<int32_t> stack;
+  stack.assign(1, 0);
   std::pair<int32_t, int32_t> batch[internal::RssLanes::kMax];
+  int32_t at[internal::RssLanes::kMax];
   double bound[internal::RssLanes::kMax];
-  for (size_t next = 0; next < nodes.size();) {
-    const int count = static_cast<int>(std::min<size_t>(nodes.size() - next, internal::RssLanes::kMax));
-    for (int k = 0; k < count; ++k) batch[k] = {nodes[next + k].i, nodes[next + k].j};
+  while (!stack.empty()) {
+    const int count = static_cast<int>(std::min<size_t>(stack.size(), internal::RssLanes::kMax));
+    for (int k = 0; k < count; ++k) {
+      at[k] = stack[stack.size() - count + k];
+      batch[k] = {nodes[at[k]].i, nodes[at[k]].j};
+    }
+    stack.resize(stack.size() - count);
     v.BvBounds(batch, count, bound);
     counters.bv_tests += count;
-    for (int k = 0; k < count; ++k, ++next) {
+    for (int k = 0; k < count; ++k) {
       const auto [i, j] = batch[k];
       if (bound[k] > threshold) {
-        nodes[next].bound = bound[k];
+        nodes[at[k]].bound = bound[k];
         continue;
       }
       if (const double dt = v.LeafDistance(i, j, counters); dt >= 0.0) {
         if (dt <= threshold) return 0.0;
-        nodes[next].bound = dt;
+        nodes[at[k]].bound = dt;
         continue;
       }
-      nodes[next].child = static_cast<int32_t>(nodes.size());
+      const auto c = static_cast<int32_t>(nodes.size());
+      nodes[at[k]].child = c;
       for (const auto& [ci, cj] : v.Split(i, j)) nodes.push_back({ci, cj, -1, 0, 0.0});
+      stack.push_back(c + 1);
+      stack.push_back(c);
     }
   }
   // Children come after their parent: in reverse order every internal node takes the smaller
