@@ -128,7 +128,7 @@ class PairBoxProof {
       stack_.resize(stack_.size() - count);
       v.BvBounds(batch, count, bound);
       for (int k = 0; k < count; ++k) {
-        const auto [i, j] = batch[k];
+        const int32_t i = batch[k].first, j = batch[k].second;  // not a structured binding: lambdas capture them (clang < 16 cannot)
         const double lambda = lambda_a_.Get(i, travel_stamp_, [&] { return NodeLambdaOf(pr_.a, i); }) +
                               lambda_b_.Get(j, travel_stamp_, [&] { return NodeLambdaOf(pr_.b, j); });
         if (passes(bound[k], lambda)) continue;
