@@ -269,6 +269,25 @@ TEST(RssDistance, FloatBoundNeverExceedsFclDistance) {
   ASSERT_TRUE(internal::SelectRssKernel(chosen.c_str()));
 }
 
+// Objects placed far beyond single precision's comfortable range take the double distance:
+// the same values as BvDistance, pair by pair, never an overflowed float.
+TEST(RssDistance, HugeCoordinatesTakeTheDoubleDistance) {
+  std::mt19937 rng(15);
+  for (int k = 0; k < 200; ++k) {
+    Case c = MakeCase(rng, k % 6);
+    c.X_AB.translation() += Vec3(3e15, -2e15, 1e15);
+    std::vector<flat::RssNode> a(4, c.n1), b(4, c.n2);
+    PairView v(c.X_AB, 0.0);
+    v.na = a;
+    v.nb = b;
+    std::pair<int32_t, int32_t> ij[4] = {{0, 0}, {1, 1}, {2, 2}, {3, 3}};
+    double out[4];
+    // The scene constructor decides from the roots; here the bare one from the placement.
+    v.BvBounds(ij, 4, out);
+    for (int l = 0; l < 4; ++l) ASSERT_EQ(out[l], v.BvDistance(a[l], b[l])) << "case " << k;
+  }
+}
+
 // The wide kernels compute what the scalar one does, lane by lane, up to FMA contraction.
 TEST(RssDistance, FloatKernelsAgreeLaneByLane) {
   const std::string chosen = internal::RssKernelName();

@@ -36,13 +36,18 @@ struct PairView {
     R_AB = X_AB.linear();
     p_AB = X_AB.translation();
     // Coordinates involved are at most this large (object frames to the BVs, plus the offset).
-    slack = DistanceSlack(p_AB.norm() + AsVec3(na[0].origin).norm() + AsVec3(nb[0].origin).norm() + na[0].size +
-                          nb[0].size);
+    const double scale =
+        p_AB.norm() + AsVec3(na[0].origin).norm() + AsVec3(nb[0].origin).norm() + na[0].size + nb[0].size;
+    slack = DistanceSlack(scale);
+    // Single precision only where every coordinate converts without overflow, with a wide
+    // margin (nodes lie within a few root sizes of the root); FCL's double distance elsewhere.
+    single_ = scale < 1e15;
     Place();
   }
 
   // A bare placement without objects, for the BV primitives alone (tests, microbenchmarks).
   PairView(const Pose& X_AB, double slack_) : R_AB(X_AB.linear()), p_AB(X_AB.translation()), slack(slack_) {
+    single_ = p_AB.norm() < 1e15;
     Place();
   }
 
@@ -71,10 +76,11 @@ struct PairView {
   // What the descents test BV pairs with: lower bounds for `count` (<= RssLanes::kMax) node
   // pairs (ij[k] = (node of a, node of b)). One pair alone takes BvDistance: the lane kernel
   // costs about as much for one lane as for eight (bench/results/table1_bv.md), so it pays
-  // from two. Both are sound after the caller's slack.
+  // from two. So do objects with coordinates near 1e15 and beyond. Both are sound after the
+  // caller's slack.
   void BvBounds(const std::pair<int32_t, int32_t>* ij, int count, double* out) const {
-    if (count == 1) {
-      out[0] = BvDistance(na[ij[0].first], nb[ij[0].second]);
+    if (count == 1 || !single_) {
+      for (int k = 0; k < count; ++k) out[k] = BvDistance(na[ij[k].first], nb[ij[k].second]);
       return;
     }
     BvLowerBounds(ij, count, out);
@@ -184,6 +190,7 @@ struct PairView {
   }
 
   RssPlacement placement_;
+  bool single_ = true;  // the single-precision bound may be used (coordinates far below float's range)
 };
 
 }  // namespace adcc::internal
