@@ -6,6 +6,7 @@
 
 #include "adcc/base/errors.h"
 #include "adcc/base/utf8.h"
+#include "adcc/proximity/distance_queries.h"
 #include "adcc/wire/fault_hook.h"
 #include "detail/server_impl.h"
 
@@ -152,6 +153,7 @@ void Server::Impl::Run() {
                               {"workers", pool->threads()},
                               {"scenes", store.All().size()},
                               {"protocol", wire::kProtocolVersion},
+                              {"bv_kernel", BvKernelName()},
                               {"compile_worker", cfg.compile_worker.empty() ? "none (in the daemon)" : cfg.compile_worker}});
   SyncPartitions(true);
   // A handler that logs instead of throwing: one bad sample must not stop the intake.

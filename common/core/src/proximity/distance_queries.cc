@@ -226,6 +226,8 @@ double BestFirst(const PairView& v, double rel_err, CheckStats& counters, Distan
 
 }  // namespace
 
+const char* BvKernelName() noexcept { return internal::RssKernelName(); }
+
 double ExactDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, CheckStats& counters,
                      DistanceWorkspace& ws, TrianglePairCache* cache) noexcept {
   return BestFirst(PairView(scene, a, b, X_AB), 0.0, counters, ws, cache);

@@ -96,4 +96,8 @@ double GreedyDistanceTree(const CompiledScene& scene, uint32_t a, uint32_t b, co
 
 enum class DistanceMethod { kGreedy, kExact, kApprox, kCollide };
 
+/// The instruction set the BV bound's lane kernel runs with on this CPU ("avx2", "sse2" or
+/// "scalar"; docs/checker.md, "The single-precision BV bound"), for logs and reports.
+const char* BvKernelName() noexcept;
+
 }  // namespace adcc
