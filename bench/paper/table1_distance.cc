@@ -439,7 +439,7 @@ int main(int argc, char** argv) {
       << "`PairView::BvBounds` with the " << internal::RssKernelName()
       << " kernel (chosen at run time), per pair: in the batches GREEDY-DIST's descent forms (up to 8 pairs off its "
          "stack; mean lanes per batch given; a batch of one pair takes the exact double distance, as the product "
-         "does), and in full batches of 8 of one query's pairs (the lane kernel alone). Ratios against FCL's RSS "
+         "does), and in full batches of 8 of one query's pairs (the lane kernel; a query of one pair is one batch of one, which takes the double distance). Ratios against FCL's RSS "
          "distance in the same run. tightness = mean bound / exact over separated pairs; above = pairs where the "
          "bound exceeds FCL's exact distance (must be 0).\n\n"
       << "| env | FCL RSS distance | float, descent's batches | lanes / batch | float, batches of 8 | tightness | above |\n"

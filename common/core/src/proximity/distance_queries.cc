@@ -41,10 +41,7 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
   std::pair<int32_t, int32_t> batch[internal::RssLanes::kMax];
   double bound[internal::RssLanes::kMax];
   while (!stack.empty()) {
-    const int count = static_cast<int>(std::min<size_t>(stack.size(), internal::RssLanes::kMax));
-    std::copy(stack.end() - count, stack.end(), batch);
-    stack.resize(stack.size() - count);
-    v.BvBounds(batch, count, bound);
+    const int count = v.BoundTop(stack, batch, bound);
     counters.bv_tests += count;
     for (int k = 0; k < count; ++k) {
       const auto [i, j] = batch[k];

@@ -45,6 +45,8 @@ class PairBoxProof {
     const auto& v0b = scene.vertices(scene.objects()[pr_.b])[0].p;
     va_ = Vec3(v0a[0], v0a[1], v0a[2]);
     vb_ = Vec3(v0b[0], v0b[1], v0b[2]);
+    lambda_a_.Size(scene.rss_nodes(scene.objects()[pr_.a]).size());
+    lambda_b_.Size(scene.rss_nodes(scene.objects()[pr_.b]).size());
   }
 
   /// The dofs of the box, in the order boxes list their bounds.
@@ -122,11 +124,8 @@ class PairBoxProof {
     std::pair<int32_t, int32_t> batch[RssLanes::kMax];
     double bound[RssLanes::kMax];
     while (!stack_.empty()) {
-      const int count = static_cast<int>(std::min<size_t>(stack_.size(), RssLanes::kMax));
+      const int count = v.BoundTop(stack_, batch, bound);
       if ((tests += count) > kMaxBvTests) return false;
-      std::copy(stack_.end() - count, stack_.end(), batch);
-      stack_.resize(stack_.size() - count);
-      v.BvBounds(batch, count, bound);
       for (int k = 0; k < count; ++k) {
         const int32_t i = batch[k].first, j = batch[k].second;  // not a structured binding: lambdas capture them (clang < 16 cannot)
         const double lambda = lambda_a_.Get(i, travel_stamp_, [&] { return NodeLambdaOf(pr_.a, i); }) +
@@ -152,13 +151,13 @@ class PairBoxProof {
   struct NodeLambdas {
     std::vector<double> value;
     std::vector<uint64_t> stamp;  // the box (travel_stamp_) value[i] was computed for
+    void Size(size_t nodes) {
+      value.assign(nodes, 0.0);
+      stamp.assign(nodes, 0);
+    }
     template <typename Fn>
     double Get(int32_t i, uint64_t now, Fn compute) {
       const auto k = static_cast<size_t>(i);
-      if (k >= value.size()) {
-        value.resize(k + 1);
-        stamp.resize(k + 1, 0);
-      }
       if (stamp[k] != now) {
         value[k] = compute();
         stamp[k] = now;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <utility>
+#include <vector>
 
 #include <fcl/math/bv/RSS.h>
 #include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
@@ -84,6 +85,17 @@ struct PairView {
       return;
     }
     BvLowerBounds(ij, count, out);
+  }
+
+  // A descent's step: takes up to RssLanes::kMax pairs off the top of `stack` into `batch` and
+  // bounds them into `bound` (BvBounds); returns how many.
+  int BoundTop(std::vector<std::pair<int32_t, int32_t>>& stack, std::pair<int32_t, int32_t>* batch,
+               double* bound) const {
+    const int count = static_cast<int>(std::min<size_t>(stack.size(), RssLanes::kMax));
+    std::copy(stack.end() - count, stack.end(), batch);
+    stack.resize(stack.size() - count);
+    BvBounds(batch, count, bound);
+    return count;
   }
 
   // Lower bounds on BvDistance for `count` (<= RssLanes::kMax) node pairs at once: the
