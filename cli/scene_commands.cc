@@ -17,6 +17,7 @@
 #include "adcc/base/format.h"
 #include "adcc/base/logger.h"
 #include "adcc/geometry/mesh_io.h"
+#include "adcc/geometry/primitive_shape.h"
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/proximity/distance_queries.h"
 #include "adcc/proximity/static_check.h"
@@ -158,6 +159,7 @@ int SceneInfo(const SceneArgs& a) {
     triangles += o.triangle_count;
     objects.push_back({{"name", scene.object_name(i)},
                        {"triangles", o.triangle_count},
+                       {"shapes", o.shape_count},
                        {"bvh_nodes", o.rss_count},
                        {"obb_nodes", o.obb_count},
                        {"kind", flat::ObjectKindName(o.kind)},
@@ -283,6 +285,8 @@ int SceneExport(const SceneArgs& a, const std::string& config, const std::string
     const auto& o = scene.objects()[i];
     for (const auto& v : scene.vertices(o)) meshes[i].vertices.push_back(X_WF[o.frame] * Vec3(v.p[0], v.p[1], v.p[2]));
     for (const auto& t : scene.triangles(o)) meshes[i].triangles.push_back({t.v[0], t.v[1], t.v[2]});
+    // Exact primitives have no triangles: exported as their (circumscribed) tessellation.
+    for (const auto& sh : scene.shapes(o)) meshes[i].Append(TessellateShape(ShapeOfRecord(sh)), X_WF[o.frame]);
     parts.push_back({std::string(scene.object_name(i)), &meshes[i]});
   }
   ExportMeshes(parts, output);

@@ -336,11 +336,12 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
 int main(int argc, char** argv) {
   auto args = bench::Args(argc, argv,
                           {{"problems", "100"}, {"scenarios", ""}, {"time", "10"}, {"seed", "1"}, {"dense", "0.0005"},
-                           {"out", "mbm"}, {"full-compiles", "2"}, {"daemon-scenario", ""}, {"from", "1"}, {"ompl-log", "none"}, {"daemon-local-states", "0"}},
+                           {"out", "mbm"}, {"full-compiles", "2"}, {"daemon-scenario", ""}, {"from", "1"}, {"ompl-log", "none"}, {"daemon-local-states", "0"}, {"tessellate", "0"}},
                           "[--problems N (per scenario)] [--scenarios a,b] [--time S] [--seed S] [--dense RAD] "
                           "[--out NAME] [--full-compiles N (per scenario, the old way, for the record)] "
                           "[--daemon-scenario NAME (its problems also planned through adccd)] [--from K (first problem)] [--ompl-log none|debug] [--daemon-local-states 1 (via adccd: states and "
-                          "milestones checked on a local copy of the daemon's blob)]");
+                          "milestones checked on a local copy of the daemon's blob)] [--tessellate 1 (adcc's obstacles as circumscribed triangles, "
+                          "not exact primitives: the A/B of issue 32 item 2)]");
   std::signal(SIGINT, bench::OnStopSignal);
   std::signal(SIGTERM, bench::OnStopSignal);
   ::ompl::msg::setLogLevel(args["ompl-log"] == "debug" ? ::ompl::msg::LOG_DEBUG : ::ompl::msg::LOG_NONE);
@@ -383,7 +384,9 @@ int main(int argc, char** argv) {
       const double t0 = bench::Seconds();
       const MoveItPlanningScene ps = LoadMoveItPlanningScene(scene_file);
       const MoveItRequest req = LoadMoveItRequest(request_file);
-      SceneDescription d = MakeMoveItScene(robot, req.group_name, ps, &req.start_state, req.source);
+      LoadOptions load;
+      load.exact_primitives = args["tessellate"] != "1";
+      SceneDescription d = MakeMoveItScene(robot, req.group_name, ps, &req.start_state, req.source, load);
       auto [robot_part, world] = SplitWorld(d);
       const double t_parse = bench::Seconds() - t0;
       const SceneId digest = DescriptionDigest(robot_part);

@@ -1,14 +1,20 @@
 // The peer's state validity checker (issue 9): FCL 0.7 over the compiled scene's objects
-// (BVHModel<OBBRSS> of the very same triangles) and the candidate pairs adcc tests at
-// epsilon 0, plain overlap, first hit stops. Benchmarks only.
+// (BVHModel<OBBRSS> of the very same triangles, FCL's own solids for an object of primitive
+// shapes) and the candidate pairs adcc tests at epsilon 0, plain overlap, first hit stops.
+// Benchmarks only.
 #pragma once
 
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "adcc/geometry/primitive_shape.h"
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/scene/compiled_scene.h"
 
@@ -28,24 +34,54 @@ inline std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> FclMeshOf(const CompiledScen
   return m;
 }
 
+// FCL's solid for a shape record and its pose in the object frame.
+inline std::pair<std::shared_ptr<fcl::CollisionGeometryd>, Pose> FclSolidOf(const flat::ShapeRecord& s) {
+  std::shared_ptr<fcl::CollisionGeometryd> g;
+  switch (static_cast<ShapeKind>(s.kind)) {
+    case ShapeKind::kBox: g = std::make_shared<fcl::Boxd>(2 * s.half[0], 2 * s.half[1], 2 * s.half[2]); break;
+    case ShapeKind::kSphere: g = std::make_shared<fcl::Sphered>(s.radius); break;
+    case ShapeKind::kCylinder: g = std::make_shared<fcl::Cylinderd>(s.radius, 2 * s.half_length); break;
+    case ShapeKind::kCapsule: g = std::make_shared<fcl::Capsuled>(s.radius, 2 * s.half_length); break;
+  }
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s.axis);
+  X.translation() = Vec3(s.center[0], s.center[1], s.center[2]);
+  return {g, X};
+}
+
 // FCL over the compiled scene's objects and candidate pairs: plain overlap, first hit stops.
 class FclChecker {
  public:
   explicit FclChecker(const CompiledScene& s) : s_(s) {
-    for (size_t o = 0; o < s.objects().size(); ++o) objects_.push_back(std::make_unique<fcl::CollisionObjectd>(FclMeshOf(s, o)));
+    for (size_t o = 0; o < s.objects().size(); ++o) {
+      auto& parts = objects_.emplace_back();
+      if (s.objects()[o].shape_count == 0) {
+        parts.push_back({std::make_unique<fcl::CollisionObjectd>(FclMeshOf(s, o)), Pose::Identity()});
+        continue;
+      }
+      for (const auto& sh : s.shapes(s.objects()[o])) {
+        auto [g, X] = FclSolidOf(sh);
+        parts.push_back({std::make_unique<fcl::CollisionObjectd>(g), X});
+      }
+    }
   }
   bool Collides(const double* q) {
     ++calls_;
     ForwardKinematics(s_, q, X_WF_);
     for (size_t o = 0; o < objects_.size(); ++o) {
-      const Pose& X = X_WF_[s_.objects()[o].frame];
-      objects_[o]->setTransform(X.linear(), X.translation());
-      objects_[o]->computeAABB();
+      for (auto& [obj, X_OS] : objects_[o]) {
+        const Pose X = X_WF_[s_.objects()[o].frame] * X_OS;
+        obj->setTransform(X.linear(), X.translation());
+        obj->computeAABB();
+      }
     }
     const fcl::CollisionRequestd req;          // one contact, no distances: plain overlap
     for (const auto& p : s_.pairs_for(0.0)) {  // the pairs adcc tests at epsilon 0 (pruned ones never touch)
-      fcl::CollisionResultd res;
-      if (fcl::collide(objects_[p.a].get(), objects_[p.b].get(), req, res) > 0) return true;
+      for (const auto& [oa, Xa] : objects_[p.a])
+        for (const auto& [ob, Xb] : objects_[p.b]) {
+          fcl::CollisionResultd res;
+          if (fcl::collide(oa.get(), ob.get(), req, res) > 0) return true;
+        }
     }
     return false;
   }
@@ -53,7 +89,7 @@ class FclChecker {
 
  private:
   const CompiledScene& s_;
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects_;
+  std::vector<std::vector<std::pair<std::unique_ptr<fcl::CollisionObjectd>, Pose>>> objects_;  // per object, its parts
   std::vector<Pose> X_WF_;
   uint64_t calls_ = 0;
 };

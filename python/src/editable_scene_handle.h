@@ -18,6 +18,7 @@ struct PyEditableScene {
   /// The robot in the current world (compiled without the GIL).
   std::shared_ptr<SceneHandle> Scene();
   void Add(const std::string& name, TriangleMesh mesh, const std::optional<Eigen::Matrix4d>& pose);
+  void AddShape(const std::string& name, const PrimitiveShape& shape, const std::optional<Eigen::Matrix4d>& pose);
 };
 
 }  // namespace adcc::python

@@ -74,6 +74,7 @@ py::dict Info(const SceneHandle& h) {
     py::dict d;
     d["name"] = std::string(scene.object_name(i));
     d["triangles"] = o.triangle_count;
+    d["shapes"] = o.shape_count;  // exact primitives (boxes, spheres, cylinders, capsules)
     d["bvh_nodes"] = o.rss_count;
     d["obb_nodes"] = o.obb_count;
     d["kind"] = flat::ObjectKindName(o.kind);

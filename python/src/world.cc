@@ -53,6 +53,11 @@ void PyEditableScene::Add(const std::string& name, TriangleMesh mesh, const std:
   editable->Add({.name = name, .mesh = std::move(mesh), .X_WO = PoseOf(pose, ("obstacle '" + name + "'").c_str())});
 }
 
+void PyEditableScene::AddShape(const std::string& name, const PrimitiveShape& shape,
+                               const std::optional<Eigen::Matrix4d>& pose) {
+  editable->Add({.name = name, .X_WO = PoseOf(pose, ("obstacle '" + name + "'").c_str()), .shapes = {shape}});
+}
+
 void BindWorld(py::module_& m) {
   py::class_<PyEditableScene>(m, "EditableScene", R"(A robot whose world is edited between checks.
 
@@ -76,16 +81,22 @@ id, so a Checker's cache never answers for another world. Poses are 4x4 numpy ma
            py::arg("package_paths") = std::vector<std::string>{})
       .def("scene", &PyEditableScene::Scene, "The robot in the current world, an adcc.Scene.")
       .def("add_box", [](PyEditableScene& p, const std::string& name, const Vec3& size,
-                         const std::optional<Eigen::Matrix4d>& pose) { p.Add(name, MakeBox(size), pose); },
-           py::arg("name"), py::arg("size"), py::arg("pose") = py::none(), "A box of full side lengths size.")
+                         const std::optional<Eigen::Matrix4d>& pose) { p.AddShape(name, PrimitiveShape::Box(size), pose); },
+           py::arg("name"), py::arg("size"), py::arg("pose") = py::none(),
+           "A solid box of full side lengths size, kept exact (not tessellated).")
       .def("add_sphere", [](PyEditableScene& p, const std::string& name, double radius,
-                            const std::optional<Eigen::Matrix4d>& pose) { p.Add(name, MakeSphere(radius), pose); },
-           py::arg("name"), py::arg("radius"), py::arg("pose") = py::none())
+                            const std::optional<Eigen::Matrix4d>& pose) { p.AddShape(name, PrimitiveShape::Sphere(radius), pose); },
+           py::arg("name"), py::arg("radius"), py::arg("pose") = py::none(), "A solid sphere, kept exact.")
       .def("add_cylinder",
            [](PyEditableScene& p, const std::string& name, double radius, double length,
-              const std::optional<Eigen::Matrix4d>& pose) { p.Add(name, MakeCylinder(radius, length), pose); },
+              const std::optional<Eigen::Matrix4d>& pose) { p.AddShape(name, PrimitiveShape::Cylinder(radius, length), pose); },
            py::arg("name"), py::arg("radius"), py::arg("length"), py::arg("pose") = py::none(),
-           "A cylinder along its z axis, centred at the pose.")
+           "A solid cylinder along its z axis, centred at the pose, kept exact.")
+      .def("add_capsule",
+           [](PyEditableScene& p, const std::string& name, double radius, double length,
+              const std::optional<Eigen::Matrix4d>& pose) { p.AddShape(name, PrimitiveShape::Capsule(radius, length), pose); },
+           py::arg("name"), py::arg("radius"), py::arg("length"), py::arg("pose") = py::none(),
+           "A capsule along its z axis (length between the centres of its end caps), kept exact.")
       .def("add_mesh",
            [](PyEditableScene& p, const std::string& name, const Eigen::Matrix<double, -1, 3, Eigen::RowMajor>& vertices,
               const Eigen::Matrix<int64_t, -1, 3, Eigen::RowMajor>& triangles, const std::optional<Eigen::Matrix4d>& pose) {

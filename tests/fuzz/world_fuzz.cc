@@ -53,6 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<adcc_wire_WorldObstacle> obstacles(n_obstacles);
   std::vector<std::vector<double>> vertices(n_obstacles);
   std::vector<std::vector<uint32_t>> triangles(n_obstacles);
+  std::vector<std::vector<adcc_wire_WorldShape>> shapes(n_obstacles);
   for (size_t i = 0; i < n_obstacles; ++i) {
     adcc_wire_WorldObstacle& o = obstacles[i];
     wire::CopyBounded(o.name, Name(in));
@@ -64,6 +65,19 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (uint32_t& t : triangles[i]) t = in.Get<uint32_t>();
     o.vertices = {uint32_t(vertices[i].size()), uint32_t(vertices[i].size()), vertices[i].data(), false};
     o.triangles = {uint32_t(triangles[i].size()), uint32_t(triangles[i].size()), triangles[i].data(), false};
+    // Exact primitives: any kind number, sizes and poses as they come (mostly near-valid, since
+    // the kind byte is taken modulo 6 and the sizes from small integers when the byte says so).
+    shapes[i].resize(in.Get<uint8_t>() % 3);
+    for (adcc_wire_WorldShape& s : shapes[i]) {
+      s.kind = int32_t(in.Get<uint8_t>() % 6);
+      const bool tidy = in.Get<uint8_t>() % 2 == 0;
+      for (double& v : s.size) v = tidy ? 0.01 * (1 + in.Get<uint8_t>()) : in.Get<double>();
+      s.radius = tidy ? 0.01 * (1 + in.Get<uint8_t>()) : in.Get<double>();
+      s.length = tidy ? 0.01 * in.Get<uint8_t>() : in.Get<double>();
+      for (int k = 0; k < 9; ++k) s.rotation[k] = tidy ? double(k % 4 == 0) : in.Get<double>();
+      for (double& v : s.position) v = tidy ? 0.01 * in.Get<int8_t>() : in.Get<double>();
+    }
+    o.shapes = {uint32_t(shapes[i].size()), uint32_t(shapes[i].size()), shapes[i].data(), false};
   }
   std::vector<std::array<char, 257>> pairs(2 * n_pairs);
   for (auto& p : pairs) wire::CopyBounded(p.data(), p.size(), Name(in));

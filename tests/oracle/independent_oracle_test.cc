@@ -75,7 +75,7 @@ void BuiltinScenario(Scenario& s, const std::string& name) {
     const std::string n = d.robots[r].robot.name.empty() ? "robot" + std::to_string(r) : d.robots[r].robot.name;
     s.oracle.AddDescriptionRobot(d.robots[r], d.robots.size() > 1 ? n + "/" : "");
   }
-  for (const auto& o : d.obstacles) s.oracle.AddMeshObstacle(o.name, o.mesh, o.X_WO);
+  for (const auto& o : d.obstacles) s.oracle.AddDescriptionObstacle(o);
   for (const auto& [a, b] : d.disabled_pairs) s.oracle.DisablePair(a, b);
   s.oracle.set_exclude_adjacent(d.exclude_adjacent);
 }
@@ -119,7 +119,9 @@ Eigen::VectorXd Unnamed(const oracle::OracleScene& o, const NamedConfig& n) {
 
 // Thin obstacles where the arm reaches, added to both sides: each through the centre of one of
 // the deepest links at a random configuration, at which the oracle confirms the contact.
-// Returns those configurations.
+// Returns those configurations. Three are exact primitives in the compiled scene (issue 32: a
+// cylinder wire, a box plate, a capsule rod; FCL's own solids in the oracle), the last a box
+// of triangles (a mesh obstacle; FCL's solid box in the oracle, as before).
 std::vector<NamedConfig> PlaceObstacles(Scenario& s, std::mt19937& rng) {
   oracle::OracleScene& o = s.oracle;
   o.Finish(o.ActiveJointNames());
@@ -143,9 +145,9 @@ std::vector<NamedConfig> PlaceObstacles(Scenario& s, std::mt19937& rng) {
   const bool zero_free = WithinLimits(o, zero) && !o.Collision(zero);
   // Sizes relative to the reach R (a 1 m arm: a 2 mm wire, a 3 mm plate, a 2 cm rod), long
   // or wide enough to cross the surface of the link they go through (bounding radius r).
-  enum Shape { kWire, kPlate, kRod };
+  enum Shape { kWire, kPlate, kRod, kMeshWire };
   const std::pair<const char*, Shape> kinds[] = {
-      {"oracle_wire_a", kWire}, {"oracle_plate", kPlate}, {"oracle_rod", kRod}, {"oracle_wire_b", kWire}};
+      {"oracle_wire_a", kWire}, {"oracle_plate", kPlate}, {"oracle_rod", kRod}, {"oracle_wire_b", kMeshWire}};
   std::vector<NamedConfig> placed;
   const size_t deep = std::min<size_t>(3, by_depth.size());
   for (size_t k = 0; k < std::size(kinds) && deep > 0; ++k) {
@@ -153,21 +155,34 @@ std::vector<NamedConfig> PlaceObstacles(Scenario& s, std::mt19937& rng) {
     const double r = o.links()[link].sphere_radius;
     const auto& [kind_name, shape] = kinds[k];
     const double len = std::max(4 * r, 0.3 * reach), wide = std::max(3 * r, 0.4 * reach);
-    const Eigen::Vector3d size = shape == kWire    ? Eigen::Vector3d(0.002 * reach, 0.002 * reach, len)
-                                 : shape == kRod   ? Eigen::Vector3d(0.02 * reach, 0.02 * reach, len)
-                                                   : Eigen::Vector3d(wide, wide, 0.003 * reach);
+    const Eigen::Vector3d size = shape == kWire || shape == kMeshWire ? Eigen::Vector3d(0.002 * reach, 0.002 * reach, len)
+                                 : shape == kRod                      ? Eigen::Vector3d(0.02 * reach, 0.02 * reach, len)
+                                                                      : Eigen::Vector3d(wide, wide, 0.003 * reach);
+    ObstacleDescription ob{.name = kind_name};
+    if (shape == kMeshWire)
+      ob.mesh = MakeBox(size);
+    else if (shape == kWire)
+      ob.shapes = {PrimitiveShape::Cylinder(0.5 * size.x(), size.z())};
+    else if (shape == kRod)
+      ob.shapes = {PrimitiveShape::Capsule(0.5 * size.x(), size.z() - size.x())};
+    else
+      ob.shapes = {PrimitiveShape::Box(size)};
     for (int attempt = 0; attempt < 30; ++attempt) {
       const Eigen::VectorXd q = RandomConfig(o, rng);
       o.LinkPoses(q, X);
       const Eigen::Vector3d p = X[link] * o.links()[link].sphere_center;
       const Eigen::Isometry3d X_WO = RandomPoseAt(p, rng);
       oracle::OracleScene trial = o;
-      trial.AddBoxObstacle(kind_name, size, X_WO);
+      ob.X_WO = X_WO;
+      if (shape == kMeshWire)
+        trial.AddBoxObstacle(kind_name, size, X_WO);
+      else
+        trial.AddShapeObstacle(kind_name, ob.shapes, X_WO);
       trial.Finish(o.ActiveJointNames());
       if (!trial.LinkCollides(q, trial.find_link(kind_name))) continue;
       if (zero_free && trial.Collision(zero)) continue;
       o = std::move(trial);
-      s.description.obstacles.push_back({kind_name, MakeBox(size), X_WO});
+      s.description.obstacles.push_back(ob);
       placed.push_back(Named(o, q));
       break;
     }

@@ -4,6 +4,7 @@
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <tinyxml2.h>
@@ -291,6 +292,53 @@ void OracleScene::AddBoxObstacle(const std::string& name, const Eigen::Vector3d&
   ol.shapes.push_back({std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z()), Eigen::Isometry3d::Identity()});
   BoundingSphereOf(ol, BoxCorners(0.5 * size, Eigen::Isometry3d::Identity()));
   AddLink(std::move(ol));
+}
+
+void OracleScene::AddShapeObstacle(const std::string& name, const std::vector<PrimitiveShape>& shapes,
+                                   const Eigen::Isometry3d& X_WO) {
+  OracleLink ol;
+  ol.name = name;
+  ol.X_W_root = X_WO;
+  std::vector<Eigen::Vector3d> corners;
+  for (const PrimitiveShape& sh : shapes) {
+    // FCL's own solids from the description's numbers: a capsule's length is between the
+    // centres of its caps in both (fcl::Capsule's lz), a cylinder's between its faces.
+    std::shared_ptr<fcl::CollisionGeometryd> g;
+    Eigen::Vector3d half;
+    switch (sh.kind) {
+      case ShapeKind::kBox:
+        g = std::make_shared<fcl::Boxd>(sh.box_size.x(), sh.box_size.y(), sh.box_size.z());
+        half = 0.5 * sh.box_size;
+        break;
+      case ShapeKind::kSphere:
+        g = std::make_shared<fcl::Sphered>(sh.radius);
+        half = Eigen::Vector3d::Constant(sh.radius);
+        break;
+      case ShapeKind::kCylinder:
+        g = std::make_shared<fcl::Cylinderd>(sh.radius, sh.length);
+        half = Eigen::Vector3d(sh.radius, sh.radius, 0.5 * sh.length);
+        break;
+      case ShapeKind::kCapsule:
+        g = std::make_shared<fcl::Capsuled>(sh.radius, sh.length);
+        half = Eigen::Vector3d(sh.radius, sh.radius, 0.5 * sh.length + sh.radius);
+        break;
+    }
+    ol.shapes.push_back({g, sh.X_OS});
+    for (const auto& p : BoxCorners(half, sh.X_OS)) corners.push_back(p);
+  }
+  BoundingSphereOf(ol, corners);
+  AddLink(std::move(ol));
+}
+
+void OracleScene::AddDescriptionObstacle(const ObstacleDescription& o) {
+  if (!o.mesh.empty()) {
+    // The compiler tessellates the shapes of an obstacle that also has a mesh: so does the oracle.
+    TriangleMesh m = o.mesh;
+    for (const PrimitiveShape& sh : o.shapes) m.Append(TessellateShape(sh));
+    AddMeshObstacle(o.name, m, o.X_WO);
+  } else {
+    AddShapeObstacle(o.name, o.shapes, o.X_WO);
+  }
 }
 
 void OracleScene::DisablePair(const std::string& a, const std::string& b) {

@@ -74,6 +74,13 @@ class OracleScene {
   /// Fixed obstacles: a description mesh, or an exact box (size = full extents).
   void AddMeshObstacle(const std::string& name, const TriangleMesh& mesh, const Eigen::Isometry3d& X_WO);
   void AddBoxObstacle(const std::string& name, const Eigen::Vector3d& size, const Eigen::Isometry3d& X_WO);
+  /// Solid primitives as FCL's own shapes (fcl::Box, Sphere, Cylinder, Capsule), each at its
+  /// pose in the obstacle frame.
+  void AddShapeObstacle(const std::string& name, const std::vector<PrimitiveShape>& shapes,
+                        const Eigen::Isometry3d& X_WO);
+  /// A description's obstacle, as the compiler takes it: its shapes, or its mesh (with any
+  /// shapes tessellated into it).
+  void AddDescriptionObstacle(const ObstacleDescription& o);
   /// A pair excluded by object name (a scene file's disabled_pairs, or a test's own list).
   void DisablePair(const std::string& a, const std::string& b);
   void set_exclude_adjacent(bool on) { exclude_adjacent_ = on; }

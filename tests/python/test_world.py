@@ -37,6 +37,19 @@ def test_editable_scene_edits_the_world_and_each_world_is_a_new_scene():
         cell.add_mesh("m", np.zeros((3, 3)), np.array([[0, 1, 7]]))
 
 
+def test_primitives_stay_exact_shapes():
+    cell = adcc.EditableScene("builtin:demo")
+    cell.add_cylinder("tin", 0.05, 0.2, translation(2, 0, 0))
+    cell.add_capsule("rail", 0.03, 0.5, translation(2, 1, 0))
+    cell.add_sphere("orb", 0.1, translation(2, -1, 0))
+    objects = {o["name"]: o for o in cell.scene().info()["objects"]}
+    for name in ("tin", "rail", "orb"):
+        assert objects[name]["shapes"] == 1 and objects[name]["triangles"] == 0, objects[name]
+    with pytest.raises(adcc.InputError, match=r"obstacle 'thin'.*shapes\[0\].*radius must be positive"):
+        cell.add_capsule("thin", -0.1, 0.5)
+    assert "thin" not in cell.obstacle_names
+
+
 def test_a_cached_free_segment_is_not_free_once_an_obstacle_moves_into_it():
     cell = adcc.EditableScene("builtin:demo")
     scene = cell.scene()

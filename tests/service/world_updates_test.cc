@@ -30,13 +30,17 @@ ObstacleDescription Box(const std::string& name, const Vec3& size, const Vec3& a
   return {.name = name, .mesh = MakeBox(size), .X_WO = X};
 }
 
-/// Pillars around the planar arm, one of them turned (a pose with a rotation travels exactly).
+/// Pillars around the planar arm, one of them turned (a pose with a rotation travels exactly):
+/// a box of triangles, an exact cylinder and an exact box turned within its obstacle frame
+/// (primitives travel as shapes, WorldObstacle::shapes).
 WorldDescription Pillars(double shift = 0) {
   WorldDescription w;
   w.name = "pillars";
-  w.obstacles = {Box("pillar_a", {0.2, 0.2, 1}, {1.2 + shift, 0.9, 0}, 0.4),
-                 Box("pillar_b", {0.2, 0.2, 1}, {-1.0, 1.1 + shift, 0}),
-                 Box("pillar_c", {0.3, 0.2, 1}, {0.3, -1.4, 0}, -0.7)};
+  ObstacleDescription b{.name = "pillar_b", .X_WO = Pose(Eigen::Translation3d(-1.0, 1.1 + shift, 0))};
+  b.shapes = {PrimitiveShape::Cylinder(0.1, 1.0)};
+  ObstacleDescription c{.name = "pillar_c", .X_WO = Pose(Eigen::Translation3d(0.3, -1.4, 0))};
+  c.shapes = {PrimitiveShape::Box(Vec3(0.3, 0.2, 1), Pose(Eigen::AngleAxisd(-0.7, Vec3::UnitZ())))};
+  w.obstacles = {Box("pillar_a", {0.2, 0.2, 1}, {1.2 + shift, 0.9, 0}, 0.4), b, c};
   return w;
 }
 
@@ -110,11 +114,12 @@ TEST_F(ServiceTest, ASegmentCertifiedFreeIsFoundCollidingOnceAWorldUpdateMovesAn
   ASSERT_EQ(again.paths[0].verdict, Verdict::kFree);
   EXPECT_GT(again.stats.cache_hits, 0u) << "the second answer comes from the cache";
 
-  // A small box where a link vertex passes halfway along the segment.
+  // A small solid sphere (an exact shape) where a link vertex passes halfway along the segment.
   const auto& [q0, q1] = segments[0];
   const auto vertex = test::MovingLinkVertexAt(*local_before, 0.5 * (q0 + q1));
   ASSERT_TRUE(vertex.has_value());
-  world.obstacles.push_back(Box("intruder", {0.05, 0.05, 0.05}, *vertex));
+  world.obstacles.push_back(
+      {.name = "intruder", .X_WO = Pose(Eigen::Translation3d(*vertex)), .shapes = {PrimitiveShape::Sphere(0.025)}});
   const RemoteScene after = client.UploadWorld(robot.id, world);
   EXPECT_NE(after.id, before.id);
   const auto moved = client.Check(SegmentRequest(segments, o, after.id));
@@ -155,11 +160,11 @@ TEST_F(ServiceTest, MalformedWorldsAreRefusedNamingTheFieldAndTheDaemonServesOn)
     EXPECT_NE(message.find("upload the robot"), std::string::npos) << message;
   }
   WorldDescription w = Pillars();
-  w.obstacles[1].mesh.triangles[3][1] = 99;
-  expect(w, ErrorCode::kSceneInvalid, "world[1].triangles[10]");
+  w.obstacles[0].mesh.triangles[3][1] = 99;
+  expect(w, ErrorCode::kSceneInvalid, "world[0].triangles[10]");
   w = Pillars();
-  w.obstacles[2].mesh.vertices[4].y() = std::numeric_limits<double>::quiet_NaN();
-  expect(w, ErrorCode::kSceneInvalid, "world[2].vertices[4]");
+  w.obstacles[0].mesh.vertices[4].y() = std::numeric_limits<double>::quiet_NaN();
+  expect(w, ErrorCode::kSceneInvalid, "world[0].vertices[4]");
   w = Pillars();
   w.obstacles[0].X_WO.linear() *= 2.0;  // not a rotation
   expect(w, ErrorCode::kSceneInvalid, "world[0].rotation");
@@ -170,8 +175,14 @@ TEST_F(ServiceTest, MalformedWorldsAreRefusedNamingTheFieldAndTheDaemonServesOn)
   w.obstacles[0].name = "link_2";  // a robot link's name
   expect(w, ErrorCode::kSceneInvalid, "link_2");
   w = Pillars();
-  w.obstacles[1].mesh.triangles.clear();
-  expect(w, ErrorCode::kSceneInvalid, "world[1].triangles");
+  w.obstacles[0].mesh.triangles.clear();
+  expect(w, ErrorCode::kSceneInvalid, "world[0].triangles");
+  w = Pillars();
+  w.obstacles[1].shapes[0].radius = -0.1;
+  expect(w, ErrorCode::kSceneInvalid, "world[1].shapes[0]");
+  w = Pillars();
+  w.obstacles[2].shapes[0].kind = static_cast<ShapeKind>(9);
+  expect(w, ErrorCode::kSceneInvalid, "world[2].shapes[0].kind");
   // A world into a scene that has a world already: the robot must come without one.
   const RemoteScene pillars = client.UploadWorld(robot.id, Pillars());
   const auto [got, message] = Refusal(client, pillars.id, Pillars(0.1));

@@ -1,6 +1,8 @@
 #include "adcc/wire/world_message.h"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <unordered_set>
 
 #include "adcc/base/errors.h"
@@ -33,6 +35,7 @@ WorldMessage::WorldMessage(const WorldDescription& world) : name_(world.name), s
   obstacles_.resize(n);
   vertices_.resize(n);
   triangles_.resize(n);
+  shapes_.resize(n);
   for (size_t i = 0; i < n; ++i) {
     const ObstacleDescription& o = world.obstacles[i];
     adcc_wire_WorldObstacle& w = obstacles_[i];
@@ -49,6 +52,19 @@ WorldMessage::WorldMessage(const WorldDescription& world) : name_(world.name), s
     for (const auto& tri : o.mesh.triangles) t.insert(t.end(), tri.begin(), tri.end());
     w.vertices = {static_cast<uint32_t>(v.size()), static_cast<uint32_t>(v.size()), v.data(), false};
     w.triangles = {static_cast<uint32_t>(t.size()), static_cast<uint32_t>(t.size()), t.data(), false};
+    auto& sh = shapes_[i];
+    for (const PrimitiveShape& p : o.shapes) {
+      adcc_wire_WorldShape& ws = sh.emplace_back();
+      ws.kind = static_cast<int32_t>(p.kind);
+      for (int k = 0; k < 3; ++k) ws.size[k] = p.box_size[k];
+      ws.radius = p.radius;
+      ws.length = p.length;
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) ws.rotation[3 * r + c] = p.X_OS.linear()(r, c);
+        ws.position[r] = p.X_OS.translation()[r];
+      }
+    }
+    w.shapes = {static_cast<uint32_t>(sh.size()), static_cast<uint32_t>(sh.size()), sh.data(), false};
   }
   for (const auto& [a, b] : world.disabled_pairs)
     for (const std::string* s : {&a, &b}) CopyBounded(pairs_.emplace_back().data(), 257, *s);
@@ -67,7 +83,8 @@ void WorldMessage::Fill(adcc_wire_SceneUpload& m, const SceneId& robot) const {
 uint64_t WorldMessage::bytes() const {
   uint64_t b = 65 + 257 + 4097 + 16 + 257 * pairs_.size();
   for (size_t i = 0; i < obstacles_.size(); ++i)
-    b += sizeof(adcc_wire_WorldObstacle) + 8 * vertices_[i].size() + 4 * triangles_[i].size() + 16;
+    b += sizeof(adcc_wire_WorldObstacle) + 8 * vertices_[i].size() + 4 * triangles_[i].size() + 24 +
+         sizeof(adcc_wire_WorldShape) * shapes_[i].size();
   return b;
 }
 
@@ -102,9 +119,38 @@ WorldDescription WorldFromWire(const adcc_wire_SceneUpload& m) {
     if (w.vertices._length % 3 != 0)
       throw InputError(kSource, At(i, "vertices"),
                        std::to_string(w.vertices._length) + " values are not x y z triples");
-    if (w.triangles._length % 3 != 0 || w.triangles._length == 0)
+    if (w.triangles._length % 3 != 0 || (w.triangles._length == 0 && w.shapes._length == 0))
       throw InputError(kSource, At(i, "triangles"),
-                       std::to_string(w.triangles._length) + " indices are not a list of triangles");
+                       std::to_string(w.triangles._length) + " indices are not a list of triangles" +
+                           (w.shapes._length == 0 ? " (and the obstacle has no shapes)" : ""));
+    for (uint32_t k = 0; k < w.shapes._length; ++k) {
+      const adcc_wire_WorldShape& ws = w.shapes._buffer[k];
+      const std::string field = At(i, "shapes") + "[" + std::to_string(k) + "]";
+      if (ws.kind < static_cast<int32_t>(ShapeKind::kBox) || ws.kind > static_cast<int32_t>(ShapeKind::kCapsule))
+        throw InputError(kSource, field + ".kind",
+                         "shape kind " + std::to_string(ws.kind) + " (expected 1 box, 2 sphere, 3 cylinder, 4 capsule)");
+      PrimitiveShape p;
+      p.kind = static_cast<ShapeKind>(ws.kind);
+      p.box_size = Vec3(ws.size[0], ws.size[1], ws.size[2]);
+      p.radius = ws.radius;
+      p.length = ws.length;
+      Eigen::Matrix3d Rs;
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) Rs(r, c) = ws.rotation[3 * r + c];
+        p.X_OS.translation()[r] = ws.position[r];
+      }
+      p.X_OS.linear() = Rs;
+      if (p.X_OS.translation().allFinite() && p.X_OS.translation().cwiseAbs().maxCoeff() > kMaxCoordinate)
+        throw InputError(kSource, field + ".position", "a shape placed beyond 1e6 from the obstacle's origin");
+      if (std::max({p.box_size.cwiseAbs().maxCoeff(), std::abs(p.radius), std::abs(p.length)}) > kMaxCoordinate)
+        throw InputError(kSource, field, "a shape larger than 1e6");
+      try {
+        ValidateShape(p, "'" + o.name + "'");
+      } catch (const std::invalid_argument& e) {
+        throw InputError(kSource, field, e.what());
+      }
+      o.shapes.push_back(p);
+    }
     const uint32_t nv = w.vertices._length / 3;
     o.mesh.vertices.resize(nv);
     for (uint32_t k = 0; k < nv; ++k) {

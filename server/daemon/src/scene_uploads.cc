@@ -333,7 +333,8 @@ void Server::Impl::HandleWorldUpdate(Upload u, const adcc_wire_SceneUpload& m) {
   uint64_t bytes = 0;
   for (uint32_t i = 0; i < m.world._length; ++i)
     bytes += sizeof(adcc_wire_WorldObstacle) + 8 * uint64_t{m.world._buffer[i].vertices._length} +
-             4 * uint64_t{m.world._buffer[i].triangles._length};
+             4 * uint64_t{m.world._buffer[i].triangles._length} +
+             sizeof(adcc_wire_WorldShape) * uint64_t{m.world._buffer[i].shapes._length};
   bytes += 257 * uint64_t{m.world_disabled_pairs._length};
   if (bytes > cfg.max_upload_bytes)
     return Reply(u, ErrorCode::kTooLarge,

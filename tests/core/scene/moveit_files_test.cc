@@ -208,20 +208,51 @@ TEST(MoveItScene, MatrixEntriesForLinksWithoutGeometryAreSkipped) {
   EXPECT_NE(log.lines()[0].find("1 allowed_collision_matrix entries"), std::string::npos) << log.lines()[0];
 }
 
-TEST(MoveItScene, PrimitivesAreCircumscribedAndPosedAsWritten) {
+TEST(MoveItScene, PrimitivesAreExactAndPosedAsWritten) {
   const MoveItPlanningScene ps = LoadMoveItPlanningScene(test::DataPath("moveit/scene.yaml"));
   const auto obstacles = MoveItWorldObstacles(ps, Arm().robot);
   ASSERT_EQ(obstacles.size(), 4u);
+  // The cylinder and the sphere as exact solids (shape_msgs: cylinder [height, radius]).
   EXPECT_EQ(obstacles[0].name, "pillar");
-  // A cone and a box in one object, rotated 90 degrees about z: the box's centre lands at
-  // (0, -1.5 + 0.3, 0) in the world.
+  ASSERT_EQ(obstacles[0].shapes.size(), 1u);
+  EXPECT_TRUE(obstacles[0].mesh.empty());
+  EXPECT_EQ(obstacles[0].shapes[0].kind, ShapeKind::kCylinder);
+  EXPECT_DOUBLE_EQ(obstacles[0].shapes[0].radius, 0.05);
+  EXPECT_DOUBLE_EQ(obstacles[0].shapes[0].length, 1.0);
+  EXPECT_TRUE(obstacles[0].shapes[0].X_OS.translation().isApprox(Vec3(0.5, 0.5, 0)));
+  ASSERT_EQ(obstacles[1].shapes.size(), 1u);
+  EXPECT_EQ(obstacles[1].shapes[0].kind, ShapeKind::kSphere);
+  // A cone and a box in one object, rotated 90 degrees about z: the cone tessellated, the box
+  // exact, whose centre lands at (0, -1.5 + 0.3, 0) in the world. Compiled, the object is
+  // triangles (its box tessellated with the cone: one object holds one kind).
   const ObstacleDescription& cb = obstacles[2];
+  ASSERT_EQ(cb.shapes.size(), 1u);
+  EXPECT_FALSE(cb.mesh.empty());
+  EXPECT_TRUE((cb.X_WO * cb.shapes[0].X_OS).translation().isApprox(Vec3(0, -1.2, 0), 1e-6));
   TriangleMesh world = cb.mesh;
+  world.Append(TessellateShape(cb.shapes[0]));
   world.Transform(cb.X_WO);
   Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
   for (const Vec3& v : world.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   EXPECT_NEAR(hi.y(), -1.5 + 0.35, 1e-6);
   EXPECT_EQ(obstacles[3].mesh.num_triangles(), 4u);  // the mesh, as written
+  EXPECT_TRUE(obstacles[3].shapes.empty());
+
+  // Compiled: pillar and ball are objects of shapes, cone_and_box and wedge of triangles.
+  const CompiledScene s = CompileScene(MakeMoveItScene(Arm(), "arm", ps, nullptr, ""));
+  auto object = [&](const char* name) { return s.objects()[s.find_object(name)]; };
+  EXPECT_EQ(object("pillar").shape_count, 1u);
+  EXPECT_EQ(object("ball").shape_count, 1u);
+  EXPECT_EQ(object("cone_and_box").shape_count, 0u);
+  EXPECT_GT(object("cone_and_box").triangle_count, 12u);
+
+  // Asked to, the loader tessellates every primitive (circumscribed), as adcc did before.
+  const auto tessellated = MoveItWorldObstacles(ps, Arm().robot, /*exact_primitives=*/false);
+  for (const ObstacleDescription& o : tessellated) {
+    EXPECT_TRUE(o.shapes.empty()) << o.name;
+    EXPECT_FALSE(o.mesh.empty()) << o.name;
+  }
+  EXPECT_EQ(tessellated[0].mesh.num_triangles(), MakeCylinder(0.05, 1.0).num_triangles());
 }
 
 TEST(Shapes, TheConeContainsEveryPointOfTheTrueCone) {

@@ -6,6 +6,7 @@
 
 #include "adcc/base/errors.h"
 #include "adcc/geometry/shapes.h"
+#include "adcc/scene/scene_compiler.h"
 #include "test_util.h"
 
 namespace adcc {
@@ -51,12 +52,19 @@ TEST(SceneFile, TwoArmsYaml) {
 
   ASSERT_EQ(s.obstacles.size(), 4u);
   EXPECT_EQ(s.obstacles[0].name, "table");
+  // Primitives stay exact solids (LoadOptions::exact_primitives).
   const ObstacleDescription& table = Obstacle(s, "table");
-  EXPECT_EQ(table.mesh.num_triangles(), 12u);
+  ASSERT_EQ(table.shapes.size(), 1u);
+  EXPECT_TRUE(table.mesh.empty());
+  EXPECT_EQ(table.shapes[0].kind, ShapeKind::kBox);
   EXPECT_TRUE(table.X_WO.translation().isApprox(Vec3(0, 0, 0.4)));
-  EXPECT_TRUE(table.mesh.Bounds().second.isApprox(Vec3(0.5, 0.3, 0.025)));
-  EXPECT_EQ(Obstacle(s, "post").mesh.num_triangles(), MakeCylinder(0.05, 1.2).num_triangles());
-  EXPECT_EQ(Obstacle(s, "ball").mesh.num_triangles(), MakeSphere(0.1).num_triangles());
+  EXPECT_TRUE(table.shapes[0].box_size.isApprox(Vec3(1.0, 0.6, 0.05)));
+  ASSERT_EQ(Obstacle(s, "post").shapes.size(), 1u);
+  EXPECT_EQ(Obstacle(s, "post").shapes[0].kind, ShapeKind::kCylinder);
+  EXPECT_DOUBLE_EQ(Obstacle(s, "post").shapes[0].radius, 0.05);
+  EXPECT_DOUBLE_EQ(Obstacle(s, "post").shapes[0].length, 1.2);
+  ASSERT_EQ(Obstacle(s, "ball").shapes.size(), 1u);
+  EXPECT_EQ(Obstacle(s, "ball").shapes[0].kind, ShapeKind::kSphere);
   EXPECT_TRUE(Obstacle(s, "ball").X_WO.isApprox(Pose::Identity()));
   const ObstacleDescription& crate = Obstacle(s, "crate");
   EXPECT_EQ(crate.mesh.num_triangles(), 12u);
@@ -65,6 +73,30 @@ TEST(SceneFile, TwoArmsYaml) {
 
   ASSERT_EQ(s.disabled_pairs.size(), 2u);
   EXPECT_EQ(s.disabled_pairs[0], std::make_pair(std::string("left/link_1"), std::string("table")));
+}
+
+// LoadOptions::exact_primitives = false: every primitive tessellated, circumscribed (as before).
+TEST(SceneFile, PrimitivesTessellatedWhenAskedTo) {
+  LoadOptions o;
+  o.exact_primitives = false;
+  const SceneDescription s = LoadSceneFile(DataPath("scenes/two_arms.yaml"), o);
+  const ObstacleDescription& table = Obstacle(s, "table");
+  EXPECT_TRUE(table.shapes.empty());
+  EXPECT_EQ(table.mesh.num_triangles(), 12u);
+  EXPECT_TRUE(table.mesh.Bounds().second.isApprox(Vec3(0.5, 0.3, 0.025)));
+  EXPECT_EQ(Obstacle(s, "post").mesh.num_triangles(), MakeCylinder(0.05, 1.2).num_triangles());
+  EXPECT_EQ(Obstacle(s, "ball").mesh.num_triangles(), MakeSphere(0.1).num_triangles());
+}
+
+TEST(SceneFile, CapsuleObstacle) {
+  const SceneDescription s = LoadSceneFile(DataPath("scenes/capsule.yaml"));
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  ASSERT_EQ(s.obstacles[0].shapes.size(), 1u);
+  EXPECT_EQ(s.obstacles[0].shapes[0].kind, ShapeKind::kCapsule);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].shapes[0].radius, 0.05);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].shapes[0].length, 0.4);
+  const CompiledScene c = CompileScene(s);
+  EXPECT_EQ(c.objects()[c.find_object("rail")].shape_count, 1u);
 }
 
 TEST(SceneFile, JsonWithTabsAndDefaults) {
@@ -114,7 +146,8 @@ INSTANTIATE_TEST_SUITE_P(
                  {"obstacles[1].name", "duplicate name 'arm'", "robots[0].name"}},
         BadScene{"bad_two_shapes.yaml",
                  {"obstacles[0]",
-                  "expected exactly one of box, cylinder, sphere, mesh, got box, sphere"}},
+                  "expected exactly one of box, cylinder, capsule, sphere, mesh, got box, sphere"}},
+        BadScene{"bad_capsule.yaml", {"obstacles[0].capsule.length", "expected a positive number"}},
         BadScene{"bad_unnamed_robots.yaml", {"robots[0].name", "missing required key 'name'"}},
         BadScene{"bad_missing_mesh.yaml",
                  {"obstacles[0].mesh.file", "mesh file '../meshes/rock.stl' not found"}},

@@ -27,7 +27,7 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
     const flat::RssNode& n2 = v.nb[j];
     if (level < 2) return {std::max(v.BvDistance(n1, n2), floor), i, j, 2};
     ++counters.tri_tests;
-    return {std::max(v.TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child)), floor), i, j, 3};
+    return {std::max(v.ElementDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child)), floor), i, j, 3};
   };
   auto& stack = ws.stack;
   stack.clear();
@@ -167,10 +167,10 @@ double BestFirst(const PairView& v, double rel_err, CheckStats& counters, Distan
                  TrianglePairCache* cache) {
   double ub = std::numeric_limits<double>::infinity();
   int32_t best_a = -1, best_b = -1;
-  if (cache != nullptr && cache->tri_a >= 0 && static_cast<size_t>(cache->tri_a) < v.ta.size() && cache->tri_b >= 0 &&
-      static_cast<size_t>(cache->tri_b) < v.tb.size()) {
+  if (cache != nullptr && cache->tri_a >= 0 && static_cast<size_t>(cache->tri_a) < v.LeavesA() && cache->tri_b >= 0 &&
+      static_cast<size_t>(cache->tri_b) < v.LeavesB()) {
     ++counters.tri_tests;
-    ub = v.TriDistance(cache->tri_a, cache->tri_b);
+    ub = v.ElementDistance(cache->tri_a, cache->tri_b);
     best_a = cache->tri_a;
     best_b = cache->tri_b;
   }
@@ -194,7 +194,7 @@ double BestFirst(const PairView& v, double rel_err, CheckStats& counters, Distan
       ++counters.tri_tests;
       const auto t1 = static_cast<int32_t>(flat::LeafTriangle(n1.child));
       const auto t2 = static_cast<int32_t>(flat::LeafTriangle(n2.child));
-      const double dt = v.TriDistance(t1, t2);
+      const double dt = v.ElementDistance(t1, t2);
       if (dt < ub) {
         ub = dt;
         best_a = t1;

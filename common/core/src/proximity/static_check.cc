@@ -1,10 +1,13 @@
 #include "adcc/proximity/static_check.h"
 
 #include <fcl/math/bv/OBB.h>
+
+#include <optional>
 #include <fcl/narrowphase/detail/traversal/collision/intersect.h>
 
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/proximity/detail/flat_access.h"
+#include "adcc/proximity/detail/pair_view.h"
 
 namespace adcc {
 
@@ -15,8 +18,10 @@ bool ObbCollide(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& 
   const auto na = scene.obb_nodes(oa), nb = scene.obb_nodes(ob);
   const auto va = scene.vertices(oa), vb = scene.vertices(ob);
   const auto ta = scene.triangles(oa), tb = scene.triangles(ob);
+  const auto sa = scene.shapes(oa), sb = scene.shapes(ob);
   const Mat3 R_AB = X_AB.linear();
   const Vec3 p_AB = X_AB.translation();
+  std::optional<internal::PairView> view;  // for shape leaves, made once
   stack.clear();
   stack.emplace_back(0, 0);
   while (!stack.empty()) {
@@ -31,6 +36,17 @@ bool ObbCollide(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& 
     const Mat3 B = R1.transpose() * R_AB * internal::Axes(n2.axis);
     const Vec3 T = R1.transpose() * (R_AB * AsVec3(n2.center) + p_AB - AsVec3(n1.center));
     if (fcl::obbDisjoint(B, T, Vec3(AsVec3(n1.extent)), Vec3(AsVec3(n2.extent)))) continue;
+    if (leaf1 && leaf2 && (!sa.empty() || !sb.empty())) {
+      // A shape on either side: overlap when the shape's lower bound (shape_distance.h) is
+      // within rounding of 0, the slack as in PairView. Sound: overlapping sets have every gap
+      // <= 0.
+      ++counters.tri_tests;
+      const double scale = p_AB.norm() + AsVec3(n1.center).norm() + AsVec3(n2.center).norm() + n1.size + n2.size;
+      if (!view) view.emplace(scene, a, b, X_AB);
+      if (view->ElementDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child)) <= DistanceSlack(scale))
+        return true;
+      continue;
+    }
     if (leaf1 && leaf2) {
       ++counters.tri_tests;
       const auto& t1 = ta[flat::LeafTriangle(n1.child)];

@@ -1,5 +1,6 @@
 // Stage 2 of the scene compiler (internal/scene_build.h): objects, their geometry, hierarchies
 // and motion terms.
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,80 @@ void AddObject(SceneBuild& b, const std::string& name, int32_t frame, flat::Obje
   o.node_alpha_begin = static_cast<uint32_t>(b.out.node_alpha.size());
   b.out.node_alpha.insert(b.out.node_alpha.end(), motion.node_alpha.begin(), motion.node_alpha.end());
   b.out.objects.push_back(o);
+}
+
+namespace {
+
+flat::ShapeRecord ShapeRecordOf(const PrimitiveShape& s, const Pose& X_WS) {
+  flat::ShapeRecord r{};
+  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r.axis) = X_WS.linear();
+  Eigen::Map<Vec3>(r.center) = X_WS.translation();
+  Eigen::Map<Vec3>(r.half) = s.HalfExtents();
+  r.kind = static_cast<int32_t>(s.kind);
+  r.radius = s.kind == ShapeKind::kBox ? 0.0 : s.radius;
+  r.half_length = (s.kind == ShapeKind::kCylinder || s.kind == ShapeKind::kCapsule) ? 0.5 * s.length : 0.0;
+  return r;
+}
+
+// An obstacle of shapes, in the world frame: its ShapeRecords and their hierarchies. A fixed
+// obstacle has no motion terms; its spheres come from the shapes' box corners, whose hull
+// contains every shape.
+void AddShapeObject(SceneBuild& b, const ObstacleDescription& ob, const std::string& source) {
+  flat::ObjectRecord o{};
+  o.name = b.out.strings.Add(ob.name);
+  o.frame = 0;
+  o.kind = static_cast<int32_t>(flat::ObjectKind::kFixedObstacle);
+  o.robot = -1;
+  o.shape_begin = static_cast<uint32_t>(b.out.shapes.size());
+  o.shape_count = static_cast<uint32_t>(ob.shapes.size());
+  std::vector<Vec3> corners;
+  for (size_t k = 0; k < ob.shapes.size(); ++k) {
+    const std::string what = "shapes[" + std::to_string(k) + "]";
+    try {
+      ValidateShape(ob.shapes[k], what);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(source, "obstacle '" + ob.name + "'", e.what());
+    }
+    b.out.shapes.push_back(ShapeRecordOf(ob.shapes[k], ob.X_WO * ob.shapes[k].X_OS));
+    for (const Vec3& p : ShapeCorners(b.out.shapes.back())) corners.push_back(p);
+  }
+  if (!ob.X_WO.matrix().allFinite()) throw InputError(source, "obstacle '" + ob.name + "'", "non-finite pose");
+  std::vector<flat::RssNode> rss;
+  std::vector<flat::ObbNode> obb;
+  BuildShapeHierarchies(std::span<const flat::ShapeRecord>(b.out.shapes).subspan(o.shape_begin), rss, obb);
+  o.rss_begin = static_cast<uint32_t>(b.out.rss.size());
+  o.rss_count = static_cast<uint32_t>(rss.size());
+  b.out.rss.insert(b.out.rss.end(), rss.begin(), rss.end());
+  o.obb_begin = static_cast<uint32_t>(b.out.obb.size());
+  o.obb_count = static_cast<uint32_t>(obb.size());
+  b.out.obb.insert(b.out.obb.end(), obb.begin(), obb.end());
+  const ObjectMotion motion = ComputeObjectMotion(b.tree(), corners, rss, 0);
+  Eigen::Map<Vec3>(o.sphere_center) = motion.tight.center;
+  o.sphere_radius = motion.tight.radius;
+  o.motion_begin = static_cast<uint32_t>(b.out.motion.size());
+  Eigen::Map<Vec3>(o.swept_center) = motion.swept.center;
+  o.swept_radius = motion.swept.radius;
+  o.node_alpha_begin = static_cast<uint32_t>(b.out.node_alpha.size());
+  b.out.objects.push_back(o);
+}
+
+}  // namespace
+
+void AddFixedObstacle(SceneBuild& b, const ObstacleDescription& ob, const std::string& source) {
+  const std::string el = "obstacle '" + ob.name + "'";
+  if (ob.mesh.empty() && ob.shapes.empty()) throw InputError(source, el, "obstacle has no triangles or shapes");
+  if (ob.mesh.empty()) return AddShapeObject(b, ob, source);
+  TriangleMesh world_mesh = ob.mesh;
+  for (size_t k = 0; k < ob.shapes.size(); ++k) {
+    try {
+      ValidateShape(ob.shapes[k], "shapes[" + std::to_string(k) + "]");
+    } catch (const std::invalid_argument& e) {
+      throw InputError(source, el, e.what());
+    }
+    world_mesh.Append(TessellateShape(ob.shapes[k]));
+  }
+  world_mesh.Transform(ob.X_WO);
+  AddObject(b, ob.name, 0, flat::ObjectKind::kFixedObstacle, -1, world_mesh, source);
 }
 
 }  // namespace adcc::internal

@@ -1,6 +1,7 @@
 #include <stdexcept>
 #include "adcc/scene/compiled_scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "adcc/base/errors.h"
+#include "adcc/geometry/primitive_shape.h"
 #include "adcc/base/format.h"
 #include "adcc/scene/detail/checksum.h"
 
@@ -59,6 +61,7 @@ void CompiledScene::Validate(std::span<const std::byte> bytes) {
   CheckSection<flat::CellTreeRecord>(h, flat::kCellTrees, n, "cell trees");
   CheckSection<flat::CellDim>(h, flat::kCellDims, n, "cell dims");
   CheckSection<flat::CellNode>(h, flat::kCellNodes, n, "cell nodes");
+  CheckSection<flat::ShapeRecord>(h, flat::kShapes, n, "shapes");
 
   // Every index must stay in range, so that a corrupt or hostile blob cannot make a query
   // read out of bounds. The checksum catches accidents; this catches everything else.
@@ -90,14 +93,29 @@ void CompiledScene::Validate(std::span<const std::byte> bytes) {
         !range_ok(o.triangle_begin, o.triangle_count, sec[flat::kTriangles].count) ||
         !range_ok(o.rss_begin, o.rss_count, sec[flat::kRssNodes].count) ||
         !range_ok(o.obb_begin, o.obb_count, sec[flat::kObbNodes].count) ||
-        !range_ok(o.motion_begin, o.motion_count, sec[flat::kMotionTerms].count))
+        !range_ok(o.motion_begin, o.motion_count, sec[flat::kMotionTerms].count) ||
+        !range_ok(o.shape_begin, o.shape_count, sec[flat::kShapes].count))
       Fail("object ranges out of range");
-    if (o.triangle_count == 0 || o.rss_count == 0 || o.obb_count == 0) Fail("object without geometry");
+    // Triangles or shapes, never both (the leaves index one or the other).
+    const uint32_t leaves = o.shape_count > 0 ? o.shape_count : o.triangle_count;
+    if (leaves == 0 || o.rss_count == 0 || o.obb_count == 0) Fail("object without geometry");
+    if (o.shape_count > 0 && (o.triangle_count > 0 || o.vertex_count > 0)) Fail("object with triangles and shapes");
+    if (o.shape_count > 0 && o.kind != static_cast<int32_t>(flat::ObjectKind::kFixedObstacle))
+      Fail("shapes on an object that moves");
+    for (const auto& sh : s.shapes(o)) {
+      const bool finite = std::isfinite(sh.radius) && std::isfinite(sh.half_length) &&
+                          std::all_of(std::begin(sh.axis), std::end(sh.axis), [](double x) { return std::isfinite(x); }) &&
+                          std::all_of(std::begin(sh.center), std::end(sh.center), [](double x) { return std::isfinite(x); }) &&
+                          std::all_of(std::begin(sh.half), std::end(sh.half), [](double x) { return std::isfinite(x) && x >= 0.0; });
+      if (sh.kind < static_cast<int32_t>(ShapeKind::kBox) || sh.kind > static_cast<int32_t>(ShapeKind::kCapsule) ||
+          !finite || sh.radius < 0.0 || sh.half_length < 0.0)
+        Fail("bad shape record");
+    }
     for (const auto& t : s.triangles(o))
       for (uint32_t v : t.v)
         if (v >= o.vertex_count) Fail("triangle vertex out of range");
     auto check_child = [&](int32_t c, uint32_t count) {
-      if (flat::IsLeaf(c) ? flat::LeafTriangle(c) >= o.triangle_count : static_cast<uint64_t>(c) + 1 >= count)
+      if (flat::IsLeaf(c) ? flat::LeafTriangle(c) >= leaves : static_cast<uint64_t>(c) + 1 >= count)
         Fail("bvh child out of range");
     };
     for (const auto& nd : s.rss_nodes(o)) check_child(nd.child, o.rss_count);
@@ -284,6 +302,21 @@ CompiledScene LoadCompiledScene(const std::string& path) {
   } catch (const BlobError& e) {
     throw BlobError(path, "", e.what());
   }
+}
+
+}  // namespace adcc
+
+namespace adcc {
+
+PrimitiveShape ShapeOfRecord(const flat::ShapeRecord& s) {
+  PrimitiveShape p;
+  p.kind = static_cast<ShapeKind>(s.kind);
+  p.box_size = 2.0 * AsVec3(s.half);
+  p.radius = s.radius;
+  p.length = 2.0 * s.half_length;
+  p.X_OS.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s.axis);
+  p.X_OS.translation() = AsVec3(s.center);
+  return p;
 }
 
 }  // namespace adcc

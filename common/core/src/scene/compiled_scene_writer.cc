@@ -61,6 +61,7 @@ CompiledScene WriteCompiledScene(const SceneSections& b, std::string_view name, 
     Place(blob, size, h, flat::kTriangles, b.triangles);
     Place(blob, size, h, flat::kRssNodes, b.rss);
     Place(blob, size, h, flat::kObbNodes, b.obb);
+    Place(blob, size, h, flat::kShapes, b.shapes);
     Place(blob, size, h, flat::kMotionTerms, b.motion);
     Place(blob, size, h, flat::kPairs, b.pairs);
     Place(blob, size, h, flat::kNodeAlphas, b.node_alpha);

@@ -68,7 +68,9 @@ class MoveItParser : public internal::YamlFields {
     return f;
   }
 
-  TriangleMesh Primitive(const YAML::Node& n, const std::string& field) const {
+  // A shape_msgs/SolidPrimitive: a box, sphere or cylinder as an exact shape (true), a cone as
+  // its circumscribed tessellation in `cone` (false).
+  bool Primitive(const YAML::Node& n, const std::string& field, PrimitiveShape& shape, TriangleMesh& cone) const {
     CheckKeys(n, field, {"type", "dimensions"});
     const YAML::Node t = Require(n, "type", field);
     if (!t.IsScalar()) Expected(field + ".type", t, "a primitive type");
@@ -89,16 +91,22 @@ class MoveItParser : public internal::YamlFields {
     };
     if (type == "box") {
       const auto v = dims(3, "3 sizes [x, y, z]");
-      return MakeBox(Vec3(v[0], v[1], v[2]));
+      shape = PrimitiveShape::Box(Vec3(v[0], v[1], v[2]));
+      return true;
     }
-    if (type == "sphere") return MakeSphere(dims(1, "1 radius [r]")[0]);
+    if (type == "sphere") {
+      shape = PrimitiveShape::Sphere(dims(1, "1 radius [r]")[0]);
+      return true;
+    }
     if (type == "cylinder") {
       const auto v = dims(2, "[height, radius]");
-      return MakeCylinder(v[1], v[0]);
+      shape = PrimitiveShape::Cylinder(v[1], v[0]);
+      return true;
     }
     if (type == "cone") {
       const auto v = dims(2, "[height, radius]");
-      return MakeCone(v[1], v[0]);
+      cone = MakeCone(v[1], v[0]);
+      return false;
     }
     Fail(field + ".type", t, "unknown primitive type '" + t.Scalar() + "' (expected box, sphere, cylinder or cone)");
   }
@@ -158,11 +166,18 @@ class MoveItParser : public internal::YamlFields {
              std::to_string(poses.size()) + " poses for " + std::to_string(shapes.size()) + " " + kind);
       for (size_t i = 0; i < shapes.size(); ++i) {
         const std::string f = At(Join(field, kind), i);
-        const TriangleMesh shape = prim ? Primitive(shapes[i], f) : Mesh(shapes[i], f);
-        o.mesh.Append(shape, ParsePose(poses[i], At(Join(field, poses_key), i)));
+        const Pose X = ParsePose(poses[i], At(Join(field, poses_key), i));
+        PrimitiveShape shape;
+        TriangleMesh mesh;
+        if (prim && Primitive(shapes[i], f, shape, mesh)) {
+          shape.X_OS = X;
+          o.shapes.push_back(shape);
+        } else {
+          o.mesh.Append(prim ? mesh : Mesh(shapes[i], f), X);
+        }
       }
     }
-    if (o.mesh.empty()) Fail(field, n, "collision object '" + o.id + "' has no primitives or meshes");
+    if (o.mesh.empty() && o.shapes.empty()) Fail(field, n, "collision object '" + o.id + "' has no primitives or meshes");
     return o;
   }
 
@@ -392,7 +407,8 @@ bool IsPlanningFrame(const std::string& frame, const MoveItPlanningScene& scene)
 
 }  // namespace
 
-std::vector<ObstacleDescription> MoveItWorldObstacles(const MoveItPlanningScene& scene, const RobotDescription& robot) {
+std::vector<ObstacleDescription> MoveItWorldObstacles(const MoveItPlanningScene& scene, const RobotDescription& robot,
+                                                      bool exact_primitives) {
   std::vector<ObstacleDescription> out;
   std::set<std::string> ids;
   for (size_t i = 0; i < scene.world.size(); ++i) {
@@ -415,6 +431,10 @@ std::vector<ObstacleDescription> MoveItWorldObstacles(const MoveItPlanningScene&
     ob.name = o.id;
     ob.mesh = o.mesh;
     ob.X_WO = o.X_FO;
+    if (exact_primitives)
+      ob.shapes = o.shapes;
+    else
+      for (const PrimitiveShape& sh : o.shapes) ob.mesh.Append(TessellateShape(sh));
     out.push_back(std::move(ob));
   }
   return out;
@@ -466,7 +486,9 @@ SceneDescription MakeMoveItScene(const MoveItRobot& robot, const std::string& gr
       throw SceneFileError(attach_source, field + ".object.id", "the name '" + a.object.id + "' is taken");
     LinkDescription link;
     link.name = a.object.id;
+    // Robot links are triangles: an attached object's primitives are tessellated (circumscribed).
     link.collision = a.object.mesh;
+    for (const PrimitiveShape& sh : a.object.shapes) link.collision.Append(TessellateShape(sh));
     link.collision.Transform(a.object.X_FO);
     JointDescription joint;
     joint.name = "attached:" + a.object.id;
@@ -485,7 +507,7 @@ SceneDescription MakeMoveItScene(const MoveItRobot& robot, const std::string& gr
   SceneDescription out;
   out.name = scene.name.empty() ? inst.robot.name : scene.name;
   out.source = scene.source;
-  out.obstacles = MoveItWorldObstacles(scene, inst.robot);
+  out.obstacles = MoveItWorldObstacles(scene, inst.robot, options.exact_primitives);
 
   // The allowed collision matrix: MoveIt's full matrix replaces the SRDF's, so an entry that
   // says "not allowed" checks a pair the SRDF disabled (checking more is always sound).

@@ -52,12 +52,9 @@ CompiledScene CompileScene(const SceneDescription& scene, const CompileOptions& 
                         scene.robots[robot].robot.source);
   }
   for (const auto& ob : scene.obstacles) {
-    const std::string el = "obstacle '" + ob.name + "'";
-    if (ob.mesh.empty()) throw InputError(scene.source, el, "obstacle has no triangles");
-    if (!object_names.insert(ob.name).second) throw InputError(scene.source, el, "duplicate object name");
-    TriangleMesh world_mesh = ob.mesh;
-    world_mesh.Transform(ob.X_WO);
-    internal::AddObject(b, ob.name, 0, flat::ObjectKind::kFixedObstacle, -1, world_mesh, scene.source);
+    if (!object_names.insert(ob.name).second)
+      throw InputError(scene.source, "obstacle '" + ob.name + "'", "duplicate object name");
+    internal::AddFixedObstacle(b, ob, scene.source);
   }
   if (b.out.objects.empty()) throw InputError(scene.source, "", "the scene has no collision geometry");
 

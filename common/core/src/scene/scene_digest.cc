@@ -26,6 +26,16 @@ class Bytes {
     U64(m.triangles.size());
     for (const auto& t : m.triangles) Raw(t.data(), sizeof t);
   }
+  void Shapes(const std::vector<PrimitiveShape>& shapes) {
+    U64(shapes.size());
+    for (const PrimitiveShape& sh : shapes) {
+      U64(static_cast<uint64_t>(sh.kind));
+      for (int k = 0; k < 3; ++k) F64(sh.box_size[k]);
+      F64(sh.radius);
+      F64(sh.length);
+      Pose3(sh.X_OS);
+    }
+  }
   void Pairs(const std::vector<std::pair<std::string, std::string>>& pairs) {
     U64(pairs.size());
     for (const auto& [a, b] : pairs) {
@@ -84,6 +94,7 @@ SceneId DescriptionDigest(const SceneDescription& scene) {
     b.Str(o.name);
     b.Mesh(o.mesh);
     b.Pose3(o.X_WO);
+    b.Shapes(o.shapes);
   }
   b.Pairs(scene.disabled_pairs);
   b.U64(scene.exclude_adjacent);

@@ -118,29 +118,37 @@ RobotInstance SceneParser::ParseRobot(const YAML::Node& n, const std::string& fi
 }
 
 ObstacleDescription SceneParser::ParseObstacle(const YAML::Node& n, const std::string& field) {
-  CheckKeys(n, field, {"name", "box", "cylinder", "sphere", "mesh", "pose"});
+  CheckKeys(n, field, {"name", "box", "cylinder", "capsule", "sphere", "mesh", "pose"});
   ObstacleDescription ob;
   ob.name = Text(Require(n, "name", field), field + ".name");
   Name(ob.name, field + ".name", n["name"]);
   std::string shapes;
   int count = 0;
-  for (const char* k : {"box", "cylinder", "sphere", "mesh"})
+  for (const char* k : {"box", "cylinder", "capsule", "sphere", "mesh"})
     if (n[k]) shapes += (count++ ? ", " : "") + std::string(k);
   if (count != 1)
     Fail(field, n,
-         "expected exactly one of box, cylinder, sphere, mesh, got " + (count ? shapes : "none"));
+         "expected exactly one of box, cylinder, capsule, sphere, mesh, got " + (count ? shapes : "none"));
+  // Primitives stay exact shapes (LoadOptions::exact_primitives), or are tessellated.
+  auto primitive = [&](const PrimitiveShape& sh) {
+    if (options_.exact_primitives)
+      ob.shapes.push_back(sh);
+    else
+      ob.mesh = TessellateShape(sh);
+  };
   if (n["box"]) {
-    ob.mesh = MakeBox(Vector3(n["box"], field + ".box", /*positive=*/true));
-  } else if (n["cylinder"]) {
-    const std::string f = field + ".cylinder";
-    CheckKeys(n["cylinder"], f, {"radius", "length"});
-    const double r = Positive(Require(n["cylinder"], "radius", f), f + ".radius");
-    const double l = Positive(Require(n["cylinder"], "length", f), f + ".length");
-    ob.mesh = MakeCylinder(r, l);
+    primitive(PrimitiveShape::Box(Vector3(n["box"], field + ".box", /*positive=*/true)));
+  } else if (n["cylinder"] || n["capsule"]) {
+    const char* key = n["cylinder"] ? "cylinder" : "capsule";
+    const std::string f = field + "." + key;
+    CheckKeys(n[key], f, {"radius", "length"});
+    const double r = Positive(Require(n[key], "radius", f), f + ".radius");
+    const double l = Positive(Require(n[key], "length", f), f + ".length");
+    primitive(n["cylinder"] ? PrimitiveShape::Cylinder(r, l) : PrimitiveShape::Capsule(r, l));
   } else if (n["sphere"]) {
     const std::string f = field + ".sphere";
     CheckKeys(n["sphere"], f, {"radius"});
-    ob.mesh = MakeSphere(Positive(Require(n["sphere"], "radius", f), f + ".radius"));
+    primitive(PrimitiveShape::Sphere(Positive(Require(n["sphere"], "radius", f), f + ".radius")));
   } else {
     const std::string f = field + ".mesh";
     CheckKeys(n["mesh"], f, {"file", "scale"});

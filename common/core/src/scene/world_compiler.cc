@@ -41,6 +41,7 @@ CompiledScene CompileWorld(const CompiledScene& robot, const WorldDescription& w
   s.triangles = Copy(robot.raw_section<flat::Triangle>(flat::kTriangles));
   s.rss = Copy(robot.raw_section<flat::RssNode>(flat::kRssNodes));
   s.obb = Copy(robot.raw_section<flat::ObbNode>(flat::kObbNodes));
+  s.shapes = Copy(robot.raw_section<flat::ShapeRecord>(flat::kShapes));
   s.motion = Copy(robot.raw_section<flat::MotionTerm>(flat::kMotionTerms));
   s.node_alpha = Copy(robot.raw_section<double>(flat::kNodeAlphas));
   s.cell_dims = Copy(robot.raw_section<flat::CellDim>(flat::kCellDims));
@@ -60,12 +61,8 @@ CompiledScene CompileWorld(const CompiledScene& robot, const WorldDescription& w
   for (size_t i = 0; i < s.objects.size(); ++i) names.insert(std::string(robot.object_name(i)));
   const auto first_obstacle = static_cast<uint32_t>(s.objects.size());
   for (const ObstacleDescription& ob : world.obstacles) {
-    const std::string el = "obstacle '" + ob.name + "'";
-    if (ob.mesh.empty()) throw InputError(source, el, "obstacle has no triangles");
-    if (!names.insert(ob.name).second) throw InputError(source, el, "duplicate object name");
-    TriangleMesh world_mesh = ob.mesh;
-    world_mesh.Transform(ob.X_WO);
-    internal::AddObject(b, ob.name, 0, flat::ObjectKind::kFixedObstacle, -1, world_mesh, source);
+    if (!names.insert(ob.name).second) throw InputError(source, "obstacle '" + ob.name + "'", "duplicate object name");
+    internal::AddFixedObstacle(b, ob, source);
   }
   std::set<std::pair<uint32_t, uint32_t>> disabled;
   internal::DisablePairsByName(s, world.disabled_pairs, source, disabled);

@@ -29,13 +29,15 @@ class WorldMessage {
   std::vector<adcc_wire_WorldObstacle> obstacles_;
   std::vector<std::vector<double>> vertices_;
   std::vector<std::vector<uint32_t>> triangles_;
+  std::vector<std::vector<adcc_wire_WorldShape>> shapes_;
   std::vector<std::array<char, 257>> pairs_;
 };
 
 /// The world of upload `m`. Peers are not trusted: throws InputError naming the field and its
 /// index ("world[3].triangles[12]") for a non-finite number, a rotation that is not one
 /// (orthonormal, determinant +1), a vertex or triangle list whose length is not a multiple of 3, a triangle
-/// index out of range, an obstacle without triangles or without a name, or an odd pair list.
+/// index out of range, an obstacle without triangles or shapes or without a name, a shape of an
+/// unknown kind or with a size that is not positive, or an odd pair list.
 WorldDescription WorldFromWire(const adcc_wire_SceneUpload& m);
 
 /// Whether `m` is a world update rather than a bundle upload.

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "adcc/base/types.h"
+#include "adcc/geometry/primitive_shape.h"
 #include "adcc/scene/flat_layout.h"
 #include "adcc/scene/scene_id.h"
 
@@ -75,6 +76,10 @@ class CompiledScene {
   }
   std::span<const flat::ObbNode> obb_nodes(const flat::ObjectRecord& o) const {
     return section<flat::ObbNode>(flat::kObbNodes).subspan(o.obb_begin, o.obb_count);
+  }
+  /// An object's primitive shapes (empty for an object of triangles).
+  std::span<const flat::ShapeRecord> shapes(const flat::ObjectRecord& o) const {
+    return section<flat::ShapeRecord>(flat::kShapes).subspan(o.shape_begin, o.shape_count);
   }
   /// Motion terms of every object together (an object's start at ObjectRecord::motion_begin).
   size_t motion_term_count() const { return section<flat::MotionTerm>(flat::kMotionTerms).size(); }
@@ -156,5 +161,8 @@ inline flat::Rigid ToRigid(const Pose& P) {
   return X;
 }
 inline Eigen::Map<const Vec3> AsVec3(const double* p) { return Eigen::Map<const Vec3>(p); }
+
+/// A compiled shape as a description (X_OS: its pose in its object's frame).
+PrimitiveShape ShapeOfRecord(const flat::ShapeRecord& s);
 
 }  // namespace adcc

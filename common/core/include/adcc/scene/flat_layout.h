@@ -15,8 +15,9 @@
 namespace adcc::flat {
 
 inline constexpr char kMagic[8] = {'A', 'D', 'C', 'C', 'S', 'C', 'N', '1'};
-inline constexpr uint32_t kVersion = 6;  ///< 3: certified pair pruning; 4: culled pairs kept after the pruned ones;
-                                         ///< 5: cell certificates; 6: the word-wise checksum (detail/checksum.h)
+inline constexpr uint32_t kVersion = 7;  ///< 3: certified pair pruning; 4: culled pairs kept after the pruned ones;
+                                         ///< 5: cell certificates; 6: the word-wise checksum (detail/checksum.h);
+                                         ///< 7: primitive shapes (ShapeRecord)
 inline constexpr size_t kSectionAlign = 64;  ///< every section starts on a cache line
 
 /// A rigid transform X = [R | t], R row-major.
@@ -85,6 +86,9 @@ struct ObjectRecord {
   uint32_t triangle_begin, triangle_count;  ///< Triangles section
   uint32_t rss_begin, rss_count;            ///< RssNodes section; node 0 of the range is the root
   uint32_t obb_begin, obb_count;            ///< ObbNodes section
+  /// Shapes section. An object has triangles or shapes, never both: with shapes, its BVH
+  /// leaves hold shape indices (relative to shape_begin) and it has no vertices or triangles.
+  uint32_t shape_begin, shape_count;
   uint32_t motion_begin, motion_count;      ///< MotionTerms section (Lemma 2)
   double sphere_center[3];  ///< tight enclosing sphere, in the object's frame
   double sphere_radius;
@@ -103,8 +107,8 @@ struct Triangle {
 };
 
 /// BVH child link shared by both hierarchies: `child >= 0` is an internal node whose
-/// children are `child` and `child + 1`; `child < 0` is a leaf holding triangle
-/// `-(child + 1)`. Both are relative to the object's ranges.
+/// children are `child` and `child + 1`; `child < 0` is a leaf holding triangle (or, in an
+/// object with shapes, shape) `-(child + 1)`. Both are relative to the object's ranges.
 inline constexpr bool IsLeaf(int32_t child) { return child < 0; }
 inline constexpr uint32_t LeafTriangle(int32_t child) { return static_cast<uint32_t>(-(child + 1)); }
 
@@ -117,6 +121,21 @@ struct RssNode {
   double r;
   double size;      ///< FCL's RSS::size(), to choose which BV to descend
   int32_t child;
+  int32_t reserved;
+};
+
+/// A solid primitive kept exact (geometry/primitive_shape.h): `kind` is adcc::ShapeKind. In
+/// its own frame S (placed by `axis`, `center` in the object frame) it is centred at the
+/// origin: a box of half sizes `half`; a sphere of `radius`; a cylinder of `radius` between
+/// z = -half_length and +half_length; a capsule, the points within `radius` of the segment
+/// z in [-half_length, half_length].
+struct ShapeRecord {
+  double axis[9];    ///< row-major R_OS (columns: the shape's axes in the object frame)
+  double center[3];  ///< p_OS
+  double half[3];    ///< half extents of the shape's tight box in S
+  double radius;
+  double half_length;
+  int32_t kind;
   int32_t reserved;
 };
 
@@ -195,6 +214,7 @@ enum Section : uint32_t {
   kCellTrees,   ///< one CellTreeRecord per PairRecord
   kCellDims,
   kCellNodes,
+  kShapes,      ///< ShapeRecords of objects with shapes
   kNumSections
 };
 
@@ -252,6 +272,7 @@ ADCC_FLAT_RECORD(Vertex);
 ADCC_FLAT_RECORD(Triangle);
 ADCC_FLAT_RECORD(RssNode);
 ADCC_FLAT_RECORD(ObbNode);
+ADCC_FLAT_RECORD(ShapeRecord);
 ADCC_FLAT_RECORD(MotionTerm);
 ADCC_FLAT_RECORD(PairRecord);
 ADCC_FLAT_RECORD(CellTreeRecord);

@@ -23,6 +23,10 @@ struct LoadOptions {
   std::vector<std::string> package_paths;
   /// Roots searched last, after the URDF's own ancestors (the CLI puts ROS_PACKAGE_PATH here).
   std::vector<std::string> fallback_package_paths;
+  /// Obstacles' boxes, spheres, cylinders and capsules stay exact shapes in the compiled scene
+  /// (issue 32); false tessellates them, circumscribed (geometry/shapes.h), as adcc did before.
+  /// Robot links and attached objects are triangles either way.
+  bool exact_primitives = true;
 };
 
 /// For applications: the ADCC_SHARED_MODELS environment variable when set and non-empty, else

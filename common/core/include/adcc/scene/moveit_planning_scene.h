@@ -24,13 +24,14 @@
 
 namespace adcc {
 
-/// A moveit_msgs/CollisionObject: its primitives and meshes merged into one mesh in the
-/// object's frame (primitives tessellated circumscribed, geometry/shapes.h), and the object's
-/// pose in the frame it was given in (header.frame_id).
+/// A moveit_msgs/CollisionObject: its boxes, spheres and cylinders as exact shapes, its meshes
+/// and cones merged into one mesh (cones tessellated circumscribed, geometry/shapes.h), both in
+/// the object's frame, and the object's pose in the frame it was given in (header.frame_id).
 struct MoveItCollisionObject {
   std::string id;
   std::string frame_id;  ///< "" = the planning frame
-  TriangleMesh mesh;
+  TriangleMesh mesh;                   ///< meshes and cones (tessellated), in the object frame O
+  std::vector<PrimitiveShape> shapes;  ///< boxes, spheres and cylinders, exact, in O
   Pose X_FO = Pose::Identity();
 };
 
@@ -84,6 +85,7 @@ SceneDescription MakeMoveItScene(const MoveItRobot& robot, const std::string& gr
 
 /// The obstacles of a planning scene's world in the world frame (one per collision object,
 /// named by id): what a world update replaces (scene/world_update.h).
-std::vector<ObstacleDescription> MoveItWorldObstacles(const MoveItPlanningScene& scene, const RobotDescription& robot);
+std::vector<ObstacleDescription> MoveItWorldObstacles(const MoveItPlanningScene& scene, const RobotDescription& robot,
+                                                      bool exact_primitives = true);
 
 }  // namespace adcc

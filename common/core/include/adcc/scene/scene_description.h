@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "adcc/base/types.h"
+#include "adcc/geometry/primitive_shape.h"
 #include "adcc/geometry/triangle_mesh.h"
 #include "adcc/scene/joint_type.h"
 
@@ -55,10 +56,13 @@ struct RobotInstance {
   bool moving_obstacle = false;  ///< a driven obstacle rather than a robot (same mechanics)
 };
 
+/// A fixed obstacle: triangles, or solid primitives kept exact (or both, and then the compiler
+/// tessellates the primitives into the mesh: a compiled object holds one kind).
 struct ObstacleDescription {
   std::string name;
   TriangleMesh mesh;  ///< in the obstacle frame O
   Pose X_WO = Pose::Identity();
+  std::vector<PrimitiveShape> shapes;  ///< in the obstacle frame O
 };
 
 struct SceneDescription {

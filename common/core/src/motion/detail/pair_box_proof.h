@@ -41,10 +41,16 @@ class PairBoxProof {
     q_.resize(static_cast<Eigen::Index>(dofs.size()));
     for (size_t k = 0; k < dofs.size(); ++k) q_[k] = 0.5 * (dofs[k].lower + dofs[k].upper);
     travel_.assign(dofs.size(), 0.0);
-    const auto& v0a = scene.vertices(scene.objects()[pr_.a])[0].p;
-    const auto& v0b = scene.vertices(scene.objects()[pr_.b])[0].p;
-    va_ = Vec3(v0a[0], v0a[1], v0a[2]);
-    vb_ = Vec3(v0b[0], v0b[1], v0b[2]);
+    // A point of each object (a vertex, or a solid shape's centre): their distance is an upper
+    // bound on the objects'.
+    auto point_of = [&](uint32_t o) {
+      const flat::ObjectRecord& rec = scene.objects()[o];
+      if (rec.shape_count > 0) return internal::ShapeCenter(scene.shapes(rec)[0]);
+      const auto& v = scene.vertices(rec)[0].p;
+      return Vec3(v[0], v[1], v[2]);
+    };
+    va_ = point_of(pr_.a);
+    vb_ = point_of(pr_.b);
     lambda_a_.Size(scene.rss_nodes(scene.objects()[pr_.a]).size());
     lambda_b_.Size(scene.rss_nodes(scene.objects()[pr_.b]).size());
   }

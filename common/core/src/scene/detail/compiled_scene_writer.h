@@ -38,6 +38,7 @@ struct SceneSections {
   std::vector<flat::Triangle> triangles;
   std::vector<flat::RssNode> rss;
   std::vector<flat::ObbNode> obb;
+  std::vector<flat::ShapeRecord> shapes;
   std::vector<flat::MotionTerm> motion;
   std::vector<flat::PairRecord> pairs;
   std::vector<double> node_alpha;  ///< per RSS node of moving objects, per motion term

@@ -46,6 +46,11 @@ FrameIndex AddRobot(SceneBuild& b, const RobotInstance& inst, int32_t robot_inde
 /// Adds an object with `mesh` (in frame `frame`), its hierarchies and its motion terms.
 void AddObject(SceneBuild& b, const std::string& name, int32_t frame, flat::ObjectKind kind, int32_t robot,
                const TriangleMesh& mesh, const std::string& source);
+/// Adds a fixed obstacle (world frame) as CompileScene and CompileWorld do: its shapes kept exact
+/// (an object of shapes), or its mesh; an obstacle with both has its shapes tessellated into the
+/// mesh (an object holds triangles or shapes, not both). InputError naming `source` and the
+/// obstacle for one without geometry or with an invalid shape.
+void AddFixedObstacle(SceneBuild& b, const ObstacleDescription& obstacle, const std::string& source);
 
 // Stage 3.
 /// Does a joint move frame `f` relative to its ancestor `ancestor` (both in `frames`)?

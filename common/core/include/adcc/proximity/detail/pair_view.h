@@ -1,5 +1,6 @@
-// The relative placement of two objects and their flat data, with the BV and triangle
-// distance primitives every distance query uses (FCL's rectDistance and triDistance).
+// The relative placement of two objects and their flat data, with the BV and leaf distance
+// primitives every distance query uses (FCL's rectDistance and triDistance; the shape bounds of
+// shape_distance.h for objects of primitive shapes).
 #pragma once
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include "adcc/proximity/distance_queries.h"
 #include "adcc/proximity/detail/flat_access.h"
 #include "adcc/proximity/detail/rss_lower_bound.h"
+#include "adcc/proximity/detail/shape_distance.h"
 
 namespace adcc::internal {
 
@@ -21,6 +23,7 @@ struct PairView {
   std::span<const flat::RssNode> na, nb;
   std::span<const flat::Vertex> va, vb;
   std::span<const flat::Triangle> ta, tb;
+  std::span<const flat::ShapeRecord> sa, sb;  // empty for objects of triangles
   Mat3 R_AB;
   Vec3 p_AB;
   double slack;
@@ -34,6 +37,8 @@ struct PairView {
     vb = s.vertices(ob);
     ta = s.triangles(oa);
     tb = s.triangles(ob);
+    sa = s.shapes(oa);
+    sb = s.shapes(ob);
     R_AB = X_AB.linear();
     p_AB = X_AB.translation();
     // Coordinates involved are at most this large (object frames to the BVs, plus the offset).
@@ -157,6 +162,18 @@ struct PairView {
     return AsVec3(n.origin) + A.col(0) * (0.5 * n.l[0]) + A.col(1) * (0.5 * n.l[1]);
   }
 
+  // Leaves in a's and b's index spaces: triangles, or shapes for an object of shapes.
+  size_t LeavesA() const { return sa.empty() ? ta.size() : sa.size(); }
+  size_t LeavesB() const { return sb.empty() ? tb.size() : sb.size(); }
+
+  // The distance (before slack) between leaf i of a and leaf j of b: two triangles' exact
+  // distance, or a shape's lower bound (shape_distance.h).
+  double ElementDistance(uint32_t i, uint32_t j) const {
+    if (sa.empty() && sb.empty()) [[likely]]
+      return TriDistance(i, j);
+    return ShapeElementDistance(i, j);
+  }
+
   double TriDistance(uint32_t i, uint32_t j) const {
     const flat::Triangle& t1 = ta[i];
     const flat::Triangle& t2 = tb[j];
@@ -190,10 +207,14 @@ struct PairView {
     const flat::RssNode& n2 = nb[j];
     if (!flat::IsLeaf(n1.child) || !flat::IsLeaf(n2.child)) return -1.0;
     ++counters.tri_tests;
-    return TriDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
+    return ElementDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child));
   }
 
  private:
+  // Leaves with a shape on either side, out of line (shape_distance.cc): the triangle brought
+  // into the shape's frame, or two shapes placed in a's shape frame.
+  double ShapeElementDistance(uint32_t i, uint32_t j) const;
+
   void Place() {
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) placement_.M[3 * r + c] = static_cast<float>(R_AB(r, c));
