@@ -64,8 +64,8 @@ using json = nlohmann::json;
 // ---- the independent side: FCL on the exact primitives --------------------------------------
 
 // The primitives of a planning scene's objects, as FCL shapes in the world frame. The scene
-// file is read here a second time with yaml-cpp's own reading of the fields (adcc's reader
-// tessellates; this side must not).
+// file is read here a second time with yaml-cpp's own reading of the fields (independent of
+// adcc's reader and of its shapes).
 struct FclWorld {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
   std::vector<std::string> names;  // the collision object's id, per FCL object
@@ -304,7 +304,8 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
   }
   if (!g_state_costs.empty()) {
     md << "**State checks** (OMPL's isValid; the first problem of each scenario, random states in the joint limits): "
-          "adcc's certified check (every candidate pair farther apart than epsilon = 1 mm, the tessellated primitives) "
+          "adcc's certified check (every candidate pair farther apart than epsilon = 1 mm; the obstacles exact shapes, "
+          "or circumscribed triangles with --tessellate 1) "
           "against FCL's boolean check on the exact primitives, per state.\n\n"
           "| scenario | states | adcc us | FCL us | ratio | free by adcc | free by FCL | adcc free, FCL colliding |\n"
           "|---|---|---|---|---|---|---|---|\n";

@@ -4,18 +4,14 @@
 // Benchmarks only.
 #pragma once
 
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/capsule.h>
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 
 #include <cstdint>
 #include <memory>
 #include <vector>
 
-#include "adcc/geometry/primitive_shape.h"
 #include "adcc/kinematics/forward_kinematics.h"
+#include "adcc/proximity/detail/fcl_solid.h"
 #include "adcc/scene/compiled_scene.h"
 
 namespace adcc::bench {
@@ -34,21 +30,6 @@ inline std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> FclMeshOf(const CompiledScen
   return m;
 }
 
-// FCL's solid for a shape record and its pose in the object frame.
-inline std::pair<std::shared_ptr<fcl::CollisionGeometryd>, Pose> FclSolidOf(const flat::ShapeRecord& s) {
-  std::shared_ptr<fcl::CollisionGeometryd> g;
-  switch (static_cast<ShapeKind>(s.kind)) {
-    case ShapeKind::kBox: g = std::make_shared<fcl::Boxd>(2 * s.half[0], 2 * s.half[1], 2 * s.half[2]); break;
-    case ShapeKind::kSphere: g = std::make_shared<fcl::Sphered>(s.radius); break;
-    case ShapeKind::kCylinder: g = std::make_shared<fcl::Cylinderd>(s.radius, 2 * s.half_length); break;
-    case ShapeKind::kCapsule: g = std::make_shared<fcl::Capsuled>(s.radius, 2 * s.half_length); break;
-  }
-  Pose X = Pose::Identity();
-  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s.axis);
-  X.translation() = Vec3(s.center[0], s.center[1], s.center[2]);
-  return {g, X};
-}
-
 // FCL over the compiled scene's objects and candidate pairs: plain overlap, first hit stops.
 class FclChecker {
  public:
@@ -60,8 +41,8 @@ class FclChecker {
         continue;
       }
       for (const auto& sh : s.shapes(s.objects()[o])) {
-        auto [g, X] = FclSolidOf(sh);
-        parts.push_back({std::make_unique<fcl::CollisionObjectd>(g), X});
+        auto [g, X] = internal::FclSolidOf(sh);
+        parts.push_back({std::make_unique<fcl::CollisionObjectd>(g), Pose(X.matrix())});
       }
     }
   }

@@ -2,10 +2,6 @@
 // triangles, or FCL's solid primitives for an object of shapes (flat::ShapeRecord).
 #pragma once
 
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/capsule.h>
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -14,26 +10,11 @@
 #include <memory>
 #include <vector>
 
-#include "adcc/geometry/primitive_shape.h"
 #include "adcc/kinematics/forward_kinematics.h"
+#include "adcc/proximity/detail/fcl_solid.h"
 #include "adcc/scene/compiled_scene.h"
 
 namespace adcc::test {
-
-/// FCL's solid for a shape record, and its pose in the object frame.
-inline std::pair<std::shared_ptr<fcl::CollisionGeometryd>, fcl::Transform3d> FclShape(const flat::ShapeRecord& s) {
-  std::shared_ptr<fcl::CollisionGeometryd> g;
-  switch (static_cast<ShapeKind>(s.kind)) {
-    case ShapeKind::kBox: g = std::make_shared<fcl::Boxd>(2 * s.half[0], 2 * s.half[1], 2 * s.half[2]); break;
-    case ShapeKind::kSphere: g = std::make_shared<fcl::Sphered>(s.radius); break;
-    case ShapeKind::kCylinder: g = std::make_shared<fcl::Cylinderd>(s.radius, 2 * s.half_length); break;
-    case ShapeKind::kCapsule: g = std::make_shared<fcl::Capsuled>(s.radius, 2 * s.half_length); break;
-  }
-  fcl::Transform3d X = fcl::Transform3d::Identity();
-  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s.axis);
-  X.translation() = Eigen::Vector3d(s.center[0], s.center[1], s.center[2]);
-  return {g, X};
-}
 
 class FclReference {
  public:
@@ -41,7 +22,7 @@ class FclReference {
     for (const auto& o : scene.objects()) {
       auto& parts = parts_.emplace_back();
       if (o.shape_count > 0) {
-        for (const auto& s : scene.shapes(o)) parts.push_back(FclShape(s));
+        for (const auto& s : scene.shapes(o)) parts.push_back(internal::FclSolidOf(s));
         continue;
       }
       auto m = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();

@@ -9,6 +9,33 @@
 #include "scene/detail/scene_build.h"
 
 namespace adcc::internal {
+namespace {
+
+// What every object gets after its geometry: its hierarchies appended, Lemma 2's motion terms
+// and the spheres (COMPUTE-SPHERE, motion/compute_sphere.h) from `points` (whose hull contains
+// the object), and the record itself.
+void FinishObject(SceneBuild& b, flat::ObjectRecord& o, const std::vector<Vec3>& points,
+                  const std::vector<flat::RssNode>& rss, const std::vector<flat::ObbNode>& obb) {
+  o.rss_begin = static_cast<uint32_t>(b.out.rss.size());
+  o.rss_count = static_cast<uint32_t>(rss.size());
+  b.out.rss.insert(b.out.rss.end(), rss.begin(), rss.end());
+  o.obb_begin = static_cast<uint32_t>(b.out.obb.size());
+  o.obb_count = static_cast<uint32_t>(obb.size());
+  b.out.obb.insert(b.out.obb.end(), obb.begin(), obb.end());
+  const ObjectMotion motion = ComputeObjectMotion(b.tree(), points, rss, o.frame);
+  Eigen::Map<Vec3>(o.sphere_center) = motion.tight.center;
+  o.sphere_radius = motion.tight.radius;
+  o.motion_begin = static_cast<uint32_t>(b.out.motion.size());
+  o.motion_count = static_cast<uint32_t>(motion.terms.size());
+  b.out.motion.insert(b.out.motion.end(), motion.terms.begin(), motion.terms.end());
+  Eigen::Map<Vec3>(o.swept_center) = motion.swept.center;
+  o.swept_radius = motion.swept.radius;
+  o.node_alpha_begin = static_cast<uint32_t>(b.out.node_alpha.size());
+  b.out.node_alpha.insert(b.out.node_alpha.end(), motion.node_alpha.begin(), motion.node_alpha.end());
+  b.out.objects.push_back(o);
+}
+
+}  // namespace
 
 void AddObject(SceneBuild& b, const std::string& name, int32_t frame, flat::ObjectKind kind, int32_t robot,
                const TriangleMesh& mesh, const std::string& source) {
@@ -32,24 +59,7 @@ void AddObject(SceneBuild& b, const std::string& name, int32_t frame, flat::Obje
   std::vector<flat::ObbNode> obb;
   internal::BuildRssHierarchy(mesh, rss);
   internal::BuildObbHierarchy(mesh, obb);
-  o.rss_begin = static_cast<uint32_t>(b.out.rss.size());
-  o.rss_count = static_cast<uint32_t>(rss.size());
-  b.out.rss.insert(b.out.rss.end(), rss.begin(), rss.end());
-  o.obb_begin = static_cast<uint32_t>(b.out.obb.size());
-  o.obb_count = static_cast<uint32_t>(obb.size());
-  b.out.obb.insert(b.out.obb.end(), obb.begin(), obb.end());
-  // Lemma 2's motion terms and the spheres (COMPUTE-SPHERE, motion/compute_sphere.h).
-  const ObjectMotion motion = ComputeObjectMotion(b.tree(), mesh.vertices, rss, frame);
-  Eigen::Map<Vec3>(o.sphere_center) = motion.tight.center;
-  o.sphere_radius = motion.tight.radius;
-  o.motion_begin = static_cast<uint32_t>(b.out.motion.size());
-  o.motion_count = static_cast<uint32_t>(motion.terms.size());
-  b.out.motion.insert(b.out.motion.end(), motion.terms.begin(), motion.terms.end());
-  Eigen::Map<Vec3>(o.swept_center) = motion.swept.center;
-  o.swept_radius = motion.swept.radius;
-  o.node_alpha_begin = static_cast<uint32_t>(b.out.node_alpha.size());
-  b.out.node_alpha.insert(b.out.node_alpha.end(), motion.node_alpha.begin(), motion.node_alpha.end());
-  b.out.objects.push_back(o);
+  FinishObject(b, o, mesh.vertices, rss, obb);
 }
 
 namespace {
@@ -76,6 +86,7 @@ void AddShapeObject(SceneBuild& b, const ObstacleDescription& ob, const std::str
   o.robot = -1;
   o.shape_begin = static_cast<uint32_t>(b.out.shapes.size());
   o.shape_count = static_cast<uint32_t>(ob.shapes.size());
+  if (!ob.X_WO.matrix().allFinite()) throw InputError(source, "obstacle '" + ob.name + "'", "non-finite pose");
   std::vector<Vec3> corners;
   for (size_t k = 0; k < ob.shapes.size(); ++k) {
     const std::string what = "shapes[" + std::to_string(k) + "]";
@@ -87,24 +98,10 @@ void AddShapeObject(SceneBuild& b, const ObstacleDescription& ob, const std::str
     b.out.shapes.push_back(ShapeRecordOf(ob.shapes[k], ob.X_WO * ob.shapes[k].X_OS));
     for (const Vec3& p : ShapeCorners(b.out.shapes.back())) corners.push_back(p);
   }
-  if (!ob.X_WO.matrix().allFinite()) throw InputError(source, "obstacle '" + ob.name + "'", "non-finite pose");
   std::vector<flat::RssNode> rss;
   std::vector<flat::ObbNode> obb;
   BuildShapeHierarchies(std::span<const flat::ShapeRecord>(b.out.shapes).subspan(o.shape_begin), rss, obb);
-  o.rss_begin = static_cast<uint32_t>(b.out.rss.size());
-  o.rss_count = static_cast<uint32_t>(rss.size());
-  b.out.rss.insert(b.out.rss.end(), rss.begin(), rss.end());
-  o.obb_begin = static_cast<uint32_t>(b.out.obb.size());
-  o.obb_count = static_cast<uint32_t>(obb.size());
-  b.out.obb.insert(b.out.obb.end(), obb.begin(), obb.end());
-  const ObjectMotion motion = ComputeObjectMotion(b.tree(), corners, rss, 0);
-  Eigen::Map<Vec3>(o.sphere_center) = motion.tight.center;
-  o.sphere_radius = motion.tight.radius;
-  o.motion_begin = static_cast<uint32_t>(b.out.motion.size());
-  Eigen::Map<Vec3>(o.swept_center) = motion.swept.center;
-  o.swept_radius = motion.swept.radius;
-  o.node_alpha_begin = static_cast<uint32_t>(b.out.node_alpha.size());
-  b.out.objects.push_back(o);
+  FinishObject(b, o, corners, rss, obb);  // frame 0: no motion terms
 }
 
 }  // namespace
