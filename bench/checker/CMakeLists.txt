@@ -14,3 +14,6 @@ target_link_libraries(adcc_bench_pool_tail PRIVATE adcc_bench_cells_lib)
 # Its soundness half is a test: tests/core/checker/grazing_test.cc.
 adcc_bench(adcc_bench_grazing grazing.cc)
 target_link_libraries(adcc_bench_grazing PRIVATE adcc_bench_cells_lib)
+# The leaf test against an exact primitive (issue 32 item 2): adcc bound vs FCL tri-tri and FCL GJK.
+adcc_bench(adcc_bench_shape_leaf shape_leaf.cc)
+target_link_libraries(adcc_bench_shape_leaf PRIVATE fcl)

@@ -4,11 +4,17 @@
 // Support functions make any direction a proof. For convex sets P and Q and any vector u != 0,
 //   dist(P, Q) >= (min_{y in Q} u.y - max_{x in P} u.x) / |u|,
 // because P and Q lie on either side of the slab between the two support planes. So the
-// direction needs no accuracy for soundness: FCL's GJK (gjk_solver_indep) proposes one
-// (the difference of its closest points), a few fixed ones are tried beside it (the triangle's
-// normal, the shape's axes), and the best gap is the bound. When GJK has converged it is the
-// distance to within its tolerance; when the sets overlap every gap is <= 0 and the bound is 0.
-// Collision against the shape is therefore exact where GJK is, and never missed where it is not.
+// direction needs no accuracy for soundness, only for tightness. The directions tried:
+// - a capsule: the closest pairs of its axis segment and the triangle (edges against the
+//   segment, the segment's ends against the triangle), among which is the closest pair: exact;
+// - a cylinder: the same pairs, then as for a box;
+// - a box, sphere or cylinder: the triangle's normal and the flat faces' normals, then
+//   alternating projections between the two sets (closed-form projections onto each kind)
+//   until the gap and the distance of the projected pair agree to 1e-7 + 1e-4 of it; FCL's GJK
+//   (gjk_solver_indep) for what has not converged in 16 rounds.
+// A triangle vertex inside the shape, or a capsule's or cylinder's axis crossing the triangle,
+// is a contact (0, always a lower bound). Overlapping sets have every gap <= 0, so the bound is 0.
+// Collision against the shape is therefore exact to that tolerance, and never missed.
 //
 // Rounding: the gap is a few dot products of coordinates no larger than the query's scale, so
 // its computed value exceeds the exact one by at most ~10 u scale (u = 2^-53); the caller
