@@ -31,6 +31,7 @@ endfunction()
 add_library(adcc_bench_cells_lib STATIC cells/cells.cc)
 target_link_libraries(adcc_bench_cells_lib PUBLIC adcc_core PRIVATE adcc_build_options)
 target_include_directories(adcc_bench_cells_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(adcc_bench_cells_lib PRIVATE ADCC_SHARED_DIR="${ADCC_SHARED_DIR}")  # mbm_* cells
 adcc_bench(adcc_bench_cells cells/export_cells.cc)
 target_link_libraries(adcc_bench_cells PRIVATE adcc_bench_cells_lib)
 

@@ -19,7 +19,10 @@
 #include "adcc/proximity/static_check.h"
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
+#include "adcc/scene/moveit_planning_scene.h"
+#include "adcc/scene/moveit_request.h"
 #include "adcc/scene/urdf_loader.h"
+#include "support/mbm_set.h"
 
 namespace adcc::bench::cells {
 namespace {
@@ -344,6 +347,39 @@ std::vector<std::string> CellNames(const std::string& models_dir) {
   return out;
 }
 
+namespace {
+
+// mbm_SCENARIO[_K]: problem K (default 1) of a MotionBenchMaker Panda scenario, read from its
+// MoveIt files as `adcc plan` reads them (the group's joints; boxes and cylinders exact shapes).
+Cell MbmCell(const std::string& name) {
+  std::string scenario = name.substr(4);
+  int k = 1;
+  if (const size_t u = scenario.find_last_of('_'); u != std::string::npos &&
+      scenario.find_first_not_of("0123456789", u + 1) == std::string::npos && u + 1 < scenario.size()) {
+    k = std::stoi(scenario.substr(u + 1));
+    scenario = scenario.substr(0, u);
+  }
+  const auto& all = MbmSet::Scenarios();
+  if (std::find(all.begin(), all.end(), scenario) == all.end())
+    throw InputError(name, "", "unknown MotionBenchMaker scenario '" + scenario + "'");
+  const auto set = MbmSet::Unpack();
+  if (!set) throw InputError(name, "", "the MotionBenchMaker set is absent");
+  const MoveItRobot robot = LoadMoveItRobot(set->urdf(), set->srdf());
+  const MoveItPlanningScene ps = LoadMoveItPlanningScene(set->scene(scenario, k));
+  const MoveItRequest req = LoadMoveItRequest(set->request(scenario, k));
+  Cell c;
+  c.name = name;
+  c.scene = MakeMoveItScene(robot, req.group_name, ps, &req.start_state, req.source);
+  c.scene.name = name;
+  c.urdf.push_back(set->urdf());
+  c.srdf.push_back(set->srdf());
+  c.description = "MotionBenchMaker " + scenario + " problem " + std::to_string(k) + " (Panda, group " +
+                  req.group_name + "; its boxes and cylinders exact shapes)";
+  return c;
+}
+
+}  // namespace
+
 std::optional<Cell> MakeCellOrSkip(const std::string& name, const std::string& models_dir, uint64_t seed) {
   try {
     return MakeCell(name, models_dir, seed);
@@ -385,6 +421,7 @@ Cell MakeCell(const std::string& name, const std::string& models_dir, uint64_t s
                     ", 3 plates, 3 rods, a " + (i % 2 == 0 ? "ring" : "grille") + ", seed " + std::to_string(seed);
     return c;
   }
+  if (name.rfind("mbm_", 0) == 0) return MbmCell(name);
   if (std::find(std::begin(kBuiltins), std::end(kBuiltins), name) == std::end(kBuiltins))
     throw InputError(name, "", "unknown cell");
   LoadOptions o;

@@ -34,8 +34,9 @@ struct Cell {
 /// holds the model), then the builtin scenes.
 std::vector<std::string> CellNames(const std::string& models_dir);
 
-/// Builds cell `name`; the obstacles of thin cells are placed from `seed`. Throws InputError for
-/// an unknown name or a missing model.
+/// Builds cell `name`; the obstacles of thin cells are placed from `seed`. `mbm_SCENARIO[_K]` is
+/// problem K (default 1) of a MotionBenchMaker Panda scenario from its MoveIt files (not listed
+/// by CellNames). Throws InputError for an unknown name or a missing model or data set.
 Cell MakeCell(const std::string& name, const std::string& models_dir, uint64_t seed = 1);
 /// MakeCell, or (unknown name, missing model) a "skipping NAME: why" line on stderr and nullopt.
 std::optional<Cell> MakeCellOrSkip(const std::string& name, const std::string& models_dir, uint64_t seed = 1);
