@@ -21,7 +21,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   target_compile_definitions(adcc_core PRIVATE ADCC_RSS_AVX2)
   set_source_files_properties(src/proximity/rss_lower_bound_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 endif()
-# Mutation check of the tests (issue 19): ADCC_MUTATION=lambda_half|drop_pair|cell_lie builds a
+# Mutation check of the tests (issue 19): ADCC_MUTATION=lambda_half|drop_pair|cell_lie|shape_lie builds a
 # deliberately unsound core that the independent oracle (tests/oracle/) must reject. Only the
 # one file changes (so the rest of the build is shared); empty, the default, is the product.
 if(ADCC_MUTATION STREQUAL "lambda_half")
@@ -30,6 +30,8 @@ elseif(ADCC_MUTATION STREQUAL "drop_pair")
   set_source_files_properties(src/scene/compile_pairs.cc PROPERTIES COMPILE_DEFINITIONS ADCC_MUTATION_DROP_PAIR)
 elseif(ADCC_MUTATION STREQUAL "cell_lie")
   set_source_files_properties(src/motion/cell_certificate.cc PROPERTIES COMPILE_DEFINITIONS ADCC_MUTATION_CELL_LIE)
+elseif(ADCC_MUTATION STREQUAL "shape_lie")
+  set_source_files_properties(src/proximity/shape_distance.cc PROPERTIES COMPILE_DEFINITIONS ADCC_MUTATION_SHAPE_LIE)
 elseif(NOT ADCC_MUTATION STREQUAL "")
-  message(FATAL_ERROR "ADCC_MUTATION must be lambda_half, drop_pair, cell_lie or empty, not '${ADCC_MUTATION}'")
+  message(FATAL_ERROR "ADCC_MUTATION must be lambda_half, drop_pair, cell_lie, shape_lie or empty, not '${ADCC_MUTATION}'")
 endif()

@@ -1,6 +1,7 @@
 # Mutation check of the tests (issue 19): builds adcc_core with each deliberate bug of
 # ADCC_MUTATION (lambda_half: every motion bound halved; drop_pair: the last candidate pair
-# lost; cell_lie: every cell-certificate box "certified" without a proof) in one small build tree, runs the independent oracle test against it, and passes only
+# lost; cell_lie: every cell-certificate box "certified" without a proof; shape_lie: exact
+# primitive obstacles bounded as if half their size) in one small build tree, runs the independent oracle test against it, and passes only
 # if the oracle test FAILS with a soundness finding each time. It proves the oracle can fail.
 # With Ninja one tree serves both (switching the mutation recompiles the one source file);
 # with Makefiles every object depends on the target's flags, so each mutation gets its own tree.
@@ -22,7 +23,7 @@ if(LAUNCHER)
   set(launcher_args -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER} -DCMAKE_C_COMPILER_LAUNCHER=${LAUNCHER})
 endif()
 if(NOT DEFINED MUTATIONS)
-  set(MUTATIONS lambda_half drop_pair cell_lie)
+  set(MUTATIONS lambda_half drop_pair cell_lie shape_lie)
 endif()
 foreach(mutation ${MUTATIONS})
   if(NINJA)

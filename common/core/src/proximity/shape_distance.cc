@@ -133,9 +133,8 @@ Vec3 GjkDirection(const flat::ShapeRecord& s, const std::array<Vec3, 3>& p) {
   return Vec3::Zero();
 }
 
-}  // namespace
-
-double ShapeSupport(const flat::ShapeRecord& s, const Vec3& u) {
+// The support function of the solid shape in its own frame S: max over the shape of u.x.
+double Support(const flat::ShapeRecord& s, const Vec3& u) {
   switch (static_cast<ShapeKind>(s.kind)) {
     case ShapeKind::kBox: return s.half[0] * std::abs(u.x()) + s.half[1] * std::abs(u.y()) + s.half[2] * std::abs(u.z());
     case ShapeKind::kSphere: return s.radius * u.norm();
@@ -147,6 +146,23 @@ double ShapeSupport(const flat::ShapeRecord& s, const Vec3& u) {
   // Unknown kinds are refused when a blob is loaded (CompiledScene::FromBytes); infinite
   // support keeps the bound sound regardless.
   return std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+double ShapeSupport(const flat::ShapeRecord& s, const Vec3& u) {
+#ifdef ADCC_MUTATION_SHAPE_LIE
+  // Mutation check (tests/oracle/mutation_check.cmake): every shape bounded as if half its size.
+  // A deliberately unsound core that the independent oracle must reject.
+  flat::ShapeRecord half = s;
+  for (double& h : half.half) h *= 0.5;
+  half.radius *= 0.5;
+  half.half_length *= 0.5;
+  const flat::ShapeRecord& shape = half;
+#else
+  const flat::ShapeRecord& shape = s;
+#endif
+  return Support(shape, u);
 }
 
 double TriangleShapeLowerBound(const std::array<Vec3, 3>& p, const flat::ShapeRecord& s) {
