@@ -502,8 +502,10 @@ std::string ExportCell(const Cell& cell, const CompiledScene& compiled, const Se
   }
   if (!s.obstacles.empty()) y << "obstacles:\n";
   for (const ObstacleDescription& ob : s.obstacles) {
+    // Exact shapes (mbm_ cells) are exported tessellated, circumscribed: the peers read meshes.
     TriangleMesh m = ob.mesh;
-    m.Transform(ob.X_WO);  // identity for every cell (MakeCell); kept general
+    for (const PrimitiveShape& sh : ob.shapes) m.Append(TessellateShape(sh));
+    m.Transform(ob.X_WO);  // identity for the shared-model and builtin cells (MakeCell); kept general
     WriteStl(m, (dir / "obstacles" / (ob.name + ".stl")).string());
     y << "  - name: " << Quote(ob.name) << "\n    mesh: {file: " << Quote("obstacles/" + ob.name + ".stl") << "}\n";
   }

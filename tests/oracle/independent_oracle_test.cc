@@ -120,8 +120,8 @@ Eigen::VectorXd Unnamed(const oracle::OracleScene& o, const NamedConfig& n) {
 // Thin obstacles where the arm reaches, added to both sides: each through the centre of one of
 // the deepest links at a random configuration, at which the oracle confirms the contact.
 // Returns those configurations. Three are exact primitives in the compiled scene (issue 32: a
-// cylinder wire, a box plate, a capsule rod; FCL's own solids in the oracle), the last a box
-// of triangles (a mesh obstacle; FCL's solid box in the oracle, as before).
+// cylinder wire, a turned box plate, a rod of two capsules; FCL's own solids in the oracle), the
+// last a box of triangles (a mesh obstacle; FCL's solid box in the oracle, as before).
 std::vector<NamedConfig> PlaceObstacles(Scenario& s, std::mt19937& rng) {
   oracle::OracleScene& o = s.oracle;
   o.Finish(o.ActiveJointNames());
@@ -163,10 +163,17 @@ std::vector<NamedConfig> PlaceObstacles(Scenario& s, std::mt19937& rng) {
       ob.mesh = MakeBox(size);
     else if (shape == kWire)
       ob.shapes = {PrimitiveShape::Cylinder(0.5 * size.x(), size.z())};
-    else if (shape == kRod)
-      ob.shapes = {PrimitiveShape::Capsule(0.5 * size.x(), size.z() - size.x())};
-    else
-      ob.shapes = {PrimitiveShape::Box(size)};
+    else if (shape == kRod) {
+      // Two capsules end to end (their union is one capsule), each turned about its own axis: a
+      // hierarchy with an internal node, and poses composed with X_OS != identity.
+      const double r = 0.5 * size.x(), segment = size.z() - size.x();
+      for (double side : {-1.0, 1.0})
+        ob.shapes.push_back(PrimitiveShape::Capsule(
+            r, 0.5 * segment,
+            Pose(Eigen::Translation3d(0, 0, 0.25 * side * segment) * Eigen::AngleAxisd(1.0 + side, Vec3::UnitZ()))));
+    } else {
+      ob.shapes = {PrimitiveShape::Box(size, Pose(Eigen::AngleAxisd(0.4, Vec3(1, 1, 0).normalized())))};
+    }
     for (int attempt = 0; attempt < 30; ++attempt) {
       const Eigen::VectorXd q = RandomConfig(o, rng);
       o.LinkPoses(q, X);

@@ -44,16 +44,26 @@ WorldMessage::WorldMessage(const WorldDescription& world) : name_(world.name), s
       for (int c = 0; c < 3; ++c) w.rotation[3 * r + c] = o.X_WO.linear()(r, c);
       w.position[r] = o.X_WO.translation()[r];
     }
+    // An obstacle with triangles and shapes goes as triangles alone, its shapes tessellated into
+    // them as the compiler would: a server that predates `shapes` would otherwise read the
+    // triangles and drop the shapes unseen. Shape-only obstacles it refuses (no triangles).
+    TriangleMesh mixed;
+    const bool tessellate = !o.mesh.empty() && !o.shapes.empty();
+    if (tessellate) {
+      mixed = o.mesh;
+      for (const PrimitiveShape& sh : o.shapes) mixed.Append(TessellateShape(sh));
+    }
+    const TriangleMesh& mesh = tessellate ? mixed : o.mesh;
     auto& v = vertices_[i];
-    v.reserve(3 * o.mesh.vertices.size());
-    for (const Vec3& p : o.mesh.vertices) v.insert(v.end(), {p.x(), p.y(), p.z()});
+    v.reserve(3 * mesh.vertices.size());
+    for (const Vec3& p : mesh.vertices) v.insert(v.end(), {p.x(), p.y(), p.z()});
     auto& t = triangles_[i];
-    t.reserve(3 * o.mesh.triangles.size());
-    for (const auto& tri : o.mesh.triangles) t.insert(t.end(), tri.begin(), tri.end());
+    t.reserve(3 * mesh.triangles.size());
+    for (const auto& tri : mesh.triangles) t.insert(t.end(), tri.begin(), tri.end());
     w.vertices = {static_cast<uint32_t>(v.size()), static_cast<uint32_t>(v.size()), v.data(), false};
     w.triangles = {static_cast<uint32_t>(t.size()), static_cast<uint32_t>(t.size()), t.data(), false};
     auto& sh = shapes_[i];
-    for (const PrimitiveShape& p : o.shapes) {
+    for (const PrimitiveShape& p : tessellate ? std::vector<PrimitiveShape>{} : o.shapes) {
       adcc_wire_WorldShape& ws = sh.emplace_back();
       ws.kind = static_cast<int32_t>(p.kind);
       for (int k = 0; k < 3; ++k) ws.size[k] = p.box_size[k];
@@ -110,8 +120,9 @@ WorldDescription WorldFromWire(const adcc_wire_SceneUpload& m) {
       throw InputError(kSource, At(i, "rotation / position"), "the pose of '" + o.name + "' is not finite");
     if (o.X_WO.translation().cwiseAbs().maxCoeff() > kMaxCoordinate)
       throw InputError(kSource, At(i, "position"), "'" + o.name + "' is placed beyond 1e6 from the origin");
-    // A rigid pose only: the obstacle's triangles are what is checked, whatever the matrix,
-    // but a shear or a mirror is a client's mistake, not a world.
+    // A rigid pose only: a shear or a mirror is a client's mistake, not a world. (Triangles are
+    // checked as the matrix maps them; shapes are stored with the nearest rotation and grown to
+    // contain the matrix's reading too, compile_objects.cc.)
     if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 || R.determinant() <= 0)
       throw InputError(kSource, At(i, "rotation"),
                        "the rotation of '" + o.name + "' is not a rotation (orthonormal, determinant +1)");

@@ -1,5 +1,7 @@
 // Stage 2 of the scene compiler (internal/scene_build.h): objects, their geometry, hierarchies
 // and motion terms.
+#include <Eigen/SVD>
+
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -64,15 +66,35 @@ void AddObject(SceneBuild& b, const std::string& name, int32_t frame, flat::Obje
 
 namespace {
 
+// The record of shape `s` placed at X_WS. The bounds read a record's axes as an exact rotation
+// (their transpose as its inverse), but a pose composed from the inputs is orthonormal only to
+// the inputs' accuracy (1e-6 on the wire). So the record takes the nearest rotation Q of the
+// composed A, and the shape grows by |A - Q| |h| (h: its half extents), which moves no point
+// of the shape by more: the stored solid contains the shape under either reading of the pose.
 flat::ShapeRecord ShapeRecordOf(const PrimitiveShape& s, const Pose& X_WS) {
+  const Mat3 A = X_WS.linear();
+  const Eigen::JacobiSVD<Mat3> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Mat3 Q = svd.matrixU() * svd.matrixV().transpose();
+  const double grow = (A - Q).norm() * s.HalfExtents().norm() * (1.0 + 1e-9);  // Frobenius >= spectral
   flat::ShapeRecord r{};
-  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r.axis) = X_WS.linear();
+  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r.axis) = Q;
   Eigen::Map<Vec3>(r.center) = X_WS.translation();
-  Eigen::Map<Vec3>(r.half) = s.HalfExtents();
   r.kind = static_cast<int32_t>(s.kind);
-  r.radius = s.kind == ShapeKind::kBox ? 0.0 : s.radius;
+  r.radius = s.kind == ShapeKind::kBox ? 0.0 : s.radius + grow;
   r.half_length = (s.kind == ShapeKind::kCylinder || s.kind == ShapeKind::kCapsule) ? 0.5 * s.length : 0.0;
+  if (s.kind == ShapeKind::kCylinder) r.half_length += grow;
+  // Half extents of the grown solid's tight box (a capsule's z extent includes its caps).
+  Vec3 half = s.HalfExtents() + Vec3::Constant(grow);
+  if (s.kind == ShapeKind::kCapsule) half = Vec3(r.radius, r.radius, r.half_length + r.radius);
+  Eigen::Map<Vec3>(r.half) = half;
   return r;
+}
+
+// A rigid pose within the tolerance world updates accept (orthonormal to 1e-6, no mirror).
+bool IsRigid(const Pose& X) {
+  const Mat3 R = X.linear();
+  return X.matrix().allFinite() && (R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff() <= 1e-6 &&
+         R.determinant() > 0.0;
 }
 
 // An obstacle of shapes, in the world frame: its ShapeRecords and their hierarchies. A fixed
@@ -86,7 +108,8 @@ void AddShapeObject(SceneBuild& b, const ObstacleDescription& ob, const std::str
   o.robot = -1;
   o.shape_begin = static_cast<uint32_t>(b.out.shapes.size());
   o.shape_count = static_cast<uint32_t>(ob.shapes.size());
-  if (!ob.X_WO.matrix().allFinite()) throw InputError(source, "obstacle '" + ob.name + "'", "non-finite pose");
+  if (!IsRigid(ob.X_WO))
+    throw InputError(source, "obstacle '" + ob.name + "'", "the pose is not a rigid transform (finite, orthonormal, no mirror)");
   std::vector<Vec3> corners;
   for (size_t k = 0; k < ob.shapes.size(); ++k) {
     const std::string what = "shapes[" + std::to_string(k) + "]";

@@ -114,12 +114,17 @@ void CompiledScene::Validate(std::span<const std::byte> bytes) {
     for (const auto& t : s.triangles(o))
       for (uint32_t v : t.v)
         if (v >= o.vertex_count) Fail("triangle vertex out of range");
-    auto check_child = [&](int32_t c, uint32_t count) {
-      if (flat::IsLeaf(c) ? flat::LeafTriangle(c) >= leaves : static_cast<uint64_t>(c) + 1 >= count)
+    // Children come after their parent (as FCL and BuildShapeHierarchies lay them out), so no
+    // descent of a corrupt blob can cycle.
+    auto check_child = [&](int32_t c, uint32_t count, size_t at) {
+      if (flat::IsLeaf(c) ? flat::LeafTriangle(c) >= leaves
+                          : static_cast<uint64_t>(c) + 1 >= count || static_cast<uint64_t>(c) <= at)
         Fail("bvh child out of range");
     };
-    for (const auto& nd : s.rss_nodes(o)) check_child(nd.child, o.rss_count);
-    for (const auto& nd : s.obb_nodes(o)) check_child(nd.child, o.obb_count);
+    const auto rn = s.rss_nodes(o);
+    const auto on = s.obb_nodes(o);
+    for (size_t k = 0; k < rn.size(); ++k) check_child(rn[k].child, o.rss_count, k);
+    for (size_t k = 0; k < on.size(); ++k) check_child(on[k].child, o.obb_count, k);
     if (o.motion_count > 0 && (o.node_alpha_begin > sec[flat::kNodeAlphas].count ||
                                uint64_t{o.rss_count} * o.motion_count > sec[flat::kNodeAlphas].count - o.node_alpha_begin))
       Fail("node alphas out of range");

@@ -63,7 +63,9 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
                       CheckStats& counters, DistanceWorkspace& ws, int lookahead = kGreedyLookahead) noexcept;
 
 /// Exact distance (0 on overlap) by best-first search over BV pairs, pruning pairs no closer
-/// than the best triangle pair so far; `cache` (optional) seeds and receives that pair.
+/// than the best triangle pair so far; `cache` (optional) seeds and receives that pair. Against
+/// an object of exact shapes the leaf values are the shape bounds (shape_distance.h): the result
+/// is then a lower bound within 1e-7 + 1e-4 of the distance, not the distance itself.
 double ExactDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, CheckStats& counters,
                      DistanceWorkspace& ws, TrianglePairCache* cache = nullptr) noexcept;
 
