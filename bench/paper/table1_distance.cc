@@ -226,7 +226,7 @@ BvRow MeasureBvTests(const CompiledScene& scene, const Queries& queries, int rou
   }
   for (size_t a = 0; a < rss.size();) {
     Batch b{rss[a].q, 0, {}};
-    while (a < rss.size() && rss[a].q == b.q && b.n < internal::RssLanes::kMax) b.ij[b.n++] = {rss[a].i, rss[a++].j};
+    for (; a < rss.size() && rss[a].q == b.q && b.n < internal::RssLanes::kMax; ++a) b.ij[b.n++] = {rss[a].i, rss[a].j};
     full.push_back(b);
   }
   auto over_batches = [&](const std::vector<Batch>& list) {

@@ -63,7 +63,8 @@ WorldMessage::WorldMessage(const WorldDescription& world) : name_(world.name), s
     w.vertices = {static_cast<uint32_t>(v.size()), static_cast<uint32_t>(v.size()), v.data(), false};
     w.triangles = {static_cast<uint32_t>(t.size()), static_cast<uint32_t>(t.size()), t.data(), false};
     auto& sh = shapes_[i];
-    for (const PrimitiveShape& p : tessellate ? std::vector<PrimitiveShape>{} : o.shapes) {
+    for (const PrimitiveShape& p : o.shapes) {
+      if (tessellate) break;  // in the triangles already
       adcc_wire_WorldShape& ws = sh.emplace_back();
       ws.kind = static_cast<int32_t>(p.kind);
       for (int k = 0; k < 3; ++k) ws.size[k] = p.box_size[k];

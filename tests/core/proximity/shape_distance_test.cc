@@ -260,7 +260,7 @@ TEST(ShapeDistance, HierarchiesContainTheirShapes) {
     if (flat::IsLeaf(rss[node].child)) {
       ++leaves;
       const flat::ShapeRecord& s = shapes[flat::LeafTriangle(rss[node].child)];
-      const Mat3 A = internal::ShapeAxes(s);
+      const Mat3 A = ShapeAxes(s);
       for (int k = 0; k < 2000; ++k) {
         // Half on the surface (faces, edges, rims, caps), half inside.
         Vec3 q = AsVec3(s.half).cwiseProduct(Vec3(u(rng), u(rng), u(rng)));
@@ -268,7 +268,7 @@ TEST(ShapeDistance, HierarchiesContainTheirShapes) {
           q = SurfacePoint(s, rng).first;
         else if (PointDistance(s, q) > 0.0)
           continue;
-        const Vec3 p = A * q + internal::ShapeCenter(s);
+        const Vec3 p = A * q + ShapeCenter(s);
         for (int32_t a : path) {
           ASSERT_LE(rss_excess(rss[a], p), 0.0) << "rss node " << a;
           ASSERT_LE(obb_excess(obb[a], p), 0.0) << "obb node " << a;

@@ -99,19 +99,20 @@ bool SegmentCrossesTriangle(const Vec3& a, const Vec3& b, const std::array<Vec3,
 // segment and the triangle (its three edges against the segment, the segment's ends against the
 // triangle). For a capsule these pairs include the closest one (the segment and the triangle
 // are convex polytopes), so the best gap is its distance; for a cylinder they are good
-// candidates, and `start` is the triangle point of them nearest the shape (where alternating
-// projections start). Sets `contact` when the segment crosses the triangle.
+// candidates, and `start` (when given) receives the triangle point of them nearest the shape,
+// where alternating projections start. Sets `contact` when the segment crosses the triangle.
 double AxisGaps(const std::array<Vec3, 3>& p, const flat::ShapeRecord& s, const Vec3& normal, bool& contact,
-                Vec3& start) {
+                Vec3* start) {
   const Vec3 a(0.0, 0.0, -s.half_length), b(0.0, 0.0, s.half_length);
   contact = SegmentCrossesTriangle(a, b, p, normal);
   if (contact) return 0.0;
   double best = -std::numeric_limits<double>::infinity(), nearest = std::numeric_limits<double>::infinity();
   auto pair = [&](const Vec3& x, const Vec3& y) {  // x on the axis, y on the triangle
     best = std::max(best, Gap(p, s, y - x));
+    if (start == nullptr) return;
     if (const double d = (y - ClosestOnShape(s, y)).norm(); d < nearest) {
       nearest = d;
-      start = y;
+      *start = y;
     }
   };
   for (int k = 0; k < 3; ++k) {
@@ -175,7 +176,7 @@ double TriangleShapeLowerBound(const std::array<Vec3, 3>& p, const flat::ShapeRe
   Vec3 t = ClosestOnTriangle(Vec3::Zero(), p[0], p[1], p[2]);
   if (kind == ShapeKind::kCapsule || kind == ShapeKind::kCylinder) {
     bool contact = false;
-    best = AxisGaps(p, s, normal, contact, t);
+    best = AxisGaps(p, s, normal, contact, kind == ShapeKind::kCylinder ? &t : nullptr);
     if (contact) return 0.0;  // the axis, inside the shape, crosses the triangle
     if (kind == ShapeKind::kCapsule) return best > 0.0 ? best : 0.0;  // exact: see AxisGaps
   }

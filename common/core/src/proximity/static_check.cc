@@ -38,13 +38,11 @@ bool ObbCollide(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& 
     if (fcl::obbDisjoint(B, T, Vec3(AsVec3(n1.extent)), Vec3(AsVec3(n2.extent)))) continue;
     if (leaf1 && leaf2 && (!sa.empty() || !sb.empty())) {
       // A shape on either side: overlap when the shape's lower bound (shape_distance.h) is
-      // within rounding of 0, the slack as in PairView. Sound: overlapping sets have every gap
-      // <= 0.
+      // within the pair's rounding slack of 0 (PairView's). Sound: overlapping sets have every
+      // gap <= 0.
       ++counters.tri_tests;
-      const double scale = p_AB.norm() + AsVec3(n1.center).norm() + AsVec3(n2.center).norm() + n1.size + n2.size;
       if (!view) view.emplace(scene, a, b, X_AB);
-      if (view->ElementDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child)) <= DistanceSlack(scale))
-        return true;
+      if (view->ElementDistance(flat::LeafTriangle(n1.child), flat::LeafTriangle(n2.child)) <= view->slack) return true;
       continue;
     }
     if (leaf1 && leaf2) {

@@ -14,6 +14,7 @@
 
 #include "adcc/base/errors.h"
 #include "adcc/geometry/primitive_shape.h"
+#include "adcc/scene/compiled_scene.h"
 
 namespace adcc::internal {
 namespace {
@@ -145,8 +146,10 @@ namespace adcc::internal {
 namespace {
 
 Mat3 Axes(const double* m) { return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(m); }
-Mat3 ShapeAxes(const flat::ShapeRecord& s) { return Axes(s.axis); }
-Vec3 V3(const double* p) { return Vec3(p[0], p[1], p[2]); }
+
+// FCL's OBB::size() (the squared half diagonal), as the triangle hierarchies store it: the
+// descents compare it across objects to choose which box to split.
+double ObbSize(const flat::ObbNode& n) { return AsVec3(n.extent).squaredNorm(); }
 
 double RssSize(const flat::RssNode& n) { return std::sqrt(n.l[0] * n.l[0] + n.l[1] * n.l[1]) + 2.0 * n.r; }
 
@@ -177,7 +180,7 @@ Mat3 Frame(const Vec3& a, const Vec3& b) {
 
 flat::RssNode LeafRss(const flat::ShapeRecord& s) {
   const Mat3 A = ShapeAxes(s);
-  const Vec3 c = V3(s.center);
+  const Vec3 c = ShapeCenter(s);
   switch (static_cast<ShapeKind>(s.kind)) {
     case ShapeKind::kBox: {
       // The rectangle spans the two largest sides at the box's mid-plane; the smallest half
@@ -210,14 +213,14 @@ flat::ObbNode LeafObb(const flat::ShapeRecord& s) {
   std::copy(s.axis, s.axis + 9, n.axis);
   std::copy(s.center, s.center + 3, n.center);
   std::copy(s.half, s.half + 3, n.extent);
-  n.size = 2.0 * V3(n.extent).norm();  // FCL's OBB::size(): the box's diagonal
+  n.size = ObbSize(n);
   return n;
 }
 
 // Corners of an RSS's rectangle: with the radius, their hull swept by r is the RSS.
 std::array<Vec3, 4> RectCorners(const flat::RssNode& n) {
   const Mat3 A = Axes(n.axis);
-  const Vec3 o = V3(n.origin);
+  const Vec3 o = AsVec3(n.origin);
   return {o, o + n.l[0] * A.col(0), o + n.l[1] * A.col(1), o + n.l[0] * A.col(0) + n.l[1] * A.col(1)};
 }
 
@@ -225,7 +228,7 @@ std::array<Vec3, 8> BoxCorners(const flat::ObbNode& n) {
   const Mat3 A = Axes(n.axis);
   std::array<Vec3, 8> p;
   for (int i = 0; i < 8; ++i)
-    p[i] = V3(n.center) + ((i & 1) ? 1.0 : -1.0) * n.extent[0] * A.col(0) +
+    p[i] = AsVec3(n.center) + ((i & 1) ? 1.0 : -1.0) * n.extent[0] * A.col(0) +
            ((i & 2) ? 1.0 : -1.0) * n.extent[1] * A.col(1) + ((i & 4) ? 1.0 : -1.0) * n.extent[2] * A.col(2);
   return p;
 }
@@ -257,8 +260,8 @@ struct ShapeTreeBuild {
       for (const Vec3& p : RectCorners(leaf_rss[s])) rect_points.push_back(p);
       for (const Vec3& p : BoxCorners(leaf_obb[s])) box_points.push_back(p);
       leaf_r = std::max(leaf_r, leaf_rss[s].r);
-      lo = lo.cwiseMin(V3(leaf_obb[s].center));
-      hi = hi.cwiseMax(V3(leaf_obb[s].center));
+      lo = lo.cwiseMin(AsVec3(leaf_obb[s].center));
+      hi = hi.cwiseMax(AsVec3(leaf_obb[s].center));
     }
     fcl::RSSd fr;
     fcl::fit(rect_points.data(), static_cast<int>(rect_points.size()), fr);
@@ -278,8 +281,9 @@ struct ShapeTreeBuild {
     Eigen::Map<Vec3>(on.extent) = fo.extent;
     worst = 0.0;
     for (const Vec3& p : box_points) worst = std::max(worst, ObbExcess(on, p));
-    for (double& e : on.extent) e += std::max(0.0, worst) + Margin(2.0 * V3(on.extent).norm());
-    on.size = 2.0 * V3(on.extent).norm();
+    const double grow = std::max(0.0, worst) + Margin(ObbSize(on));
+    for (double& e : on.extent) e += grow;
+    on.size = ObbSize(on);
     // Median split of the shapes' centres along their widest spread.
     int axis = 0;
     (hi - lo).maxCoeff(&axis);
@@ -310,7 +314,7 @@ void BuildShapeHierarchies(std::span<const flat::ShapeRecord> shapes, std::vecto
     t.leaf_rss.push_back(r);
     flat::ObbNode o = LeafObb(s);
     for (double& e : o.extent) e += Margin(o.size);
-    o.size = 2.0 * V3(o.extent).norm();
+    o.size = ObbSize(o);
     t.leaf_obb.push_back(o);
   }
   std::vector<uint32_t> order(shapes.size());

@@ -112,12 +112,6 @@ void AddShapeObject(SceneBuild& b, const ObstacleDescription& ob, const std::str
     throw InputError(source, "obstacle '" + ob.name + "'", "the pose is not a rigid transform (finite, orthonormal, no mirror)");
   std::vector<Vec3> corners;
   for (size_t k = 0; k < ob.shapes.size(); ++k) {
-    const std::string what = "shapes[" + std::to_string(k) + "]";
-    try {
-      ValidateShape(ob.shapes[k], what);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(source, "obstacle '" + ob.name + "'", e.what());
-    }
     b.out.shapes.push_back(ShapeRecordOf(ob.shapes[k], ob.X_WO * ob.shapes[k].X_OS));
     for (const Vec3& p : ShapeCorners(b.out.shapes.back())) corners.push_back(p);
   }
@@ -129,19 +123,23 @@ void AddShapeObject(SceneBuild& b, const ObstacleDescription& ob, const std::str
 
 }  // namespace
 
-void AddFixedObstacle(SceneBuild& b, const ObstacleDescription& ob, const std::string& source) {
-  const std::string el = "obstacle '" + ob.name + "'";
-  if (ob.mesh.empty() && ob.shapes.empty()) throw InputError(source, el, "obstacle has no triangles or shapes");
-  if (ob.mesh.empty()) return AddShapeObject(b, ob, source);
-  TriangleMesh world_mesh = ob.mesh;
+void ValidateObstacleShapes(const ObstacleDescription& ob, const std::string& source) {
   for (size_t k = 0; k < ob.shapes.size(); ++k) {
     try {
       ValidateShape(ob.shapes[k], "shapes[" + std::to_string(k) + "]");
     } catch (const std::invalid_argument& e) {
-      throw InputError(source, el, e.what());
+      throw InputError(source, "obstacle '" + ob.name + "'", e.what());
     }
-    world_mesh.Append(TessellateShape(ob.shapes[k]));
   }
+}
+
+void AddFixedObstacle(SceneBuild& b, const ObstacleDescription& ob, const std::string& source) {
+  const std::string el = "obstacle '" + ob.name + "'";
+  if (ob.mesh.empty() && ob.shapes.empty()) throw InputError(source, el, "obstacle has no triangles or shapes");
+  ValidateObstacleShapes(ob, source);
+  if (ob.mesh.empty()) return AddShapeObject(b, ob, source);
+  TriangleMesh world_mesh = ob.mesh;
+  for (const PrimitiveShape& sh : ob.shapes) world_mesh.Append(TessellateShape(sh));
   world_mesh.Transform(ob.X_WO);
   AddObject(b, ob.name, 0, flat::ObjectKind::kFixedObstacle, -1, world_mesh, source);
 }

@@ -319,8 +319,8 @@ PrimitiveShape ShapeOfRecord(const flat::ShapeRecord& s) {
   p.box_size = 2.0 * AsVec3(s.half);
   p.radius = s.radius;
   p.length = 2.0 * s.half_length;
-  p.X_OS.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s.axis);
-  p.X_OS.translation() = AsVec3(s.center);
+  p.X_OS.linear() = ShapeAxes(s);
+  p.X_OS.translation() = ShapeCenter(s);
   return p;
 }
 

@@ -1,10 +1,9 @@
 #include "adcc/scene/editable_scene.h"
 
 #include <algorithm>
-#include <stdexcept>
-#include <string>
 
 #include "adcc/base/errors.h"
+#include "scene/detail/scene_build.h"
 
 namespace adcc {
 
@@ -25,13 +24,7 @@ size_t EditableScene::IndexOf(const std::string& name) const {
 void EditableScene::Add(ObstacleDescription obstacle) {
   if (obstacle.mesh.empty() && obstacle.shapes.empty())
     throw InputError(world_.source, "obstacle '" + obstacle.name + "'", "obstacle has no triangles or shapes");
-  for (size_t k = 0; k < obstacle.shapes.size(); ++k) {
-    try {
-      ValidateShape(obstacle.shapes[k], "shapes[" + std::to_string(k) + "]");
-    } catch (const std::invalid_argument& e) {
-      throw InputError(world_.source, "obstacle '" + obstacle.name + "'", e.what());
-    }
-  }
+  internal::ValidateObstacleShapes(obstacle, world_.source);
   for (const ObstacleDescription& o : world_.obstacles)
     if (o.name == obstacle.name) throw InputError(world_.source, "obstacle '" + obstacle.name + "'", "duplicate object name");
   if (robot_->find_object(obstacle.name) >= 0)

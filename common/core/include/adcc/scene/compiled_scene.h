@@ -162,6 +162,12 @@ inline flat::Rigid ToRigid(const Pose& P) {
 }
 inline Eigen::Map<const Vec3> AsVec3(const double* p) { return Eigen::Map<const Vec3>(p); }
 
+/// A compiled shape's axes (columns) and centre in its object's frame.
+inline Mat3 ShapeAxes(const flat::ShapeRecord& s) {
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s.axis);
+}
+inline Vec3 ShapeCenter(const flat::ShapeRecord& s) { return AsVec3(s.center); }
+
 /// A compiled shape as a description (X_OS: its pose in its object's frame).
 PrimitiveShape ShapeOfRecord(const flat::ShapeRecord& s);
 

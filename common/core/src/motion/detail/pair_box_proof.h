@@ -45,7 +45,7 @@ class PairBoxProof {
     // bound on the objects'.
     auto point_of = [&](uint32_t o) {
       const flat::ObjectRecord& rec = scene.objects()[o];
-      if (rec.shape_count > 0) return internal::ShapeCenter(scene.shapes(rec)[0]);
+      if (rec.shape_count > 0) return ShapeCenter(scene.shapes(rec)[0]);
       const auto& v = scene.vertices(rec)[0].p;
       return Vec3(v[0], v[1], v[2]);
     };

@@ -51,6 +51,8 @@ void AddObject(SceneBuild& b, const std::string& name, int32_t frame, flat::Obje
 /// mesh (an object holds triangles or shapes, not both). InputError naming `source` and the
 /// obstacle for one without geometry or with an invalid shape.
 void AddFixedObstacle(SceneBuild& b, const ObstacleDescription& obstacle, const std::string& source);
+/// InputError naming `source`, the obstacle and shapes[k] for the first shape ValidateShape refuses.
+void ValidateObstacleShapes(const ObstacleDescription& obstacle, const std::string& source);
 
 // Stage 3.
 /// Does a joint move frame `f` relative to its ancestor `ancestor` (both in `frames`)?

@@ -24,7 +24,7 @@
 #include <array>
 
 #include "adcc/base/types.h"
-#include "adcc/scene/flat_layout.h"
+#include "adcc/scene/compiled_scene.h"
 
 namespace adcc::internal {
 
@@ -40,11 +40,5 @@ double TriangleShapeLowerBound(const std::array<Vec3, 3>& p, const flat::ShapeRe
 /// GJK: no compiled scene tests a shape against a shape today (shapes are fixed obstacles, and
 /// fixed-fixed pairs are rigid), so this is the sound fallback, not a fast path.
 double ShapeShapeLowerBound(const flat::ShapeRecord& a, const flat::ShapeRecord& b, const Mat3& R, const Vec3& t);
-
-/// Shape `s` given in its object's frame: its axes and centre there.
-inline Mat3 ShapeAxes(const flat::ShapeRecord& s) {
-  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(s.axis);
-}
-inline Vec3 ShapeCenter(const flat::ShapeRecord& s) { return Vec3(s.center[0], s.center[1], s.center[2]); }
 
 }  // namespace adcc::internal
