@@ -15,6 +15,7 @@
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/geometry/shapes.h"
 #include "adcc/scene/scene_compiler.h"
+#include "fcl_reference.h"
 #include "test_util.h"
 
 namespace adcc {
@@ -34,7 +35,8 @@ CheckRequest RandomRequest(size_t n, uint64_t seed, CheckOptions o = {}) {
 
 TEST(CheckerPool, MatchesTheSingleThreadedChecker) {
   const CheckRequest request = RandomRequest(24, 5);
-  CheckerPool pool({.threads = 2});
+  // No splits: a shared segment pops other entries (the same verdict, other work counts).
+  CheckerPool pool({.threads = 2, .split_after = std::chrono::nanoseconds(-1)});
   const auto results = pool.Check(DemoScene(), request);
   ASSERT_EQ(results.size(), request.paths.size());
   DynamicChecker checker(DemoScene());
@@ -168,6 +170,115 @@ TEST(CheckerPool, OnlyACheckerMakesAResultFree) {
   EXPECT_GT(verdicts[static_cast<int>(Verdict::kFree)], 0u);
   EXPECT_GT(verdicts[static_cast<int>(Verdict::kColliding)], 0u);
   EXPECT_GT(verdicts[static_cast<int>(Verdict::kInvalid)], 0u);
+}
+
+// Long segments shared with idle workers (issue 32): every segment is sent alone, so the other
+// workers are idle and each segment splits as soon as it may (split_after 0). The verdicts are
+// the one-worker pool's; a colliding answer found on a shared segment names a real contact, and
+// its free prefix is free where an independent check (FCL) samples it.
+TEST(CheckerPool, SameVerdictsWhateverTheWorkerCount) {
+  int free = 0, colliding = 0;
+  uint64_t lent = 0;
+  for (const char* name : {"demo", "fig11a", "fig12c"}) {
+    SCOPED_TRACE(name);
+    const auto scene = std::make_shared<const CompiledScene>(CompileScene(MakeBuiltinScene(name)));
+    const DynamicChecker checker(scene);
+    test::FclReference ref(*scene);
+    auto collides_at = [&](const Config& q) {
+      ref.SetConfig(q);
+      for (const auto& pr : scene->pairs())
+        if (ref.Collide(pr.a, pr.b)) return true;
+      return false;
+    };
+    SegmentSamplerOptions so;
+    so.seed = 404;
+    so.reach = 0.6;
+    const auto segments = SampleSegments(checker, 10 * test::SampleScale(), so);
+    for (CheckMethod method : {CheckMethod::kRefined, CheckMethod::kAdaptive}) {
+      CheckOptions o;
+      o.method = method;
+      o.use_cache = false;
+      std::vector<CheckResult> one;
+      {
+        CheckerPool pool({.threads = 1});
+        for (const auto& [q_a, q_b] : segments) one.push_back(pool.Check(scene, SegmentRequest({{q_a, q_b}}, o))[0]);
+      }
+      for (int threads : {2, 3}) {
+        CheckerPool pool({.threads = threads, .split_after = std::chrono::nanoseconds(0), .split_parts = 256});
+        for (size_t i = 0; i < segments.size(); ++i) {
+          const auto& [q_a, q_b] = segments[i];
+          const CheckResult r = pool.Check(scene, SegmentRequest({{q_a, q_b}}, o))[0];
+          ASSERT_EQ(r.verdict, one[i].verdict) << CheckMethodName(method) << " segment " << i << " " << threads;
+          if (r.verdict == Verdict::kFree) {
+            EXPECT_EQ(r.free_prefix, 1.0);
+            continue;
+          }
+          ASSERT_TRUE(r.witness.has_value());
+          ref.SetConfig(r.witness->q);
+          const bool contact = ref.Collide(r.witness->a, r.witness->b);
+          EXPECT_LE(contact ? 0.0 : ref.Distance(r.witness->a, r.witness->b), o.epsilon + 1e-9);
+          EXPECT_LE(r.free_prefix, r.witness->t);
+          Config q;
+          for (int k = 0; k <= 16; ++k) {
+            CheckerWorkspace::Interpolate(q_a, q_b, r.free_prefix * k / 16.0, q);
+            EXPECT_FALSE(collides_at(q)) << "free prefix " << r.free_prefix << " collides at " << k << "/16";
+          }
+        }
+        lent += pool.stats().pieces_lent;
+      }
+      for (const CheckResult& r : one) {
+        free += r.verdict == Verdict::kFree;
+        colliding += r.verdict == Verdict::kColliding;
+      }
+    }
+  }
+  EXPECT_GT(free, 10);
+  EXPECT_GT(colliding, 5);
+  EXPECT_GT(lent, 20u);  // the segments were shared, not merely run alone
+}
+
+// A shared segment stopped by its budget is merged back into one queue (pieces' entries and
+// tree arenas) and cached; the next query resumes it to the verdict a fresh check gives.
+TEST(CheckerPool, SharedSegmentResumesFromTheCache) {
+  const auto scene = std::make_shared<const CompiledScene>(CompileScene(MakeBuiltinScene("fig11c")));
+  const DynamicChecker checker(scene);
+  // Colliding segments that take a while to decide: a resumed queue that lost entries of a
+  // piece would call some of them free.
+  SegmentSamplerOptions so;
+  so.seed = 808;
+  so.reach = 1.0;
+  so.kind = SegmentKind::kColliding;
+  auto segments = SampleSegments(checker, 16, so);
+  so.kind = SegmentKind::kFree;
+  for (const auto& s : SampleSegments(checker, 4, so)) segments.push_back(s);
+  int resumed = 0, resumed_colliding = 0;
+  for (CheckMethod method : {CheckMethod::kRefined, CheckMethod::kAdaptive}) {
+    auto cache = std::make_shared<QueueCache>();
+    CheckerPool pool(
+        {.threads = 2, .cache = cache, .split_after = std::chrono::nanoseconds(0), .split_parts = 256});
+    CheckOptions o;
+    o.method = method;
+    CheckerWorkspace ws;
+    for (const auto& [q_a, q_b] : segments) {
+      CheckOptions fresh = o;
+      fresh.use_cache = false;
+      const CheckResult ref = checker.CheckSegment(q_a, q_b, fresh, ws);
+      if (ref.verdict == Verdict::kUndecided || ref.stats.queue_pops < 150) continue;  // splits after 64 pops
+      CheckOptions cut = o;
+      cut.max_bv_tests = std::max<uint64_t>(50, ref.stats.bv_tests / 4);
+      const CheckResult first = pool.Check(scene, SegmentRequest({{q_a, q_b}}, cut))[0];
+      const CheckResult again = pool.Check(scene, SegmentRequest({{q_a, q_b}}, o))[0];
+      EXPECT_EQ(again.verdict, ref.verdict) << CheckMethodName(method);
+      if (first.verdict == Verdict::kUndecided) {
+        EXPECT_EQ(again.stats.cache_hits, 1u);
+        ++resumed;
+        resumed_colliding += ref.verdict == Verdict::kColliding;
+      }
+    }
+    EXPECT_GT(pool.stats().pieces_lent, 0u);
+  }
+  EXPECT_GT(resumed, 6);
+  EXPECT_GT(resumed_colliding, 3);
 }
 
 TEST(CheckerPool, CancelAndDeadlineStopALongQueryInsideTheChecker) {

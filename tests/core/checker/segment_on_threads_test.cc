@@ -53,7 +53,7 @@ TEST(SegmentOnThreads, SameVerdictsAsOneThread) {
             ref.SetConfig(rn.witness->q);
             const bool contact = ref.Collide(rn.witness->a, rn.witness->b);
             EXPECT_LE(contact ? 0.0 : ref.Distance(rn.witness->a, rn.witness->b), o.epsilon + 1e-9);
-            EXPECT_EQ(rn.free_prefix, 0.0);
+            EXPECT_LE(rn.free_prefix, rn.witness->t);  // CheckSegment's free prefix, of the merged queue
           } else {
             EXPECT_EQ(rn.free_prefix, 1.0);
           }

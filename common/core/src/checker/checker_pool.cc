@@ -43,7 +43,8 @@ CheckResult ErrorResult(ErrorCode code, std::string message) {
 
 }  // namespace
 
-CheckerPool::CheckerPool(CheckerPoolOptions options) : cache_(std::move(options.cache)) {
+CheckerPool::CheckerPool(CheckerPoolOptions options)
+    : cache_(std::move(options.cache)), split_after_(options.split_after), split_parts_(options.split_parts) {
   int n = options.threads;
   if (n <= 0) n = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   for (int i = 0; i < n; ++i) workers_.emplace_back([this, i] { WorkerLoop(static_cast<size_t>(i)); });
@@ -96,6 +97,7 @@ void CheckerPool::Submit(std::shared_ptr<const CompiledScene> scene, CheckReques
     }
     ++stats_.jobs_submitted;
     stats_.queued_paths += n;
+    queued_.store(stats_.queued_paths, std::memory_order_relaxed);
   }
   wake_.notify_all();
 }
@@ -116,29 +118,63 @@ CheckerPoolStats CheckerPool::stats() const {
   return s;
 }
 
+bool CheckerPool::Lender::Available() const {
+  return pool_.idle_.load(std::memory_order_relaxed) > 0 && pool_.queued_.load(std::memory_order_relaxed) == 0 &&
+         pool_.lent_queued_.load(std::memory_order_relaxed) == 0;
+}
+
+void CheckerPool::Lender::Lend(std::function<void(CheckerWorkspace&)> task) {
+  {
+    std::lock_guard<std::mutex> lock(pool_.mutex_);
+    if (pool_.stop_) return;  // help is optional: the lending worker takes the piece itself
+    pool_.lent_.push_back(std::move(task));
+    pool_.lent_queued_.store(pool_.lent_.size(), std::memory_order_relaxed);
+    ++pool_.stats_.pieces_lent;
+  }
+  pool_.wake_.notify_one();
+}
+
 void CheckerPool::WorkerLoop(size_t /*worker*/) {
   CheckerWorkspace ws;
   for (;;) {
     std::shared_ptr<Job> job;
     size_t path = 0;
+    std::function<void(CheckerWorkspace&)> help;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || !ring_.empty(); });
+      idle_.fetch_add(1, std::memory_order_relaxed);
+      wake_.wait(lock, [&] { return stop_ || !ring_.empty() || !lent_.empty(); });
+      idle_.fetch_sub(1, std::memory_order_relaxed);
       if (stop_) return;
-      // Round-robin: the lane at the front gives one item, then goes to the back.
-      const uint64_t id = ring_.front();
-      ring_.pop_front();
-      Lane& lane = lanes_[id];
-      job = lane.jobs.front();
-      path = job->next++;
-      if (job->next == job->request.paths.size()) lane.jobs.pop_front();
-      if (lane.jobs.empty()) {
-        lanes_.erase(id);
+      if (ring_.empty()) {  // queued items first: a lent piece is help, its lender works it too
+        help = std::move(lent_.front());
+        lent_.pop_front();
+        lent_queued_.store(lent_.size(), std::memory_order_relaxed);
       } else {
-        ring_.push_back(id);
+        // Round-robin: the lane at the front gives one item, then goes to the back.
+        const uint64_t id = ring_.front();
+        ring_.pop_front();
+        Lane& lane = lanes_[id];
+        job = lane.jobs.front();
+        path = job->next++;
+        if (job->next == job->request.paths.size()) lane.jobs.pop_front();
+        if (lane.jobs.empty()) {
+          lanes_.erase(id);
+        } else {
+          ring_.push_back(id);
+        }
+        --stats_.queued_paths;
+        queued_.store(stats_.queued_paths, std::memory_order_relaxed);
+        ++stats_.running_paths;
       }
-      --stats_.queued_paths;
-      ++stats_.running_paths;
+    }
+    if (help) {
+      try {
+        help(ws);  // the split run catches its own throws; this is the backstop
+      } catch (...) {
+        ws = CheckerWorkspace();
+      }
+      continue;
     }
     RunItem(*job, path, ws);
     std::lock_guard<std::mutex> lock(mutex_);
@@ -150,6 +186,11 @@ void CheckerPool::RunItem(Job& job, size_t path, CheckerWorkspace& ws) {
   CheckControl control;
   control.cancel = job.control.cancel.get();
   control.deadline = job.control.deadline;
+  if (workers_.size() > 1 && split_after_.count() >= 0) {
+    control.idle_workers = &lender_;
+    control.split_after = split_after_;
+    control.split_parts = split_parts_;
+  }
   CheckResult result;
   if (control.stop_requested()) {
     const ErrorCode why = control.stop_reason();

@@ -7,6 +7,8 @@
 #include <limits>
 #include <optional>
 #include <condition_variable>
+#include <deque>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -18,6 +20,7 @@
 #include "checker/detail/adaptive_search.h"
 #include "checker/detail/refined_search.h"
 #include "checker/detail/segment_bounds.h"
+#include "checker/detail/split_run.h"
 
 namespace adcc {
 
@@ -275,7 +278,15 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
       states[s]->free_prefix = 1.0;
       states[s]->ReleaseQueue();
     };
-    run = internal::RunPathQueue(search, open, o, control, t0, spent_bv, on_free);
+    if (nseg == 1 && open[0] && control.idle_workers != nullptr) {
+      // One segment, and workers to share it with (split_run.h): the same search, its queue
+      // halved by time whenever a worker is idle, and merged back into states[0] at the end.
+      auto split = std::make_shared<internal::SplitRun<Search>>(scene, o, control, t0, spent_bv());
+      run = split->Run(search[0], *states[0], ws);
+      if (run.decided() && run.colliding < 0) on_free(0);
+    } else {
+      run = internal::RunPathQueue(search, open, o, control, t0, spent_bv, on_free);
+    }
     colliding = run.colliding;
   }
 
@@ -345,215 +356,65 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
   return result;
 }
 
-// Moves the top entry of `heap` into `aside` if it is shorter than `length`, and says so.
-template <typename Entry>
-bool SetAsideShorter(std::vector<Entry>& heap, std::vector<Entry>& aside, double length) {
-  if (heap.empty() || heap.front().t2 - heap.front().t1 >= length) return false;
-  std::pop_heap(heap.begin(), heap.end());
-  aside.push_back(heap.back());
-  heap.pop_back();
-  return true;
-}
-
-// Moves the entries of `from` that start at or after `mid` into `to` (both heaps afterwards).
-template <typename Entry>
-void SplitAt(std::vector<Entry>& from, std::vector<Entry>& to, double mid) {
-  const auto cut = std::partition(from.begin(), from.end(), [&](const Entry& e) { return e.t1 < mid; });
-  to.assign(cut, from.end());
-  from.erase(cut, from.end());
-  std::make_heap(from.begin(), from.end());
-  std::make_heap(to.begin(), to.end());
-}
-
-// CheckSegmentOnThreads: one segment's queue, split by time over threads on demand. A piece
-// is a dyadic stretch [a, b] of the segment with its own state (bounds, tree arena, the
-// entries inside it). A thread works its piece in chunks; when another thread is idle it
-// first works the entries spanning the piece's midpoint (for a dyadic piece, exactly those
-// covering all of it), then hands the right half to the idle thread and keeps the left. The
-// search is the single-threaded one - only who pops which entry changes - so a free verdict
-// certifies exactly what CheckSegment certifies; no entry is ever dropped: each lives in
-// exactly one piece, and a piece ends free, colliding, or makes the segment undecided.
-template <typename Search>
-CheckResult SegmentOnThreads(const CompiledScene& scene, const Config& q_a, const Config& q_b, CheckOptions o,
-                             std::span<CheckerWorkspace> ws, int parts, const CheckControl& control,
-                             Clock::time_point t0) {
-  o.free_prefix = false;
-  o.use_cache = false;
-  CheckResult result;
-  result.free_prefix = 0.0;
-  auto root = std::make_unique<SegmentState>();
-  root->q_a = q_a;
-  root->q_b = q_b;
-  ws[0].ClearPoses();
-  {
-    Search first(scene, o, ws[0], *root, 0);
-    const auto seed_a = Search::SeedAt(scene, o, ws[0], q_a, result.stats);
-    const auto seed_b = Search::SeedAt(scene, o, ws[0], q_b, result.stats);
-    const bool open = first.Start(seed_a, seed_b);
-    result.stats += first.work;
-    if (!open) {
-      result.verdict = Verdict::kColliding;
-      result.error = ErrorCode::kOk;
-      result.witness = root->witness;
-      result.witness->segment = 0;
-      return result;
-    }
-  }
-  struct Piece {
-    std::unique_ptr<SegmentState> st;
-    double a = 0, b = 1;
-  };
-  const double shortest = 1.0 / parts;  // pieces are not split below this
-  constexpr int kChunk = 64;            // pops between looks at the budget and the idle threads
-  std::mutex mutex;
-  std::condition_variable wake;
-  std::vector<Piece> pending;
-  pending.push_back({std::move(root), 0.0, 1.0});
-  size_t busy = 0, waiting = 0;
-  std::atomic<bool> decided{false};
-  std::atomic<uint64_t> spent_bv{0};
-  std::optional<Witness> hit;               // the earliest collision found
-  std::optional<internal::PathRun> open;    // why a piece stayed undecided
-  std::vector<CheckStats> work(ws.size());
-  std::vector<std::exception_ptr> error(ws.size());
-  CheckControl c = control;
-  c.sibling_decided = &decided;
-
-  // A piece's step ended it: a collision (the earliest one wins, the others stop) or float
-  // resolution (the segment stays undecided). kFree needs nothing.
-  auto record = [&](internal::StepStatus s, const SegmentState& st) {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (s == internal::StepStatus::kColliding) {
-      if (!hit || st.witness.t < hit->t) hit = st.witness;
-      decided.store(true, std::memory_order_relaxed);
-    } else if (s == internal::StepStatus::kStuck && !open) {
-      open.emplace();
-      open->stuck = true;
-    }
-  };
-  auto work_piece = [&](size_t i, Piece& piece) {
-    Search search(scene, o, ws[i], *piece.st, 0);
-    CheckStats counted;  // of search.work, already added to spent_bv
-    auto finish = [&] { work[i] += search.work; };
-    for (;;) {
-      for (int k = 0; k < kChunk; ++k) {
-        const internal::StepStatus s = search.Step();
-        if (s == internal::StepStatus::kOpen) continue;
-        record(s, *piece.st);
-        return finish();  // kFree: the piece is done
-      }
-      spent_bv += search.work.bv_tests - counted.bv_tests;
-      counted = search.work;
-      internal::PathRun run;
-      run.stopped = c.stop_requested();
-      run.out_of_budget = internal::BudgetSpent(o, t0, spent_bv.load());
-      if (run.stopped || run.out_of_budget) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!open && !decided.load()) open = run;
-        return finish();
-      }
-      bool idle;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        idle = waiting > 0 && pending.empty();
-      }
-      if (!idle || piece.b - piece.a <= shortest) continue;
-      // Split: the entries covering the whole piece first (their halves fall on either side).
-      SegmentState& st = *piece.st;
-      std::vector<QueueEntry> aside;
-      std::vector<RefinedEntry> aside_refined;
-      const double whole = piece.b - piece.a;
-      while (!st.queue_empty()) {
-        if (SetAsideShorter(st.heap, aside, whole) || SetAsideShorter(st.refined_heap, aside_refined, whole))
-          continue;
-        const internal::StepStatus s = search.Step();
-        if (s == internal::StepStatus::kColliding || s == internal::StepStatus::kStuck) {
-          record(s, st);  // the piece ends here; what is set aside is not needed any more
-          return finish();
-        }
-      }
-      // The queue is empty now: the right half's state is a copy of the bounds and the tree
-      // arena, and each half takes its own entries.
-      const double mid = 0.5 * (piece.a + piece.b);
-      auto right = std::make_unique<SegmentState>(st);
-      SplitAt(aside, right->heap, mid);
-      SplitAt(aside_refined, right->refined_heap, mid);
-      st.heap = std::move(aside);
-      st.refined_heap = std::move(aside_refined);
-      const double b = piece.b;
-      piece.b = mid;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        pending.push_back({std::move(right), mid, b});
-      }
-      wake.notify_one();
-      if (st.queue_empty()) return finish();
-    }
-  };
-  auto run_thread = [&](size_t i) noexcept {
-    bool holding = false;
+// The threads of CheckSegmentOnThreads, lent to the one segment it checks: a worker each for
+// workspaces 1.., idle until the segment's split run lends it a piece.
+class OwnThreads final : public IdleWorkers {
+ public:
+  explicit OwnThreads(std::span<CheckerWorkspace> ws) {
     try {
-      if (i > 0) ws[i].ClearPoses();  // its cached poses are another query's
-      for (;;) {
-        Piece piece;
-        {
-          std::unique_lock<std::mutex> lock(mutex);
-          ++waiting;
-          wake.wait(lock, [&] { return decided.load() || !pending.empty() || busy == 0; });
-          --waiting;
-          if (decided.load() || pending.empty()) break;  // decided, or nothing left anywhere
-          piece = std::move(pending.back());
-          pending.pop_back();
-          ++busy;
-          holding = true;
-        }
-        work_piece(i, piece);
-        {
-          std::lock_guard<std::mutex> lock(mutex);
-          --busy;
-          holding = false;
-        }
-        wake.notify_all();
-      }
-    } catch (...) {  // rethrown on the calling thread, as CheckSegment would throw it
-      std::lock_guard<std::mutex> lock(mutex);
-      error[i] = std::current_exception();
-      decided.store(true, std::memory_order_relaxed);
-      if (holding) --busy;
+      for (CheckerWorkspace& w : ws) threads_.emplace_back([this, &w] { Loop(w); });
+    } catch (...) {  // no thread to be had: stop the started ones, and report it as any throw
+      Stop();
+      throw;
     }
-    wake.notify_all();
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(ws.size());
-  try {
-    for (size_t i = 1; i < ws.size(); ++i) pool.emplace_back(run_thread, i);
-  } catch (...) {  // no thread to be had: stop the started ones, and report it as any throw
-    decided.store(true, std::memory_order_relaxed);
-    wake.notify_all();
-    for (std::thread& t : pool) t.join();
-    throw;
   }
-  run_thread(0);
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : error)
-    if (e) std::rethrow_exception(e);
-  for (const CheckStats& w : work) result.stats += w;
-  if (hit) {
-    result.verdict = Verdict::kColliding;
-    result.error = ErrorCode::kOk;
-    result.witness = *hit;
-    result.witness->segment = 0;
-    return result;
+  ~OwnThreads() override { Stop(); }
+  bool Available() const override {
+    return idle_.load(std::memory_order_relaxed) > 0 && queued_.load(std::memory_order_relaxed) == 0;
   }
-  if (open) {
-    internal::SetUndecided(*open, control, result);
-    return result;
+  void Lend(std::function<void(CheckerWorkspace&)> task) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      tasks_.push_back(std::move(task));
+      queued_.store(tasks_.size(), std::memory_order_relaxed);
+    }
+    wake_.notify_one();
   }
-  result.verdict = Verdict::kFree;
-  result.error = ErrorCode::kOk;
-  result.free_prefix = 1.0;
-  return result;
-}
+
+ private:
+  void Loop(CheckerWorkspace& ws) {
+    for (;;) {
+      std::function<void(CheckerWorkspace&)> task;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        idle_.fetch_add(1, std::memory_order_relaxed);
+        wake_.wait(lock, [&] { return stop_ || !tasks_.empty(); });
+        idle_.fetch_sub(1, std::memory_order_relaxed);
+        if (stop_) return;  // what is still queued, the lending thread works itself
+        task = std::move(tasks_.front());
+        tasks_.pop_front();
+        queued_.store(tasks_.size(), std::memory_order_relaxed);
+      }
+      task(ws);  // the split run catches its own throws
+    }
+  }
+  void Stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::function<void(CheckerWorkspace&)>> tasks_;
+  std::atomic<int> idle_{0};
+  std::atomic<size_t> queued_{0};
+  bool stop_ = false;
+};
 
 }  // namespace
 
@@ -610,16 +471,12 @@ CheckResult DynamicChecker::CheckSegmentOnThreads(const Config& q_a, const Confi
     CheckerWorkspace local;
     return CheckSegment(q_a, q_b, options, workspaces.empty() ? local : workspaces[0], control);
   }
-  const auto t0 = Clock::now();
-  CheckResult result;
-  if (InvalidRequest(*scene_, {q_a, q_b}, options, result)) return Finish(result, t0);
-  if (parts <= 0) parts = 64;  // the finest split: 1/64 of the segment
-  int p = 1;
-  while (p < parts && p < 1024) p *= 2;  // dyadic pieces: bisection intervals never cross them
-  result = options.method == CheckMethod::kRefined
-               ? SegmentOnThreads<internal::RefinedSearch>(*scene_, q_a, q_b, options, workspaces, p, control, t0)
-               : SegmentOnThreads<internal::AdaptiveSearch>(*scene_, q_a, q_b, options, workspaces, p, control, t0);
-  return Finish(result, t0);
+  OwnThreads helpers(workspaces.subspan(1));
+  CheckControl c = control;
+  c.idle_workers = &helpers;
+  c.split_after = std::chrono::nanoseconds(0);  // the threads are here for this segment alone
+  c.split_parts = parts > 0 ? parts : 64;
+  return CheckSegment(q_a, q_b, options, workspaces[0], c);
 }
 
 }  // namespace adcc

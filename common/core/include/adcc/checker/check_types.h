@@ -12,6 +12,7 @@
 
 #include "adcc/base/check_stats.h"
 #include "adcc/base/types.h"
+#include "adcc/checker/idle_workers.h"
 #include "adcc/scene/scene_id.h"
 
 namespace adcc {
@@ -129,9 +130,17 @@ inline CheckRequest SegmentRequest(const std::vector<std::pair<Config, Config>>&
 struct CheckControl {
   const std::atomic<bool>* cancel = nullptr;
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
-  /// Set by DynamicChecker::CheckSegmentOnThreads when another part of the same segment has
-  /// decided it (a collision): the others stop. Not a caller's cancel; callers leave it null.
+  /// Set by the split run (checker/detail/split_run.h) when another piece of the same segment
+  /// has decided it (a collision): the others stop. Not a caller's cancel; callers leave it null.
   const std::atomic<bool>* sibling_decided = nullptr;
+  /// Workers a one-segment path may lend half of its queue to while it runs (CheckerPool and
+  /// CheckSegmentOnThreads set it; null: the segment runs on the calling thread alone), once it
+  /// has run `split_after`, and never into pieces shorter than 1/`split_parts` of the segment
+  /// (a power of two). The verdict does not depend on it; a colliding segment may report
+  /// another witness and free prefix.
+  IdleWorkers* idle_workers = nullptr;
+  std::chrono::nanoseconds split_after{200'000};
+  int split_parts = 64;
   bool stop_requested() const {
     return (cancel != nullptr && cancel->load(std::memory_order_relaxed)) ||
            (sibling_decided != nullptr && sibling_decided->load(std::memory_order_relaxed)) ||

@@ -10,8 +10,16 @@
 // arriving behind another lane's 10,000-path batch therefore waits for at most one item per
 // worker, not for the batch. Within a lane, jobs run in arrival order.
 //
+// Idle workers help: when no item is queued, a one-segment path that has run longer than
+// `split_after` hands half of its queue to an idle worker, and halves again while one is idle
+// (checker/detail/split_run.h), so the tail of a batch - one long segment - runs on every
+// worker. New items still go first: a lent piece waits for a worker with nothing else to do,
+// and the lending worker works what no helper took.
+//
 // Each worker owns its CheckerWorkspace (Model/Data split: scenes are shared and immutable).
-// Answers do not depend on the thread count: each path is computed independently. An
+// Verdicts do not depend on the thread count: each path is computed independently, and a
+// shared segment certifies what one thread would (a colliding one may name another witness
+// and free prefix). An
 // exception on a worker (e.g. std::bad_alloc) becomes that path's error result
 // (ErrorCode::kInternal); it never reaches std::terminate.
 #pragma once
@@ -38,6 +46,11 @@ namespace adcc {
 struct CheckerPoolOptions {
   int threads = 0;                    ///< <= 0: std::thread::hardware_concurrency()
   std::shared_ptr<QueueCache> cache;  ///< shared by every scene and lane (keyed by scene id); may be null
+  /// A one-segment path that has run this long hands the right half of its queue to an idle
+  /// worker when nothing else is queued (issue 32; negative: never). The default is about ten
+  /// times what a split costs (bench/results/pool_split.md).
+  std::chrono::nanoseconds split_after{200'000};
+  int split_parts = 64;  ///< pieces are never shorter than 1/split_parts of the segment
 };
 
 /// How one job runs: its lane, a cancel flag the submitter may set, an absolute deadline.
@@ -50,6 +63,7 @@ struct JobControl {
 struct CheckerPoolStats {
   uint64_t jobs_submitted = 0, jobs_done = 0;
   uint64_t paths_done = 0;
+  uint64_t pieces_lent = 0;  ///< halves of running segments offered to idle workers
   size_t queued_paths = 0;   ///< items waiting for a worker
   size_t running_paths = 0;  ///< items on a worker now
   size_t lanes_waiting = 0;  ///< lanes with queued items
@@ -88,18 +102,35 @@ class CheckerPool {
     std::deque<std::shared_ptr<Job>> jobs;  ///< front job has items left to hand out
     bool in_ring = false;
   };
+  // The pool's idle workers, as a running segment sees them.
+  class Lender final : public IdleWorkers {
+   public:
+    explicit Lender(CheckerPool& pool) : pool_(pool) {}
+    bool Available() const override;
+    void Lend(std::function<void(CheckerWorkspace&)> task) override;
+
+   private:
+    CheckerPool& pool_;
+  };
   void WorkerLoop(size_t worker);
   void RunItem(Job& job, size_t path, CheckerWorkspace& ws);
   void Finish(Job& job, size_t path, CheckResult result);
 
   std::shared_ptr<QueueCache> cache_;
+  std::chrono::nanoseconds split_after_;
+  int split_parts_;
+  Lender lender_{*this};
   std::vector<std::thread> workers_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::unordered_map<uint64_t, Lane> lanes_;
   std::deque<uint64_t> ring_;  ///< lanes with queued items, in round-robin order
+  std::deque<std::function<void(CheckerWorkspace&)>> lent_;  ///< pieces of running segments, for idle workers
   bool stop_ = false;
   CheckerPoolStats stats_;
+  // Mirrors for Lender::Available, read without the mutex.
+  std::atomic<int> idle_{0};
+  std::atomic<size_t> queued_{0}, lent_queued_{0};
 };
 
 }  // namespace adcc

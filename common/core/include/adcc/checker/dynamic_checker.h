@@ -85,13 +85,14 @@ class DynamicChecker {
                         const CheckControl& control = {}) const;
 
   /// One straight segment on `workspaces.size()` threads, for the latency of one long motion
-  /// (a planner's single query; batches are faster on CheckerPool, one path per thread). The
-  /// segment's queue is split by time on demand: a thread that sees another idle hands it the
-  /// right half of its dyadic stretch (never finer than 1/parts of the segment, parts a power
-  /// of two, default 64), each thread with its own workspace (the first is the caller's). The
-  /// verdict is CheckSegment's; a colliding segment may report another witness. The work and
-  /// time budgets are the query's, over all threads. No partial-queue cache and no free prefix
-  /// here: options.use_cache / free_prefix are ignored. kFixed runs single-threaded.
+  /// (a planner's single query; a batch is better served by CheckerPool, which shares a long
+  /// segment the same way with its idle workers). The segment's queue is split by time on
+  /// demand (checker/detail/split_run.h): a thread that sees another idle hands it the right
+  /// half of its dyadic stretch (never finer than 1/parts of the segment, parts a power of two,
+  /// default 64), each thread with its own workspace (the first is the caller's, the others'
+  /// threads live for the call). The verdict is CheckSegment's; a colliding segment may report
+  /// another witness and free prefix. Budgets, the partial-queue cache and the free prefix are
+  /// CheckSegment's. kFixed runs single-threaded.
   CheckResult CheckSegmentOnThreads(const Config& q_a, const Config& q_b, const CheckOptions& options,
                                     std::span<CheckerWorkspace> workspaces, int parts = 0,
                                     const CheckControl& control = {}) const;

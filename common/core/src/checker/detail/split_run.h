@@ -1,0 +1,358 @@
+// Long segments shared with idle workers (issue 32, item 3): one segment's bisection queue
+// split by time over threads while it runs. Used by the path driver (dynamic_checker.cc) for a
+// one-segment path whose CheckControl names idle workers: CheckerPool's, or the threads of
+// CheckSegmentOnThreads.
+//
+// Why the split is sound. The queue of Fig. 2 (Fig. 15 for the refined search) is a set of
+// independent entries, each a sub-interval of the segment and a pair; every stretch of a pair
+// not covered by one of its entries is certified, whatever order the entries are worked in
+// (II-C's priority only decides which is tried first). Entries may therefore be worked on
+// several threads at once: who pops an entry changes, not what popping it certifies. A piece is
+// a dyadic stretch [a, b] of the segment with its own copy of the segment's state (bounds, tree
+// arena) and exactly the entries inside [a, b]. Before a piece is halved, the entries spanning
+// all of it are worked (bisection intervals are dyadic, so an entry inside a dyadic piece is
+// either the whole piece or inside one half); their halves fall on either side of the midpoint,
+// so each entry lives in exactly one piece: none is dropped, none is worked twice. A piece ends
+// free (its queue emptied: all of [a, b] certified for every pair), colliding (a contact: the
+// other pieces stop, and the earliest contact found is the witness), or stuck / out of budget
+// (the segment stays undecided). At the end the pieces' queues and arenas are merged back into
+// the segment's one state, which then holds exactly what the single-threaded search would hold
+// had it popped the same entries: the free prefix, the partial-queue cache and a resumption see
+// one queue again. No rounding enters: the split moves entries, it computes nothing.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+#include "adcc/base/errors.h"
+#include "adcc/checker/dynamic_checker.h"
+#include "adcc/checker/idle_workers.h"
+#include "adcc/checker/segment_state.h"
+#include "checker/detail/path_queue.h"
+
+namespace adcc::internal {
+
+// Moves the top entry of `heap` into `aside` if it is shorter than `length`, and says so.
+template <typename Entry>
+bool SetAsideShorter(std::vector<Entry>& heap, std::vector<Entry>& aside, double length) {
+  if (heap.empty() || heap.front().t2 - heap.front().t1 >= length) return false;
+  std::pop_heap(heap.begin(), heap.end());
+  aside.push_back(heap.back());
+  heap.pop_back();
+  return true;
+}
+
+// Moves the entries of `from` that start at or after `mid` into `to` (both heaps afterwards).
+template <typename Entry>
+void SplitAt(std::vector<Entry>& from, std::vector<Entry>& to, double mid) {
+  const auto cut = std::partition(from.begin(), from.end(), [&](const Entry& e) { return e.t1 < mid; });
+  to.assign(cut, from.end());
+  from.erase(cut, from.end());
+  std::make_heap(from.begin(), from.end());
+  std::make_heap(to.begin(), to.end());
+}
+
+// Puts `aside` back into `heap` (a piece that ended while its spanning entries were worked
+// keeps every uncertified entry: the free prefix and the cache must see them).
+template <typename Entry>
+void Restore(std::vector<Entry>& heap, std::vector<Entry>& aside) {
+  heap.insert(heap.end(), aside.begin(), aside.end());
+  std::make_heap(heap.begin(), heap.end());
+  aside.clear();
+}
+
+template <typename Search>
+class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  /// `spent_bv`: BV tests the query spent before the run (the budget counts every piece's).
+  SplitRun(const CompiledScene& scene, const CheckOptions& o, const CheckControl& control, Clock::time_point t0,
+           uint64_t spent_bv)
+      : scene_(scene), o_(o), control_(control), helpers_(control.idle_workers), t0_(t0), spent_bv_(spent_bv) {
+    control_.sibling_decided = &decided_;
+    int parts = 1;
+    while (parts < control.split_parts && parts < 1024) parts *= 2;  // dyadic pieces
+    shortest_ = 1.0 / parts;
+  }
+
+  /// Works the started segment of `search` (state `st`, queue open) to its end on this thread
+  /// (workspace `ws`, the one `search` uses) and on the helpers lent meanwhile. Returns how it
+  /// ended (colliding = 0 on a contact); `st` then holds the merged queue (and, on a contact,
+  /// the earliest witness found), `search.work` every piece's work. Rethrows a helper's throw.
+  PathRun Run(Search& search, SegmentState& st, CheckerWorkspace& ws) {
+    Piece* root;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      pieces_.push_back(Piece{&st, nullptr, 0.0, 1.0, 0, -1, 0});
+      root = &pieces_.back();
+      ++busy_;
+    }
+    try {
+      Work(*root, search);
+    } catch (...) {
+      Fail(std::current_exception());
+    }
+    Release();
+    Join(ws);  // every piece is idle from here on: the merge below has the states to itself
+    search.work += helped_;
+    if (error_) std::rethrow_exception(error_);
+    Merge();
+    PathRun run;
+    if (hit_) {
+      run.colliding = 0;
+      st.verdict = Verdict::kColliding;
+      st.witness = *hit_;
+    } else {
+      run.stuck = end_.stuck;
+      run.stopped = end_.stopped;
+      run.out_of_budget = end_.out_of_budget;
+    }
+    return run;
+  }
+
+  /// Pieces made by halving (0: the segment ran on one thread).
+  size_t splits() const { return pieces_.size() - 1; }
+
+ private:
+  static constexpr int kChunk = 64;  // pops between looks at the budget and at idle workers
+
+  struct Piece {
+    SegmentState* st;                   // the segment's own state for the first piece
+    std::unique_ptr<SegmentState> own;  // the others' copies
+    double a, b;                        // the stretch, dyadic
+    int index;                          // in pieces_
+    int parent;                         // the piece it was split from (-1: the first)
+    size_t shared_nodes;                // arena size at the split: a prefix equal to the parent's
+  };
+
+  // A helper's share: pieces no one holds, until none is left.
+  void Help(CheckerWorkspace& ws) {
+    ws.ClearPoses();  // its cached poses are another query's (keys are segment 0, t)
+    for (;;) {
+      Piece* piece = Take();
+      if (piece == nullptr) return;
+      WorkOther(*piece, ws);
+    }
+  }
+
+  // The lending thread once its own piece is done: works the pieces no helper took, and waits
+  // for those a helper holds (counted as waiting meanwhile, so that they split for it).
+  void Join(CheckerWorkspace& ws) {
+    for (;;) {
+      Piece* piece = nullptr;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        waiting_.fetch_add(1, std::memory_order_relaxed);
+        wake_.wait(lock, [&] { return busy_ == 0 || (!decided_.load() && !pending_.empty()); });
+        waiting_.fetch_sub(1, std::memory_order_relaxed);
+        if (decided_.load() || pending_.empty()) {
+          if (busy_ == 0) return;
+          continue;
+        }
+        piece = Pop();
+      }
+      WorkOther(*piece, ws);
+    }
+  }
+
+  Piece* Take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (decided_.load() || pending_.empty()) return nullptr;
+    return Pop();
+  }
+  Piece* Pop() {  // under mutex_
+    Piece* piece = &pieces_[pending_.back()];
+    pending_.pop_back();
+    pending_count_.store(pending_.size(), std::memory_order_relaxed);
+    ++busy_;
+    return piece;
+  }
+  void Release() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      --busy_;
+    }
+    wake_.notify_all();
+  }
+
+  void WorkOther(Piece& piece, CheckerWorkspace& ws) {
+    try {
+      Search search(scene_, o_, ws, *piece.st, 0);
+      Work(piece, search);
+      std::lock_guard<std::mutex> lock(mutex_);
+      helped_ += search.work;
+    } catch (...) {
+      Fail(std::current_exception());
+    }
+    Release();
+  }
+
+  // A piece's loop: chunks of pops, between them the budgets, the stop requests and a split.
+  void Work(Piece& piece, Search& search) {
+    uint64_t counted = search.work.bv_tests;
+    for (;;) {
+      for (int k = 0; k < kChunk; ++k) {
+        const StepStatus s = search.Step();
+        if (s == StepStatus::kOpen) continue;
+        return End(s, *piece.st);
+      }
+      spent_bv_ += search.work.bv_tests - counted;
+      counted = search.work.bv_tests;
+      const bool stopped = control_.stop_requested();  // a caller's cancel or deadline, or a sibling's contact
+      const bool out_of_budget = BudgetSpent(o_, t0_, spent_bv_.load(std::memory_order_relaxed));
+      if (stopped || out_of_budget) return Stop(stopped, out_of_budget);
+      if (WantSplit(piece) && !Split(piece, search)) return;
+    }
+  }
+
+  bool WantSplit(const Piece& piece) const {
+    if (piece.b - piece.a <= shortest_) return false;
+    if (waiting_.load(std::memory_order_relaxed) > 0 && pending_count_.load(std::memory_order_relaxed) == 0)
+      return true;  // a thread of this run waits for a piece
+    return helpers_ != nullptr && helpers_->Available() && Clock::now() - t0_ >= control_.split_after;
+  }
+
+  // Halves `piece`: the entries spanning all of it are worked first, then the entries of the
+  // right half move to a new piece with a copy of the state. False if the piece ended meanwhile.
+  bool Split(Piece& piece, Search& search) {
+    SegmentState& st = *piece.st;
+    std::vector<QueueEntry> aside;
+    std::vector<RefinedEntry> aside_refined;
+    const double whole = piece.b - piece.a;
+    while (!st.queue_empty()) {
+      if (SetAsideShorter(st.heap, aside, whole) || SetAsideShorter(st.refined_heap, aside_refined, whole)) continue;
+      const StepStatus s = search.Step();
+      if (s == StepStatus::kColliding || s == StepStatus::kStuck) {
+        Restore(st.heap, aside);
+        Restore(st.refined_heap, aside_refined);
+        End(s, st);
+        return false;
+      }
+    }
+    const double mid = 0.5 * (piece.a + piece.b);
+    std::vector<QueueEntry> right_heap;
+    std::vector<RefinedEntry> right_refined;
+    SplitAt(aside, right_heap, mid);
+    SplitAt(aside_refined, right_refined, mid);
+    st.heap = std::move(aside);
+    st.refined_heap = std::move(aside_refined);
+    if (right_heap.empty() && right_refined.empty()) {
+      piece.b = mid;  // the right half is certified already: nothing to hand over
+      return !st.queue_empty();
+    }
+    auto right = std::make_unique<SegmentState>(st);  // bounds and arena (its queue is replaced)
+    right->heap = std::move(right_heap);
+    right->refined_heap = std::move(right_refined);
+    bool lend;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      SegmentState* own = right.get();
+      pieces_.push_back(
+          Piece{own, std::move(right), mid, piece.b, static_cast<int>(pieces_.size()), piece.index, st.nodes.size()});
+      pending_.push_back(pieces_.size() - 1);
+      pending_count_.store(pending_.size(), std::memory_order_relaxed);
+      lend = waiting_.load(std::memory_order_relaxed) == 0;
+    }
+    piece.b = mid;
+    if (lend && helpers_ != nullptr) {
+      helpers_->Lend([self = this->shared_from_this()](CheckerWorkspace& ws) { self->Help(ws); });
+    } else {
+      wake_.notify_all();
+    }
+    return !st.queue_empty();
+  }
+
+  void End(StepStatus s, const SegmentState& st) {
+    if (s == StepStatus::kFree || s == StepStatus::kOpen) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (s == StepStatus::kColliding) {
+        if (!hit_ || st.witness.t < hit_->t) hit_ = st.witness;
+        decided_.store(true);
+      } else {
+        end_.stuck = true;  // this piece cannot be decided; the others may still find a contact
+      }
+    }
+    wake_.notify_all();
+  }
+  void Stop(bool stopped, bool out_of_budget) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (decided_.load()) return;  // a contact decided the segment: not a stop
+    end_.stopped = end_.stopped || stopped;
+    end_.out_of_budget = end_.out_of_budget || out_of_budget;
+  }
+  void Fail(std::exception_ptr e) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!error_) error_ = e;
+      decided_.store(true);
+    }
+    wake_.notify_all();
+  }
+
+  // Every piece's queue back into its parent's, latest first (a piece's own halves are merged
+  // into it before it goes into its parent). A child's arena equals its parent's up to
+  // `shared_nodes`; the nodes it appended after the split are appended to the parent's, and the
+  // indices at or past `shared_nodes` (entries' nodes, nodes' children) move with them.
+  void Merge() {
+    for (size_t i = pieces_.size(); i-- > 1;) {
+      Piece& child = pieces_[i];
+      SegmentState& from = *child.st;
+      SegmentState& to = *pieces_[static_cast<size_t>(child.parent)].st;
+      const auto shared = static_cast<int32_t>(child.shared_nodes);
+      const auto offset = static_cast<int32_t>(to.nodes.size()) - shared;
+      auto move = [&](int32_t n) { return n >= shared ? n + offset : n; };
+      for (size_t n = child.shared_nodes; n < from.nodes.size(); ++n) {
+        GreedyTree::Node node = from.nodes[n];
+        if (node.child >= 0) node.child = move(node.child);
+        to.nodes.push_back(node);
+        to.node_along.push_back(from.node_along[n]);
+      }
+      for (RefinedEntry e : from.refined_heap) {
+        e.n1 = move(e.n1);
+        e.n2 = move(e.n2);
+        // Both trees of an entry stand for the same BV pair (Fig. 15): what a wrong index would
+        // break first. Cheap next to the run (one look per entry), so kept in release builds.
+        ADCC_DEMAND(e.n1 >= 0 && e.n2 >= 0 && static_cast<size_t>(std::max(e.n1, e.n2)) < to.nodes.size() &&
+                    to.nodes[e.n1].i == to.nodes[e.n2].i && to.nodes[e.n1].j == to.nodes[e.n2].j);
+        to.refined_heap.push_back(e);
+      }
+      to.heap.insert(to.heap.end(), from.heap.begin(), from.heap.end());
+      std::make_heap(to.heap.begin(), to.heap.end());
+      std::make_heap(to.refined_heap.begin(), to.refined_heap.end());
+      child.own.reset();
+    }
+  }
+
+  const CompiledScene& scene_;
+  const CheckOptions o_;
+  CheckControl control_;  // the caller's, with sibling_decided = decided_
+  IdleWorkers* helpers_;
+  const Clock::time_point t0_;
+  double shortest_ = 1.0 / 64;  // pieces are not halved below this
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Piece> pieces_;     // grows under mutex_; a piece's fields belong to its holder
+  std::vector<size_t> pending_;  // pieces no one holds
+  size_t busy_ = 0;              // pieces held
+  std::atomic<size_t> pending_count_{0};
+  std::atomic<int> waiting_{0};  // threads of this run waiting for a piece
+  std::atomic<bool> decided_{false};
+  std::atomic<uint64_t> spent_bv_;
+  std::optional<Witness> hit_;  // the earliest contact found
+  PathRun end_;                 // why a piece stopped undecided
+  std::exception_ptr error_;
+  CheckStats helped_;  // work of the pieces after the first
+};
+
+}  // namespace adcc::internal
