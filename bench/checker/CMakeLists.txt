@@ -17,3 +17,6 @@ target_link_libraries(adcc_bench_grazing PRIVATE adcc_bench_cells_lib)
 # The leaf test against an exact primitive (issue 32 item 2): adcc bound vs FCL tri-tri and FCL GJK.
 adcc_bench(adcc_bench_shape_leaf shape_leaf.cc)
 target_link_libraries(adcc_bench_shape_leaf PRIVATE fcl)
+# Long segments shared with idle workers (issue 32 item 3): the pool with and without the split.
+adcc_bench(adcc_bench_pool_split pool_split.cc)
+target_link_libraries(adcc_bench_pool_split PRIVATE adcc_bench_cells_lib)

@@ -247,6 +247,15 @@ CheckResult BisectPath(const CompiledScene& scene, const std::vector<Config>& wa
   // Endpoints first (Fig. 2 assumes free endpoints): what every pair needs at every waypoint
   // that an unstarted segment needs, shared by the two segments that meet there.
   std::vector<std::optional<typename Search::Seed>> seed_at(waypoints.size());
+  if (nseg == 1 && colliding < 0 && !states[0]->started && control.idle_workers != nullptr) {
+    // One segment and a worker idle: its two endpoints' seeds at once (split_run.h).
+    CheckStats seeding[2];
+    internal::ShareIndices(2, control.idle_workers, ws, [&](size_t w, CheckerWorkspace& on) {
+      seed_at[w] = Search::SeedAt(scene, o, on, waypoints[w], seeding[w]);
+    });
+    result.stats += seeding[0];
+    result.stats += seeding[1];
+  }
   for (size_t s = 0; s < nseg && colliding < 0; ++s) {
     if (states[s]->started) continue;
     for (size_t w : {s, s + 1})

@@ -27,6 +27,7 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -67,6 +68,49 @@ void Restore(std::vector<Entry>& heap, std::vector<Entry>& aside) {
   heap.insert(heap.end(), aside.begin(), aside.end());
   std::make_heap(heap.begin(), heap.end());
   aside.clear();
+}
+
+// Runs work(i, ws) for every i in [0, n), on this thread (workspace `ws`) and, when one is
+// idle, on a lent worker with its own workspace: the seeds of a segment's two endpoints (Fig. 2
+// needs both before the first pop, and they are independent). Returns when all n are done;
+// rethrows the first throw. A helper that starts late finds nothing left and touches nothing
+// of the caller's.
+template <typename Work>
+void ShareIndices(size_t n, IdleWorkers* helpers, CheckerWorkspace& ws, Work work) {
+  struct Shared {
+    size_t n;
+    std::function<void(size_t, CheckerWorkspace&)> work;
+    std::atomic<size_t> next{0};
+    std::mutex mutex;
+    std::condition_variable done_cv;
+    size_t done = 0;
+    std::exception_ptr error;
+    void Run(CheckerWorkspace& w) {
+      for (size_t i; (i = next.fetch_add(1)) < n;) {
+        std::exception_ptr e;
+        try {
+          work(i, w);
+        } catch (...) {
+          e = std::current_exception();
+        }
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (e && !error) error = e;
+          ++done;
+        }
+        done_cv.notify_all();
+      }
+    }
+  };
+  auto shared = std::make_shared<Shared>();
+  shared->n = n;
+  shared->work = [&work](size_t i, CheckerWorkspace& w) { work(i, w); };
+  if (helpers != nullptr && n > 1 && helpers->Available())
+    helpers->Lend([shared](CheckerWorkspace& w) { shared->Run(w); });
+  shared->Run(ws);
+  std::unique_lock<std::mutex> lock(shared->mutex);
+  shared->done_cv.wait(lock, [&] { return shared->done == n; });
+  if (shared->error) std::rethrow_exception(shared->error);
 }
 
 template <typename Search>
