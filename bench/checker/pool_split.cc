@@ -3,8 +3,8 @@
 //
 // Per cell, the seeded segments of `adcc_bench_peer_ompl` (default checker: refined, epsilon
 // 1e-3; no cache), on three pools that live side by side: `one` (1 worker), `off` (2 workers,
-// split_after < 0: a path stays on one worker, the pool before issue 32) and `on` (2 workers,
-// split_after as given). Each timing is the best of --rounds, the pools taking turns.
+// split_after < 0: a path stays on one worker, the pool before issue 32; these two sleep as soon
+// as they are out of work) and `on` (2 workers, split_after and spin as given). Each timing is the best of --rounds, the pools taking turns.
 //   - One-segment jobs: the --long longest segments (by their time on `one`, measured first),
 //     each sent alone. ratio = wall on 2 workers / wall on 1 (median over the segments, and
 //     the sum of walls over the sum). Target: <= 0.6x with the split.
@@ -14,12 +14,16 @@
 //     the reference a shared 2-core machine reaches with hardly any tail. Target: <= 10 % at B = 4.
 //
 //   build/bench/adcc_bench_pool_split [--cells a,b] [--segments 128] [--long 16] [--batches 4,64]
-//                                     [--rounds 3] [--split-after-us 200]
+//                                     [--rounds 5] [--split-after-us 200] [--spin-us 100]
+//
+// ADCC_BENCH_VERBOSE=1 prints each long segment's verdict, pops and ratios. `off / one` would be
+// 1.00 on a quiet machine (the same single-threaded run): its spread is this run's noise floor.
 //
 // Writes bench/results/pool_split.{md,csv}.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <numeric>
 #include <sstream>
 
@@ -61,25 +65,27 @@ int main(int argc, char** argv) {
                            {"segments", "128"},
                            {"long", "16"},
                            {"batches", "4,64"},
-                           {"rounds", "3"},
-                           {"split-after-us", "200"}},
+                           {"rounds", "5"},
+                           {"split-after-us", "200"},
+                           {"spin-us", "100"}},
                           "[--cells a,b] [--segments N] [--long K] [--batches B1,B2] [--rounds R] "
-                          "[--split-after-us U]");
+                          "[--split-after-us U] [--spin-us S]");
   const std::string models = bench::ModelsDir();
   const size_t nseg = std::stoul(args["segments"]);
   const size_t nlong = std::stoul(args["long"]);
   const int rounds = std::max(1, std::stoi(args["rounds"]));
   const auto split_after = std::chrono::nanoseconds(static_cast<int64_t>(1e3 * std::stod(args["split-after-us"])));
+  const auto spin = std::chrono::nanoseconds(static_cast<int64_t>(1e3 * std::stod(args["spin-us"])));
   std::ostringstream md, csv, one_md, batch_md;
   md << "# Long segments shared with idle workers\n\nMachine: " << bench::CpuName() << " (2 cores, shared; load "
      << bench::MachineLoad() << " at the start). Command: `build/bench/adcc_bench_pool_split --cells " << args["cells"]
      << " --segments " << nseg << " --long " << nlong << " --batches " << args["batches"] << " --rounds " << rounds
-     << " --split-after-us " << args["split-after-us"]
+     << " --split-after-us " << args["split-after-us"] << " --spin-us " << args["spin-us"]
      << "`. The seeded segments of `adcc_bench_peer_ompl` (default checker: refined, epsilon 1e-3; no cache) on three "
-        "CheckerPools side by side: `one` (1 worker), `off` (2 workers, no split: the pool before issue 32) and `on` (2 "
-        "workers, a one-segment path that has run "
-     << args["split-after-us"]
-     << " us hands half its queue to an idle worker). Wall clock, best of " << rounds
+        "CheckerPools side by side: `one` (1 worker), `off` (2 workers, no split: the pool before issue 32; both sleep as "
+        "soon as they are out of work) and `on` (2 workers, a one-segment path that has run "
+     << args["split-after-us"] << " us hands half its queue to an idle worker, and a worker out of work spins "
+     << args["spin-us"] << " us before it sleeps). Wall clock, best of " << rounds
      << " turns per pool. Verdicts are compared across the pools (`same`).\n\n";
   one_md << "## One-segment jobs (the --long longest segments, each sent alone)\n\n`ratio` = wall on 2 workers / wall "
             "on 1 worker: median over the segments, and sum of walls / sum. Target with the split: <= 0.6x. `seeds "
@@ -100,9 +106,10 @@ int main(int argc, char** argv) {
     const bench::Segments segs = bench::cells::MakeSegments(*scene, nseg, bench::cells::SegmentOptions{});
     CheckOptions o;
     o.use_cache = false;
-    CheckerPool one({.threads = 1});
-    CheckerPool off({.threads = 2, .split_after = std::chrono::nanoseconds(-1)});
-    CheckerPool on({.threads = 2, .split_after = split_after});
+    // `one` and `off` sleep at once when out of work, as the pool did before issue 32.
+    CheckerPool one({.threads = 1, .spin = std::chrono::nanoseconds(0)});
+    CheckerPool off({.threads = 2, .split_after = std::chrono::nanoseconds(-1), .spin = std::chrono::nanoseconds(0)});
+    CheckerPool on({.threads = 2, .split_after = split_after, .spin = spin});
 
     // The long segments: by their one-worker time.
     std::vector<std::pair<double, size_t>> by_time;
@@ -135,6 +142,12 @@ int main(int argc, char** argv) {
         seeds = std::min(seeds, std::chrono::duration<double>(Clock::now() - t0).count());
       }
       seed_share.push_back(seeds / b_one);
+      if (std::getenv("ADCC_BENCH_VERBOSE") != nullptr) {
+        const CheckResult r1 = checker.CheckPath({q_a, q_b}, o, ws);
+        std::fprintf(stderr, "  segment %zu: %s, %lu pops, one %.3f ms, on/one %.2f, off/one %.2f\n", by_time[k].second,
+                     VerdictName(r1.verdict), static_cast<unsigned long>(r1.stats.queue_pops), 1e3 * b_one,
+                     b_on / b_one, b_off / b_one);
+      }
       t_one.push_back(b_one);
       r_off.push_back(b_off / b_one);
       r_on.push_back(b_on / b_one);

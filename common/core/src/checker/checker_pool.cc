@@ -4,6 +4,8 @@
 #include <future>
 #include <new>
 
+#include "checker/detail/spin_wait.h"
+
 namespace adcc {
 
 struct CheckerPool::Job {
@@ -44,7 +46,10 @@ CheckResult ErrorResult(ErrorCode code, std::string message) {
 }  // namespace
 
 CheckerPool::CheckerPool(CheckerPoolOptions options)
-    : cache_(std::move(options.cache)), split_after_(options.split_after), split_parts_(options.split_parts) {
+    : cache_(std::move(options.cache)),
+      split_after_(options.split_after),
+      split_parts_(options.split_parts),
+      spin_(options.spin) {
   int n = options.threads;
   if (n <= 0) n = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   for (int i = 0; i < n; ++i) workers_.emplace_back([this, i] { WorkerLoop(static_cast<size_t>(i)); });
@@ -141,8 +146,11 @@ void CheckerPool::WorkerLoop(size_t /*worker*/) {
     size_t path = 0;
     std::function<void(CheckerWorkspace&)> help;
     {
-      std::unique_lock<std::mutex> lock(mutex_);
       idle_.fetch_add(1, std::memory_order_relaxed);
+      internal::SpinWait(spin_, [&] {
+        return queued_.load(std::memory_order_relaxed) > 0 || lent_queued_.load(std::memory_order_relaxed) > 0;
+      });
+      std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [&] { return stop_ || !ring_.empty() || !lent_.empty(); });
       idle_.fetch_sub(1, std::memory_order_relaxed);
       if (stop_) return;

@@ -20,6 +20,7 @@
 #include "checker/detail/adaptive_search.h"
 #include "checker/detail/refined_search.h"
 #include "checker/detail/segment_bounds.h"
+#include "checker/detail/spin_wait.h"
 #include "checker/detail/split_run.h"
 
 namespace adcc {
@@ -395,8 +396,10 @@ class OwnThreads final : public IdleWorkers {
     for (;;) {
       std::function<void(CheckerWorkspace&)> task;
       {
-        std::unique_lock<std::mutex> lock(mutex_);
         idle_.fetch_add(1, std::memory_order_relaxed);
+        internal::SpinWait(std::chrono::microseconds(100),
+                           [&] { return queued_.load(std::memory_order_relaxed) > 0 || stopping_.load(); });
+        std::unique_lock<std::mutex> lock(mutex_);
         wake_.wait(lock, [&] { return stop_ || !tasks_.empty(); });
         idle_.fetch_sub(1, std::memory_order_relaxed);
         if (stop_) return;  // what is still queued, the lending thread works itself
@@ -408,6 +411,7 @@ class OwnThreads final : public IdleWorkers {
     }
   }
   void Stop() {
+    stopping_.store(true);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       stop_ = true;
@@ -422,6 +426,7 @@ class OwnThreads final : public IdleWorkers {
   std::deque<std::function<void(CheckerWorkspace&)>> tasks_;
   std::atomic<int> idle_{0};
   std::atomic<size_t> queued_{0};
+  std::atomic<bool> stopping_{false};  // stop_, for the spin
   bool stop_ = false;
 };
 

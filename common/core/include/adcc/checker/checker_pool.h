@@ -51,6 +51,9 @@ struct CheckerPoolOptions {
   /// times what a split costs (bench/results/pool_split.md).
   std::chrono::nanoseconds split_after{200'000};
   int split_parts = 64;  ///< pieces are never shorter than 1/split_parts of the segment
+  /// A worker out of work spins this long before it sleeps, so that the next item or a lent
+  /// piece starts at once instead of after a wake-up (~80 us here). 0: sleep at once.
+  std::chrono::nanoseconds spin{100'000};
 };
 
 /// How one job runs: its lane, a cancel flag the submitter may set, an absolute deadline.
@@ -119,6 +122,7 @@ class CheckerPool {
   std::shared_ptr<QueueCache> cache_;
   std::chrono::nanoseconds split_after_;
   int split_parts_;
+  std::chrono::nanoseconds spin_;
   Lender lender_{*this};
   std::vector<std::thread> workers_;
   mutable std::mutex mutex_;

@@ -8,22 +8,25 @@
 // not covered by one of its entries is certified, whatever order the entries are worked in
 // (II-C's priority only decides which is tried first). Entries may therefore be worked on
 // several threads at once: who pops an entry changes, not what popping it certifies. A piece is
-// a dyadic stretch [a, b] of the segment with its own copy of the segment's state (bounds, tree
-// arena) and exactly the entries inside [a, b]. Before a piece is halved, the entries spanning
-// all of it are worked (bisection intervals are dyadic, so an entry inside a dyadic piece is
-// either the whole piece or inside one half); their halves fall on either side of the midpoint,
-// so each entry lives in exactly one piece: none is dropped, none is worked twice. A piece ends
-// free (its queue emptied: all of [a, b] certified for every pair), colliding (a contact: the
-// other pieces stop, and the earliest contact found is the witness), or stuck / out of budget
-// (the segment stays undecided). At the end the pieces' queues and arenas are merged back into
-// the segment's one state, which then holds exactly what the single-threaded search would hold
-// had it popped the same entries: the free prefix, the partial-queue cache and a resumption see
-// one queue again. No rounding enters: the split moves entries, it computes nothing.
+// a stretch [a, b] of the segment between two points of the grid of multiples of 1/parts
+// (parts a power of two) with its own copy of the segment's bounds, the entries inside [a, b]
+// and the part of the tree arena they reach. To cut a piece at a grid point m, the entries
+// straddling m are worked first: bisection intervals are dyadic, so an entry no longer than
+// 1/parts never straddles a multiple of 1/parts, and halving the others ends; each half falls
+// on one side. So each entry lives in exactly one piece: none is dropped, none is worked twice.
+// A piece ends free (its queue emptied: all of [a, b] certified for every pair), colliding (a
+// contact: the other pieces stop, and the earliest contact found is the witness), or stuck / out
+// of budget (the segment stays undecided). At the end the pieces' queues and arenas are merged
+// back into the segment's one state, which then holds what the single-threaded search would
+// hold had it popped the same entries: the free prefix, the partial-queue cache and a resumption
+// see one queue again. No rounding enters: cut points are exact multiples of a power of two
+// (the grid), entries are moved, not recomputed.
 #pragma once
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -41,10 +44,10 @@
 
 namespace adcc::internal {
 
-// Moves the top entry of `heap` into `aside` if it is shorter than `length`, and says so.
-template <typename Entry>
-bool SetAsideShorter(std::vector<Entry>& heap, std::vector<Entry>& aside, double length) {
-  if (heap.empty() || heap.front().t2 - heap.front().t1 >= length) return false;
+// Moves the top entry of `heap` into `aside` unless `keep(entry)`, and says so.
+template <typename Entry, typename Keep>
+bool SetAsideUnless(std::vector<Entry>& heap, std::vector<Entry>& aside, Keep keep) {
+  if (heap.empty() || keep(heap.front())) return false;
   std::pop_heap(heap.begin(), heap.end());
   aside.push_back(heap.back());
   heap.pop_back();
@@ -136,7 +139,7 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
     Piece* root;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      pieces_.push_back(Piece{&st, nullptr, 0.0, 1.0, 0, -1, 0});
+      pieces_.push_back(Piece{&st, nullptr, 0.0, 1.0, 0, -1});
       root = &pieces_.back();
       ++busy_;
     }
@@ -167,7 +170,8 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
   size_t splits() const { return pieces_.size() - 1; }
 
  private:
-  static constexpr int kChunk = 64;  // pops between looks at the budget and at idle workers
+  static constexpr uint64_t kChunk = 64;      // pops between looks at the budgets and stop requests
+  static constexpr size_t kMinEntries = 8;   // a piece with fewer entries is not split
 
   struct Piece {
     SegmentState* st;                   // the segment's own state for the first piece
@@ -175,7 +179,6 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
     double a, b;                        // the stretch, dyadic
     int index;                          // in pieces_
     int parent;                         // the piece it was split from (-1: the first)
-    size_t shared_nodes;                // arena size at the split: a prefix equal to the parent's
   };
 
   // A helper's share: pieces no one holds, until none is left.
@@ -240,41 +243,50 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
     Release();
   }
 
-  // A piece's loop: chunks of pops, between them the budgets, the stop requests and a split.
+  // A piece's loop: the budgets and stop requests every kChunk pops; a split may follow any pop
+  // (one pop of the refined search can cost tens of microseconds, and the look is a few
+  // relaxed loads while no worker is idle).
   void Work(Piece& piece, Search& search) {
     uint64_t counted = search.work.bv_tests;
-    for (;;) {
-      for (int k = 0; k < kChunk; ++k) {
-        const StepStatus s = search.Step();
-        if (s == StepStatus::kOpen) continue;
-        return End(s, *piece.st);
+    for (uint64_t k = 1;; ++k) {
+      const StepStatus s = search.Step();
+      if (s != StepStatus::kOpen) return End(s, *piece.st);
+      if (k % kChunk == 0) {
+        spent_bv_ += search.work.bv_tests - counted;
+        counted = search.work.bv_tests;
+        const bool stopped = control_.stop_requested();  // a caller's cancel or deadline, or a sibling's contact
+        const bool out_of_budget = BudgetSpent(o_, t0_, spent_bv_.load(std::memory_order_relaxed));
+        if (stopped || out_of_budget) return Stop(stopped, out_of_budget);
       }
-      spent_bv_ += search.work.bv_tests - counted;
-      counted = search.work.bv_tests;
-      const bool stopped = control_.stop_requested();  // a caller's cancel or deadline, or a sibling's contact
-      const bool out_of_budget = BudgetSpent(o_, t0_, spent_bv_.load(std::memory_order_relaxed));
-      if (stopped || out_of_budget) return Stop(stopped, out_of_budget);
       if (WantSplit(piece) && !Split(piece, search)) return;
     }
   }
 
   bool WantSplit(const Piece& piece) const {
-    if (piece.b - piece.a <= shortest_) return false;
+    if (piece.b - piece.a < 2 * shortest_) return false;  // no grid point inside
+    // Too little left to share: a split costs a copy of the bounds and part of the arena, and a
+    // helper's wake-up; a few dozen entries are worked in less (bench/results/pool_split.md).
+    if (piece.st->queue_size() < kMinEntries) return false;
     if (waiting_.load(std::memory_order_relaxed) > 0 && pending_count_.load(std::memory_order_relaxed) == 0)
       return true;  // a thread of this run waits for a piece
     return helpers_ != nullptr && helpers_->Available() && Clock::now() - t0_ >= control_.split_after;
   }
 
-  // Halves `piece`: the entries spanning all of it are worked first, then the entries of the
-  // right half move to a new piece with a copy of the state. False if the piece ended meanwhile.
+  // Cuts `piece` in two at a grid point near the median of its entries (a balance of work by
+  // entry count): the entries straddling the cut are worked first (bisection intervals are
+  // dyadic and the cut is a multiple of `shortest_`, so this ends; their halves fall on either
+  // side), then the entries past the cut move to a new piece with a copy of the bounds and of
+  // the part of the tree arena they reach. False if the piece ended meanwhile.
   bool Split(Piece& piece, Search& search) {
     SegmentState& st = *piece.st;
+    const double cut = CutPoint(st, piece);
+    auto straddles = [cut](const auto& e) { return e.t1 < cut && cut < e.t2; };
     std::vector<QueueEntry> aside;
     std::vector<RefinedEntry> aside_refined;
-    const double whole = piece.b - piece.a;
     while (!st.queue_empty()) {
-      if (SetAsideShorter(st.heap, aside, whole) || SetAsideShorter(st.refined_heap, aside_refined, whole)) continue;
-      const StepStatus s = search.Step();
+      if (SetAsideUnless(st.heap, aside, straddles) || SetAsideUnless(st.refined_heap, aside_refined, straddles))
+        continue;
+      const StepStatus s = search.Step();  // pops the straddling top entry
       if (s == StepStatus::kColliding || s == StepStatus::kStuck) {
         Restore(st.heap, aside);
         Restore(st.refined_heap, aside_refined);
@@ -282,37 +294,105 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
         return false;
       }
     }
-    const double mid = 0.5 * (piece.a + piece.b);
     std::vector<QueueEntry> right_heap;
     std::vector<RefinedEntry> right_refined;
-    SplitAt(aside, right_heap, mid);
-    SplitAt(aside_refined, right_refined, mid);
+    SplitAt(aside, right_heap, cut);
+    SplitAt(aside_refined, right_refined, cut);
     st.heap = std::move(aside);
     st.refined_heap = std::move(aside_refined);
     if (right_heap.empty() && right_refined.empty()) {
-      piece.b = mid;  // the right half is certified already: nothing to hand over
+      piece.b = cut;  // past the cut all is certified already: nothing to hand over
       return !st.queue_empty();
     }
-    auto right = std::make_unique<SegmentState>(st);  // bounds and arena (its queue is replaced)
+    auto right = CopyBounds(st);
     right->heap = std::move(right_heap);
     right->refined_heap = std::move(right_refined);
+    CompactArena(st, *right);
     bool lend;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       SegmentState* own = right.get();
-      pieces_.push_back(
-          Piece{own, std::move(right), mid, piece.b, static_cast<int>(pieces_.size()), piece.index, st.nodes.size()});
+      pieces_.push_back(Piece{own, std::move(right), cut, piece.b, static_cast<int>(pieces_.size()), piece.index});
       pending_.push_back(pieces_.size() - 1);
       pending_count_.store(pending_.size(), std::memory_order_relaxed);
       lend = waiting_.load(std::memory_order_relaxed) == 0;
     }
-    piece.b = mid;
+    piece.b = cut;
     if (lend && helpers_ != nullptr) {
       helpers_->Lend([self = this->shared_from_this()](CheckerWorkspace& ws) { self->Help(ws); });
     } else {
       wake_.notify_all();
     }
     return !st.queue_empty();
+  }
+
+  // The grid point (a multiple of shortest_, strictly inside the piece) nearest the median of
+  // the entries' midpoints.
+  double CutPoint(const SegmentState& st, const Piece& piece) const {
+    std::vector<double> mids;
+    mids.reserve(st.queue_size());
+    for (const QueueEntry& e : st.heap) mids.push_back(0.5 * (e.t1 + e.t2));
+    for (const RefinedEntry& e : st.refined_heap) mids.push_back(0.5 * (e.t1 + e.t2));
+    double median = 0.5 * (piece.a + piece.b);
+    if (!mids.empty()) {
+      std::nth_element(mids.begin(), mids.begin() + static_cast<std::ptrdiff_t>(mids.size() / 2), mids.end());
+      median = mids[mids.size() / 2];
+    }
+    const double cut = std::round(median / shortest_) * shortest_;  // exact: shortest_ is a power of 2
+    return std::clamp(cut, piece.a + shortest_, piece.b - shortest_);
+  }
+
+  // The segment's state without its queue and arena (bounds, endpoints, verdict).
+  static std::unique_ptr<SegmentState> CopyBounds(SegmentState& st) {
+    std::vector<QueueEntry> heap = std::move(st.heap);
+    std::vector<RefinedEntry> refined = std::move(st.refined_heap);
+    std::vector<GreedyTree::Node> nodes = std::move(st.nodes);
+    std::vector<double> along = std::move(st.node_along);
+    auto copy = std::make_unique<SegmentState>(st);
+    st.heap = std::move(heap);
+    st.refined_heap = std::move(refined);
+    st.nodes = std::move(nodes);
+    st.node_along = std::move(along);
+    return copy;
+  }
+
+  // The nodes of `from`'s arena that `to`'s refined entries reach (their trees below the
+  // entries' nodes), copied in their order - a node's two children stay side by side - with the
+  // entries' and children's indices moved to the copy.
+  static void CompactArena(const SegmentState& from, SegmentState& to) {
+    if (to.refined_heap.empty()) return;
+    std::vector<int32_t> index(from.nodes.size(), -1);  // 1 = reached; then the new index
+    std::vector<int32_t> stack;
+    for (const RefinedEntry& e : to.refined_heap) {
+      stack.push_back(e.n1);
+      stack.push_back(e.n2);
+    }
+    while (!stack.empty()) {
+      const int32_t n = stack.back();
+      stack.pop_back();
+      if (index[static_cast<size_t>(n)] == 1) continue;
+      index[static_cast<size_t>(n)] = 1;
+      const int32_t c = from.nodes[static_cast<size_t>(n)].child;
+      if (c >= 0) {
+        stack.push_back(c);
+        stack.push_back(c + 1);
+      }
+    }
+    int32_t next = 0;
+    for (int32_t& i : index) i = i == 1 ? next++ : -1;
+    to.nodes.reserve(static_cast<size_t>(next));
+    to.node_along.reserve(static_cast<size_t>(next));
+    for (size_t n = 0; n < index.size(); ++n) {
+      if (index[n] < 0) continue;
+      GreedyTree::Node node = from.nodes[n];
+      if (node.child >= 0) node.child = index[static_cast<size_t>(node.child)];
+      to.nodes.push_back(node);
+      to.node_along.push_back(from.node_along[n]);
+    }
+    for (RefinedEntry& e : to.refined_heap) {
+      e.n1 = index[static_cast<size_t>(e.n1)];
+      e.n2 = index[static_cast<size_t>(e.n2)];
+    }
   }
 
   void End(StepStatus s, const SegmentState& st) {
@@ -343,27 +423,24 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
     wake_.notify_all();
   }
 
-  // Every piece's queue back into its parent's, latest first (a piece's own halves are merged
-  // into it before it goes into its parent). A child's arena equals its parent's up to
-  // `shared_nodes`; the nodes it appended after the split are appended to the parent's, and the
-  // indices at or past `shared_nodes` (entries' nodes, nodes' children) move with them.
+  // Every piece's queue back into its parent's, latest first (a piece's own pieces are merged
+  // into it before it goes into its parent). A piece's arena (CompactArena) is appended to its
+  // parent's, and its entries' nodes and its nodes' children move with it.
   void Merge() {
     for (size_t i = pieces_.size(); i-- > 1;) {
       Piece& child = pieces_[i];
       SegmentState& from = *child.st;
       SegmentState& to = *pieces_[static_cast<size_t>(child.parent)].st;
-      const auto shared = static_cast<int32_t>(child.shared_nodes);
-      const auto offset = static_cast<int32_t>(to.nodes.size()) - shared;
-      auto move = [&](int32_t n) { return n >= shared ? n + offset : n; };
-      for (size_t n = child.shared_nodes; n < from.nodes.size(); ++n) {
+      const auto offset = static_cast<int32_t>(to.nodes.size());
+      for (size_t n = 0; n < from.nodes.size(); ++n) {
         GreedyTree::Node node = from.nodes[n];
-        if (node.child >= 0) node.child = move(node.child);
+        if (node.child >= 0) node.child += offset;
         to.nodes.push_back(node);
         to.node_along.push_back(from.node_along[n]);
       }
       for (RefinedEntry e : from.refined_heap) {
-        e.n1 = move(e.n1);
-        e.n2 = move(e.n2);
+        e.n1 += offset;
+        e.n2 += offset;
         // Both trees of an entry stand for the same BV pair (Fig. 15): what a wrong index would
         // break first. Cheap next to the run (one look per entry), so kept in release builds.
         ADCC_DEMAND(e.n1 >= 0 && e.n2 >= 0 && static_cast<size_t>(std::max(e.n1, e.n2)) < to.nodes.size() &&
