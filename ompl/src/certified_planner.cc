@@ -108,6 +108,7 @@ CertifiedPlanner::CertifiedPlanner(const ob::SpaceInformationPtr& si, PlannerFac
   add("repairs INTEGER", stats_.repairs);
   add("widened repairs INTEGER", stats_.widened);
   add("restarts INTEGER", stats_.restarts);
+  add("escalations INTEGER", stats_.escalations);
   add("certify ns INTEGER", stats_.certify_ns);
   add("certify bv tests INTEGER", stats_.bv_tests);
 }
@@ -157,7 +158,8 @@ CertifiedPlanner::Inner& CertifiedPlanner::InnerAt(int depth) {
 }
 
 std::vector<Config> CertifiedPlanner::Sampled(int depth, const Config& from, const Config* to,
-                                              const ob::PlannerTerminationCondition& ptc, bool first_candidate) {
+                                              const ob::PlannerTerminationCondition& ptc, bool first_candidate,
+                                              double range_scale) {
   if (ptc()) return {};
   Inner& in = InnerAt(depth);
   auto pdef = std::make_shared<ob::ProblemDefinition>(in.si);
@@ -178,6 +180,10 @@ std::vector<Config> CertifiedPlanner::Sampled(int depth, const Config& from, con
   if (!planner) throw InputError("<ompl>", "planner", "the planner factory returned null");
   planner->setProblemDefinition(pdef);
   planner->setup();
+  if (range_scale != 1.0 && planner->params().hasParam("range")) {
+    const double range = std::stod(planner->params().getParams().at("range")->getValue());
+    if (range > 0) planner->params().setParam("range", std::to_string(range * range_scale));
+  }
   ++stats_.candidates;
   // Repairs (and feasibility candidates) stop at the first exact solution; an optimizing
   // planner's candidate may improve for plan_time seconds.
@@ -281,11 +287,23 @@ ob::PlannerStatus CertifiedPlanner::solve(const ob::PlannerTerminationCondition&
       detour = attempt(path[lo], nullptr);
     }
     if (detour.size() < 2 && capped && !ptc()) {
-      // Nothing joins from there either: a new candidate from the start, at this depth.
+      // Nothing joins from there either: a new candidate from the start, at this depth, for
+      // twice a repair's time ...
       ++stats_.restarts;
       lo = 0;
       hi = path.size() - 1;
-      detour = Sampled(d, start, nullptr, ptc, false);
+      detour = Sampled(d, start, nullptr,
+                       ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(2 * repair_cap)),
+                       false);
+      if (detour.size() < 2 && !ptc()) {
+        // ... and when that fails too, with certified edges from here on. Measured on
+        // MotionBenchMaker's bookshelf_small 93: a goal in a pocket that no long motion at the
+        // finer sampling leaves, where the sampled restart grew 9,650 start states and no goal
+        // state in the 10 s, and every later stretch kept failing the same way.
+        ++stats_.escalations;
+        d = std::max(d, options_.certified_repair_depth);
+        detour = Sampled(d, start, nullptr, ptc, false, options_.escalation_range);
+      }
     }
     if (detour.size() < 2) break;
     ++stats_.repairs;
@@ -327,6 +345,7 @@ void CertifiedPlanner::getPlannerData(ob::PlannerData& data) const {
   data.properties["repairs INTEGER"] = std::to_string(stats_.repairs.load());
   data.properties["widened repairs INTEGER"] = std::to_string(stats_.widened.load());
   data.properties["restarts INTEGER"] = std::to_string(stats_.restarts.load());
+  data.properties["escalations INTEGER"] = std::to_string(stats_.escalations.load());
   data.properties["certify ns INTEGER"] = std::to_string(stats_.certify_ns.load());
   data.properties["certify bv tests INTEGER"] = std::to_string(stats_.bv_tests.load());
 }

@@ -59,6 +59,10 @@ struct CertifiedPlannerOptions {
   /// keep the stretch's depth, so repeated rejections still refine. Certified repairs are not
   /// capped (they are the way through where sampling keeps failing).
   double min_repair_seconds = 0.5;
+  /// A new candidate from the start that failed at its depth for twice a repair's time is
+  /// planned again with certified edges, the wrapped planner's range (if it has one) scaled by
+  /// this: a goal in a pocket is left by short motions only.
+  double escalation_range = 0.1;
   double repair_time_factor = 1.0;
   /// Thin the sampled path with OMPL's reduceVertices before certifying (fewer, shorter
   /// segments; measured: certification 26 instead of 66 ms per query on ur10_thin).
@@ -77,6 +81,7 @@ class CertifiedPlanner : public ::ompl::base::Planner {
     std::atomic<uint64_t> repairs{0};         ///< stretches re-planned after a rejection
     std::atomic<uint64_t> widened{0};         ///< repairs given up and re-planned to the goal
     std::atomic<uint64_t> restarts{0};        ///< ... and given up again: a new candidate
+    std::atomic<uint64_t> escalations{0};     ///< ... which failed too: certified edges from then on
     std::atomic<uint64_t> certify_ns{0};      ///< wall time inside the PathChecker
     std::atomic<uint64_t> bv_tests{0};        ///< adcc's BV tests over all certifications
     std::atomic<bool> certified{false};       ///< the last solve returned a certified path
@@ -102,9 +107,11 @@ class CertifiedPlanner : public ::ompl::base::Planner {
   class Forward;   // a PathChecker forwarding to another
   Inner& InnerAt(int depth);
   /// The wrapped planner's path from `from` to `to` (or to the problem's goal when null) at
-  /// repair depth `depth`, as configurations; empty when it finds none before ptc.
+  /// repair depth `depth`, as configurations; empty when it finds none before ptc. A planner
+  /// with a "range" parameter has it scaled by `range_scale`.
   std::vector<Config> Sampled(int depth, const Config& from, const Config* to,
-                              const ::ompl::base::PlannerTerminationCondition& ptc, bool first_candidate);
+                              const ::ompl::base::PlannerTerminationCondition& ptc, bool first_candidate,
+                              double range_scale = 1.0);
 
   PlannerFactory make_planner_;
   PathCheckerFactory factory_;
