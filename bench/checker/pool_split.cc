@@ -57,6 +57,19 @@ double Time(CheckerPool& pool, const std::shared_ptr<const CompiledScene>& scene
   return s;
 }
 
+// Best wall seconds of `job` on each of `pools` over `rounds` turns (the pools alternate);
+// `same` is cleared when their verdicts differ.
+std::vector<double> BestOf(const std::vector<CheckerPool*>& pools, const std::shared_ptr<const CompiledScene>& scene,
+                           const bench::Segments& job, const CheckOptions& o, int rounds, bool& same) {
+  std::vector<double> best(pools.size(), 1e30);
+  for (int r = 0; r < rounds; ++r) {
+    std::vector<std::vector<Verdict>> v(pools.size());
+    for (size_t p = 0; p < pools.size(); ++p) best[p] = std::min(best[p], Time(*pools[p], scene, job, o, &v[p]));
+    for (size_t p = 1; p < pools.size(); ++p) same = same && v[p] == v[0];
+  }
+  return best;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -124,14 +137,8 @@ int main(int argc, char** argv) {
     const uint64_t lent_before = on.stats().pieces_lent;
     for (size_t k = 0; k < by_time.size(); ++k) {
       const bench::Segments job{segs[by_time[k].second]};
-      double b_one = 1e30, b_off = 1e30, b_on = 1e30;
-      for (int r = 0; r < rounds; ++r) {
-        std::vector<Verdict> v1, v2, v3;
-        b_one = std::min(b_one, Time(one, scene, job, o, &v1));
-        b_off = std::min(b_off, Time(off, scene, job, o, &v2));
-        b_on = std::min(b_on, Time(on, scene, job, o, &v3));
-        same = same && v1 == v2 && v1 == v3;
-      }
+      const std::vector<double> best = BestOf({&one, &off, &on}, scene, job, o, rounds, same);
+      const double b_one = best[0], b_off = best[1], b_on = best[2];
       // The endpoints' seeds (what runs before the first pop): a stationary path checks one.
       const auto& [q_a, q_b] = job[0];
       double seeds = 1e30;
@@ -173,17 +180,10 @@ int main(int argc, char** argv) {
       for (size_t from = 0; from + b <= segs.size(); from += b, ++batches) {
         const bench::Segments job(segs.begin() + static_cast<std::ptrdiff_t>(from),
                                   segs.begin() + static_cast<std::ptrdiff_t>(from + b));
-        double b_one = 1e30, b_off = 1e30, b_on = 1e30;
-        for (int r = 0; r < rounds; ++r) {
-          std::vector<Verdict> v1, v2, v3;
-          b_one = std::min(b_one, Time(one, scene, job, o, &v1));
-          b_off = std::min(b_off, Time(off, scene, job, o, &v2));
-          b_on = std::min(b_on, Time(on, scene, job, o, &v3));
-          same_b = same_b && v1 == v2 && v1 == v3;
-        }
-        w_one += b_one;
-        w_off += b_off;
-        w_on += b_on;
+        const std::vector<double> best = BestOf({&one, &off, &on}, scene, job, o, rounds, same_b);
+        w_one += best[0];
+        w_off += best[1];
+        w_on += best[2];
         bench::Progress(name + " B=" + b_text, from + b, segs.size());
       }
       if (batches == 0) continue;  // fewer segments than B
