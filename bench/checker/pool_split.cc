@@ -105,13 +105,13 @@ int main(int argc, char** argv) {
             "share`: the two endpoints' seeds (one stationary check each, timed apart) / the one-worker wall: the part "
             "before the first pop, which the two workers share as two halves (one endpoint each).\n\n"
             "| cell | segments | one ms (median) | seeds share | off / one (median) | on / one (median) | on / one (sum) | "
-            "pieces lent per segment | same |\n|---|---|---|---|---|---|---|---|---|\n";
+            "tasks lent per segment | same |\n|---|---|---|---|---|---|---|---|---|\n";
   batch_md << "## Batches of B segments\n\n`idle loss` = 1 - T_one / (2 T): the share of two workers' time not spent "
               "checking as one worker would. B = 64 is about what this shared machine reaches without a tail. Target "
               "with the split: <= 10 % at B = 4.\n\n"
               "| cell | B | batches | one ms (mean) | idle loss off | idle loss on | on / off (wall) | same |\n"
               "|---|---|---|---|---|---|---|---|\n";
-  csv << "cell,kind,B,count,one_ms,off_ratio,on_ratio,on_ratio_sum,idle_loss_off,idle_loss_on,pieces_lent,same\n";
+  csv << "cell,kind,B,count,one_ms,off_ratio,on_ratio,on_ratio_sum,idle_loss_off,idle_loss_on,tasks_lent,same\n";
   for (const std::string& name : bench::Split(args["cells"])) {
     const auto found = bench::cells::MakeCellOrSkip(name, models, 1);
     if (!found) continue;
@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
     CheckerWorkspace ws;
     double sum_one = 0, sum_on = 0;
     bool same = true;
-    const uint64_t lent_before = on.stats().pieces_lent;
+    const uint64_t lent_before = on.stats().tasks_lent;
     for (size_t k = 0; k < by_time.size(); ++k) {
       const bench::Segments job{segs[by_time[k].second]};
       const std::vector<double> best = BestOf({&one, &off, &on}, scene, job, o, rounds, same);
@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
       sum_on += b_on;
       bench::Progress(name + " one-segment jobs", k + 1, by_time.size());
     }
-    const double lent = double(on.stats().pieces_lent - lent_before) / std::max<size_t>(1, by_time.size() * rounds);
+    const double lent = double(on.stats().tasks_lent - lent_before) / std::max<size_t>(1, by_time.size() * rounds);
     char line[320];
     std::snprintf(line, sizeof line, "| %s | %zu | %.3f | %.2f | %.2f | %.2f | %.2f | %.1f | %s |\n", name.c_str(),
                   by_time.size(), 1e3 * Median(t_one), Median(seed_share), Median(r_off), Median(r_on), sum_on / std::max(sum_one, 1e-12),

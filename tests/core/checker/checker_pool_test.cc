@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <thread>
 #include <future>
 #include <mutex>
@@ -224,7 +225,7 @@ TEST(CheckerPool, SameVerdictsWhateverTheWorkerCount) {
             EXPECT_FALSE(collides_at(q)) << "free prefix " << r.free_prefix << " collides at " << k << "/16";
           }
         }
-        lent += pool.stats().pieces_lent;
+        lent += pool.stats().tasks_lent;
       }
       for (const CheckResult& r : one) {
         free += r.verdict == Verdict::kFree;
@@ -275,10 +276,56 @@ TEST(CheckerPool, SharedSegmentResumesFromTheCache) {
         resumed_colliding += ref.verdict == Verdict::kColliding;
       }
     }
-    EXPECT_GT(pool.stats().pieces_lent, 0u);
+    EXPECT_GT(pool.stats().tasks_lent, 0u);
   }
   EXPECT_GT(resumed, 6);
   EXPECT_GT(resumed_colliding, 3);
+}
+
+// Help never keeps a queued item waiting: while both workers share a segment that does not
+// end (two grazes 1e-11 from contact at epsilon 0, one in each part once it is cut, and no
+// budget), a one-segment job of another lane is still served, by the helper handing its piece
+// back. Without that, the job would wait for the 30 s deadline of the shared segment (and fail
+// the 20 s wait below).
+TEST(CheckerPool, AQueuedItemGoesBeforeHelp) {
+  SceneDescription d;
+  d.robots.push_back({test::MakePlanarArm(1, 1.0, 0.1), Pose::Identity(), false});
+  const double R = std::hypot(1.0, 0.05);
+  for (double at : {1.0 / 4.0, 3.0 / 4.0}) {
+    Pose X = Pose::Identity();
+    X.linear() = Eigen::AngleAxisd(at + std::atan2(0.05, 1.0), Vec3::UnitZ()).toRotationMatrix();
+    X.translation() = X.linear() * Vec3(R + 1e-11 + 0.5, 0, 0);
+    d.obstacles.push_back({"slab " + std::to_string(at), MakeBox(Vec3(1.0, 2.0, 0.5)), X});
+  }
+  const auto scene = std::make_shared<const CompiledScene>(CompileScene(d));
+  CheckOptions o;
+  o.epsilon = 0.0;
+  o.max_bv_tests = 0;
+  o.max_seconds = 0;
+  o.use_cache = false;
+  Config q_a(1), q_b(1);
+  q_a << 0.0;
+  q_b << 1.0;
+  CheckerPool pool({.threads = 2, .split_after = std::chrono::nanoseconds(0)});
+  auto cancel = std::make_shared<std::atomic<bool>>(false);
+  std::promise<CheckResult> long_done;
+  pool.Submit(scene, CheckRequest{scene->id(), {{q_a, q_b}}, o},
+              {.lane = 1, .cancel = cancel, .deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30)},
+              nullptr, [&](std::vector<CheckResult> v) { long_done.set_value(v.at(0)); });
+  for (int i = 0; i < 1000 && pool.stats().tasks_lent == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_GT(pool.stats().tasks_lent, 0u) << "the endless segment was never shared";
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // both workers on it
+  std::promise<CheckResult> short_done;
+  pool.Submit(DemoScene(), RandomRequest(1, 12), {.lane = 2}, nullptr,
+              [&](std::vector<CheckResult> v) { short_done.set_value(v.at(0)); });
+  auto short_future = short_done.get_future();
+  const bool served = short_future.wait_for(std::chrono::seconds(20)) == std::future_status::ready;
+  cancel->store(true);
+  const CheckResult r = long_done.get_future().get();
+  ASSERT_TRUE(served) << "a queued item waited behind a shared segment";
+  EXPECT_NE(short_future.get().verdict, Verdict::kUndecided);
+  EXPECT_EQ(r.verdict, Verdict::kUndecided);
+  EXPECT_EQ(r.error, ErrorCode::kCancelled) << r.message;
 }
 
 TEST(CheckerPool, CancelAndDeadlineStopALongQueryInsideTheChecker) {

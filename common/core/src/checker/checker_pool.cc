@@ -128,13 +128,15 @@ bool CheckerPool::Lender::Available() const {
          pool_.lent_queued_.load(std::memory_order_relaxed) == 0;
 }
 
+bool CheckerPool::Lender::WorkWaiting() const { return pool_.queued_.load(std::memory_order_relaxed) > 0; }
+
 void CheckerPool::Lender::Lend(std::function<void(CheckerWorkspace&)> task) {
   {
     std::lock_guard<std::mutex> lock(pool_.mutex_);
     if (pool_.stop_) return;  // help is optional: the lending worker takes the piece itself
     pool_.lent_.push_back(std::move(task));
     pool_.lent_queued_.store(pool_.lent_.size(), std::memory_order_relaxed);
-    ++pool_.stats_.pieces_lent;
+    ++pool_.stats_.tasks_lent;
   }
   pool_.wake_.notify_one();
 }

@@ -407,7 +407,11 @@ class OwnThreads final : public IdleWorkers {
         tasks_.pop_front();
         queued_.store(tasks_.size(), std::memory_order_relaxed);
       }
-      task(ws);  // the split run catches its own throws
+      try {
+        task(ws);  // the split run catches its own throws; this is the backstop
+      } catch (...) {
+        ws = CheckerWorkspace();
+      }
     }
   }
   void Stop() {

@@ -11,10 +11,11 @@
 // worker, not for the batch. Within a lane, jobs run in arrival order.
 //
 // Idle workers help: when no item is queued, a one-segment path that has run longer than
-// `split_after` hands half of its queue to an idle worker, and halves again while one is idle
+// `split_after` hands part of its queue to an idle worker, and cuts again while one is idle
 // (checker/detail/split_run.h), so the tail of a batch - one long segment - runs on every
-// worker. New items still go first: a lent piece waits for a worker with nothing else to do,
-// and the lending worker works what no helper took.
+// worker. New items still go first: a lent piece waits for a worker with nothing else to do, a
+// helper hands its piece back (within 64 pops) as soon as an item is queued, and the lending
+// worker works what no helper took or gave back.
 //
 // Each worker owns its CheckerWorkspace (Model/Data split: scenes are shared and immutable).
 // Verdicts do not depend on the thread count: each path is computed independently, and a
@@ -66,7 +67,7 @@ struct JobControl {
 struct CheckerPoolStats {
   uint64_t jobs_submitted = 0, jobs_done = 0;
   uint64_t paths_done = 0;
-  uint64_t pieces_lent = 0;  ///< halves of running segments offered to idle workers
+  uint64_t tasks_lent = 0;  ///< parts of running segments (pieces, endpoint seeds) offered to idle workers
   size_t queued_paths = 0;   ///< items waiting for a worker
   size_t running_paths = 0;  ///< items on a worker now
   size_t lanes_waiting = 0;  ///< lanes with queued items
@@ -110,6 +111,7 @@ class CheckerPool {
    public:
     explicit Lender(CheckerPool& pool) : pool_(pool) {}
     bool Available() const override;
+    bool WorkWaiting() const override;
     void Lend(std::function<void(CheckerWorkspace&)> task) override;
 
    private:

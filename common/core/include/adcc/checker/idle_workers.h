@@ -18,6 +18,9 @@ class IdleWorkers {
   /// Whether a worker would start a lent task now: one is idle and no other work waits for it.
   /// Called often (after every queue pop of a splittable segment): must be cheap and lock-free.
   virtual bool Available() const = 0;
+  /// Whether other work (a queued item) waits for a worker: a helper then hands its piece back
+  /// to the lending thread and returns to it. Lock-free, like Available.
+  virtual bool WorkWaiting() const { return false; }
   /// Runs `task` on some worker, with that worker's own workspace, soon or never: a lent task
   /// is help, not a duty (the lending thread works whatever no helper took), so a lender that
   /// is shutting down may drop it. Thread-safe.

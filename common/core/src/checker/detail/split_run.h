@@ -95,6 +95,7 @@ void ShareIndices(size_t n, IdleWorkers* helpers, CheckerWorkspace& ws, Work wor
           work(i, w);
         } catch (...) {
           e = std::current_exception();
+          w = CheckerWorkspace();  // its state is unknown after a throw: start afresh
         }
         {
           std::lock_guard<std::mutex> lock(mutex);
@@ -181,13 +182,18 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
     int parent;                         // the piece it was split from (-1: the first)
   };
 
-  // A helper's share: pieces no one holds, until none is left.
+  // A helper's share: pieces no one holds, until none is left or the lender has other work
+  // waiting (queued items go first: the piece goes back, and its lender works it).
   void Help(CheckerWorkspace& ws) {
     ws.ClearPoses();  // its cached poses are another query's (keys are segment 0, t)
     for (;;) {
+      if (helpers_ != nullptr && helpers_->WorkWaiting()) return;
       Piece* piece = Take();
       if (piece == nullptr) return;
-      WorkOther(*piece, ws);
+      if (!WorkOther(*piece, ws, true)) {
+        ws = CheckerWorkspace();  // its state is unknown after a throw: start afresh
+        return;
+      }
     }
   }
 
@@ -199,7 +205,7 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
       {
         std::unique_lock<std::mutex> lock(mutex_);
         waiting_.fetch_add(1, std::memory_order_relaxed);
-        wake_.wait(lock, [&] { return busy_ == 0 || (!decided_.load() && !pending_.empty()); });
+        wake_.wait(lock, [&] { return busy_ == 0 || (!decided_.load() && !pending_.empty()); });  // decided_: the run is over
         waiting_.fetch_sub(1, std::memory_order_relaxed);
         if (decided_.load() || pending_.empty()) {
           if (busy_ == 0) return;
@@ -207,7 +213,7 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
         }
         piece = Pop();
       }
-      WorkOther(*piece, ws);
+      WorkOther(*piece, ws, false);
     }
   }
 
@@ -231,35 +237,55 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
     wake_.notify_all();
   }
 
-  void WorkOther(Piece& piece, CheckerWorkspace& ws) {
+  // Works a piece taken from pending_; false if it threw. A helper (`yield`) hands the piece
+  // back when its lender has other work waiting.
+  bool WorkOther(Piece& piece, CheckerWorkspace& ws, bool yield) {
+    bool ok = true;
     try {
       Search search(scene_, o_, ws, *piece.st, 0);
-      Work(piece, search);
+      Work(piece, search, yield);
       std::lock_guard<std::mutex> lock(mutex_);
       helped_ += search.work;
     } catch (...) {
       Fail(std::current_exception());
+      ok = false;
     }
     Release();
+    return ok;
   }
 
   // A piece's loop: the budgets and stop requests every kChunk pops; a split may follow any pop
   // (one pop of the refined search can cost tens of microseconds, and the look is a few
   // relaxed loads while no worker is idle).
-  void Work(Piece& piece, Search& search) {
+  void Work(Piece& piece, Search& search, bool yield = false) {
     uint64_t counted = search.work.bv_tests;
     for (uint64_t k = 1;; ++k) {
       const StepStatus s = search.Step();
       if (s != StepStatus::kOpen) return End(s, *piece.st);
       if (k % kChunk == 0) {
-        spent_bv_ += search.work.bv_tests - counted;
-        counted = search.work.bv_tests;
-        const bool stopped = control_.stop_requested();  // a caller's cancel or deadline, or a sibling's contact
-        const bool out_of_budget = BudgetSpent(o_, t0_, spent_bv_.load(std::memory_order_relaxed));
-        if (stopped || out_of_budget) return Stop(stopped, out_of_budget);
+        if (Stopping(search, counted)) return;
+        if (yield && helpers_ != nullptr && helpers_->WorkWaiting()) return Yield(piece);
       }
       if (WantSplit(piece) && !Split(piece, search)) return;
     }
+  }
+
+  // The budgets and stop requests (a caller's cancel or deadline, or the run being over): true,
+  // with the reason recorded, when the piece must stop.
+  bool Stopping(const Search& search, uint64_t& counted) {
+    spent_bv_ += search.work.bv_tests - counted;
+    counted = search.work.bv_tests;
+    const bool stopped = control_.stop_requested();
+    const bool out_of_budget = BudgetSpent(o_, t0_, spent_bv_.load(std::memory_order_relaxed));
+    if (stopped || out_of_budget) Stop(stopped, out_of_budget);
+    return stopped || out_of_budget;
+  }
+
+  // A helper gives its piece back (its lender, waiting in Join, takes it).
+  void Yield(const Piece& piece) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_.push_back(static_cast<size_t>(piece.index));
+    pending_count_.store(pending_.size(), std::memory_order_relaxed);
   }
 
   bool WantSplit(const Piece& piece) const {
@@ -283,17 +309,20 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
     auto straddles = [cut](const auto& e) { return e.t1 < cut && cut < e.t2; };
     std::vector<QueueEntry> aside;
     std::vector<RefinedEntry> aside_refined;
-    while (!st.queue_empty()) {
+    uint64_t counted = search.work.bv_tests;
+    for (uint64_t k = 1; !st.queue_empty(); ++k) {
       if (SetAsideUnless(st.heap, aside, straddles) || SetAsideUnless(st.refined_heap, aside_refined, straddles))
         continue;
       const StepStatus s = search.Step();  // pops the straddling top entry
-      if (s == StepStatus::kColliding || s == StepStatus::kStuck) {
+      const bool stopping = s == StepStatus::kOpen && k % kChunk == 0 && Stopping(search, counted);
+      if (s == StepStatus::kColliding || s == StepStatus::kStuck || stopping) {
         Restore(st.heap, aside);
         Restore(st.refined_heap, aside_refined);
         End(s, st);
         return false;
       }
     }
+    spent_bv_ += search.work.bv_tests - counted;
     std::vector<QueueEntry> right_heap;
     std::vector<RefinedEntry> right_refined;
     SplitAt(aside, right_heap, cut);
@@ -402,17 +431,24 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
       if (s == StepStatus::kColliding) {
         if (!hit_ || st.witness.t < hit_->t) hit_ = st.witness;
         decided_.store(true);
-      } else {
-        end_.stuck = true;  // this piece cannot be decided; the others may still find a contact
+      } else if (!decided_.load()) {
+        // Floating-point resolution: the segment stays undecided, as on one thread, where the
+        // search ends here (the others stop; one may still report a contact first).
+        end_.stuck = true;
+        decided_.store(true);
       }
     }
     wake_.notify_all();
   }
   void Stop(bool stopped, bool out_of_budget) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (decided_.load()) return;  // a contact decided the segment: not a stop
-    end_.stopped = end_.stopped || stopped;
-    end_.out_of_budget = end_.out_of_budget || out_of_budget;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (decided_.load()) return;  // the run is over already (a contact, resolution): not a stop
+      end_.stopped = end_.stopped || stopped;
+      end_.out_of_budget = end_.out_of_budget || out_of_budget;
+      decided_.store(true);  // the other pieces stop too, and no piece is handed out any more
+    }
+    wake_.notify_all();
   }
   void Fail(std::exception_ptr e) {
     {
@@ -468,7 +504,7 @@ class SplitRun : public std::enable_shared_from_this<SplitRun<Search>> {
   size_t busy_ = 0;              // pieces held
   std::atomic<size_t> pending_count_{0};
   std::atomic<int> waiting_{0};  // threads of this run waiting for a piece
-  std::atomic<bool> decided_{false};
+  std::atomic<bool> decided_{false};  // the run is over: a contact, resolution, a stop, the budget, a throw
   std::atomic<uint64_t> spent_bv_;
   std::optional<Witness> hit_;  // the earliest contact found
   PathRun end_;                 // why a piece stopped undecided
