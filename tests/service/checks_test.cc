@@ -42,6 +42,35 @@ TEST_F(ServiceTest, RemoteVerdictsEqualInProcessForEveryMethod) {
   }
 }
 
+// With shared segments on (every segment sent alone to a 2-worker daemon, split at once), the
+// daemon's verdicts are still the in-process ones; a colliding answer may name another witness.
+TEST_F(ServiceTest, SharedSegmentsKeepTheVerdicts) {
+  daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "2", "--split-after-us", "0"});
+  Client client(daemon->client_options());
+  const auto scene = Builtin("fig11a");
+  const RemoteScene remote = client.UploadScene("builtin:fig11a");
+  ASSERT_EQ(remote.id, scene->id());
+  auto segs = Segments(scene, 12, 5, SegmentKind::kAny);
+  const auto colliding = Segments(scene, 6, 6, SegmentKind::kColliding);
+  segs.insert(segs.end(), colliding.begin(), colliding.end());
+  CheckerPool pool({.threads = 1});
+  size_t n_colliding = 0;
+  for (CheckMethod m : {CheckMethod::kAdaptive, CheckMethod::kRefined}) {
+    CheckOptions o;
+    o.method = m;
+    o.use_cache = false;
+    for (const auto& seg : segs) {
+      const CheckRequest request = SegmentRequest({seg}, o, scene->id());
+      const BatchResult r = client.Check(request);
+      ASSERT_EQ(r.error, ErrorCode::kOk) << r.message;
+      const CheckResult local = pool.Check(scene, request).at(0);
+      ASSERT_EQ(r.paths.at(0).verdict, local.verdict) << CheckMethodName(m);
+      n_colliding += local.verdict == Verdict::kColliding;
+    }
+  }
+  EXPECT_GE(n_colliding, 12u);
+}
+
 TEST_F(ServiceTest, StreamsEachPathThenOneFinalMessage) {
   daemon = std::make_unique<test::Daemon>(std::vector<std::string>{"--threads", "2", "--preload", "builtin:demo"});
   Client client(daemon->client_options());

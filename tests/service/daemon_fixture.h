@@ -2,6 +2,8 @@
 // shared-memory prefix, and stops it (SIGTERM, then SIGKILL) at the end.
 #pragma once
 
+#include <algorithm>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
@@ -63,6 +65,10 @@ class Daemon {
     // A short lease keeps the failover tests quick (production default: 5 s).
     args.insert(args.begin(),
                 {ADCCD_PATH, "--domain", std::to_string(domain_), "--shm-prefix", prefix_, "--lease", "2"});
+    // The service tests compare remote answers with in-process ones bit for bit, work counts
+    // and witnesses included: no shared segments unless a test asks for them.
+    if (std::find(args.begin(), args.end(), "--split-after-us") == args.end())
+      args.insert(args.end(), {"--split-after-us", "-1"});
     Start(args);
   }
   ~Daemon() {

@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--server-id", cfg.server_id, "server id on the wire (default <host>-<pid>)");
   app.add_option("--threads", cfg.threads, "worker threads (0 = one per core)")->capture_default_str();
+  app.add_option("--split-after-us", cfg.split_after_us,
+                 "a one-segment path running this long shares its queue with an idle worker (negative: never)")
+      ->capture_default_str();
   AddMebibytes(app, "--cache-mb", cfg.cache_bytes, "partial-queue cache budget in MiB (default 512)");
   app.add_option("--shm-prefix", cfg.store.prefix, "scene segments are /dev/shm/<prefix>.<scene id>")
       ->capture_default_str();

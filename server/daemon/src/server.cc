@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <chrono>
 
 #include "adcc/base/errors.h"
 #include "adcc/base/utf8.h"
@@ -39,7 +40,10 @@ Server::Impl::Impl(ServerConfig c)
   if (id.size() > 64) throw InputError("--server-id", "", "at most 64 characters, got " + std::to_string(id.size()));
   if (!IsValidUtf8(id)) throw InputError("--server-id", "", "not valid UTF-8 (clients drop such ids)");
   cache = std::make_shared<QueueCache>(cfg.cache_bytes);
-  pool = std::make_unique<CheckerPool>(CheckerPoolOptions{cfg.threads, cache});
+  pool = std::make_unique<CheckerPool>(CheckerPoolOptions{
+      .threads = cfg.threads,
+      .cache = cache,
+      .split_after = std::chrono::nanoseconds(static_cast<int64_t>(cfg.split_after_us * 1e3))});
   CreateEntities();
   for (const std::string& bad : store.AttachExisting()) log.Warn("segment_rejected", {{"segment", bad}});
   for (const StoredScene& s : store.All()) {

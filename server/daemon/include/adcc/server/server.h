@@ -30,6 +30,10 @@ struct ServerConfig {
   wire::DomainSettings dds;                ///< domain id, interface (loopback by default), peers
   std::string server_id;                   ///< "" = "<host>-<pid>"
   int threads = 0;                         ///< worker threads; <= 0: one per core
+  /// A one-segment path that has run this long shares its queue with an idle worker
+  /// (CheckerPoolOptions::split_after); negative: never, so that every answer, work counts and
+  /// witnesses included, is the one a single thread gives.
+  double split_after_us = 200;
   size_t cache_bytes = size_t{512} << 20;  ///< partial-queue cache budget
   SceneStoreOptions store;
   size_t max_paths_per_request = 100'000;
