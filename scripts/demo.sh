@@ -58,10 +58,14 @@ python3 - "$OUT/demo-remote.jsonl" "$OUT/demo-local.jsonl" <<'PY'
 import json, sys
 remote = [json.loads(l) for l in open(sys.argv[1])]
 local = [json.loads(l) for l in open(sys.argv[2])]
-keys = lambda r: (r["verdict"], r.get("witness", {}).get("t"), r.get("free_prefix"))
-same = sum(keys(a) == keys(b) for a, b in zip(remote, local))
+# The verdicts must agree. The daemon may share a long segment between its workers, and then a
+# colliding one may name another contact (docs/checker.md#threads), so witnesses are only counted.
+same = sum(a["verdict"] == b["verdict"] for a, b in zip(remote, local))
+witness = lambda r: (r.get("witness", {}).get("t"), r.get("free_prefix"))
+same_witness = sum(witness(a) == witness(b) for a, b in zip(remote, local))
 verdicts = {v: sum(r["verdict"] == v for r in remote) for v in ("free", "colliding", "undecided", "invalid")}
-print(f"{len(remote)} motions: {verdicts}; identical to in-process: {same}/{len(local)}")
+print(f"{len(remote)} motions: {verdicts}; verdicts identical to in-process: {same}/{len(local)} "
+      f"(witness and free prefix too: {same_witness})")
 sys.exit(0 if same == len(local) == len(remote) else 1)
 PY
 

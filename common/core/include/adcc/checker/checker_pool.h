@@ -10,8 +10,8 @@
 // arriving behind another lane's 10,000-path batch therefore waits for at most one item per
 // worker, not for the batch. Within a lane, jobs run in arrival order.
 //
-// Idle workers help: when no item is queued, a one-segment path that has run longer than
-// `split_after` hands part of its queue to an idle worker, and cuts again while one is idle
+// Idle workers help (when `split_after` >= 0; adccd's pool does): when no item is queued, a
+// one-segment path that has run longer than `split_after` hands part of its queue to an idle worker, and cuts again while one is idle
 // (checker/detail/split_run.h), so the tail of a batch - one long segment - runs on every
 // worker. New items still go first: a lent piece waits for a worker with nothing else to do, a
 // helper hands its piece back (within 64 pops) as soon as an item is queued, and the lending
@@ -47,10 +47,11 @@ namespace adcc {
 struct CheckerPoolOptions {
   int threads = 0;                    ///< <= 0: std::thread::hardware_concurrency()
   std::shared_ptr<QueueCache> cache;  ///< shared by every scene and lane (keyed by scene id); may be null
-  /// A one-segment path that has run this long hands the right half of its queue to an idle
-  /// worker when nothing else is queued (issue 32; negative: never). The default is about ten
-  /// times what a split costs (bench/results/pool_split.md).
-  std::chrono::nanoseconds split_after{200'000};
+  /// A one-segment path that has run this long hands part of its queue to an idle worker when
+  /// nothing else is queued (issue 32; negative: never, the default in process, so that a
+  /// batch's answers - work counts and witnesses too - are the single-threaded checker's).
+  /// adccd turns it on at 200 us (`--split-after-us`; bench/results/pool_split.md).
+  std::chrono::nanoseconds split_after{-1};
   int split_parts = 64;  ///< pieces are never shorter than 1/split_parts of the segment
   /// A worker out of work spins this long before it sleeps, so that the next item or a lent
   /// piece starts at once instead of after a wake-up (~80 us here). 0: sleep at once.
