@@ -1,5 +1,7 @@
 #include "test_util.h"
 
+#include <cmath>
+
 #include "adcc/kinematics/forward_kinematics.h"
 
 #include <sys/wait.h>
@@ -94,6 +96,20 @@ SceneDescription MakeArmAndBox(int n, const Vec3& center, const Vec3& size) {
   ObstacleDescription box{"box", MakeBox(size), Pose(Eigen::Translation3d(center))};
   s.obstacles.push_back(box);
   return s;
+}
+
+SceneDescription MakeGrazingSlabs(const std::vector<double>& angles, double gap) {
+  SceneDescription d;
+  d.robots.push_back({MakePlanarArm(1, 1.0, 0.1), Pose::Identity(), false});
+  const double R = std::hypot(1.0, 0.05);  // distance of the link's far corners from the axis
+  for (size_t i = 0; i < angles.size(); ++i) {
+    Pose X = Pose::Identity();
+    X.linear() = Eigen::AngleAxisd(angles[i] + std::atan2(0.05, 1.0), Vec3::UnitZ()).toRotationMatrix();
+    X.translation() = X.linear() * Vec3(R + gap + 0.5, 0, 0);
+    d.obstacles.push_back(
+        {angles.size() == 1 ? "slab" : "slab " + std::to_string(i), MakeBox(Vec3(1.0, 2.0, 0.5)), X});
+  }
+  return d;
 }
 
 std::optional<Vec3> MovingLinkVertexAt(const CompiledScene& scene, const Config& q) {

@@ -97,4 +97,10 @@ RobotDescription MakePlanarArm(int n, double length, double width, const std::st
 /// A scene: the arm of MakePlanarArm plus a box obstacle of `size` at `center`.
 SceneDescription MakeArmAndBox(int n, const Vec3& center, const Vec3& size);
 
+/// A grazing contact: the one-link arm (length 1, width 0.1) and, per angle phi of `angles`, a
+/// slab whose near face is the plane tangent to the circle of the link's far corners at joint
+/// angle phi, `gap` beyond it (0: touching there). At epsilon 0 with no budget, a segment
+/// through phi never ends on its own. One angle names the slab "slab", several "slab i".
+SceneDescription MakeGrazingSlabs(const std::vector<double>& angles, double gap);
+
 }  // namespace adcc::test

@@ -27,6 +27,16 @@ std::shared_ptr<const CompiledScene> DemoScene() {
   return scene;
 }
 
+// Epsilon 0 and no work or time budget: a grazing segment runs until it is stopped.
+CheckOptions EndlessOptions() {
+  CheckOptions o;
+  o.epsilon = 0.0;
+  o.max_bv_tests = 0;
+  o.max_seconds = 0;
+  o.use_cache = false;
+  return o;
+}
+
 CheckRequest RandomRequest(size_t n, uint64_t seed, CheckOptions o = {}) {
   SegmentSamplerOptions so;
   so.seed = seed;
@@ -288,21 +298,9 @@ TEST(CheckerPool, SharedSegmentResumesFromTheCache) {
 // back. Without that, the job would wait for the 30 s deadline of the shared segment (and fail
 // the 20 s wait below).
 TEST(CheckerPool, AQueuedItemGoesBeforeHelp) {
-  SceneDescription d;
-  d.robots.push_back({test::MakePlanarArm(1, 1.0, 0.1), Pose::Identity(), false});
-  const double R = std::hypot(1.0, 0.05);
-  for (double at : {1.0 / 4.0, 3.0 / 4.0}) {
-    Pose X = Pose::Identity();
-    X.linear() = Eigen::AngleAxisd(at + std::atan2(0.05, 1.0), Vec3::UnitZ()).toRotationMatrix();
-    X.translation() = X.linear() * Vec3(R + 1e-11 + 0.5, 0, 0);
-    d.obstacles.push_back({"slab " + std::to_string(at), MakeBox(Vec3(1.0, 2.0, 0.5)), X});
-  }
-  const auto scene = std::make_shared<const CompiledScene>(CompileScene(d));
-  CheckOptions o;
-  o.epsilon = 0.0;
-  o.max_bv_tests = 0;
-  o.max_seconds = 0;
-  o.use_cache = false;
+  const auto scene =
+      std::make_shared<const CompiledScene>(CompileScene(test::MakeGrazingSlabs({1.0 / 4.0, 3.0 / 4.0}, 1e-11)));
+  const CheckOptions o = EndlessOptions();
   Config q_a(1), q_b(1);
   q_a << 0.0;
   q_b << 1.0;
@@ -331,19 +329,8 @@ TEST(CheckerPool, AQueuedItemGoesBeforeHelp) {
 TEST(CheckerPool, CancelAndDeadlineStopALongQueryInsideTheChecker) {
   // A near-grazing contact (gap 1e-9) at epsilon 0 with no work or time budget runs until
   // stopped: cancel and deadline must reach inside the path queue, not only between items.
-  SceneDescription d;
-  d.robots.push_back({test::MakePlanarArm(1, 1.0, 0.1), Pose::Identity(), false});
-  const double R = std::hypot(1.0, 0.05);
-  Pose X = Pose::Identity();
-  X.linear() = Eigen::AngleAxisd(1.0 / 3.0 + std::atan2(0.05, 1.0), Vec3::UnitZ()).toRotationMatrix();
-  X.translation() = X.linear() * Vec3(R + 1e-9 + 0.5, 0, 0);
-  d.obstacles.push_back({"slab", MakeBox(Vec3(1.0, 2.0, 0.5)), X});
-  const auto scene = std::make_shared<const CompiledScene>(CompileScene(d));
-  CheckOptions o;
-  o.epsilon = 0.0;
-  o.max_bv_tests = 0;
-  o.max_seconds = 0;
-  o.use_cache = false;
+  const auto scene = std::make_shared<const CompiledScene>(CompileScene(test::MakeGrazingSlabs({1.0 / 3.0}, 1e-9)));
+  const CheckOptions o = EndlessOptions();
   Config q_a(1), q_b(1);
   q_a << 0.0;
   q_b << 1.0;

@@ -335,17 +335,10 @@ TEST(DynamicChecker, FreePrefixKeepsToTheQuerysWorkBudget) {
 // non-dyadic instant. With epsilon = 0 that never resolves: the budget ends it as undecided
 // (or the rounding slack reports contact), never free. With epsilon > 0 it is a collision.
 TEST(DynamicChecker, GrazingContactEndsUndecidedNeverFree) {
-  const double R = std::hypot(1.0, 0.05);  // distance of the link's far corners from the axis
   const double phi0 = 1.0 / 3.0;
   for (double gap : {0.0, 1e-9}) {
-    SceneDescription d;
-    d.robots.push_back({test::MakePlanarArm(1, 1.0, 0.1), Pose::Identity(), false});
     // A slab whose near face is the plane tangent to the corner circle at angle phi0 (+gap).
-    Pose X = Pose::Identity();
-    X.linear() = Eigen::AngleAxisd(phi0 + std::atan2(0.05, 1.0), Vec3::UnitZ()).toRotationMatrix();
-    X.translation() = X.linear() * Vec3(R + gap + 0.5, 0, 0);
-    d.obstacles.push_back({"slab", MakeBox(Vec3(1.0, 2.0, 0.5)), X});
-    const auto scene = Compile(d);
+    const auto scene = Compile(test::MakeGrazingSlabs({phi0}, gap));
     DynamicChecker checker(scene);
     CheckerWorkspace ws;
     Config q_a(1), q_b(1);

@@ -93,14 +93,7 @@ TEST(SegmentOnThreads, CancelStopsEveryPart) {
   // work or time budget (the queue never empties). Only the cancel can end it; a deadline
   // 20 s away is the backstop, so a checker that ignores cancel fails (kDeadlineExceeded)
   // instead of hanging.
-  SceneDescription d;
-  d.robots.push_back({test::MakePlanarArm(1, 1.0, 0.1), Pose::Identity(), false});
-  const double R = std::hypot(1.0, 0.05);
-  Pose X = Pose::Identity();
-  X.linear() = Eigen::AngleAxisd(1.0 / 3.0 + std::atan2(0.05, 1.0), Vec3::UnitZ()).toRotationMatrix();
-  X.translation() = X.linear() * Vec3(R + 1e-9 + 0.5, 0, 0);
-  d.obstacles.push_back({"slab", MakeBox(Vec3(1.0, 2.0, 0.5)), X});
-  const auto scene = Compile(d);
+  const auto scene = Compile(test::MakeGrazingSlabs({1.0 / 3.0}, 1e-9));
   DynamicChecker checker(scene);
   std::vector<CheckerWorkspace> two(2);
   Config q_a(1), q_b(1);

@@ -80,6 +80,10 @@ void Restore(std::vector<Entry>& heap, std::vector<Entry>& aside) {
 // of the caller's.
 template <typename Work>
 void ShareIndices(size_t n, IdleWorkers* helpers, CheckerWorkspace& ws, Work work) {
+  if (helpers == nullptr || n < 2 || !helpers->Available()) {  // nobody to share with: no shared state
+    for (size_t i = 0; i < n; ++i) work(i, ws);
+    return;
+  }
   struct Shared {
     size_t n;
     std::function<void(size_t, CheckerWorkspace&)> work;
@@ -109,8 +113,7 @@ void ShareIndices(size_t n, IdleWorkers* helpers, CheckerWorkspace& ws, Work wor
   auto shared = std::make_shared<Shared>();
   shared->n = n;
   shared->work = [&work](size_t i, CheckerWorkspace& w) { work(i, w); };
-  if (helpers != nullptr && n > 1 && helpers->Available())
-    helpers->Lend([shared](CheckerWorkspace& w) { shared->Run(w); });
+  helpers->Lend([shared](CheckerWorkspace& w) { shared->Run(w); });
   shared->Run(ws);
   std::unique_lock<std::mutex> lock(shared->mutex);
   shared->done_cv.wait(lock, [&] { return shared->done == n; });
