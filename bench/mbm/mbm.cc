@@ -1,6 +1,6 @@
 // MotionBenchMaker (Chamzas et al., RA-L 2022): the 7 Panda scenarios, 100 problems each, every
 // problem its own MoveIt PlanningScene and MotionPlanRequest, read as written (docs/moveit.md).
-// Per problem, with the same seed for every method:
+// Per problem, with the same sampler seeds for every method (SeededSampler):
 //   A-SBL          adcc's SBL with certified edges (the refined checker), in process;
 //   certified      adcc::ompl::CertifiedPlanner around OMPL's RRTConnect;
 //   OMPL f=0.005   OMPL's RRTConnect, FCL state checks on the exact primitives, DiscreteMotionValidator
@@ -18,6 +18,7 @@
 // writes bench/results/<out>.{md,csv} and <out>.png (plot_mbm.py).
 #include <fcl/narrowphase/collision.h>
 #include <yaml-cpp/yaml.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -177,6 +178,38 @@ struct Result {
   double world_ms = 0;       // adcc: CompileWorld alone (the robot compiled once), within load_ms
   bool certified = false;    // adcc's refined checker, epsilon 0, calls the simplified path free
   std::string dense_hit;     // the independent check's first collision, or ""
+  // certified RRTConnect: where its time went (CertifiedPlanner::Statistics)
+  double certify_ms = 0;
+  uint64_t candidates = 0, repairs = 0, restarts = 0;
+  uint64_t state_checks = 0;  // isValid calls (OMPL's state validity checker), RRTConnect methods
+};
+
+// OMPL seeds its generators once per process (RNG::setSeed refuses once one exists), so per
+// problem and method the bench seeds the state samplers itself: the n-th sampler a method's
+// planning allocates gets the same seed in every method, and RRTConnect's trees grow from the
+// same samples until the methods' checks disagree (a paired comparison).
+class SeededSampler final : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed) : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+// Counts the isValid calls of the checker it wraps.
+class CountingValidityChecker final : public ob::StateValidityChecker {
+ public:
+  CountingValidityChecker(const ob::SpaceInformationPtr& si, std::function<bool(const ob::State*)> inner)
+      : ob::StateValidityChecker(si), inner_(std::move(inner)) {}
+  CountingValidityChecker(const ob::SpaceInformationPtr& si, const ob::StateValidityCheckerPtr& inner)
+      : CountingValidityChecker(si, [inner](const ob::State* st) { return inner->isValid(st); }) {}
+  bool isValid(const ob::State* state) const override {
+    ++calls;
+    return inner_(state);
+  }
+  mutable std::atomic<uint64_t> calls{0};
+
+ private:
+  std::function<bool(const ob::State*)> inner_;
 };
 
 double Quantile(std::vector<double> v, double q) {
@@ -201,6 +234,9 @@ struct StateCost {
 std::map<std::string, StateCost> g_state_costs;
 
 const std::vector<std::string> kMethods = {"A-SBL", "certified RRTConnect", "OMPL f=0.005", "OMPL f=0.01"};
+// --methods only: certified RRTConnect's first candidate alone (RRTConnect, adcc's state checks,
+// DiscreteMotionValidator at its fraction 0.01, nothing certified), to split its cost.
+const std::string kSampledAdcc = "sampled f=0.01 adcc states";
 const std::string kBaseline = "OMPL f=0.005";
 // --daemon-scenario: the adcc methods again, every check answered by adccd (RemotePathChecker;
 // milestones too), each world sent as a world update to the robot uploaded once.
@@ -208,6 +244,7 @@ const std::string kViaDaemon = " via adccd";
 const std::vector<std::string> kDaemonMethods = {"A-SBL via adccd", "certified RRTConnect via adccd"};
 std::vector<std::string> AllMethods() {
   std::vector<std::string> all = kMethods;
+  all.push_back(kSampledAdcc);
   all.insert(all.end(), kDaemonMethods.begin(), kDaemonMethods.end());
   return all;
 }
@@ -216,17 +253,17 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
             const std::string& out, double robot_compile_ms, const std::map<std::string, double>& full_compile_ms) {
   std::ostringstream md, csv;
   csv << "scenario,problem,method,valid,solved,plan_ms,load_ms,world_ms,simplify_ms,length,certified,dense_colliding,"
-         "dense_hit,invalid_reason\n";
+         "dense_hit,invalid_reason,certify_ms,candidates,repairs,restarts,state_checks\n";
   for (const Result& r : rows)
     csv << r.scenario << "," << r.problem << "," << r.method << "," << r.valid << "," << r.solved << ","
         << Fmt(r.plan_ms, 3) << "," << Fmt(r.load_ms, 3) << "," << Fmt(r.world_ms, 3) << "," << Fmt(r.simplify_ms, 3) << "," << Fmt(r.length, 4)
         << "," << r.certified << "," << !r.dense_hit.empty() << ",\"" << r.dense_hit << "\",\"" << r.invalid_reason
-        << "\"\n";
+        << "\"," << Fmt(r.certify_ms, 3) << "," << r.candidates << "," << r.repairs << "," << r.restarts << "," << r.state_checks << "\n";
   md << "# MotionBenchMaker Panda problems: certified planning against sampled checking\n\n"
      << "Machine: " << bench::CpuName() << " (2 cores, shared with other jobs; one thread). Command: `" << command
      << "`.\n\n"
      << "Each problem is its own MoveIt `PlanningScene` and `MotionPlanRequest` YAML, read as written "
-        "(docs/moveit.md). Methods, same seed per problem: **A-SBL** (adcc, certified edges); **certified "
+        "(docs/moveit.md). Methods, the same seeds per problem (OMPL's state samplers seeded per problem and method, so RRTConnect grows from the same samples in every method until their checks disagree; A-SBL its own seed): **A-SBL** (adcc, certified edges); **certified "
         "RRTConnect** (`adcc::ompl::CertifiedPlanner` around OMPL's RRTConnect); **OMPL f=0.005 / 0.01** "
         "(RRTConnect, FCL state checks on the exact primitives, `DiscreteMotionValidator` at that longest valid "
         "segment fraction; MoveIt's default is 0.005). Time limit "
@@ -288,6 +325,31 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
          << colliding << " | " << uncert << " |\n";
     }
   }
+  {
+    // Where certified RRTConnect's time goes: the wrapped planner's sampled candidates and
+    // repairs against adcc's certifications, and how often a candidate is rejected.
+    md << "\n**Where certified RRTConnect's time goes** (medians over the solved problems; *sampled* is planning "
+          "time outside the certifications: the first candidate and any repairs at finer fractions): \n\n"
+          "| scenario | median ms | sampled ms | certify ms | problems repaired | median ms, not repaired | "
+          "median ms, repaired | OMPL f=0.01 median ms |\n|---|---|---|---|---|---|---|---|\n";
+    for (const std::string& s : scenarios) {
+      std::vector<double> t, sampled, cert, t_clean, t_rep, f01;
+      for (const Result& r : rows) {
+        if (r.scenario != s || !r.valid) continue;
+        if (r.method == "OMPL f=0.01") f01.push_back(r.plan_ms);
+        if (r.method != "certified RRTConnect" || !r.solved) continue;
+        t.push_back(r.plan_ms);
+        sampled.push_back(r.plan_ms - r.certify_ms);
+        cert.push_back(r.certify_ms);
+        (r.repairs == 0 ? t_clean : t_rep).push_back(r.plan_ms);
+      }
+      if (t.empty()) continue;
+      md << "| " << s << " | " << Fmt(Quantile(t, 0.5)) << " | " << Fmt(Quantile(sampled, 0.5)) << " | "
+         << Fmt(Quantile(cert, 0.5), 2) << " | " << t_rep.size() << " of " << t.size() << " | "
+         << Fmt(Quantile(t_clean, 0.5)) << " | " << (t_rep.empty() ? "-" : Fmt(Quantile(t_rep, 0.5))) << " | "
+         << Fmt(Quantile(f01, 0.5)) << " |\n";
+    }
+  }
   md << "\n**Replacing the world** of the compiled Panda (`CompileWorld` alone, parse excluded), median / p95 "
         "per scenario: ";
   {
@@ -299,8 +361,7 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
       md << (first ? "" : ", ") << s << " " << Fmt(Quantile(w, 0.5), 2) << " / " << Fmt(Quantile(w, 0.95), 2) << " ms";
       first = false;
     }
-    md << ".\n\n| scenario | method | valid | solved | median ms | p95 ms | world load ms (median) | median ms + load | "
-          "ratio | ratio with load | length (median) | colliding | not cert. |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md << ".\n\n";
   }
   if (!g_state_costs.empty()) {
     md << "**State checks** (OMPL's isValid; the first problem of each scenario, random states in the joint limits): "
@@ -337,12 +398,12 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
 int main(int argc, char** argv) {
   auto args = bench::Args(argc, argv,
                           {{"problems", "100"}, {"scenarios", ""}, {"time", "10"}, {"seed", "1"}, {"dense", "0.0005"},
-                           {"out", "mbm"}, {"full-compiles", "2"}, {"daemon-scenario", ""}, {"from", "1"}, {"ompl-log", "none"}, {"daemon-local-states", "0"}, {"tessellate", "0"}},
+                           {"out", "mbm"}, {"full-compiles", "2"}, {"daemon-scenario", ""}, {"from", "1"}, {"ompl-log", "none"}, {"daemon-local-states", "0"}, {"tessellate", "0"}, {"methods", ""}, {"certified", ""}},
                           "[--problems N (per scenario)] [--scenarios a,b] [--time S] [--seed S] [--dense RAD] "
                           "[--out NAME] [--full-compiles N (per scenario, the old way, for the record)] "
                           "[--daemon-scenario NAME (its problems also planned through adccd)] [--from K (first problem)] [--ompl-log none|debug] [--daemon-local-states 1 (via adccd: states and "
                           "milestones checked on a local copy of the daemon's blob)] [--tessellate 1 (adcc's obstacles as circumscribed triangles, "
-                          "not exact primitives: the A/B of issue 32 item 2)]");
+                          "not exact primitives: the A/B of issue 32 item 2)] [--methods a,b (of the four, or 'sampled f=0.01 adcc states': certified RRTConnect's first candidate alone)] [--certified key=value,... (CertifiedPlannerOptions: simplify, fraction, repair_factor, certified_repair_depth, min_repair_seconds)]");
   std::signal(SIGINT, bench::OnStopSignal);
   std::signal(SIGTERM, bench::OnStopSignal);
   ::ompl::msg::setLogLevel(args["ompl-log"] == "debug" ? ::ompl::msg::LOG_DEBUG : ::ompl::msg::LOG_NONE);
@@ -351,11 +412,39 @@ int main(int argc, char** argv) {
   const int problems = std::stoi(args["problems"]), full_compiles = std::stoi(args["full-compiles"]);
   const double limit = std::stod(args["time"]), dense = std::stod(args["dense"]);
   const uint64_t seed = std::stoull(args["seed"]);
+  ::ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));  // the other generators (simplifiers), once
   std::string command = "build/bench/adcc_bench_mbm";
   for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
 
   std::vector<std::string> scenarios = bench::MbmSet::Scenarios();
   if (!args["scenarios"].empty()) scenarios = bench::Split(args["scenarios"]);
+  adcc::ompl::CertifiedPlannerOptions certified_options;
+  for (const std::string& kv : bench::Split(args["certified"])) {
+    // --certified key=value,...: CertifiedPlannerOptions for the A/B runs of bench/results/mbm_tuning.md
+    if (kv.empty()) continue;
+    const size_t eq = kv.find('=');
+    const std::string key = kv.substr(0, eq);
+    const double v = eq == std::string::npos ? 0 : std::stod(kv.substr(eq + 1));
+    if (key == "simplify") certified_options.simplify = v != 0;
+    else if (key == "fraction") certified_options.fraction = v;
+    else if (key == "repair_factor") certified_options.repair_factor = v;
+    else if (key == "certified_repair_depth") certified_options.certified_repair_depth = int(v);
+    else if (key == "min_repair_seconds") certified_options.min_repair_seconds = v;
+    else {
+      std::fprintf(stderr, "--certified: unknown option '%s' (simplify, fraction, repair_factor, certified_repair_depth, min_repair_seconds)\n", key.c_str());
+      return 2;
+    }
+  }
+  std::vector<std::string> methods = kMethods;
+  if (!args["methods"].empty()) {
+    methods = bench::Split(args["methods"]);
+    for (const std::string& m : methods)
+      if (std::find(kMethods.begin(), kMethods.end(), m) == kMethods.end() && m != kSampledAdcc) {
+        std::fprintf(stderr, "--methods: unknown method '%s' (known: %s, %s, %s, %s, %s)\n", m.c_str(), kMethods[0].c_str(),
+                     kMethods[1].c_str(), kMethods[2].c_str(), kMethods[3].c_str(), kSampledAdcc.c_str());
+        return 2;
+      }
+  }
 
   const MoveItRobot robot = LoadMoveItRobot(mbm->urdf(), mbm->srdf());
   std::shared_ptr<const CompiledScene> compiled_robot;
@@ -511,7 +600,7 @@ int main(int argc, char** argv) {
       verify.use_cache = false;
       verify.max_seconds = 10;
 
-      for (const std::string& method : via_daemon ? AllMethods() : kMethods) {
+      for (const std::string& method : via_daemon ? AllMethods() : methods) {
         Result r{scenario, k, method};
         const bool remote_method = method.size() > kViaDaemon.size() &&
                                    method.compare(method.size() - kViaDaemon.size(), kViaDaemon.size(), kViaDaemon) == 0;
@@ -527,23 +616,37 @@ int main(int argc, char** argv) {
           rows.push_back(r);
           continue;
         }
-        ::ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed + uint64_t(k)));
         og::SimpleSetup ss(adcc::ompl::MakeStateSpace(space));
+        ss.getStateSpace()->setStateSamplerAllocator(
+            [next = std::make_shared<std::uint_fast32_t>(static_cast<std::uint_fast32_t>(seed * 1000003u + uint64_t(k) * 7919u))](
+                const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, (*next)++); });
         auto si = ss.getSpaceInformation();
         FclWorld const* fw = &fcl_world;
         FclRobot* fr = fcl_robot.get();
+        std::shared_ptr<CountingValidityChecker> counted;
         if (method.rfind("OMPL", 0) == 0) {
-          ss.setStateValidityChecker([fr, fw](const ob::State* st) {
-            return fr->Collision(st->as<ob::RealVectorStateSpace::StateType>()->values, *fw).empty();
-          });
+          counted = std::make_shared<CountingValidityChecker>(
+              si, [fr, fw](const ob::State* st) {
+                return fr->Collision(st->as<ob::RealVectorStateSpace::StateType>()->values, *fw).empty();
+              });
+          ss.setStateValidityChecker(counted);
           si->setStateValidityCheckingResolution(method == "OMPL f=0.005" ? 0.005 : 0.01);
           ss.setPlanner(std::make_shared<og::RRTConnect>(si));
+        } else if (method == kSampledAdcc) {
+          counted = std::make_shared<CountingValidityChecker>(
+              si, std::make_shared<adcc::ompl::StateValidityChecker>(si, checkers));
+          ss.setStateValidityChecker(counted);
+          si->setStateValidityCheckingResolution(adcc::ompl::CertifiedPlannerOptions{}.fraction);
+          ss.setPlanner(std::make_shared<og::RRTConnect>(si));
         } else {
-          ss.setStateValidityChecker(std::make_shared<adcc::ompl::StateValidityChecker>(si, checkers));
+          counted = std::make_shared<CountingValidityChecker>(
+              si, std::make_shared<adcc::ompl::StateValidityChecker>(si, checkers));
+          ss.setStateValidityChecker(counted);
           si->setMotionValidator(std::make_shared<adcc::ompl::MotionValidator>(si, checkers));
           if (base == "certified RRTConnect")
             ss.setPlanner(std::make_shared<adcc::ompl::CertifiedPlanner>(
-                si, [](const ob::SpaceInformationPtr& s) { return std::make_shared<og::RRTConnect>(s); }, checkers));
+                si, [](const ob::SpaceInformationPtr& s) { return std::make_shared<og::RRTConnect>(s); }, checkers,
+                certified_options));
           else  // A-SBL plans by itself; OMPL's setup still wants a planner (it picks one from a goal otherwise)
             ss.setPlanner(std::make_shared<og::RRTConnect>(si));
         }
@@ -569,6 +672,12 @@ int main(int argc, char** argv) {
           const ob::PlannerStatus status = ss.solve(limit);
           r.plan_ms = 1e3 * (bench::Seconds() - tp);
           r.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
+          if (auto* cp = dynamic_cast<adcc::ompl::CertifiedPlanner*>(ss.getPlanner().get())) {
+            const auto& st = cp->statistics();
+            r.certify_ms = 1e-6 * double(st.certify_ns.load());
+            r.candidates = st.candidates, r.repairs = st.repairs, r.restarts = st.restarts;
+          }
+          if (counted) r.state_checks = counted->calls;
           if (r.solved)
             for (const ob::State* s : ss.getSolutionPath().getStates()) path.push_back(adcc::ompl::ToConfig(s, scene->dof()));
         }
