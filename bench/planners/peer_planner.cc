@@ -215,8 +215,11 @@ int main(int argc, char** argv) {
     }
   }
   md << "\nThe lazy row plans with the sampled validator at f = 0.01, thins the path (OMPL's reduceVertices, "
-        "sampled) and certifies only that path (adcc::ompl::CertifiedPlanner): each segment adcc rejects is re-planned between its waypoints at a 10x "
-        "finer fraction (again finer if rejected again) and spliced in; its time includes the certification.\n\n"
+        "sampled) and certifies only that path (adcc::ompl::CertifiedPlanner): each segment adcc rejects is re-planned between its waypoints with "
+        "certified edges (CertifiedPlannerOptions defaults: certified_repair_depth 1, short motions first) and spliced in; its "
+        "time includes the certification. With the earlier defaults (a first repair at a 10x finer fraction, full range) "
+        "a second run of the bench gave the lazy row ur10_thin 43.0 ms median, franka_fer_thin 6.9 ms (OMPL+FCL f=0.01: 5.7 and 3.3 "
+        "ms in that run).\n\n"
      << lazy_notes.str();
   bench::Write("peer_planner.md", md.str());
   bench::Write("peer_planner.csv", csv.str());

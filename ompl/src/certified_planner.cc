@@ -92,6 +92,8 @@ CertifiedPlanner::CertifiedPlanner(const ob::SpaceInformationPtr& si, PlannerFac
     throw InputError("<ompl>", "state space", "CertifiedPlanner needs a RealVectorStateSpace (MakeStateSpace)");
   if (!(options_.fraction > 0 && options_.fraction <= 1) || !(options_.repair_factor > 0 && options_.repair_factor < 1))
     throw InputError("<ompl>", "fraction", "fraction must be in (0, 1] and repair_factor in (0, 1)");
+  if (!(options_.certified_repair_range > 0) || !(options_.escalation_range > 0))
+    throw InputError("<ompl>", "certified_repair_range", "certified_repair_range and escalation_range must be > 0");
   if (!(options_.min_repair_seconds >= 0) || !(options_.repair_time_factor >= 0))
     throw InputError("<ompl>", "min_repair_seconds",
                      "min_repair_seconds and repair_time_factor must be numbers >= 0");
@@ -136,6 +138,10 @@ CertifiedPlanner::Inner& CertifiedPlanner::InnerAt(int depth) {
     const unsigned n = si_->getStateDimension();
     in->space = std::make_shared<ob::RealVectorStateSpace>(n);
     in->space->setBounds(si_->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds());
+    // The wrapped planner samples with the problem space's sampler (a caller's allocator and
+    // seeding included); it samples states of the same layout.
+    in->space->setStateSamplerAllocator(
+        [outer = si_->getStateSpace()](const ob::StateSpace*) { return outer->allocStateSampler(); });
     in->si = std::make_shared<ob::SpaceInformation>(in->space);
     in->si->setStateValidityChecker(si_->getStateValidityChecker());
     const int d = static_cast<int>(inner_.size());
@@ -248,7 +254,7 @@ ob::PlannerStatus CertifiedPlanner::solve(const ob::PlannerTerminationCondition&
       stats_.certified = true;
       return ob::PlannerStatus::EXACT_SOLUTION;
     }
-    if (r.verdict != Verdict::kColliding || !r.witness) break;  // undecided (time) or invalid  // undecided (time) or invalid
+    if (r.verdict != Verdict::kColliding || !r.witness) break;  // undecided (time) or invalid
     // The stretch to re-plan: the rejected segment, widened past any inner waypoint that is
     // itself not certified (closer than epsilon + mu: no detour through it can be certified).
     size_t lo = static_cast<size_t>(std::clamp<int32_t>(r.witness->segment, 0, static_cast<int32_t>(path.size()) - 2));
@@ -269,10 +275,19 @@ ob::PlannerStatus CertifiedPlanner::solve(const ob::PlannerTerminationCondition&
     const bool capped = d < options_.certified_repair_depth;
     auto attempt = [&](const Config& from, const Config* to) {
       const auto t_repair = std::chrono::steady_clock::now();
-      std::vector<Config> out =
-          capped ? Sampled(d, from, to, ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(repair_cap)),
-                           false)
-                 : Sampled(d, from, to, ptc, false);
+      const auto for_a_repair = ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(repair_cap));
+      std::vector<Config> out;
+      if (capped) {
+        out = Sampled(d, from, to, for_a_repair, false);
+      } else {
+        // Certified: short motions first, for a repair's time (a rejected stretch often ends in
+        // a pocket that long ones do not leave), then the planner's own range, uncapped (a
+        // roadmap planner's range is its connection radius: LazyPRM's roadmap falls apart
+        // at a tenth of it).
+        if (options_.certified_repair_range != 1.0)
+          out = Sampled(d, from, to, for_a_repair, false, options_.certified_repair_range);
+        if (out.size() < 2) out = Sampled(d, from, to, ptc, false);
+      }
       ::ompl::msg::log(__FILE__, __LINE__, ::ompl::msg::LOG_DEBUG, "%s: repair to %s %s after %.0f ms (%zu waypoints)",
                        getName().c_str(), to == nullptr ? "the goal" : "the next waypoint",
                        out.size() < 2 ? "failed" : "found", 1e-6 * double(Ns(std::chrono::steady_clock::now() - t_repair)),

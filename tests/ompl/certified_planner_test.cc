@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <ompl/base/PlannerData.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/prm/LazyPRM.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -83,6 +84,37 @@ TEST(OmplCertifiedPlanner, LazyPrmPathsAreCertifiedToo) {
   PlanAndVerify([](const ob::SpaceInformationPtr& si) { return std::make_shared<og::LazyPRM>(si); }, "LazyPRM");
 }
 
+// The wrapped planner samples with the problem's state space's sampler: a caller's allocator
+// (a seeded sampler, a biased one) is the one its trees grow from.
+TEST(OmplCertifiedPlanner, TheWrappedPlannerSamplesWithTheProblemSpacesSampler) {
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
+  const auto scene = test::OmplScene();
+  og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
+  struct CountingSampler : ob::RealVectorStateSampler {
+    CountingSampler(const ob::StateSpace* space, std::shared_ptr<int> n) : RealVectorStateSampler(space), n_(std::move(n)) {}
+    void sampleUniform(ob::State* state) override {
+      ++*n_;
+      RealVectorStateSampler::sampleUniform(state);
+    }
+    std::shared_ptr<int> n_;
+  };
+  auto samples = std::make_shared<int>(0);
+  ss.getStateSpace()->setStateSamplerAllocator(
+      [samples](const ob::StateSpace* space) { return std::make_shared<CountingSampler>(space, samples); });
+  ss.setStateValidityChecker(
+      std::make_shared<ompl::StateValidityChecker>(ss.getSpaceInformation(), ompl::LocalCheckers(scene)));
+  ss.setPlanner(std::make_shared<ompl::CertifiedPlanner>(
+      ss.getSpaceInformation(), [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); },
+      ompl::LocalCheckers(scene)));
+  ss.setup();    // (OMPL's sanity checks sample the space)
+  *samples = 0;  // from here on, the wrapped planner's
+  const auto queries = Queries(*scene, 1, 17);
+  ASSERT_EQ(queries.size(), 1u);
+  ASSERT_EQ(test::Solve(ss, queries[0].first, queries[0].second, 5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_GT(*samples, 0);  // RRTConnect's samples (the straight segment collides: it has to grow trees)
+  test::ExpectCertifiedAndFree(scene, test::SolutionConfigs(ss, scene->dof()), "own sampler");
+}
+
 TEST(OmplCertifiedPlanner, RejectsACollidingStartAndBadOptions) {
   const auto scene = test::OmplScene();
   og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
@@ -94,6 +126,12 @@ TEST(OmplCertifiedPlanner, RejectsACollidingStartAndBadOptions) {
     ompl::CertifiedPlanner p(ss.getSpaceInformation(), make, ompl::LocalCheckers(scene), o);
   };
   EXPECT_THROW(zero_fraction(), InputError);
+  auto zero_range = [&] {
+    ompl::CertifiedPlannerOptions o;
+    o.certified_repair_range = 0;
+    ompl::CertifiedPlanner p(ss.getSpaceInformation(), make, ompl::LocalCheckers(scene), o);
+  };
+  EXPECT_THROW(zero_range(), InputError);
   auto planner = std::make_shared<ompl::CertifiedPlanner>(ss.getSpaceInformation(), make, ompl::LocalCheckers(scene));
   ss.setPlanner(planner);
   std::mt19937 rng(2);
@@ -113,13 +151,13 @@ TEST(OmplCertifiedPlanner, RejectsACollidingStartAndBadOptions) {
 
 // A sampler that sees no obstacle at all proposes the straight, colliding line every time: the
 // certificate rejects it. With sampled repairs only, no path ever gets through; with certified
-// repairs (the default from depth 2), the path returned is certified and collision-free.
+// repairs (the default from depth 1), the path returned is certified and collision-free.
 TEST(OmplCertifiedPlanner, ABlindSamplerNeverGetsACollidingPathThrough) {
   ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
   const auto scene = test::OmplScene();
   const auto queries = Queries(*scene, 2, 31);
   ASSERT_EQ(queries.size(), 2u);
-  for (const int certified_depth : {99, 2}) {
+  for (const int certified_depth : {99, 1}) {
     og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
     ss.setStateValidityChecker([](const ob::State*) { return true; });
     ompl::CertifiedPlannerOptions o;
@@ -156,6 +194,7 @@ TEST(OmplCertifiedPlanner, RepairsThatGiveUpWidenToTheGoalThenRestartAndStayCert
   og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
   ss.setStateValidityChecker([](const ob::State*) { return true; });
   ompl::CertifiedPlannerOptions o;
+  o.certified_repair_depth = 2;  // a sampled first repair: certified ones are not capped
   o.min_repair_seconds = 0;
   o.repair_time_factor = 0;
   auto planner = std::make_shared<ompl::CertifiedPlanner>(

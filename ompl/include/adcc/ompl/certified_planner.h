@@ -45,19 +45,33 @@ struct CertifiedPlannerOptions {
   double repair_factor = 0.1;
   int max_repair_depth = 5;
   /// ... and from depth certified_repair_depth on with adcc's MotionValidator (this planner's
-  /// checker, options `check`) instead of a sampled one: a stretch the sampler keeps getting
-  /// wrong is re-planned with certified edges, whose queues the next certification finds in
-  /// the cache. Finer and finer sampling alone can take the whole time on a thin obstacle
-  /// (measured on ur10_thin: repairs at fractions 1e-4 and 1e-5 ran out the 2 s).
-  int certified_repair_depth = 2;
+  /// checker, options `check`) instead of a sampled one: a stretch the sampler got wrong is
+  /// re-planned with certified edges, whose queues the next certification finds in the cache.
+  /// Finer and finer sampling alone can take the whole time on a thin obstacle (measured on
+  /// ur10_thin: repairs at fractions 1e-4 and 1e-5 ran out the 2 s). Measured on the 700
+  /// MotionBenchMaker problems (bench/results/mbm_tuning.md): the first repair with certified
+  /// edges (1) took a repaired problem's median from 39 to 15 ms on bookshelf_small and from
+  /// 149 to 42 ms on bookshelf_tall against a first repair at fraction 0.001 (2): a rejected
+  /// stretch is short, its goal often in a pocket, where a sampled tree at 10x the resolution
+  /// pays for every state it grows and a certified edge mostly for the close ones.
+  int certified_repair_depth = 1;
+  /// A certified repair first runs the wrapped planner with its range (if it has one) scaled by
+  /// this, for a repair's time (below), then with its own range until the planner's end.
+  /// A rejected stretch is short and often ends in a pocket (a goal between shelf boards) that
+  /// only short motions leave; RRTConnect's default range (a fifth of the space's extent)
+  /// mostly proposes motions that collide. Measured on MotionBenchMaker (mbm_tuning.md): 0.1
+  /// took bookshelf_tall's repaired median from 42 to 25 ms, and bookshelf_small 93, which the
+  /// full range did not solve in 10 s, in 3.7 s.
+  double certified_repair_range = 0.1;
   /// A sampled repair (depth below certified_repair_depth) gets max(min_repair_seconds,
   /// repair_time_factor x the first candidate's planning time). Two waypoints of a candidate
   /// can be hard to join (one in a pocket reachable from elsewhere: measured on MotionBenchMaker's
   /// cage and bookshelves, repairs ran out the 10 s that a new candidate needed 1-3 s of), so a
   /// repair that takes longer gives up: the stretch is re-planned from its first waypoint to the
   /// goal instead, and when that fails too, a new candidate is planned from the start. Both
-  /// keep the stretch's depth, so repeated rejections still refine. Certified repairs are not
-  /// capped (they are the way through where sampling keeps failing).
+  /// keep the stretch's depth, so repeated rejections still refine. A certified repair's short
+  /// motions get the same time; then it is not capped (it is the way through where sampling
+  /// keeps failing).
   double min_repair_seconds = 0.5;
   /// A new candidate from the start that failed at its depth for twice a repair's time is
   /// planned again with certified edges, the wrapped planner's range (if it has one) scaled by
