@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   const std::vector<double> fractions = {0.01, 0.005, 0.001, 0.0005};
   const double gt_fraction = 1e-4;
 
-  std::ostringstream md, csv, summary;
+  std::ostringstream md, csv, summary, verdict_split;
   csv << "cell,checker,fraction,ms_per_segment,colliding,missed,undecided,extra,gt_colliding,segments\n";
   md << "# Peer benchmark, segment level: adcc vs OMPL DiscreteMotionValidator + FCL\n\n"
      << "Machine: " << bench::CpuName() << " (2 cores shared with other jobs; every figure of a cell is "
@@ -181,10 +181,15 @@ int main(int argc, char** argv) {
     for (auto& r : runs) r.o.use_cache = false;
     std::vector<std::vector<CheckResult>> results(runs.size());
     std::vector<Row> rows;
+    std::vector<double> default_ms(segs.size()), ompl01_ms(segs.size());  // per segment: the split by verdict
     for (size_t k = 0; k < runs.size(); ++k) {
       Row row{"adcc " + runs[k].name};
       const double t0 = bench::Seconds();
-      for (const auto& [q_a, q_b] : segs) results[k].push_back(checker.CheckSegment(q_a, q_b, runs[k].o, ws));
+      for (size_t i = 0; i < segs.size(); ++i) {
+        const double ts = bench::Seconds();
+        results[k].push_back(checker.CheckSegment(segs[i].first, segs[i].second, runs[k].o, ws));
+        if (k == 2) default_ms[i] = 1e3 * (bench::Seconds() - ts);
+      }
       row.ms = 1e3 * (bench::Seconds() - t0) / segs.size();
       rows.push_back(row);
       std::fprintf(stderr, "  %-18s %9.3f ms/segment\n", runs[k].name.c_str(), row.ms);
@@ -223,7 +228,11 @@ int main(int argc, char** argv) {
       Row row{"OMPL+FCL", f};
       std::vector<bool> freev;
       const double t0 = bench::Seconds();
-      for (const auto& [q_a, q_b] : segs) freev.push_back(p.Free(q_a, q_b));
+      for (size_t i = 0; i < segs.size(); ++i) {
+        const double ts = bench::Seconds();
+        freev.push_back(p.Free(segs[i].first, segs[i].second));
+        if (f == fractions[0]) ompl01_ms[i] = 1e3 * (bench::Seconds() - ts);
+      }
       row.ms = 1e3 * (bench::Seconds() - t0) / segs.size();
       for (size_t i = 0; i < segs.size(); ++i) {
         row.colliding += !freev[i];
@@ -255,6 +264,32 @@ int main(int argc, char** argv) {
          << Fmt("%.3f", r.ms / peer[0].ms) << " |\n";
     }
     md << "\n";
+    // Where adcc's time goes: the segments free by ground truth against the colliding ones
+    // (mean ms each; OMPL stops at its first colliding sample, adcc at its first witness).
+    {
+      double sum[2][2] = {{0, 0}, {0, 0}};  // [free, colliding][OMPL f=0.01, adcc default]
+      size_t count[2] = {0, 0};
+      for (size_t i = 0; i < segs.size(); ++i) {
+        sum[gt[i]][0] += ompl01_ms[i], sum[gt[i]][1] += default_ms[i];
+        ++count[gt[i]];
+      }
+      md << "By ground truth, mean ms per segment:";
+      verdict_split << "| " << name << " | ";
+      for (int c = 0; c < 2; ++c) {
+        if (count[c] == 0) {
+          verdict_split << "0 | - | - | - | ";
+          continue;
+        }
+        const double o = sum[c][0] / double(count[c]), a = sum[c][1] / double(count[c]);
+        md << (c ? "; " : " ") << count[c] << (c ? " colliding" : " free") << ": OMPL f=0.01 " << Fmt("%.3f", o)
+           << ", adcc default " << Fmt("%.3f", a) << " (" << Fmt("%.2f", a / o) << "x)";
+        verdict_split << count[c] << " | " << Fmt("%.3f", o) << " | " << Fmt("%.3f", a) << " | " << Fmt("%.2f", a / o)
+                      << "x | ";
+      }
+      md << ". Share of adcc default's time on the colliding ones: "
+         << Fmt("%.0f", 100.0 * sum[1][1] / std::max(1e-12, sum[0][1] + sum[1][1])) << " %.\n\n";
+      verdict_split << Fmt("%.0f", 100.0 * sum[1][1] / std::max(1e-12, sum[0][1] + sum[1][1])) << " % |\n";
+    }
     const Row& def = rows[2];
     summary << "| " << name << " | " << gt_colliding << "/" << segs.size() << " | " << Fmt("%.3f", peer[0].ms) << " ("
             << peer[0].missed << ") | " << (zero ? Fmt("%g", zero->fraction) + ": " + Fmt("%.3f", zero->ms) : "none")
@@ -277,7 +312,11 @@ int main(int argc, char** argv) {
           "default | default without cells | refined / zero-miss | default / zero-miss | default / f=0.01 | "
           "no cells / f=0.01 |\n"
        << "|---|---|---|---|---|---|---|---|---|---|---|---|\n"
-       << summary.str() << "\n";
+       << summary.str() << "\n"
+       << "Split by ground truth (mean ms per segment, OMPL at f=0.01 against adcc default, the same segments):\n\n"
+       << "| cell | free | OMPL | adcc | ratio | colliding | OMPL | adcc | ratio | adcc's time on colliding |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|\n"
+       << verdict_split.str() << "\n";
   const std::string text = md.str();
   const size_t cut = text.find("## ");
   const std::string out = text.substr(0, cut) + head.str() + text.substr(cut);
