@@ -329,7 +329,7 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
     // Where certified RRTConnect's time goes: the wrapped planner's sampled candidates and
     // repairs against adcc's certifications, and how often a candidate is rejected.
     md << "\n**Where certified RRTConnect's time goes** (medians over the solved problems; *sampled* is planning "
-          "time outside the certifications: the first candidate and any repairs at finer fractions): \n\n"
+          "time outside the certifications: the sampled first candidate and any repairs, a certified repair's edge checks included; *certify* is the checks of whole candidate paths):\n\n"
           "| scenario | median ms | sampled ms | certify ms | problems repaired | median ms, not repaired | "
           "median ms, repaired | OMPL f=0.01 median ms |\n|---|---|---|---|---|---|---|---|\n";
     for (const std::string& s : scenarios) {
