@@ -177,6 +177,7 @@ struct Result {
   double plan_ms = 0, load_ms = 0, simplify_ms = 0, length = 0;
   double world_ms = 0;       // adcc: CompileWorld alone (the robot compiled once), within load_ms
   bool certified = false;    // adcc's refined checker, epsilon 0, calls the simplified path free
+  std::string not_certified;  // when not: the verdict, its witness or the work it did
   std::string dense_hit;     // the independent check's first collision, or ""
   // certified RRTConnect: where its time went (CertifiedPlanner::Statistics)
   double certify_ms = 0;
@@ -388,6 +389,14 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
   any = false;
   for (const Result& r : rows)
     if (!r.dense_hit.empty()) md << "- " << r.scenario << " " << r.problem << ", " << r.method << ": " << r.dense_hit << "\n", any = true;
+  if (!any) md << "- none\n";
+  // An adcc path the epsilon-0 check does not certify is not a miss by itself (the planner
+  // certified it at its own epsilon; the check has a 10 s budget), but it says which.
+  md << "\nReturned adcc paths that the epsilon-0 check does not certify:\n\n";
+  any = false;
+  for (const Result& r : rows)
+    if (r.solved && !r.certified && r.method.rfind("OMPL", 0) != 0)
+      md << "- " << r.scenario << " " << r.problem << ", " << r.method << ": " << r.not_certified << "\n", any = true;
   if (!any) md << "- none\n";
   bench::Write(out + ".md", md.str());
   bench::Write(out + ".csv", csv.str());
@@ -695,7 +704,17 @@ int main(int argc, char** argv) {
           path.clear();
           for (const ob::State* s : pg.getStates()) path.push_back(adcc::ompl::ToConfig(s, scene->dof()));
           r.length = adcc::PathLength(path);
-          r.certified = verifier.CheckPath(path, verify, vws).verdict == Verdict::kFree;
+          const CheckResult vr = verifier.CheckPath(path, verify, vws);
+          r.certified = vr.verdict == Verdict::kFree;
+          if (!r.certified) {
+            char why[200];
+            if (vr.verdict == Verdict::kColliding && vr.witness)
+              std::snprintf(why, sizeof why, "colliding at segment %d, t = %.9f", int(vr.witness->segment), vr.witness->t);
+            else
+              std::snprintf(why, sizeof why, "%s after %llu queue pops", vr.verdict == Verdict::kUndecided ? "undecided" : "not free",
+                            static_cast<unsigned long long>(vr.stats.queue_pops));
+            r.not_certified = why;
+          }
           r.dense_hit = DenseCollision(*fcl_robot, fcl_world, path, dense);
         }
         rows.push_back(r);
