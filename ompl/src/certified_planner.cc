@@ -93,7 +93,8 @@ CertifiedPlanner::CertifiedPlanner(const ob::SpaceInformationPtr& si, PlannerFac
   if (!(options_.fraction > 0 && options_.fraction <= 1) || !(options_.repair_factor > 0 && options_.repair_factor < 1))
     throw InputError("<ompl>", "fraction", "fraction must be in (0, 1] and repair_factor in (0, 1)");
   if (!(options_.certified_repair_range > 0) || !(options_.escalation_range > 0))
-    throw InputError("<ompl>", "certified_repair_range", "certified_repair_range and escalation_range must be > 0");
+    throw InputError("<ompl>", options_.certified_repair_range > 0 ? "escalation_range" : "certified_repair_range",
+                     "certified_repair_range and escalation_range must be > 0");
   if (!(options_.min_repair_seconds >= 0) || !(options_.repair_time_factor >= 0))
     throw InputError("<ompl>", "min_repair_seconds",
                      "min_repair_seconds and repair_time_factor must be numbers >= 0");
@@ -186,9 +187,14 @@ std::vector<Config> CertifiedPlanner::Sampled(int depth, const Config& from, con
   if (!planner) throw InputError("<ompl>", "planner", "the planner factory returned null");
   planner->setProblemDefinition(pdef);
   planner->setup();
-  if (range_scale != 1.0 && planner->params().hasParam("range")) {
-    const double range = std::stod(planner->params().getParams().at("range")->getValue());
-    if (range > 0) planner->params().setParam("range", std::to_string(range * range_scale));
+  if (range_scale != 1.0) {
+    // Nothing to scale (a planner without a range, or an unset one): asked for shorter motions
+    // only, the caller plans with the planner as it is instead of running it twice.
+    const double range = planner->params().hasParam("range")
+                             ? std::stod(planner->params().getParams().at("range")->getValue())
+                             : 0.0;
+    if (!(range > 0)) return {};
+    planner->params().setParam("range", std::to_string(range * range_scale));
   }
   ++stats_.candidates;
   // Repairs (and feasibility candidates) stop at the first exact solution; an optimizing
@@ -318,6 +324,7 @@ ob::PlannerStatus CertifiedPlanner::solve(const ob::PlannerTerminationCondition&
         ++stats_.escalations;
         d = std::max(d, options_.certified_repair_depth);
         detour = Sampled(d, start, nullptr, ptc, false, options_.escalation_range);
+        if (detour.size() < 2) detour = Sampled(d, start, nullptr, ptc, false);  // no range to scale (or out of time)
       }
     }
     if (detour.size() < 2) break;

@@ -6,6 +6,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/prm/LazyPRM.h>
+#include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -84,6 +85,39 @@ TEST(OmplCertifiedPlanner, LazyPrmPathsAreCertifiedToo) {
   PlanAndVerify([](const ob::SpaceInformationPtr& si) { return std::make_shared<og::LazyPRM>(si); }, "LazyPRM");
 }
 
+// PRM has no range to shorten: a certified repair plans with it as it is, once, not first for
+// a repair's time (here 1 ms, too short for PRM's roadmap) and then again. The blind sampler's
+// candidates are always rejected, so every query is repaired.
+TEST(OmplCertifiedPlanner, APlannerWithoutARangeIsRepairedOnce) {
+  ::ompl::msg::setLogLevel(::ompl::msg::LOG_NONE);
+  const auto scene = test::OmplScene();
+  const auto queries = Queries(*scene, 2, 31);
+  ASSERT_EQ(queries.size(), 2u);
+  og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
+  ss.setStateValidityChecker([](const ob::State*) { return true; });
+  ompl::CertifiedPlannerOptions o;
+  o.min_repair_seconds = 0.001;
+  o.repair_time_factor = 0;
+  auto planner = std::make_shared<ompl::CertifiedPlanner>(
+      ss.getSpaceInformation(), [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::PRM>(si); },
+      ompl::LocalCheckers(scene), o);
+  ss.setPlanner(planner);
+  size_t solved = 0;
+  uint64_t candidates = 0, repairs = 0;  // the statistics are cumulative: per query, the deltas
+  for (const auto& [a, b] : queries) {
+    const bool ok = test::Solve(ss, a, b, 5.0) == ob::PlannerStatus::EXACT_SOLUTION;
+    const auto& st = planner->statistics();
+    if (ok) {
+      ++solved;
+      EXPECT_GE(st.repairs.load() - repairs, 1u);
+      EXPECT_EQ(st.candidates.load() - candidates, st.repairs.load() - repairs + 1) << "one candidate per repair";
+      test::ExpectCertifiedAndFree(scene, test::SolutionConfigs(ss, scene->dof()), "PRM, no range");
+    }
+    candidates = st.candidates.load(), repairs = st.repairs.load();
+  }
+  EXPECT_GE(solved, 1u);
+}
+
 // The wrapped planner samples with the problem's state space's sampler: a caller's allocator
 // (a seeded sampler, a biased one) is the one its trees grow from.
 TEST(OmplCertifiedPlanner, TheWrappedPlannerSamplesWithTheProblemSpacesSampler) {
@@ -111,7 +145,7 @@ TEST(OmplCertifiedPlanner, TheWrappedPlannerSamplesWithTheProblemSpacesSampler) 
   const auto queries = Queries(*scene, 1, 17);
   ASSERT_EQ(queries.size(), 1u);
   ASSERT_EQ(test::Solve(ss, queries[0].first, queries[0].second, 5.0), ob::PlannerStatus::EXACT_SOLUTION);
-  EXPECT_GT(*samples, 0);  // RRTConnect's samples (the straight segment collides: it has to grow trees)
+  EXPECT_GT(*samples, 0);  // RRTConnect's samples, drawn from the problem space's sampler
   test::ExpectCertifiedAndFree(scene, test::SolutionConfigs(ss, scene->dof()), "own sampler");
 }
 

@@ -73,7 +73,8 @@ struct CertifiedPlannerOptions {
   /// motions get the same time; then it is not capped (it is the way through where sampling
   /// keeps failing).
   double min_repair_seconds = 0.5;
-  /// A new candidate from the start that failed at its depth for twice a repair's time is
+  /// (With certified_repair_depth > 1 only.) A new candidate from the start that failed at its
+  /// depth for twice a repair's time is
   /// planned again with certified edges, the wrapped planner's range (if it has one) scaled by
   /// this: a goal in a pocket is left by short motions only.
   double escalation_range = 0.1;
@@ -93,6 +94,7 @@ class CertifiedPlanner : public ::ompl::base::Planner {
     std::atomic<uint64_t> candidates{0};      ///< sampled plans (the first candidate and repairs)
     std::atomic<uint64_t> certifications{0};  ///< CheckPath requests
     std::atomic<uint64_t> repairs{0};         ///< stretches re-planned after a rejection
+    // The next three happen only to sampled repairs (certified_repair_depth > 1).
     std::atomic<uint64_t> widened{0};         ///< repairs given up and re-planned to the goal
     std::atomic<uint64_t> restarts{0};        ///< ... and given up again: a new candidate
     std::atomic<uint64_t> escalations{0};     ///< ... which failed too: certified edges from then on
@@ -122,7 +124,8 @@ class CertifiedPlanner : public ::ompl::base::Planner {
   Inner& InnerAt(int depth);
   /// The wrapped planner's path from `from` to `to` (or to the problem's goal when null) at
   /// repair depth `depth`, as configurations; empty when it finds none before ptc. A planner
-  /// with a "range" parameter has it scaled by `range_scale`.
+  /// with a "range" parameter has it scaled by `range_scale`; with range_scale != 1 and no
+  /// range to scale, nothing is planned (empty).
   std::vector<Config> Sampled(int depth, const Config& from, const Config* to,
                               const ::ompl::base::PlannerTerminationCondition& ptc, bool first_candidate,
                               double range_scale = 1.0);
