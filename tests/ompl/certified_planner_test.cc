@@ -40,6 +40,22 @@ std::vector<std::pair<Config, Config>> Queries(const CompiledScene& scene, size_
   return out;
 }
 
+// A problem whose sampler sees no obstacle (every state valid) planned by a CertifiedPlanner
+// around `make`: its candidates are the colliding straight line, so every query is repaired.
+struct BlindPlanning {
+  BlindPlanning(const std::shared_ptr<const CompiledScene>& scene, const ompl::PlannerFactory& make,
+                const ompl::CertifiedPlannerOptions& o)
+      : ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene))) {
+    ss.setStateValidityChecker([](const ob::State*) { return true; });
+    planner = std::make_shared<ompl::CertifiedPlanner>(ss.getSpaceInformation(), make, ompl::LocalCheckers(scene), o);
+    ss.setPlanner(planner);
+  }
+  og::SimpleSetup ss;
+  std::shared_ptr<ompl::CertifiedPlanner> planner;
+};
+
+ob::PlannerPtr MakeRrtConnect(const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); }
+
 // Plans each query with a CertifiedPlanner around `make` and checks every returned path
 // independently: certified by a fresh core checker at epsilon 0 and free by dense static checks.
 void PlanAndVerify(const ompl::PlannerFactory& make, const std::string& what) {
@@ -78,7 +94,7 @@ void PlanAndVerify(const ompl::PlannerFactory& make, const std::string& what) {
 }
 
 TEST(OmplCertifiedPlanner, RrtConnectPathsAreCertifiedByAnIndependentDenseCheck) {
-  PlanAndVerify([](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); }, "RRTConnect");
+  PlanAndVerify(MakeRrtConnect, "RRTConnect");
 }
 
 TEST(OmplCertifiedPlanner, LazyPrmPathsAreCertifiedToo) {
@@ -93,15 +109,11 @@ TEST(OmplCertifiedPlanner, APlannerWithoutARangeIsRepairedOnce) {
   const auto scene = test::OmplScene();
   const auto queries = Queries(*scene, 2, 31);
   ASSERT_EQ(queries.size(), 2u);
-  og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
-  ss.setStateValidityChecker([](const ob::State*) { return true; });
   ompl::CertifiedPlannerOptions o;
   o.min_repair_seconds = 0.001;
   o.repair_time_factor = 0;
-  auto planner = std::make_shared<ompl::CertifiedPlanner>(
-      ss.getSpaceInformation(), [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::PRM>(si); },
-      ompl::LocalCheckers(scene), o);
-  ss.setPlanner(planner);
+  BlindPlanning blind(scene, [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::PRM>(si); }, o);
+  auto& [ss, planner] = blind;
   size_t solved = 0;
   uint64_t candidates = 0, repairs = 0;  // the statistics are cumulative: per query, the deltas
   for (const auto& [a, b] : queries) {
@@ -138,7 +150,7 @@ TEST(OmplCertifiedPlanner, TheWrappedPlannerSamplesWithTheProblemSpacesSampler) 
   ss.setStateValidityChecker(
       std::make_shared<ompl::StateValidityChecker>(ss.getSpaceInformation(), ompl::LocalCheckers(scene)));
   ss.setPlanner(std::make_shared<ompl::CertifiedPlanner>(
-      ss.getSpaceInformation(), [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); },
+      ss.getSpaceInformation(), MakeRrtConnect,
       ompl::LocalCheckers(scene)));
   ss.setup();    // (OMPL's sanity checks sample the space)
   *samples = 0;  // from here on, the wrapped planner's
@@ -153,7 +165,7 @@ TEST(OmplCertifiedPlanner, RejectsACollidingStartAndBadOptions) {
   const auto scene = test::OmplScene();
   og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
   ss.setStateValidityChecker([](const ob::State*) { return true; });  // a sampler that sees nothing
-  auto make = [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); };
+  const auto make = MakeRrtConnect;
   auto zero_fraction = [&] {
     ompl::CertifiedPlannerOptions o;
     o.fraction = 0;
@@ -192,14 +204,10 @@ TEST(OmplCertifiedPlanner, ABlindSamplerNeverGetsACollidingPathThrough) {
   const auto queries = Queries(*scene, 2, 31);
   ASSERT_EQ(queries.size(), 2u);
   for (const int certified_depth : {99, 1}) {
-    og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
-    ss.setStateValidityChecker([](const ob::State*) { return true; });
     ompl::CertifiedPlannerOptions o;
     o.certified_repair_depth = certified_depth;
-    auto planner = std::make_shared<ompl::CertifiedPlanner>(
-        ss.getSpaceInformation(), [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); },
-        ompl::LocalCheckers(scene), o);
-    ss.setPlanner(planner);
+    BlindPlanning blind(scene, MakeRrtConnect, o);
+    auto& [ss, planner] = blind;
     for (const auto& [a, b] : queries) {
       const ob::PlannerStatus status = test::Solve(ss, a, b, certified_depth == 99 ? 0.5 : 5.0);
       EXPECT_FALSE(ss.getProblemDefinition()->hasApproximateSolution());
@@ -225,16 +233,12 @@ TEST(OmplCertifiedPlanner, RepairsThatGiveUpWidenToTheGoalThenRestartAndStayCert
   const auto scene = test::OmplScene();
   const auto queries = Queries(*scene, 2, 31);
   ASSERT_EQ(queries.size(), 2u);
-  og::SimpleSetup ss(ompl::MakeStateSpace(PlanningSpace::FromScene(*scene)));
-  ss.setStateValidityChecker([](const ob::State*) { return true; });
   ompl::CertifiedPlannerOptions o;
   o.certified_repair_depth = 2;  // a sampled first repair: certified ones are not capped
   o.min_repair_seconds = 0;
   o.repair_time_factor = 0;
-  auto planner = std::make_shared<ompl::CertifiedPlanner>(
-      ss.getSpaceInformation(), [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); },
-      ompl::LocalCheckers(scene), o);
-  ss.setPlanner(planner);
+  BlindPlanning blind(scene, MakeRrtConnect, o);
+  auto& [ss, planner] = blind;
   size_t solved = 0;
   for (const auto& [a, b] : queries) {
     if (test::Solve(ss, a, b, 5.0) != ob::PlannerStatus::EXACT_SOLUTION) continue;
@@ -249,9 +253,7 @@ TEST(OmplCertifiedPlanner, RepairsThatGiveUpWidenToTheGoalThenRestartAndStayCert
       [&] {
         ompl::CertifiedPlannerOptions bad;
         bad.min_repair_seconds = -1;
-        ompl::CertifiedPlanner p(ss.getSpaceInformation(), [](const ob::SpaceInformationPtr& si) {
-          return std::make_shared<og::RRTConnect>(si);
-        }, ompl::LocalCheckers(scene), bad);
+        ompl::CertifiedPlanner p(ss.getSpaceInformation(), MakeRrtConnect, ompl::LocalCheckers(scene), bad);
       }(),
       InputError);
 }
