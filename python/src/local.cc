@@ -317,7 +317,7 @@ naming the file and element.)")
            py::arg("path"), "Writes the compiled blob (conventionally *.adccs).")
       .def_property_readonly("name", [](const SceneHandle& h) { return std::string(h.scene->name()); })
       .def_property_readonly("id", [](const SceneHandle& h) { return h.scene->id().hex(); },
-                             "SHA-256 of the blob (64 hex digits): the scene's name on the wire")
+                             "the blob's id (64 hex digits, a SHA-256 over its chunks): the scene's name on the wire")
       .def_property_readonly("source", [](const SceneHandle& h) { return std::string(h.scene->source()); })
       .def_property_readonly("argument", [](const SceneHandle& h) { return h.arg; },
                              "what it was loaded from ('' for a blob)")

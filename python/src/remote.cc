@@ -196,7 +196,7 @@ PendingCheck Submit(const std::shared_ptr<PyClient>& c, const RemoteScene& scene
 
 void BindRemote(py::module_& m) {
   py::class_<RemoteScene>(m, "RemoteScene", "A scene as a server holds it (what upload_scene returns).")
-      .def_property_readonly("id", [](const RemoteScene& s) { return s.id.hex(); }, "SHA-256 of the compiled blob")
+      .def_property_readonly("id", [](const RemoteScene& s) { return s.id.hex(); }, "the compiled blob's id (64 hex digits: a SHA-256 over its chunks)")
       .def_readonly("server_id", &RemoteScene::server_id)
       .def_readonly("name", &RemoteScene::name)
       .def_readonly("joint_names", &RemoteScene::joint_names)

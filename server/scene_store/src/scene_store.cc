@@ -123,7 +123,7 @@ StoredScene SceneStore::Attach(const SceneId& id, std::string* problem) const {
     // View validates magic, version, size, checksum and every index, and hashes the blob.
     auto scene = std::make_shared<const CompiledScene>(
         CompiledScene::View({blob, static_cast<size_t>(h->blob_bytes)}, std::shared_ptr<const void>(map, map.get())));
-    if (!(scene->id() == id)) return fail("SHA-256 of the blob is " + scene->id().hex() + ", not the segment's name");
+    if (!(scene->id() == id)) return fail("the blob's id is " + scene->id().hex() + ", not the segment's name");
     return StoredScene{std::move(scene), true, name};
   } catch (const std::exception& e) {
     return fail(std::string("invalid blob: ") + e.what());

@@ -39,6 +39,8 @@ TEST_P(WorldCompiler, GivesTheVerdictsOfTheWholeScene) {
   ASSERT_EQ(in_world->objects().size(), whole->objects().size());
   EXPECT_EQ(in_world->dof(), whole->dof());
   EXPECT_NE(in_world->id(), whole->id());  // a blob of its own (robot-world pairs not pruned)
+  // The id that reused the robot's chunk digests is the id of the bytes, hashed afresh.
+  EXPECT_EQ(in_world->id(), CompiledScene::FromBytes(in_world->bytes()).id());
   EXPECT_EQ(in_world->pair_counts().all, whole->pair_counts().all);
 
   const DynamicChecker a(whole), b(in_world);

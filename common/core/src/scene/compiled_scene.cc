@@ -1,4 +1,3 @@
-#include <stdexcept>
 #include "adcc/scene/compiled_scene.h"
 
 #include <algorithm>
@@ -8,6 +7,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +15,7 @@
 #include "adcc/base/errors.h"
 #include "adcc/geometry/primitive_shape.h"
 #include "adcc/base/format.h"
+#include "adcc/scene/detail/blob_id.h"
 #include "adcc/scene/detail/checksum.h"
 
 namespace adcc {
@@ -223,18 +224,26 @@ CompiledScene CompiledScene::View(std::span<const std::byte> bytes, std::shared_
   s.keep_alive_ = std::move(keep_alive);
   s.data_ = bytes.data();
   s.size_ = bytes.size();
-  s.id_ = SceneId::Of(bytes);
+  s.ComputeId(nullptr);
   return s;
 }
 
-CompiledScene CompiledScene::Adopt(std::shared_ptr<std::byte[]> storage, size_t size) {
+CompiledScene CompiledScene::Adopt(std::shared_ptr<std::byte[]> storage, size_t size, const CompiledScene* like) {
   Validate({storage.get(), size});
   CompiledScene s;
   s.data_ = storage.get();
   s.size_ = size;
   s.keep_alive_ = std::shared_ptr<const void>(std::move(storage), storage.get());
-  s.id_ = SceneId::Of(s.bytes());
+  s.ComputeId(like);
   return s;
+}
+
+void CompiledScene::ComputeId(const CompiledScene* like) {
+  auto digests = std::make_shared<internal::BlobDigests>();
+  internal::BlobDigestSource reuse;
+  if (like != nullptr && like->digests_) reuse = {like->bytes(), like->digests_.get()};
+  id_ = internal::BlobId(bytes(), digests.get(), reuse);
+  digests_ = std::move(digests);
 }
 
 CompiledScene CompiledScene::ViewOfCopy(std::span<const std::byte> copy, std::shared_ptr<const void> keep_alive,
@@ -246,6 +255,7 @@ CompiledScene CompiledScene::ViewOfCopy(std::span<const std::byte> copy, std::sh
   s.data_ = copy.data();
   s.size_ = copy.size();
   s.id_ = original.id_;
+  s.digests_ = original.digests_;
   return s;
 }
 

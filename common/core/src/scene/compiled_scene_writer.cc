@@ -26,7 +26,7 @@ void Place(std::byte* blob, size_t& size, flat::Header& h, flat::Section s, cons
 }  // namespace
 
 CompiledScene WriteCompiledScene(const SceneSections& b, std::string_view name, std::string_view source,
-                                 double reference_length, uint32_t num_robots) {
+                                 double reference_length, uint32_t num_robots, const CompiledScene* like) {
   flat::Header h{};
   std::memcpy(h.magic, flat::kMagic, sizeof h.magic);
   h.version = flat::kVersion;
@@ -80,7 +80,7 @@ CompiledScene WriteCompiledScene(const SceneSections& b, std::string_view name, 
   h.total_size = total;
   h.checksum = BlobChecksum(std::span<const std::byte>(raw, total).subspan(sizeof(flat::Header)));
   std::memcpy(raw, &h, sizeof h);
-  return CompiledScene::Adopt(std::move(storage), total);
+  return CompiledScene::Adopt(std::move(storage), total, like);
 }
 
 }  // namespace adcc::internal

@@ -130,7 +130,8 @@ CompiledScene CompileWorld(const CompiledScene& robot, const WorldDescription& w
     s.cell_trees.insert(s.cell_trees.end(), trees.begin() + long(robot_active), trees.end());
     s.cell_trees.resize(s.pairs.size(), flat::CellTreeRecord{});
   }
-  return internal::WriteCompiledScene(s, name, source, robot.reference_length(), uint32_t(robot.num_robots()));
+  // The robot's sections that come out byte for byte as they were keep their digests in the id.
+  return internal::WriteCompiledScene(s, name, source, robot.reference_length(), uint32_t(robot.num_robots()), &robot);
 }
 
 std::pair<SceneDescription, WorldDescription> SplitWorld(SceneDescription scene) {

@@ -18,6 +18,9 @@
 #include "adcc/scene/scene_id.h"
 
 namespace adcc {
+namespace internal {
+struct BlobDigests;
+}
 
 class CompiledScene {
  public:
@@ -28,8 +31,10 @@ class CompiledScene {
   /// Uses `bytes` in place (e.g. a shared-memory mapping) after validating them; `keep_alive`
   /// holds whatever keeps the memory valid. The memory must be 64-byte aligned.
   static CompiledScene View(std::span<const std::byte> bytes, std::shared_ptr<const void> keep_alive);
-  /// Takes a freshly built blob (the compiler's output) without copying it.
-  static CompiledScene Adopt(std::shared_ptr<std::byte[]> storage, size_t size);
+  /// Takes a freshly built blob (the compiler's output) without copying it. With `like` (the
+  /// compiled robot a world was put into), the id reuses the digests of `like`'s regions whose
+  /// bytes are equal (compared, not assumed: detail/blob_id.h).
+  static CompiledScene Adopt(std::shared_ptr<std::byte[]> storage, size_t size, const CompiledScene* like = nullptr);
   /// Uses `copy`, a byte-for-byte copy of `original`'s blob that this process just made (e.g.
   /// into a shared-memory segment it created), without validating or hashing it again: the id
   /// and the checks are `original`'s. Sizes must match (std::invalid_argument otherwise); the
@@ -38,7 +43,8 @@ class CompiledScene {
                                   const CompiledScene& original);
 
   bool valid() const { return data_ != nullptr; }
-  /// SHA-256 of the blob, computed once when the scene is made (FromBytes, View, Adopt).
+  /// The blob's id, computed once when the scene is made (FromBytes, View, Adopt): a SHA-256
+  /// over the SHA-256s of its sections (detail/blob_id.h), as collision-proof as one over the blob.
   const SceneId& id() const { return id_; }
   std::span<const std::byte> bytes() const { return {data_, size_}; }
   const flat::Header& header() const { return *reinterpret_cast<const flat::Header*>(data_); }
@@ -133,11 +139,13 @@ class CompiledScene {
   }
   static void Validate(std::span<const std::byte> bytes);
   static void ValidateCells(const CompiledScene& s, const flat::Header& h);
+  void ComputeId(const CompiledScene* like);
 
   std::shared_ptr<const void> keep_alive_;
   const std::byte* data_ = nullptr;
   size_t size_ = 0;
   SceneId id_;
+  std::shared_ptr<const internal::BlobDigests> digests_;  ///< the id's region digests, for reuse
 };
 
 /// Writes a compiled scene's blob to `path` (conventionally *.adccs). Throws InputError when the

@@ -11,8 +11,9 @@
 // (rigid pairs, disabled pairs, swept-sphere culling) but are neither pruned nor given cell
 // certificates: both are proofs over the whole joint box, which a world change would void, and
 // they cost what a robot compile costs. Checking a pair that a proof could have skipped is
-// slower, never unsound. The result is a new blob with a new id (SHA-256), so no cached
-// partial queue or certificate of another world is ever used for it.
+// slower, never unsound. The result is a new blob with a new id (scene_id.h), so no cached
+// partial queue or certificate of another world is ever used for it. The id reuses the
+// digests of the robot's chunks that the blob repeats byte for byte (compared, not assumed).
 #pragma once
 
 #include <string>

@@ -57,8 +57,8 @@ struct SceneSections {
 };
 
 /// Writes header and sections, the scene's name and source appended to the strings, and validates
-/// the result (CompiledScene::FromBytes).
+/// the result (CompiledScene::Adopt; `like` as there: the robot a world was put into).
 CompiledScene WriteCompiledScene(const SceneSections& sections, std::string_view name, std::string_view source,
-                                 double reference_length, uint32_t num_robots);
+                                 double reference_length, uint32_t num_robots, const CompiledScene* like = nullptr);
 
 }  // namespace adcc::internal

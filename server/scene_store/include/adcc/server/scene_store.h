@@ -1,8 +1,8 @@
 // The daemon's scene store: every compiled scene lives in a POSIX shared-memory segment
-// named after its SHA-256 id, owner-only (0600), mapped read-only by the workers. A daemon
+// named after its id (SHA-256 over its chunks), owner-only (0600), mapped read-only by the workers. A daemon
 // that restarts re-attaches the segments it finds without compiling, and two daemons on one
 // host map the same segment (its memory counted once). A segment is trusted only after its
-// owner, mode, size, header, blob checksum and SHA-256 all check out.
+// owner, mode, size, header, blob checksum and id all check out.
 //
 // Segment layout: a 64-byte header (magic "ADCCSHM1", layout version, ready flag written
 // last, blob size, scene id), then the compiled scene's blob (flat_layout.h), 64-byte aligned.

@@ -1,5 +1,5 @@
 // The blob checksum: catches truncated or corrupted scene blobs (not an identity: that is the
-// SHA-256 scene id). FNV-1a's step over 8-byte little-endian words in four interleaved lanes,
+// scene id of scene_id.h). FNV-1a's step over 8-byte little-endian words in four interleaved lanes,
 // the lanes and the length folded together at the end, the last bytes one at a time. Four
 // independent multiply chains over words instead of one over bytes: about 30x the byte-wise
 // FNV-1a of format version 5 (measured 0.1 ms instead of 3.8 ms for a Panda's 2.9 MB blob), which
