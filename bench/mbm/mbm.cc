@@ -176,6 +176,7 @@ struct Result {
   bool solved = false;
   double plan_ms = 0, load_ms = 0, simplify_ms = 0, length = 0;
   double world_ms = 0;       // adcc: CompileWorld alone (the robot compiled once), within load_ms
+  double whole_hash_ms = 0;  // adcc: a SHA-256 of the whole world blob (the id before chunk reuse), not in load_ms
   bool certified = false;    // adcc's refined checker, epsilon 0, calls the simplified path free
   std::string not_certified;  // when not: the verdict, its witness or the work it did
   std::string dense_hit;     // the independent check's first collision, or ""
@@ -254,12 +255,12 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
             const std::string& out, double robot_compile_ms, const std::map<std::string, double>& full_compile_ms) {
   std::ostringstream md, csv;
   csv << "scenario,problem,method,valid,solved,plan_ms,load_ms,world_ms,simplify_ms,length,certified,dense_colliding,"
-         "dense_hit,invalid_reason,certify_ms,candidates,repairs,restarts,state_checks\n";
+         "dense_hit,invalid_reason,certify_ms,candidates,repairs,restarts,state_checks,whole_hash_ms\n";
   for (const Result& r : rows)
     csv << r.scenario << "," << r.problem << "," << r.method << "," << r.valid << "," << r.solved << ","
         << Fmt(r.plan_ms, 3) << "," << Fmt(r.load_ms, 3) << "," << Fmt(r.world_ms, 3) << "," << Fmt(r.simplify_ms, 3) << "," << Fmt(r.length, 4)
         << "," << r.certified << "," << !r.dense_hit.empty() << ",\"" << r.dense_hit << "\",\"" << r.invalid_reason
-        << "\"," << Fmt(r.certify_ms, 3) << "," << r.candidates << "," << r.repairs << "," << r.restarts << "," << r.state_checks << "\n";
+        << "\"," << Fmt(r.certify_ms, 3) << "," << r.candidates << "," << r.repairs << "," << r.restarts << "," << r.state_checks << "," << Fmt(r.whole_hash_ms, 3) << "\n";
   md << "# MotionBenchMaker Panda problems: certified planning against sampled checking\n\n"
      << "Machine: " << bench::CpuName() << " (2 cores, shared with other jobs; one thread). Command: `" << command
      << "`.\n\n"
@@ -269,7 +270,8 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
         "(RRTConnect, FCL state checks on the exact primitives, `DiscreteMotionValidator` at that longest valid "
         "segment fraction; MoveIt's default is 0.005). Time limit "
      << Fmt(limit, 0)
-     << " s. **World load**: parsing the two YAML files plus, for adcc, `CompileWorld` into the Panda compiled once ("
+     << " s. **World load**: parsing the two YAML files (once each) plus, for adcc, `CompileWorld` into the Panda "
+        "compiled once ("
      << Fmt(robot_compile_ms, 0) << " ms, not counted per problem) and, for OMPL, FCL objects of the primitives. "
      << "**Length**: joint-space length after the same simplification (OMPL's `shortcutPath`, each method's own "
         "motion validator). **Colliding**: returned paths an independent dense check hits (FCL's exact boxes and "
@@ -352,14 +354,20 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
     }
   }
   md << "\n**Replacing the world** of the compiled Panda (`CompileWorld` alone, parse excluded), median / p95 "
-        "per scenario: ";
+        "per scenario, and in brackets the median of a SHA-256 of the same whole blob, timed right after (what "
+        "the id cost before it reused the robot's chunk digests, scene/detail/blob_id.h): ";
   {
+    std::string adcc_method;  // one in-process adcc method: each problem's world compiled once
+    for (const Result& r : rows)
+      if (adcc_method.empty() && r.method.rfind("OMPL", 0) != 0 && r.method.find(kViaDaemon) == std::string::npos)
+        adcc_method = r.method;
     bool first = true;
     for (const std::string& s : scenarios) {
-      std::vector<double> w;
+      std::vector<double> w, h;
       for (const Result& r : rows)
-        if (r.scenario == s && r.method == kMethods[0]) w.push_back(r.world_ms);
-      md << (first ? "" : ", ") << s << " " << Fmt(Quantile(w, 0.5), 2) << " / " << Fmt(Quantile(w, 0.95), 2) << " ms";
+        if (r.scenario == s && r.method == adcc_method) w.push_back(r.world_ms), h.push_back(r.whole_hash_ms);
+      md << (first ? "" : ", ") << s << " " << Fmt(Quantile(w, 0.5), 2) << " / " << Fmt(Quantile(w, 0.95), 2)
+         << " ms (" << Fmt(Quantile(h, 0.5), 2) << ")";
       first = false;
     }
     md << ".\n\n";
@@ -499,16 +507,21 @@ int main(int argc, char** argv) {
       const double t1 = bench::Seconds();
       auto scene = std::make_shared<const CompiledScene>(CompileWorld(*compiled_robot, world));
       const double world_ms = 1e3 * (bench::Seconds() - t1);
+      const double th = bench::Seconds();
+      const SceneId whole_blob_hash = SceneId::Of(scene->bytes());
+      const double whole_hash_ms = 1e3 * (bench::Seconds() - th);
+      if (whole_blob_hash.empty()) std::fprintf(stderr, "SHA-256 of the world blob is all zero\n");  // keeps the hash
       const double adcc_load_ms = 1e3 * t_parse + world_ms;
       if (k < from + full_compiles) {
         const double tf = bench::Seconds();
         CompileScene(d);
         full.push_back(1e3 * (bench::Seconds() - tf));
       }
-      // The OMPL side's world load: the same parse, then FCL objects of the exact primitives.
+      // The OMPL side's world load: each file parsed once, as a MoveIt user's loader parses them
+      // (the request as above; the scene's YAML in LoadFclWorld, which reads its primitives), then
+      // FCL objects of the exact primitives. (Until 2026-12-25 the scene was parsed twice here,
+      // once as above and once in LoadFclWorld, which overstated OMPL's load by a parse.)
       const double t2 = bench::Seconds();
-      // (the parse a MoveIt user's loader does too; its result is the same as above)
-      LoadMoveItPlanningScene(scene_file);
       LoadMoveItRequest(request_file);
       const FclWorld fcl_world = LoadFclWorld(scene_file);
       const double ompl_load_ms = 1e3 * (bench::Seconds() - t2);
@@ -619,6 +632,7 @@ int main(int argc, char** argv) {
                     : remote_method             ? 1e3 * t_parse + remote_world_ms
                                                 : adcc_load_ms;
         r.world_ms = method.rfind("OMPL", 0) == 0 ? 0 : remote_method ? remote_world_ms : world_ms;
+        r.whole_hash_ms = method.rfind("OMPL", 0) == 0 ? 0 : whole_hash_ms;
         r.valid = invalid.empty();
         r.invalid_reason = invalid;
         if (!r.valid) {
