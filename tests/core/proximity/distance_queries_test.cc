@@ -1,5 +1,6 @@
 // Soundness of the distance bounds (issue 3): eta <= exact distance, eta == 0 iff contact,
-// exact == fcl::distance, on random configurations of builtin scenes and shared models.
+// exact == fcl::distance, SeparatedBeyond is GREEDY-DIST's verdict, on random configurations
+// of builtin scenes and shared models.
 #include "adcc/proximity/distance_queries.h"
 
 #include <gtest/gtest.h>
@@ -47,6 +48,7 @@ void CheckBounds(const CompiledScene& scene, int samples, uint32_t seed, Tally& 
         ++tally.contacts;
         ASSERT_EQ(greedy, 0.0) << where;
         ASSERT_EQ(GreedyDistance(scene, p.a, p.b, X_AB, 0.0, c, ws, 4), 0.0) << where;
+        ASSERT_FALSE(SeparatedBeyond(scene, p.a, p.b, X_AB, 0.0, c, ws)) << where;
         ASSERT_EQ(exact, 0.0) << where;
         ASSERT_EQ(approx, 0.0) << where;
         continue;
@@ -71,6 +73,11 @@ void CheckBounds(const CompiledScene& scene, int samples, uint32_t seed, Tally& 
       const double ge4 = GreedyDistance(scene, p.a, p.b, X_AB, eps, c, ws, 4);
       ASSERT_TRUE(ge4 == 0.0 || (ge4 >= ge && ge4 <= truth)) << where;
       ASSERT_EQ(GreedyDistance(scene, p.a, p.b, X_AB, 2.0 * truth + 1e-9, c, ws), 0.0) << where;
+      // The verdict alone (a state check's): GREEDY-DIST's, and never "farther than the truth".
+      EXPECT_EQ(SeparatedBeyond(scene, p.a, p.b, X_AB, 0.0, c, ws), greedy > 0.0) << where;
+      EXPECT_EQ(SeparatedBeyond(scene, p.a, p.b, X_AB, eps, c, ws), ge > 0.0) << where;
+      ASSERT_FALSE(SeparatedBeyond(scene, p.a, p.b, X_AB, truth, c, ws)) << where;
+      ASSERT_FALSE(SeparatedBeyond(scene, p.a, p.b, X_AB, 2.0 * truth + 1e-9, c, ws)) << where;
     }
   }
 }

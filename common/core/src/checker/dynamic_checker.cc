@@ -145,7 +145,9 @@ bool Stationary(const std::vector<Config>& waypoints) {
 
 // A path that does not move: certified free iff every candidate pair is farther apart than
 // epsilon + mu at that one configuration, which both searches' seeds decide alike (the pair's
-// cell certificate where it holds q, else GREEDY-DIST with threshold epsilon + mu, PairEta).
+// cell certificate where it holds q, else GREEDY-DIST's verdict with threshold epsilon + mu:
+// PairSeparated, the verdict of PairEta without its value, so that enclosing spheres may
+// decide a separated BV pair).
 // Nothing moves, so there is no motion bound to meet and no bisection: the configuration
 // checked is q itself (no interpolated, rounded configuration), and the only rounding is the
 // distance arithmetic's, which DistanceSlack already takes off every lower bound. One pass over
@@ -169,7 +171,7 @@ CheckResult CheckState(const CompiledScene& scene, const std::vector<Config>& wa
   const uint32_t npairs = static_cast<uint32_t>(scene.pairs_for(o.epsilon + o.clearance).size());
   for (uint32_t p = 0; p < npairs; ++p) {
     if (internal::SeedLevel(scene, o, q, p) > 0.0) continue;  // a cell certificate holds q
-    if (internal::PairEta(scene, o, X, p, ws.distance, result.stats) > 0.0) continue;
+    if (internal::PairSeparated(scene, o, X, p, ws.distance, result.stats)) continue;
     const flat::PairRecord& pr = scene.pairs()[p];
     result.verdict = Verdict::kColliding;
     result.error = ErrorCode::kOk;

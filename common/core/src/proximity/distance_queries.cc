@@ -106,6 +106,47 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
   return v.Lower(stops.front().d);
 }
 
+bool SeparatedBeyond(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
+                     CheckStats& counters, DistanceWorkspace& ws) noexcept {
+  const PairView v(scene, a, b, X_AB);
+  // GreedyDistance's search paths (Fig. 4) and threshold: a path stops at a BV pair bounded above
+  // epsilon + slack, and the answer is false as soon as one reaches two leaves within it. A
+  // sphere bound above the threshold stops a path where the RSS distance would (it is never
+  // above it, and its rounding, a few ulps of the coordinates, is inside the slack:
+  // PairView::SphereLower), so the verdict is GreedyDistance's, and as sound.
+  const double threshold = epsilon + v.slack;
+  auto& stack = ws.stack;
+  stack.clear();
+  stack.emplace_back(0, 0);
+  std::pair<int32_t, int32_t> batch[internal::RssLanes::kMax];
+  double bound[internal::RssLanes::kMax];
+  while (!stack.empty()) {
+    int count = 0;
+    while (!stack.empty() && count < internal::RssLanes::kMax) {
+      const auto ij = stack.back();
+      stack.pop_back();
+      ++counters.bv_tests;
+      if (v.SphereLower(v.na[ij.first], v.nb[ij.second]) > threshold) continue;
+      batch[count++] = ij;
+    }
+    if (count == 0) continue;
+    v.BvBounds(batch, count, bound);
+    counters.bv_tests += count;
+    for (int k = 0; k < count; ++k) {
+      if (bound[k] > threshold) continue;
+      const auto [i, j] = batch[k];
+      if (const double dt = v.LeafDistance(i, j, counters); dt >= 0.0) {
+        if (dt <= threshold) return false;
+        continue;
+      }
+      const auto below = v.Split(i, j);
+      stack.push_back(below[1]);
+      stack.push_back(below[0]);
+    }
+  }
+  return true;
+}
+
 double GreedyDistanceTree(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
                           int32_t i0, int32_t j0, CheckStats& counters, GreedyTree& out) noexcept {
   const PairView v(scene, a, b, X_AB);

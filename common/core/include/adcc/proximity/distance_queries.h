@@ -62,6 +62,14 @@ inline double DistanceSlack(double scale) { return 1e-12 * (1.0 + scale); }
 double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
                       CheckStats& counters, DistanceWorkspace& ws, int lookahead = kGreedyLookahead) noexcept;
 
+/// GREEDY-DIST's verdict without its value, for a state check: whether a and b are farther
+/// apart than epsilon (true exactly when GreedyDistance returns a bound > 0). Every BV pair is
+/// first tested by its enclosing spheres, which decide most separated pairs for a fraction of
+/// an RSS distance (bench/results/table1_bv.md: 6 ns against 40-250 ns); a value would be
+/// looser for it (which is why GreedyDistance does not), a verdict is not.
+bool SeparatedBeyond(const CompiledScene& scene, uint32_t a, uint32_t b, const Pose& X_AB, double epsilon,
+                     CheckStats& counters, DistanceWorkspace& ws) noexcept;
+
 /// Exact distance (0 on overlap) by best-first search over BV pairs, pruning pairs no closer
 /// than the best triangle pair so far; `cache` (optional) seeds and receives that pair. Against
 /// an object of exact shapes the leaf values are the shape bounds (shape_distance.h): the result

@@ -140,4 +140,19 @@ inline double PairEta(const CompiledScene& scene, const CheckOptions& o, const s
   return ClearanceEta(d, o.clearance);
 }
 
+/// Whether candidate pair `p` is farther apart than epsilon + clearance at the frame poses X:
+/// PairEta(...) > 0 without the bound's value (SeparatedBeyond), for a state check.
+inline bool PairSeparated(const CompiledScene& scene, const CheckOptions& o, const std::vector<Pose>& X, uint32_t p,
+                          DistanceWorkspace& ws, CheckStats& stats) {
+  const flat::PairRecord& pr = scene.pairs()[p];
+  const Pose X_AB = X[scene.objects()[pr.a].frame].inverse() * X[scene.objects()[pr.b].frame];
+  CheckStats c;
+  // PairEta > 0 iff GREEDY-DIST > clearance iff it is > 0 (it is 0 or above epsilon + clearance).
+  const bool separated = SeparatedBeyond(scene, pr.a, pr.b, X_AB, o.epsilon + o.clearance, c, ws);
+  stats.bv_tests += c.bv_tests;
+  stats.tri_tests += c.tri_tests;
+  ++stats.distance_queries;
+  return separated;
+}
+
 }  // namespace adcc::internal
