@@ -30,12 +30,12 @@ PlanningSpace PlanningSpace::FromScene(const CompiledScene& scene) {
 void PlanningSpace::Validate(const Config& q, const std::string& what) const {
   if (static_cast<size_t>(q.size()) != dof())
     throw ConfigurationError(what, "", "expected " + std::to_string(dof()) + " values, got " + std::to_string(q.size()));
+  auto where = [&](size_t i) { return "entry " + std::to_string(i) + " (joint '" + joint_names[i] + "')"; };
   for (size_t i = 0; i < dof(); ++i) {
     const auto k = static_cast<Eigen::Index>(i);
-    const std::string where = "entry " + std::to_string(i) + " (joint '" + joint_names[i] + "')";
-    if (!std::isfinite(q[k])) throw ConfigurationError(what, where, "value is not finite");
+    if (!std::isfinite(q[k])) throw ConfigurationError(what, where(i), "value is not finite");
     if (!continuous[i] && (q[k] < lower[k] || q[k] > upper[k]))
-      throw ConfigurationError(what, where,
+      throw ConfigurationError(what, where(i),
                                FormatNumber(q[k]) + " is outside the joint limits [" + FormatNumber(lower[k]) + ", " +
                                    FormatNumber(upper[k]) + "]");
   }

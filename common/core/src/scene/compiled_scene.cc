@@ -270,11 +270,12 @@ void CompiledScene::ValidateConfig(const Config& q, const std::string& what) con
   if (static_cast<size_t>(q.size()) != dof())
     throw ConfigurationError(what, "", "expected " + std::to_string(dof()) + " values, got " + std::to_string(q.size()));
   const auto d = dofs();
+  // The entry's name is built only for an error: this runs on every state a planner checks.
+  auto where = [&](size_t i) { return "entry " + std::to_string(i) + " (joint '" + std::string(str(d[i].name)) + "')"; };
   for (size_t i = 0; i < dof(); ++i) {
-    const std::string where = "entry " + std::to_string(i) + " (joint '" + std::string(str(d[i].name)) + "')";
-    if (!std::isfinite(q[i])) throw ConfigurationError(what, where, "value is not finite");
+    if (!std::isfinite(q[i])) throw ConfigurationError(what, where(i), "value is not finite");
     if (!d[i].continuous && (q[i] < d[i].lower || q[i] > d[i].upper))
-      throw ConfigurationError(what, where,
+      throw ConfigurationError(what, where(i),
                                FormatNumber(q[i]) + " is outside the joint limits [" + FormatNumber(d[i].lower) + ", " +
                                    FormatNumber(d[i].upper) + "]");
   }
