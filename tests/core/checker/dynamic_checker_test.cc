@@ -594,5 +594,66 @@ TEST(DynamicChecker, AStationaryPathIsAStateCheckThatFclConfirms) {
   }
 }
 
+// Where a state check's sphere tests are tight: a 2 mm cube slid along x towards an exact
+// sphere, so that the enclosing spheres (of the root BVs, in the world frame, and of the BV
+// pairs below) are within about 2 mm of the true distance. Stepped through contact at 0.1 mm,
+// every verdict against the exact distance: free only beyond epsilon + mu, and colliding from
+// there on down but for the spheres' looseness. A sphere test that claimed a few mm more than it
+// has calls some of these states free (tried: 3 mm too much in either sphere test fails here,
+// where 5 cm too much passed the random states of the test above).
+TEST(DynamicChecker, AStateCheckBesideAnExactSphereIsDecidedAtItsDistance) {
+  SceneDescription d;
+  d.name = "probe";
+  d.source = "test:probe";
+  RobotDescription r;
+  r.name = "slider";
+  r.source = "test:probe";
+  r.root_link = "base";
+  r.links.push_back({"base", TriangleMesh{}});
+  r.links.push_back({"probe", MakeBox(Vec3(0.002, 0.002, 0.002))});
+  JointDescription j;
+  j.name = "x";
+  j.type = JointType::kPrismatic;
+  j.parent_link = "base";
+  j.child_link = "probe";
+  j.axis = Vec3::UnitX();
+  j.lower = 0.0;
+  j.upper = 1.0;
+  r.joints.push_back(j);
+  d.robots.push_back({r, Pose::Identity(), false});
+  constexpr double kRadius = 0.1, kCentre = 0.6;
+  ObstacleDescription ball;
+  ball.name = "ball";
+  ball.shapes.push_back(PrimitiveShape::Sphere(kRadius));
+  ball.X_WO = test::Translation(kCentre, 0, 0);
+  d.obstacles.push_back(ball);
+  const auto scene = Compile(d);
+  const DynamicChecker checker(scene);
+  CheckerWorkspace ws;
+  size_t free = 0, colliding = 0;
+  for (const auto& [epsilon, mu] : {std::pair{0.0, 0.0}, std::pair{1e-3, 0.0}, std::pair{0.01, 0.005}}) {
+    CheckOptions o;
+    o.epsilon = epsilon;
+    o.clearance = mu;
+    const double threshold = epsilon + mu;
+    for (int k = -50; k <= 250; ++k) {
+      const double distance = 1e-4 * k;  // from the cube's near face to the sphere
+      Config q(1);
+      q[0] = kCentre - kRadius - 0.001 - distance;
+      const CheckResult res = checker.CheckSegment(q, q, o, ws);
+      ASSERT_EQ(res.error, ErrorCode::kOk) << res.message;
+      if (res.verdict == Verdict::kFree) {
+        ++free;
+        EXPECT_GT(distance, threshold) << "called free at distance " << distance << ", threshold " << threshold;
+      } else {
+        ++colliding;
+        EXPECT_LT(distance, threshold + 0.004) << "not free at distance " << distance << ", threshold " << threshold;
+      }
+    }
+  }
+  EXPECT_GT(free, 0u);
+  EXPECT_GT(colliding, 0u);
+}
+
 }  // namespace
 }  // namespace adcc

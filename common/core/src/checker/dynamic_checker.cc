@@ -15,6 +15,7 @@
 #include "adcc/base/errors.h"
 #include "adcc/kinematics/forward_kinematics.h"
 #include "adcc/motion/motion_bounds.h"
+#include "adcc/proximity/detail/pair_view.h"
 #include "checker/detail/fixed_resolution.h"
 #include "checker/detail/path_queue.h"
 #include "checker/detail/adaptive_search.h"
@@ -154,6 +155,33 @@ bool Stationary(const std::vector<Config>& waypoints) {
 // the pairs, stopping at the first in contact (the bisection seeded both ends and every pair,
 // and a zero-length queue entry then needed its rounding allowance below eta, so that at
 // epsilon = 0 a state a hair's breadth clear could come out undecided; it is free here).
+// The enclosing sphere of an object's root RSS (PairView::SphereLower's sphere) in the world
+// frame, and the magnitude of the coordinates it was computed from.
+struct RootSphere {
+  Vec3 centre;
+  double radius;
+  double magnitude;
+};
+
+RootSphere RootSphereAt(const CompiledScene& scene, const std::vector<Pose>& X, uint32_t object) {
+  const flat::ObjectRecord& ob = scene.objects()[object];
+  const flat::RssNode& root = scene.rss_nodes(ob)[0];
+  const Pose& X_WO = X[ob.frame];
+  const Vec3 local = internal::PairView::RectCentre(root);
+  return {X_WO * local, 0.5 * root.size, X_WO.translation().norm() + local.norm() + root.size};
+}
+
+// Whether two objects are farther apart than `threshold` by their root spheres alone: the first
+// sphere test SeparatedBeyond would make, without the relative pose. Rounding: the centres are
+// within a few ulps of the coordinates' magnitude (one rotation, one translation), the gap
+// within a few more: far below DistanceSlack of the sum of both magnitudes, which the gap must
+// clear besides the threshold (world coordinates may be much larger than the pair's relative
+// ones, so the slack is taken of these, not of the pair's).
+bool RootSpheresApart(const RootSphere& a, const RootSphere& b, double threshold) {
+  const double gap = (a.centre - b.centre).norm() - (a.radius + b.radius);
+  return gap > threshold + DistanceSlack(a.magnitude + b.magnitude);
+}
+
 CheckResult CheckState(const CompiledScene& scene, const std::vector<Config>& waypoints, const CheckOptions& o,
                        const CheckControl& control, CheckerWorkspace& ws) {
   CheckResult result;
@@ -169,10 +197,24 @@ CheckResult CheckState(const CompiledScene& scene, const std::vector<Config>& wa
   ForwardKinematics(scene, q.data(), X);
   ++result.stats.fk_configs;
   const uint32_t npairs = static_cast<uint32_t>(scene.pairs_for(o.epsilon + o.clearance).size());
+  // Root spheres once per object: a pair they separate needs neither its relative pose nor a
+  // distance query.
+  static thread_local std::vector<RootSphere> spheres;
+  static thread_local std::vector<char> placed;
+  spheres.resize(scene.objects().size());
+  placed.assign(scene.objects().size(), 0);
+  auto sphere = [&](uint32_t object) -> const RootSphere& {
+    if (!placed[object]) spheres[object] = RootSphereAt(scene, X, object), placed[object] = 1;
+    return spheres[object];
+  };
   for (uint32_t p = 0; p < npairs; ++p) {
     if (internal::SeedLevel(scene, o, q, p) > 0.0) continue;  // a cell certificate holds q
-    if (internal::PairSeparated(scene, o, X, p, ws.distance, result.stats)) continue;
     const flat::PairRecord& pr = scene.pairs()[p];
+    if (RootSpheresApart(sphere(pr.a), sphere(pr.b), o.epsilon + o.clearance)) {
+      ++result.stats.bv_tests;
+      continue;
+    }
+    if (internal::PairSeparated(scene, o, X, p, ws.distance, result.stats)) continue;
     result.verdict = Verdict::kColliding;
     result.error = ErrorCode::kOk;
     result.witness = Witness{0.0, 0, q, pr.a, pr.b};
