@@ -1,9 +1,11 @@
 // Every node of both hierarchies contains every triangle of its subtree, and every triangle
-// sits in exactly one leaf: the premise of every distance bound.
+// sits in exactly one leaf: the premise of every distance bound. So does every RSS node's
+// enclosing sphere (PairView::SphereLower's, which state checks prune with).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
+#include "adcc/proximity/detail/pair_view.h"
 #include "adcc/scene/builtin_scenes.h"
 #include "adcc/scene/scene_compiler.h"
 #include "adcc/scene/scene_file.h"
@@ -21,6 +23,10 @@ double RssExcess(const flat::RssNode& n, const Vec3& p) {
   const double dx = l.x() - std::clamp(l.x(), 0.0, n.l[0]);
   const double dy = l.y() - std::clamp(l.y(), 0.0, n.l[1]);
   return std::sqrt(dx * dx + dy * dy + l.z() * l.z()) - n.r;
+}
+// Distance of p from the centre of the RSS's enclosing sphere minus its radius.
+double SphereExcess(const flat::RssNode& n, const Vec3& p) {
+  return (p - internal::PairView::RectCentre(n)).norm() - internal::PairView::EnclosingRadius(n);
 }
 double ObbExcess(const flat::ObbNode& n, const Vec3& p) {
   const Vec3 l = Axes(n.axis).transpose() * (p - Vec3(n.center[0], n.center[1], n.center[2]));
@@ -54,6 +60,7 @@ void CheckHierarchy(const CompiledScene& s, const flat::ObjectRecord& o, std::sp
 void CheckScene(const CompiledScene& s) {
   for (const auto& o : s.objects()) {
     CheckHierarchy(s, o, s.rss_nodes(o), RssExcess);
+    CheckHierarchy(s, o, s.rss_nodes(o), SphereExcess);
     CheckHierarchy(s, o, s.obb_nodes(o), ObbExcess);
     // Tight sphere contains the object.
     const Vec3 c(o.sphere_center[0], o.sphere_center[1], o.sphere_center[2]);

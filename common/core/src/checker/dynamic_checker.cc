@@ -168,7 +168,8 @@ RootSphere RootSphereAt(const CompiledScene& scene, const std::vector<Pose>& X, 
   const flat::RssNode& root = scene.rss_nodes(ob)[0];
   const Pose& X_WO = X[ob.frame];
   const Vec3 local = internal::PairView::RectCentre(root);
-  return {X_WO * local, 0.5 * root.size, X_WO.translation().norm() + local.norm() + root.size};
+  const double radius = internal::PairView::EnclosingRadius(root);
+  return {X_WO * local, radius, X_WO.translation().norm() + local.norm() + 2.0 * radius};
 }
 
 // Whether two objects are farther apart than `threshold` by their root spheres alone: the first

@@ -113,7 +113,8 @@ bool SeparatedBeyond(const CompiledScene& scene, uint32_t a, uint32_t b, const P
   // epsilon + slack, and the answer is false as soon as one reaches two leaves within it. A
   // sphere bound above the threshold stops a path where the RSS distance would (it is never
   // above it, and its rounding, a few ulps of the coordinates, is inside the slack:
-  // PairView::SphereLower), so the verdict is GreedyDistance's, and as sound.
+  // PairView::SphereLower), so the verdict is GreedyDistance's (but where a bound lies within
+  // rounding of the threshold), and as sound: each stop rests on a bound above epsilon + slack.
   const double threshold = epsilon + v.slack;
   auto& stack = ws.stack;
   stack.clear();

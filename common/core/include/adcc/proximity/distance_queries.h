@@ -63,7 +63,8 @@ double GreedyDistance(const CompiledScene& scene, uint32_t a, uint32_t b, const 
                       CheckStats& counters, DistanceWorkspace& ws, int lookahead = kGreedyLookahead) noexcept;
 
 /// GREEDY-DIST's verdict without its value, for a state check: whether a and b are farther
-/// apart than epsilon (true exactly when GreedyDistance returns a bound > 0). Every BV pair is
+/// apart than epsilon (GreedyDistance's threshold test: the same answer but where a bound lies
+/// within rounding of the threshold, and never claiming more than it can prove). Every BV pair is
 /// first tested by its enclosing spheres, which decide most separated pairs for a fraction of
 /// an RSS distance (bench/results/table1_bv.md: 6 ns against 40-250 ns); a value would be
 /// looser for it (which is why GreedyDistance does not), a verdict is not.

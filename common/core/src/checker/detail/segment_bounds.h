@@ -147,7 +147,8 @@ inline bool PairSeparated(const CompiledScene& scene, const CheckOptions& o, con
   const flat::PairRecord& pr = scene.pairs()[p];
   const Pose X_AB = X[scene.objects()[pr.a].frame].inverse() * X[scene.objects()[pr.b].frame];
   CheckStats c;
-  // PairEta > 0 iff GREEDY-DIST > clearance iff it is > 0 (it is 0 or above epsilon + clearance).
+  // PairEta > 0 iff GREEDY-DIST > clearance iff it is > 0 (it is 0 or above epsilon + clearance),
+  // up to rounding at the threshold, where this answer rests on a bound above epsilon + mu + slack.
   const bool separated = SeparatedBeyond(scene, pr.a, pr.b, X_AB, o.epsilon + o.clearance, c, ws);
   stats.bv_tests += c.bv_tests;
   stats.tri_tests += c.tri_tests;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -138,12 +139,18 @@ struct PairView {
   // returned bound subtracts (Lower), so a pair rejected because its computed bound is >= a
   // value v has true distance >= v - slack.
   //
-  // Enclosing spheres: an RSS lies within size / 2 (= r + half the rectangle's diagonal) of
-  // its rectangle's centre. Needs no relative rotation: 21 multiplications and one sqrt.
+  // Enclosing spheres: an RSS lies within r + half the rectangle's diagonal of its rectangle's
+  // centre. Needs no relative rotation: 21 multiplications and three square roots.
   double SphereLower(const flat::RssNode& n1, const flat::RssNode& n2) const {
     const Vec3 c1 = RectCentre(n1);
     const Vec3 c2 = R_AB * RectCentre(n2) + p_AB;
-    return (c2 - c1).norm() - 0.5 * (n1.size + n2.size);
+    return (c2 - c1).norm() - (EnclosingRadius(n1) + EnclosingRadius(n2));
+  }
+  // The radius of that sphere, from the extents the RSS distance uses. Not from `size`, which
+  // only steers descents: a mesh node's r grows after FCL's size is taken, when the builder
+  // makes it contain every vertex (bvh_build.cc), so size / 2 may fall short of the RSS.
+  static double EnclosingRadius(const flat::RssNode& n) {
+    return 0.5 * std::sqrt(n.l[0] * n.l[0] + n.l[1] * n.l[1]) + n.r;
   }
   // Separating axes: the gap between the two rectangles along each of the six face normals
   // and edge directions (as in the OBB overlap test, with a flat third extent), minus the
