@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
@@ -36,6 +37,8 @@
 
 #include "adcc/client/remote_path_checker.h"
 #include "adcc/kinematics/forward_kinematics.h"
+#include "adcc/motion/cell_certificate.h"
+#include "adcc/proximity/distance_queries.h"
 #include "adcc/ompl/certified_planner.h"
 #include "adcc/ompl/motion_validator.h"
 #include "adcc/ompl/state_validity_checker.h"
@@ -232,8 +235,34 @@ std::string Fmt(double v, int digits = 1) {
 struct StateCost {
   size_t states = 0, adcc_free = 0, fcl_free = 0, adcc_free_fcl_colliding = 0;
   double adcc_us = 0, fcl_us = 0;
+  double value_us = 0;       // the same verdicts from GREEDY-DIST's value per pair (StateByValues)
+  size_t value_free = 0;
 };
 std::map<std::string, StateCost> g_state_costs;
+
+// A state check from GREEDY-DIST's value per pair, as CheckState decided before it asked for the
+// verdict alone: each candidate pair's cell certificate where it holds q, else GreedyDistance with
+// threshold epsilon + mu, free when every pair's bound is above 0 (PairEta > 0). Built from the
+// public queries, for the before/after of the state-check table.
+bool StateByValues(const CompiledScene& scene, const Config& q, const CheckOptions& o) {
+  static thread_local std::vector<Pose> X;
+  static thread_local DistanceWorkspace ws;
+  ForwardKinematics(scene, q.data(), X);
+  const double threshold = o.epsilon + o.clearance;
+  const bool cells = o.use_cells && threshold <= scene.cell_threshold();
+  const auto pairs = scene.pairs_for(threshold);
+  for (uint32_t p = 0; p < pairs.size(); ++p) {
+    if (cells) {
+      const double level = CellLevelAt(scene, p, q.data());
+      if (level >= threshold && level > o.clearance) continue;
+    }
+    const Pose X_AB = ObjectPose(scene, X, pairs[p].a).inverse() * ObjectPose(scene, X, pairs[p].b);
+    CheckStats c;
+    if (GreedyDistance(scene, pairs[p].a, pairs[p].b, X_AB, threshold, c, ws) > o.clearance) continue;
+    return false;
+  }
+  return true;
+}
 
 const std::vector<std::string> kMethods = {"A-SBL", "certified RRTConnect", "OMPL f=0.005", "OMPL f=0.01"};
 // --methods only: certified RRTConnect's first candidate alone (RRTConnect, adcc's state checks,
@@ -328,6 +357,8 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
          << colliding << " | " << uncert << " |\n";
     }
   }
+  md << "| all | VAMP (reference: published, AMD Ryzen 9 7950X, SIMD sphere models, fixed-resolution checks, not "
+        "certified) | 699 | 699 | 0.035 | - | - | - | - | - | - | - | - |\n";
   {
     // Where certified RRTConnect's time goes: the wrapped planner's sampled candidates and
     // repairs against adcc's certifications, and how often a candidate is rejected.
@@ -376,17 +407,19 @@ void Report(const std::vector<Result>& rows, const std::string& command, double 
     md << "**State checks** (OMPL's isValid; the first problem of each scenario, random states in the joint limits): "
           "adcc's certified check (every candidate pair farther apart than epsilon = 1 mm; the obstacles exact shapes, "
           "or circumscribed triangles with --tessellate 1) "
-          "against FCL's boolean check on the exact primitives, per state.\n\n"
-          "| scenario | states | adcc us | FCL us | ratio | free by adcc | free by FCL | adcc free, FCL colliding |\n"
-          "|---|---|---|---|---|---|---|---|\n";
+          "against FCL's boolean check on the exact primitives, per state (the fastest of 5 rounds, run in turn). *by values*: the same verdicts from "
+          "GREEDY-DIST's value per pair (each pair's cell certificate, else `GreedyDistance` > 0), as state checks "
+          "were decided before they asked for the verdict alone (`SeparatedBeyond`, root spheres first: "
+          "docs/checker.md), timed in the same run.\n\n"
+          "| scenario | states | adcc us | by values us | adcc / by values | FCL us | adcc / FCL | free by adcc | free by "
+          "values | free by FCL | adcc free, FCL colliding |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& [sc, c] : g_state_costs)
-      md << "| " << sc << " | " << c.states << " | " << Fmt(c.adcc_us) << " | " << Fmt(c.fcl_us) << " | "
-         << Fmt(c.adcc_us / c.fcl_us, 2) << "x | " << c.adcc_free << " | " << c.fcl_free << " | "
-         << c.adcc_free_fcl_colliding << " |\n";
+      md << "| " << sc << " | " << c.states << " | " << Fmt(c.adcc_us) << " | " << Fmt(c.value_us) << " | "
+         << Fmt(c.adcc_us / c.value_us, 2) << "x | " << Fmt(c.fcl_us) << " | " << Fmt(c.adcc_us / c.fcl_us, 2) << "x | "
+         << c.adcc_free << " | " << c.value_free << " | " << c.fcl_free << " | " << c.adcc_free_fcl_colliding << " |\n";
     md << "\n";
   }
-  md << "| all | VAMP (reference: published, AMD Ryzen 9 7950X, SIMD sphere models, fixed-resolution checks, not "
-        "certified) | 699 | 699 | 0.035 | - | - | - | - | - | - | - | - |\n\n";
   // Invalid problems and colliding paths, named.
   md << "Invalid problems (start or goal in collision by FCL's exact check, which pair):\n\n";
   bool any = false;
@@ -594,12 +627,24 @@ int main(int argc, char** argv) {
         }
         LocalPathChecker pc(scene);
         std::vector<char> adcc_free(states.size()), fcl_free(states.size());
-        double t = bench::Seconds();
-        for (size_t i = 0; i < states.size(); ++i) adcc_free[i] = pc.IsFree(states[i], CheckOptions{});
-        c.adcc_us = 1e6 * (bench::Seconds() - t) / double(states.size());
-        t = bench::Seconds();
-        for (size_t i = 0; i < states.size(); ++i) fcl_free[i] = fcl_robot->Collision(states[i].data(), fcl_world).empty();
-        c.fcl_us = 1e6 * (bench::Seconds() - t) / double(states.size());
+        // The three in turn, kStateRounds times, the fastest round of each: a round is 10-50 ms,
+        // short enough for another job on this shared machine to slow one of them alone.
+        constexpr int kStateRounds = 5;
+        const double n = double(states.size());
+        c.adcc_us = c.value_us = c.fcl_us = std::numeric_limits<double>::infinity();
+        for (int round = 0; round < kStateRounds; ++round) {
+          double t = bench::Seconds();
+          for (size_t i = 0; i < states.size(); ++i) adcc_free[i] = pc.IsFree(states[i], CheckOptions{});
+          c.adcc_us = std::min(c.adcc_us, 1e6 * (bench::Seconds() - t) / n);
+          t = bench::Seconds();
+          size_t value_free = 0;
+          for (const Config& q : states) value_free += StateByValues(*scene, q, CheckOptions{});
+          c.value_us = std::min(c.value_us, 1e6 * (bench::Seconds() - t) / n);
+          c.value_free = value_free;
+          t = bench::Seconds();
+          for (size_t i = 0; i < states.size(); ++i) fcl_free[i] = fcl_robot->Collision(states[i].data(), fcl_world).empty();
+          c.fcl_us = std::min(c.fcl_us, 1e6 * (bench::Seconds() - t) / n);
+        }
         c.states = states.size();
         for (size_t i = 0; i < states.size(); ++i) {
           c.adcc_free += adcc_free[i];
