@@ -61,6 +61,26 @@ int SampleScale() {
 
 namespace adcc::test {
 
+RobotDescription MakeOneJointRobot(const std::string& name, TriangleMesh tip, JointType type, const Vec3& axis,
+                                   double lower, double upper) {
+  RobotDescription r;
+  r.name = name;
+  r.source = "test:" + name;
+  r.root_link = "base";
+  r.links.push_back({"base", TriangleMesh{}});
+  r.links.push_back({"tip", std::move(tip)});
+  JointDescription j;
+  j.name = "j";
+  j.type = type;
+  j.parent_link = "base";
+  j.child_link = "tip";
+  j.axis = axis;
+  j.lower = lower;
+  j.upper = upper;
+  r.joints.push_back(j);
+  return r;
+}
+
 RobotDescription MakePlanarArm(int n, double length, double width, const std::string& name) {
   RobotDescription r;
   r.name = name;

@@ -94,6 +94,12 @@ namespace adcc::test {
 /// i-1; the base link (a small cube) is fixed at the origin.
 RobotDescription MakePlanarArm(int n, double length, double width, const std::string& name = "arm");
 
+/// A robot of one joint "j": an empty base link and the link "tip" (`tip`, in its link frame)
+/// that the joint of `type` turns about or slides along `axis` (joint frame = base frame), within
+/// [lower, upper]. Named `name`, source "test:<name>".
+RobotDescription MakeOneJointRobot(const std::string& name, TriangleMesh tip, JointType type, const Vec3& axis,
+                                   double lower, double upper);
+
 /// A scene: the arm of MakePlanarArm plus a box obstacle of `size` at `center`.
 SceneDescription MakeArmAndBox(int n, const Vec3& center, const Vec3& size);
 

@@ -605,22 +605,9 @@ TEST(DynamicChecker, AStateCheckBesideAnExactSphereIsDecidedAtItsDistance) {
   SceneDescription d;
   d.name = "probe";
   d.source = "test:probe";
-  RobotDescription r;
-  r.name = "slider";
-  r.source = "test:probe";
-  r.root_link = "base";
-  r.links.push_back({"base", TriangleMesh{}});
-  r.links.push_back({"probe", MakeBox(Vec3(0.002, 0.002, 0.002))});
-  JointDescription j;
-  j.name = "x";
-  j.type = JointType::kPrismatic;
-  j.parent_link = "base";
-  j.child_link = "probe";
-  j.axis = Vec3::UnitX();
-  j.lower = 0.0;
-  j.upper = 1.0;
-  r.joints.push_back(j);
-  d.robots.push_back({r, Pose::Identity(), false});
+  d.robots.push_back({test::MakeOneJointRobot("slider", MakeBox(Vec3(0.002, 0.002, 0.002)), JointType::kPrismatic,
+                                              Vec3::UnitX(), 0.0, 1.0),
+                      Pose::Identity(), false});
   constexpr double kRadius = 0.1, kCentre = 0.6;
   ObstacleDescription ball;
   ball.name = "ball";

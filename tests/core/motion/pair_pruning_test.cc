@@ -28,23 +28,10 @@ SceneDescription RingScene(double gap) {
   SceneDescription s;
   s.name = "ring";
   s.source = "test:ring";
-  RobotDescription r;
-  r.name = "arm";
-  r.source = "test:ring";
-  r.root_link = "base";
-  r.links.push_back({"base", TriangleMesh{}});
   TriangleMesh cube = MakeBox(Vec3(0.1, 0.1, 0.1));
   cube.Transform(test::Translation(1.0, 0, 0));
-  r.links.push_back({"tip", cube});
-  JointDescription j;
-  j.name = "j";
-  j.type = JointType::kRevolute;
-  j.parent_link = "base";
-  j.child_link = "tip";
-  j.lower = -1.0;
-  j.upper = 1.0;
-  r.joints.push_back(j);
-  s.robots.push_back({r, Pose::Identity(), false});
+  s.robots.push_back({test::MakeOneJointRobot("arm", cube, JointType::kRevolute, Vec3::UnitZ(), -1.0, 1.0),
+                      Pose::Identity(), false});
   // The post sits inside the ring swept by the tip (so the swept spheres overlap and the pair
   // is a candidate), facing the tip's inner face (x = 0.95) at q = 0, where they are closest:
   // turning the joint only moves the tip away.

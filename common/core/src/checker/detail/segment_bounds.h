@@ -126,34 +126,40 @@ inline double SeedLevel(const CompiledScene& scene, const CheckOptions& o, const
   return level >= o.epsilon + o.clearance && level > o.clearance ? level : -1.0;
 }
 
+/// `query(pair, X_AB, epsilon + clearance, counters)` for candidate pair `p` at the frame
+/// poses X, its work counted into `stats` as one distance query.
+template <typename Query>
+auto OnPair(const CompiledScene& scene, const CheckOptions& o, const std::vector<Pose>& X, uint32_t p,
+            CheckStats& stats, Query&& query) {
+  const flat::PairRecord& pr = scene.pairs()[p];
+  const Pose X_AB = X[scene.objects()[pr.a].frame].inverse() * X[scene.objects()[pr.b].frame];
+  CheckStats c;
+  const auto answer = query(pr, X_AB, o.epsilon + o.clearance, c);
+  stats.bv_tests += c.bv_tests;
+  stats.tri_tests += c.tri_tests;
+  ++stats.distance_queries;
+  return answer;
+}
+
 /// eta of candidate pair `p` at the frame poses X (GREEDY-DIST with threshold epsilon +
 /// clearance, then ClearanceEta), counting the work into `stats`.
 inline double PairEta(const CompiledScene& scene, const CheckOptions& o, const std::vector<Pose>& X, uint32_t p,
                       DistanceWorkspace& ws, CheckStats& stats) {
-  const flat::PairRecord& pr = scene.pairs()[p];
-  const Pose X_AB = X[scene.objects()[pr.a].frame].inverse() * X[scene.objects()[pr.b].frame];
-  CheckStats c;
-  const double d = GreedyDistance(scene, pr.a, pr.b, X_AB, o.epsilon + o.clearance, c, ws);
-  stats.bv_tests += c.bv_tests;
-  stats.tri_tests += c.tri_tests;
-  ++stats.distance_queries;
+  const double d = OnPair(scene, o, X, p, stats, [&](const flat::PairRecord& pr, const Pose& X_AB, double th, CheckStats& c) {
+    return GreedyDistance(scene, pr.a, pr.b, X_AB, th, c, ws);
+  });
   return ClearanceEta(d, o.clearance);
 }
 
 /// Whether candidate pair `p` is farther apart than epsilon + clearance at the frame poses X:
-/// PairEta(...) > 0 without the bound's value (SeparatedBeyond), for a state check.
+/// PairEta(...) > 0 without the bound's value (SeparatedBeyond), for a state check. (PairEta > 0
+/// iff GREEDY-DIST > clearance iff it is > 0, as it is 0 or above epsilon + clearance; up to
+/// rounding at the threshold, where this answer rests on a bound above epsilon + mu + slack.)
 inline bool PairSeparated(const CompiledScene& scene, const CheckOptions& o, const std::vector<Pose>& X, uint32_t p,
                           DistanceWorkspace& ws, CheckStats& stats) {
-  const flat::PairRecord& pr = scene.pairs()[p];
-  const Pose X_AB = X[scene.objects()[pr.a].frame].inverse() * X[scene.objects()[pr.b].frame];
-  CheckStats c;
-  // PairEta > 0 iff GREEDY-DIST > clearance iff it is > 0 (it is 0 or above epsilon + clearance),
-  // up to rounding at the threshold, where this answer rests on a bound above epsilon + mu + slack.
-  const bool separated = SeparatedBeyond(scene, pr.a, pr.b, X_AB, o.epsilon + o.clearance, c, ws);
-  stats.bv_tests += c.bv_tests;
-  stats.tri_tests += c.tri_tests;
-  ++stats.distance_queries;
-  return separated;
+  return OnPair(scene, o, X, p, stats, [&](const flat::PairRecord& pr, const Pose& X_AB, double th, CheckStats& c) {
+    return SeparatedBeyond(scene, pr.a, pr.b, X_AB, th, c, ws);
+  });
 }
 
 }  // namespace adcc::internal
