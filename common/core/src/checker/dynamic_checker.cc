@@ -144,17 +144,6 @@ bool Stationary(const std::vector<Config>& waypoints) {
   return true;
 }
 
-// A path that does not move: certified free iff every candidate pair is farther apart than
-// epsilon + mu at that one configuration, which both searches' seeds decide alike (the pair's
-// cell certificate where it holds q, else GREEDY-DIST's verdict with threshold epsilon + mu:
-// PairSeparated, the verdict of PairEta without its value, so that enclosing spheres may
-// decide a separated BV pair).
-// Nothing moves, so there is no motion bound to meet and no bisection: the configuration
-// checked is q itself (no interpolated, rounded configuration), and the only rounding is the
-// distance arithmetic's, which DistanceSlack already takes off every lower bound. One pass over
-// the pairs, stopping at the first in contact (the bisection seeded both ends and every pair,
-// and a zero-length queue entry then needed its rounding allowance below eta, so that at
-// epsilon = 0 a state a hair's breadth clear could come out undecided; it is free here).
 // The enclosing sphere of an object's root RSS (PairView::SphereLower's sphere) in the world
 // frame, and the magnitude of the coordinates it was computed from.
 struct RootSphere {
@@ -183,6 +172,17 @@ bool RootSpheresApart(const RootSphere& a, const RootSphere& b, double threshold
   return gap > threshold + DistanceSlack(a.magnitude + b.magnitude);
 }
 
+// A path that does not move: certified free iff every candidate pair is farther apart than
+// epsilon + mu at that one configuration, which both searches' seeds decide alike (the pair's
+// cell certificate where it holds q, else GREEDY-DIST's verdict with threshold epsilon + mu:
+// PairSeparated, the verdict of PairEta without its value, so that enclosing spheres may
+// decide a separated BV pair).
+// Nothing moves, so there is no motion bound to meet and no bisection: the configuration
+// checked is q itself (no interpolated, rounded configuration), and the only rounding is the
+// distance arithmetic's, which DistanceSlack already takes off every lower bound. One pass over
+// the pairs, stopping at the first in contact (the bisection seeded both ends and every pair,
+// and a zero-length queue entry then needed its rounding allowance below eta, so that at
+// epsilon = 0 a state a hair's breadth clear could come out undecided; it is free here).
 CheckResult CheckState(const CompiledScene& scene, const std::vector<Config>& waypoints, const CheckOptions& o,
                        const CheckControl& control, CheckerWorkspace& ws) {
   CheckResult result;
@@ -201,17 +201,12 @@ CheckResult CheckState(const CompiledScene& scene, const std::vector<Config>& wa
   // Root spheres once per object: a pair they separate needs neither its relative pose nor a
   // distance query.
   static thread_local std::vector<RootSphere> spheres;
-  static thread_local std::vector<char> placed;
   spheres.resize(scene.objects().size());
-  placed.assign(scene.objects().size(), 0);
-  auto sphere = [&](uint32_t object) -> const RootSphere& {
-    if (!placed[object]) spheres[object] = RootSphereAt(scene, X, object), placed[object] = 1;
-    return spheres[object];
-  };
+  for (uint32_t object = 0; object < spheres.size(); ++object) spheres[object] = RootSphereAt(scene, X, object);
   for (uint32_t p = 0; p < npairs; ++p) {
     if (internal::SeedLevel(scene, o, q, p) > 0.0) continue;  // a cell certificate holds q
     const flat::PairRecord& pr = scene.pairs()[p];
-    if (RootSpheresApart(sphere(pr.a), sphere(pr.b), o.epsilon + o.clearance)) {
+    if (RootSpheresApart(spheres[pr.a], spheres[pr.b], o.epsilon + o.clearance)) {
       ++result.stats.bv_tests;
       continue;
     }
